@@ -1,0 +1,26 @@
+cmake_minimum_required(VERSION 3.25)
+project(teamtune VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TEAMTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TEAMTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TEAMTUNE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+include(cmake/teamtune_options.cmake)
+include(cmake/teamtune_dependencies.cmake)
+
+add_subdirectory(agent)
+add_subdirectory(simcore)
+add_subdirectory(app)
+
+if(TEAMTUNE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TEAMTUNE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,27 @@
+// Teams by name: the factory the simulator uses to create 11 agents for a side.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "agent/agent.h"
+
+namespace teamtune::agent {
+
+// What the command line calls TEAM: a built-in team name.
+struct TeamSpec {
+  std::string name;  // "idle" or "chaser"
+};
+
+// The built-in team names, in the order --help lists them.
+const std::vector<std::string>& builtin_team_names();
+
+// Parses a TEAM argument; throws std::invalid_argument naming the value and the choices.
+TeamSpec parse_team_spec(std::string_view text);
+
+// One agent of the team; `unum` 1 is the goalie.
+std::unique_ptr<Agent> make_agent(const TeamSpec& team, int unum);
+
+}  // namespace teamtune::agent

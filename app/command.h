@@ -1,0 +1,31 @@
+// The teamtune command's table of subcommands (in the style of ninja's subtools and
+// CLI11's examples: each subcommand registers its options and returns its runner).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace teamtune::app {
+
+// Exit codes (DESIGN §11).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitCheckFailed = 1;
+inline constexpr int kExitBadInput = 2;
+
+struct Command {
+  std::string name;
+  std::string summary;
+  // Adds the subcommand's options to `sub` and returns the function that runs it
+  // once the command line has been parsed.
+  std::function<std::function<int()>(CLI::App& sub)> setup;
+};
+
+const std::vector<Command>& command_table();
+
+// One entry per file.
+Command match_command();
+Command bench_command();
+
+}  // namespace teamtune::app

@@ -1,0 +1,13 @@
+#include "app/command.h"
+
+namespace teamtune::app {
+
+const std::vector<Command>& command_table() {
+  static const std::vector<Command> kCommands{
+      match_command(),
+      bench_command(),
+  };
+  return kCommands;
+}
+
+}  // namespace teamtune::app

@@ -1,0 +1,42 @@
+// teamtune: optimisation and analysis of a coordinated soccer team's goal-function weights.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <stdexcept>
+
+#include "app/command.h"
+
+int main(int argc, char** argv) {
+  using namespace teamtune::app;
+  CLI::App app{"teamtune: tunes and analyses the goal-function weights of a coordinated RoboCup 3D "
+               "soccer team (Mainz Rolling Brains 2005 design) on a deterministic ODE match simulator.",
+               "teamtune"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Show the help of every subcommand");
+  std::function<int()> run;
+  for (const Command& command : command_table()) {
+    CLI::App* sub = app.add_subcommand(command.name, command.summary);
+    auto runner = command.setup(*sub);
+    sub->final_callback([&run, runner] { run = runner; });
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "teamtune: " << e.what() << " (see teamtune --help)\n";
+    return kExitBadInput;
+  }
+  try {
+    return run ? run() : kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "teamtune: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "teamtune: internal error: " << e.what() << '\n';
+    return 3;
+  }
+}

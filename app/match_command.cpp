@@ -1,0 +1,71 @@
+// teamtune match: one match between two teams, a one-line result or JSON.
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "agent/team.h"
+#include "app/command.h"
+#include "app/options.h"
+#include "simcore/match.h"
+
+namespace teamtune::app {
+namespace {
+
+struct MatchOptions {
+  std::uint64_t seed = 1;
+  std::string left = "chaser";
+  std::string right = "chaser";
+  MatchConfigOptions config;
+  std::string record_path;
+  bool json = false;
+};
+
+int run_match(const MatchOptions& options) {
+  const simcore::MatchConfig config = options.config.load();
+  const agent::TeamSpec left = agent::parse_team_spec(options.left);
+  const agent::TeamSpec right = agent::parse_team_spec(options.right);
+  simcore::MatchOptions match_options;
+  match_options.record = !options.record_path.empty();
+  simcore::Match match(config, options.seed, left, right, match_options);
+  const simcore::MatchResult result = match.run();
+  if (match.recorder() != nullptr) {
+    const nlohmann::json header{{"seed", options.seed},
+                                {"teams", {{"left", left.name}, {"right", right.name}}},
+                                {"field", {{"length", result.field_length},
+                                           {"width", result.field_width},
+                                           {"goal_width", config.field.goal_width},
+                                           {"goal_depth", config.field.goal_depth},
+                                           {"penalty_area_depth", config.field.penalty_area_depth},
+                                           {"penalty_area_width", config.field.penalty_area_width},
+                                           {"player_radius", config.player.radius},
+                                           {"ball_radius", config.ball.radius}}},
+                                {"players_per_team", config.player.per_team},
+                                {"step", config.physics.step},
+                                {"config", config.to_json()}};
+    simcore::write_json_file(options.record_path, match.recorder()->to_json(header, result));
+  }
+  if (options.json) {
+    std::cout << result.to_json().dump(2) << '\n';
+  } else {
+    std::cout << result.summary() << '\n';
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command match_command() {
+  return {"match", "Play one match and print its result",
+          [](CLI::App& sub) -> std::function<int()> {
+            auto options = std::make_shared<MatchOptions>();
+            sub.add_option("--seed", options->seed, "Match seed (the same seed gives the same match)")
+                ->capture_default_str();
+            sub.add_option("--left", options->left, "Left team: idle | chaser")->capture_default_str();
+            sub.add_option("--right", options->right, "Right team: idle | chaser")->capture_default_str();
+            options->config.add_to(sub);
+            sub.add_option("--record", options->record_path, "Write the match record (JSON) to this file");
+            sub.add_flag("--json", options->json, "Print the MatchResult as JSON");
+            return [options] { return run_match(*options); };
+          }};
+}
+
+}  // namespace teamtune::app

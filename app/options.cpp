@@ -1,0 +1,26 @@
+#include "app/options.h"
+
+#include <nlohmann/json.hpp>
+
+namespace teamtune::app {
+
+void MatchConfigOptions::add_to(CLI::App& sub) {
+  sub.add_option("--config", config_path, "Match config JSON overriding the defaults (docs/FILE-FORMATS.md)");
+  sub.add_option("--half-seconds", half_seconds, "Length of each half in seconds of game time (default 300)");
+  sub.add_option("--noise", noise, "Vision noise multiplier: 0 exact, 1 default, 10 harsh");
+}
+
+simcore::MatchConfig MatchConfigOptions::load() const {
+  simcore::MatchConfig config = config_path.empty() ? simcore::MatchConfig{} : simcore::MatchConfig::from_file(config_path);
+  // flags go through the same checks as the file, naming the flag in errors
+  auto apply = [&config](const char* flag, const char* section, const char* key, double value) {
+    nlohmann::json overrides = config.to_json();
+    overrides[section][key] = value;
+    config = simcore::MatchConfig::from_json(overrides, flag);
+  };
+  if (half_seconds) apply("--half-seconds", "referee", "half_seconds", *half_seconds);
+  if (noise) apply("--noise", "vision", "noise", *noise);
+  return config;
+}
+
+}  // namespace teamtune::app

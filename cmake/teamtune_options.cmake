@@ -1,0 +1,14 @@
+# Compiler settings every teamtune target shares (through teamtune_options).
+#
+# -ffp-contract=off is part of the determinism contract (docs/DETERMINISM.md):
+# fused multiply-adds would make results depend on what the compiler chose to fuse.
+# -ffast-math is never used for the same reason.
+add_library(teamtune_options INTERFACE)
+target_compile_options(teamtune_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -ffp-contract=off -fno-fast-math)
+if(TEAMTUNE_SANITIZE)
+  target_compile_options(teamtune_options INTERFACE
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(teamtune_options INTERFACE -fsanitize=address,undefined)
+endif()

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# teamtune's one set-up script: installs missing Debian packages, builds Release, runs.
+#
+#   ./dev.sh demo          build, then play a full match and show the result
+#   ./dev.sh test          build, then run the whole test suite (ctest)
+#   ./dev.sh test --quick  ... without the tests labelled slow
+#   ./dev.sh build         configure and build the release preset only
+#   ./dev.sh bench         build, then run `teamtune bench`
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")"
+
+# Everything teamtune builds and tests with, from Debian (DESIGN §2).
+PACKAGES=(
+  cmake ninja-build g++ pkg-config
+  libode-dev libeigen3-dev nlohmann-json3-dev libcli11-dev libxxhash-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+usage() {
+  sed -n '2,8p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+}
+
+install_packages() {
+  local missing=()
+  for package in "${PACKAGES[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$package")
+    fi
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "dev.sh: missing Debian packages; install them with:" >&2
+    echo "  sudo apt-get install -y --no-install-recommends ${missing[*]}" >&2
+    exit 2
+  fi
+  echo "dev.sh: installing ${missing[*]}" >&2
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+}
+
+build() {
+  install_packages
+  cmake --preset release >/dev/null
+  cmake --build --preset release
+}
+
+TEAMTUNE=build/release/app/teamtune
+
+case "${1:-}" in
+  demo)
+    build
+    mkdir -p demo
+    echo
+    echo "== chaser against idle, a full 2 x 5 min match =="
+    "$TEAMTUNE" match --seed 1 --left chaser --right idle
+    echo
+    echo "== chaser against chaser, recorded to demo/match-record.json =="
+    "$TEAMTUNE" match --seed 1 --left chaser --right chaser --record demo/match-record.json
+    ;;
+  test)
+    build
+    if [ "${2:-}" = "--quick" ]; then
+      ctest --preset quick
+    else
+      ctest --preset release
+    fi
+    ;;
+  build) build ;;
+  bench)
+    build
+    "$TEAMTUNE" bench
+    ;;
+  -h|--help|help) usage ;;
+  *)
+    usage >&2
+    exit 2
+    ;;
+esac

@@ -1,0 +1,14 @@
+add_library(teamtune_simcore
+  field.cpp
+  match.cpp
+  match_config.cpp
+  match_record.cpp
+  match_result.cpp
+  physics_ode.cpp
+  random.cpp
+  referee.cpp
+  vision.cpp)
+target_include_directories(teamtune_simcore PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(teamtune_simcore
+  PUBLIC teamtune_agent Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE teamtune_options PkgConfig::ODE PkgConfig::XXHASH)

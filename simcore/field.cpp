@@ -1,0 +1,21 @@
+#include "simcore/field.h"
+
+#include <cmath>
+
+namespace teamtune::simcore {
+
+Field Field::draw(const MatchConfig& config, Random& random) {
+  Field field;
+  field.length = config.field.length;
+  field.width = config.field.width;
+  field.ball_mass = config.ball.mass;
+  // the 2005 server: FieldLength = floor(uniform(100.0, 110.9)), FieldWidth = floor(uniform(64.0, 75.9))
+  if (config.field.random_size) {
+    field.length = std::floor(random.uniform(100.0, 110.9));
+    field.width = std::floor(random.uniform(64.0, 75.9));
+  }
+  if (config.ball.random_mass) field.ball_mass = random.uniform(0.41, 0.45);
+  return field;
+}
+
+}  // namespace teamtune::simcore

@@ -1,0 +1,44 @@
+// The match record: positions, modes and score over time, for the replay viewer.
+// Its format is versioned and documented in docs/FILE-FORMATS.md.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "simcore/match_result.h"
+#include "simcore/match_state.h"
+#include "simcore/physics.h"
+
+namespace teamtune::simcore {
+
+inline constexpr int kMatchRecordVersion = 1;
+
+class MatchRecorder {
+ public:
+  MatchRecorder(int every_steps, int players) : every_steps_(every_steps), players_(players) {}
+
+  int every_steps() const { return every_steps_; }
+  // Appends one frame of the current state.
+  void frame(const MatchState& state, const Physics& physics, double time, double game_time);
+  // A referee event (mode change), with its simulated time.
+  void event(double time, double game_time, GameMode mode, Side side, const std::array<int, 2>& score);
+
+  std::size_t frame_count() const { return frames_.size() / frame_width(); }
+  // The whole record as JSON; `header` carries seed, teams and config.
+  nlohmann::json to_json(const nlohmann::json& header, const MatchResult& result) const;
+
+ private:
+  std::size_t frame_width() const { return 6 + 3 + 2 * static_cast<std::size_t>(players_); }
+
+  int every_steps_;
+  int players_;
+  std::vector<std::int32_t> frames_;  // frame_width() integers per frame (see FILE-FORMATS)
+  nlohmann::json events_ = nlohmann::json::array();
+};
+
+// Writes JSON to `path` atomically (a temporary file renamed into place).
+void write_json_file(const std::string& path, const nlohmann::json& document);
+
+}  // namespace teamtune::simcore

@@ -1,0 +1,66 @@
+#include "simcore/match_result.h"
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace teamtune::simcore {
+
+std::string hash_hex(std::uint64_t hash) {
+  char text[17];
+  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+namespace {
+
+nlohmann::json team_json(const TeamTally& team, double possession_total) {
+  return {{"kicks", team.kicks},
+          {"passes_attempted", team.passes_attempted},
+          {"passes_completed", team.passes_completed},
+          {"shots", team.shots},
+          {"outs", team.outs},
+          {"possession", possession_total > 0 ? team.possession_seconds / possession_total : 0.0}};
+}
+
+}  // namespace
+
+nlohmann::json MatchResult::to_json() const {
+  nlohmann::json goals_json = nlohmann::json::array();
+  for (const GoalEvent& goal : goals) {
+    goals_json.push_back({{"type", "goal"},
+                          {"time", goal.time},
+                          {"half", goal.half},
+                          {"team", side_name(goal.team)},
+                          {"scorer", goal.scorer},
+                          {"own_goal", goal.own_goal}});
+  }
+  const double possession_total = tally.teams[0].possession_seconds + tally.teams[1].possession_seconds;
+  return {{"seed", seed},
+          {"teams", {{"left", left_team}, {"right", right_team}}},
+          {"score", {{"left", score[0]}, {"right", score[1]}}},
+          {"hash", hash_hex(hash)},
+          {"events", goals_json},
+          {"stats",
+           {{"left", team_json(tally.teams[0], possession_total)},
+            {"right", team_json(tally.teams[1], possession_total)},
+            {"kick_ins", tally.kick_ins},
+            {"corner_kicks", tally.corner_kicks},
+            {"goal_kicks", tally.goal_kicks},
+            {"drop_balls", tally.drop_balls}}},
+          {"field", {{"length", field_length}, {"width", field_width}}},
+          {"simulated_seconds", simulated_seconds},
+          {"game_seconds", game_seconds},
+          {"wall_seconds", wall_seconds}};
+}
+
+std::string MatchResult::summary() const {
+  std::ostringstream line;
+  line.setf(std::ios::fixed);
+  line.precision(2);
+  line << left_team << " " << score[0] << " - " << score[1] << " " << right_team << "  (seed " << seed
+       << ", " << game_seconds << " s of play in " << wall_seconds << " s, hash " << hash_hex(hash) << ")";
+  return line.str();
+}
+
+}  // namespace teamtune::simcore

@@ -1,0 +1,40 @@
+// MatchResult: what a match produced, for the command line, the tuner and the database.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "simcore/match_state.h"
+
+namespace teamtune::simcore {
+
+struct MatchResult {
+  std::uint64_t seed = 0;
+  std::string left_team;
+  std::string right_team;
+  std::array<int, 2> score{};   // left, right
+  std::vector<GoalEvent> goals;
+  Tally tally;
+  double field_length = 0;      // m, as drawn for this seed
+  double field_width = 0;       // m
+  std::uint64_t hash = 0;       // state hash (docs/DETERMINISM.md)
+  std::vector<std::uint64_t> hash_checkpoints;  // the running hash after each simulated second
+  double simulated_seconds = 0; // including the time before kick-offs
+  double game_seconds = 0;      // the match clock at the end
+  double wall_seconds = 0;      // not part of the hash
+
+  int goal_difference(Side side) const {
+    const int d = score[0] - score[1];
+    return side == Side::kLeft ? d : -d;
+  }
+  nlohmann::json to_json() const;
+  std::string summary() const;  // one line for a terminal
+};
+
+// The state hash as the command line prints it: 16 lower-case hex digits.
+std::string hash_hex(std::uint64_t hash);
+
+}  // namespace teamtune::simcore

@@ -1,0 +1,57 @@
+// The physics interface: bodies, contacts and stepping. The only implementation
+// (physics_ode.cpp) is the only file of teamtune that includes <ode/ode.h>.
+//
+// Body 0 is the ball; body 1 + i is player i (left team 0..n-1, right team n..2n-1).
+// ODE keeps process-global state, so one match steps at a time per process (DESIGN §3):
+// parallel matches run in separate worker processes.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+
+#include "simcore/field.h"
+#include "simcore/match_config.h"
+
+namespace teamtune::simcore {
+
+inline constexpr int kBallBody = 0;
+inline constexpr int player_body(int player_index) { return 1 + player_index; }
+
+class Physics {
+ public:
+  // Builds the world: ground, walls, goals (side walls, crossbar, goal-box sensors), the
+  // ball and 2 * config.player.per_team players at rest at the origin (place them).
+  // `engine_seed` seeds ODE's own generator (dRandSetSeed) for this match.
+  Physics(const MatchConfig& config, const Field& field, std::uint64_t engine_seed);
+  ~Physics();
+  Physics(const Physics&) = delete;
+  Physics& operator=(const Physics&) = delete;
+
+  int body_count() const;
+  Eigen::Vector3d position(int body) const;         // m, world frame
+  Eigen::Vector3d velocity(int body) const;         // m/s
+  Eigen::Vector3d angular_velocity(int body) const; // rad/s
+  void set_position(int body, const Eigen::Vector3d& position);
+  void set_velocity(int body, const Eigen::Vector3d& velocity, const Eigen::Vector3d& angular_velocity);
+  // Forces and torques accumulate until the next step.
+  void add_force(int body, const Eigen::Vector3d& force);    // N, at the centre of mass
+  void add_torque(int body, const Eigen::Vector3d& torque);  // N m
+
+  // A held ball is kinematic: fixed in place, players bounce off it (restarts).
+  void set_ball_held(bool held);
+  bool ball_held() const;
+
+  // One step of dt seconds: drag, collisions, integration, the speed cap.
+  // Returns a bit mask of the players (bit i = player i) whose sphere touched the ball.
+  std::uint32_t step(double dt);
+
+  // Whether the ball touches the goal-box sensor behind the goal line of `side`'s goal.
+  bool ball_in_goal(Side goal_of) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace teamtune::simcore
