@@ -264,8 +264,10 @@ bool Match::apply_kick(int player, const agent::KickCommand& kick) {
   const double force = c.force_factor * std::max(0.0, power);
   kicker.kick_force = force * Eigen::Vector3d(std::cos(theta) * std::cos(phi), std::sin(theta) * std::cos(phi),
                                               std::sin(phi));
+  // topspin about z x direction; the 2005 server's (F_y, F_x, 0) was a bug, fixed in
+  // 0.5.2, that bent every kick towards the world's x axis (docs/SIMULATOR.md)
   kicker.kick_torque = c.torque_factor / (2 * std::numbers::pi) *
-                       Eigen::Vector3d(kicker.kick_force.y(), kicker.kick_force.x(), 0);
+                       Eigen::Vector3d(-kicker.kick_force.y(), kicker.kick_force.x(), 0);
   kicker.kick_steps_left = c.steps;
   ++state_.tally.teams[index_of(kicker.side)].kicks;
   return true;

@@ -21,7 +21,8 @@ inline constexpr int player_body(int player_index) { return 1 + player_index; }
 class Physics {
  public:
   // Builds the world: ground, walls, goals (side walls, crossbar, goal-box sensors), the
-  // ball and 2 * config.player.per_team players at rest at the origin (place them).
+  // ball at rest on the centre spot and 2 * config.player.per_team players at rest in
+  // a row 2 m outside the right side line (place them).
   // `engine_seed` seeds ODE's own generator (dRandSetSeed) for this match.
   Physics(const MatchConfig& config, const Field& field, std::uint64_t engine_seed);
   ~Physics();

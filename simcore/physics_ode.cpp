@@ -164,6 +164,7 @@ Physics::Physics(const MatchConfig& config, const Field& field, std::uint64_t en
   add_sphere(config.ball.radius, field.ball_mass, config.ball.drag, config.ball.angular_drag);
   for (int i = 0; i < players; ++i) {
     add_sphere(config.player.radius, config.player.mass, config.player.drag, config.player.angular_drag);
+    dBodySetPosition(m.bodies.back(), -2.0 * players / 2 + 2.0 * i, -(field.half_width() + 2), config.player.radius);
   }
 }
 

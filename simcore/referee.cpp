@@ -24,6 +24,8 @@ bool Match::restart_playable_by(Side side) const {
 void Match::referee_step(std::uint32_t touches, std::uint32_t kicks) {
   const RefereeConfig& rules = config_.referee;
   const std::int64_t in_mode = state_.step - state_.mode_start_step;
+  // the clock runs for the step just simulated if it was simulated in a running mode
+  const bool clock_ran = state_.mode != GameMode::kBeforeKickOff && state_.mode != GameMode::kGameOver;
 
   // touches that count: while a ball is held only the team to play may touch it
   std::uint32_t valid = 0;
@@ -102,11 +104,10 @@ void Match::referee_step(std::uint32_t touches, std::uint32_t kicks) {
     state_.tally.teams[index_of(state_.players[state_.last_toucher].side)].possession_seconds +=
         config_.physics.step;
   }
-  advance_clock();
+  if (clock_ran) advance_clock();
 }
 
 void Match::advance_clock() {
-  if (state_.mode == GameMode::kBeforeKickOff || state_.mode == GameMode::kGameOver) return;
   ++state_.game_steps;
   if (state_.half == 1 && state_.game_steps >= half_steps_) {
     state_.half = 2;

@@ -31,7 +31,9 @@ double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() 
 bool ChaserAgent::observe(const Percept& percept, View& view) {
   const Vision& vision = percept.vision;
   if (!vision.ball_seen) return false;
-  view.ball = to_cartesian(vision.ball).head<2>();
+  const Eigen::Vector3d ball = to_cartesian(vision.ball);
+  view.ball = ball.head<2>();
+  view.ball_height = ball.z();
   // a goal as seen: the mean of its two posts, else from the other flags' mean position
   Eigen::Vector2d self_sum = Eigen::Vector2d::Zero();
   int flags = 0;
@@ -134,13 +136,15 @@ Commands ChaserAgent::field_player(const GameState& game, const View& view, cons
   }
   const Eigen::Vector2d to_goal = aim - ball;
   const Eigen::Vector2d direction = to_goal.norm() > 1e-9 ? Eigen::Vector2d(to_goal.normalized()) : Eigen::Vector2d::UnitX();
+  // kickable is a 3-D centre distance, and the ball's centre lies lower than ours
   const double reach = game.player_radius + game.ball_radius + game.kick_margin;
   const double distance = ball.norm();
+  const double centre_distance = std::hypot(distance, view.ball_height);
 
   // kick when the ball is in reach and player->ball points at the goal: lobbed over
   // the crowd from afar, flat near the goal (it is only 0.5 m high)
   const double misalignment = std::abs(std::atan2(cross(direction, ball), direction.dot(ball)));
-  if (distance < reach + kKickSlack && misalignment < kKickAlignment) {
+  if (centre_distance < reach + kKickSlack && misalignment < kKickAlignment) {
     commands.set_kick(to_goal.norm() > kLobDistance ? kLobAngle : 0.0, 100);
   }
 
@@ -149,7 +153,8 @@ Commands ChaserAgent::field_player(const GameState& game, const View& view, cons
   const Eigen::Vector2d from_ball = -ball;
   const double along = from_ball.dot(direction);
   const double beside = cross(direction, from_ball);
-  const double stand_off = game.player_radius + game.ball_radius + 0.5 * game.kick_margin;
+  const double stand_off = std::sqrt(std::max(
+      0.0, std::pow(game.player_radius + game.ball_radius + 0.5 * game.kick_margin, 2) - view.ball_height * view.ball_height));
   Eigen::Vector2d target;
   if (along < -0.2 && std::abs(beside) < 0.2) {
     target = ball - direction * stand_off;
@@ -171,7 +176,7 @@ Commands ChaserAgent::goalie(const GameState& game, const View& view, const Eige
   const Eigen::Vector2d on_line(game.player_radius + 0.1, std::clamp(ball.y() - view.own_goal.y(), -post, post));
   const Eigen::Vector2d target = view.own_goal + on_line;
   const double reach = game.player_radius + game.ball_radius + game.kick_margin;
-  if (ball.norm() < reach + kKickSlack && ball.x() > 0) commands.set_kick(20, 100);
+  if (std::hypot(ball.norm(), view.ball_height) < reach + kKickSlack && ball.x() > 0) commands.set_kick(20, 100);
   commands.set_drive(drive_towards(target, Eigen::Vector2d::Zero()));
   return commands;
 }

@@ -24,6 +24,7 @@ class ChaserAgent final : public Agent {
   // What one percept shows, relative to the agent (own frame, m).
   struct View {
     Eigen::Vector2d ball;
+    double ball_height = 0;  // m, the ball's centre relative to ours (negative on the ground)
     Eigen::Vector2d opponent_goal;
     Eigen::Vector2d own_goal;
     bool opponent_goalie_seen = false;
