@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 #include <stdexcept>
+#include <string>
 
 #include "app/command.h"
 
@@ -19,6 +20,19 @@ int main(int argc, char** argv) {
     CLI::App* sub = app.add_subcommand(command.name, command.summary);
     auto runner = command.setup(*sub);
     sub->final_callback([&run, runner] { run = runner; });
+  }
+  // an unknown subcommand would otherwise read as "a subcommand is required"
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    std::string names;
+    for (const Command& command : command_table()) {
+      known = known || command.name == argv[1];
+      names += (names.empty() ? "" : ", ") + command.name;
+    }
+    if (!known) {
+      std::cerr << "teamtune: unknown command '" << argv[1] << "' (commands: " << names << ")\n";
+      return kExitBadInput;
+    }
   }
   try {
     app.parse(argc, argv);

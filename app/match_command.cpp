@@ -19,10 +19,18 @@ struct MatchOptions {
   bool json = false;
 };
 
+agent::TeamSpec parse_team_option(const std::string& flag, const std::string& value) {
+  try {
+    return agent::parse_team_spec(value);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(flag + ": " + e.what());
+  }
+}
+
 int run_match(const MatchOptions& options) {
   const simcore::MatchConfig config = options.config.load();
-  const agent::TeamSpec left = agent::parse_team_spec(options.left);
-  const agent::TeamSpec right = agent::parse_team_spec(options.right);
+  const agent::TeamSpec left = parse_team_option("--left", options.left);
+  const agent::TeamSpec right = parse_team_option("--right", options.right);
   simcore::MatchOptions match_options;
   match_options.record = !options.record_path.empty();
   simcore::Match match(config, options.seed, left, right, match_options);

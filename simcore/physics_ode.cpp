@@ -135,7 +135,7 @@ Physics::Physics(const MatchConfig& config, const Field& field, std::uint64_t en
     const double cx = sign * (field.half_length() + depth / 2);
     add_box(cx, half_goal + line / 2, line / 2 + height / 2, depth, line, height);
     add_box(cx, -(half_goal + line / 2), line / 2 + height / 2, depth, line, height);
-    add_box(cx, 0, height + line / 2, depth, 2 * half_goal - 2 * line, line);
+    add_box(cx, 0, height + line / 2, depth, 2 * half_goal, line);
   }
   for (const Side side : {Side::kLeft, Side::kRight}) {
     const double sign = side == Side::kLeft ? -1.0 : 1.0;
