@@ -14,6 +14,7 @@ include(cmake/teamtune_options.cmake)
 include(cmake/teamtune_dependencies.cmake)
 
 add_subdirectory(agent)
+add_subdirectory(db)
 add_subdirectory(simcore)
 add_subdirectory(app)
 

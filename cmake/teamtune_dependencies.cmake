@@ -6,6 +6,8 @@ find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(spdlog REQUIRED CONFIG)
+# SQLiteCpp (libsqlitecpp-dev) finds SQLite3 (libsqlite3-dev) itself: SQLite::SQLite3.
+find_package(SQLiteCpp REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 if(TEAMTUNE_BUILD_TESTS)
   find_package(GTest REQUIRED CONFIG)

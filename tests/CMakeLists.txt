@@ -22,5 +22,6 @@ function(teamtune_test name)
 endfunction()
 
 add_subdirectory(agent)
+add_subdirectory(db)
 add_subdirectory(simcore)
 add_subdirectory(app)

@@ -1,0 +1,206 @@
+#include "db/connection.h"
+
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sqlite3.h>
+#include <stdexcept>
+#include <system_error>
+
+#include "db/schema.h"
+
+namespace teamtune::db::detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The first 100 bytes of every SQLite file (https://www.sqlite.org/fileformat.html).
+constexpr std::size_t kHeaderSize = 100;
+constexpr char kMagic[] = "SQLite format 3";  // followed by a 0 byte: 16 bytes in all
+constexpr std::size_t kUserVersionOffset = 60;
+constexpr std::size_t kApplicationIdOffset = 68;
+
+std::string quoted(const fs::path& path) { return path.string(); }
+
+std::string hex32(std::uint32_t value) {
+  std::array<char, 11> text{};
+  std::snprintf(text.data(), text.size(), "0x%08x", value);
+  return text.data();
+}
+
+std::uint32_t big_endian_32(const unsigned char* bytes) {
+  return (std::uint32_t{bytes[0]} << 24) | (std::uint32_t{bytes[1]} << 16) | (std::uint32_t{bytes[2]} << 8) |
+         std::uint32_t{bytes[3]};
+}
+
+[[noreturn]] void refuse(const fs::path& file, const std::string& why) {
+  throw std::invalid_argument(quoted(file) + ": " + why);
+}
+
+std::string newer_schema(int version) {
+  return "schema version " + std::to_string(version) + " is newer than this teamtune's " +
+         std::to_string(schema_version()) + "; use a newer teamtune";
+}
+
+std::string foreign_application(std::uint32_t application_id) {
+  return "a SQLite database of another application (application_id " + hex32(application_id) +
+         ", teamtune's is " + hex32(kApplicationId) + "); not opened";
+}
+
+// The directory must exist and be writable for the database, its -wal and its -shm.
+void check_directory(const fs::path& file) {
+  const fs::path directory = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  std::error_code error;
+  const fs::file_status status = fs::status(directory, error);
+  if (!fs::exists(status)) refuse(file, "directory " + quoted(directory) + " does not exist");
+  if (!fs::is_directory(status)) refuse(file, quoted(directory) + " is not a directory");
+  // access() asks the kernel with the real permissions, read-only mounts included
+  if (::access(directory.c_str(), W_OK | X_OK) != 0) {
+    refuse(file, "directory " + quoted(directory) + " is not writable (" + std::strerror(errno) +
+                     "); SQLite keeps its -wal and -shm files beside the database");
+  }
+}
+
+enum class Contents { kMissing, kBlank, kTeamtune };
+
+// What the raw header says, read with plain file I/O so a foreign file is never touched
+// by SQLite at all. The header can lag behind a live WAL, so only facts that never change
+// once written are decided here (not SQLite, another application, a newer version).
+Contents check_header(const fs::path& file) {
+  std::error_code error;
+  const fs::file_status status = fs::status(file, error);
+  if (!fs::exists(status)) return Contents::kMissing;
+  if (fs::is_directory(status)) refuse(file, "is a directory, not a database file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) refuse(file, std::string("cannot read: ") + std::strerror(errno));
+  std::array<unsigned char, kHeaderSize> header{};
+  in.read(reinterpret_cast<char*>(header.data()), static_cast<std::streamsize>(header.size()));
+  const auto length = static_cast<std::size_t>(in.gcount());
+  if (length == 0) return Contents::kBlank;
+  if (length < kHeaderSize || std::memcmp(header.data(), kMagic, sizeof kMagic) != 0) {
+    refuse(file, "not a SQLite database (no SQLite header); not opened");
+  }
+  const std::uint32_t application_id = big_endian_32(header.data() + kApplicationIdOffset);
+  const auto user_version = static_cast<int>(big_endian_32(header.data() + kUserVersionOffset));
+  if (application_id != 0 && application_id != kApplicationId) refuse(file, foreign_application(application_id));
+  if (application_id == kApplicationId && user_version > schema_version()) refuse(file, newer_schema(user_version));
+  return Contents::kTeamtune;
+}
+
+// The same questions through a read-only connection, which also sees what a live WAL
+// holds. A blank file (no tables, no application id) passes for writing only.
+void check_through_sqlite(const fs::path& file, OpenMode mode, SQLite::Database& database) {
+  const auto application_id = static_cast<std::uint32_t>(database.execAndGet("PRAGMA application_id").getInt64());
+  const int user_version = database.execAndGet("PRAGMA user_version").getInt();
+  const int tables = database.execAndGet("SELECT count(*) FROM sqlite_schema").getInt();
+  if (application_id == 0) {
+    if (tables > 0) {
+      refuse(file, "a SQLite database of another application (" + std::to_string(tables) +
+                       " schema objects, no teamtune application_id); not opened");
+    }
+    if (mode == OpenMode::kRead) refuse(file, "an empty SQLite database, not yet a teamtune database");
+    return;
+  }
+  if (application_id != kApplicationId) refuse(file, foreign_application(application_id));
+  if (user_version > schema_version()) refuse(file, newer_schema(user_version));
+  if (mode == OpenMode::kRead && user_version < schema_version()) {
+    refuse(file, "schema version " + std::to_string(user_version) + " is older than this teamtune's " +
+                     std::to_string(schema_version()) + "; opening it with a writing command upgrades it");
+  }
+}
+
+void set_connection_pragmas(SQLite::Database& database) {
+  database.exec("PRAGMA foreign_keys = ON");
+  database.setBusyTimeout(kBusyTimeoutMs);
+}
+
+// A file: URI for SQLite (https://www.sqlite.org/uri.html), the path percent-encoded.
+std::string file_uri(const fs::path& file, const char* query) {
+  std::string uri = "file:";
+  for (const unsigned char c : file.string()) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x21 || c > 0x7e) {
+      char escaped[4];
+      std::snprintf(escaped, sizeof escaped, "%%%02X", c);
+      uri += escaped;
+    } else {
+      uri += static_cast<char>(c);
+    }
+  }
+  return uri + "?" + query;
+}
+
+// A read-only connection for the checks (and, when reading, for the queries). A WAL
+// database needs FILE-shm beside it; when a cleanly closed database (no FILE-wal) lies in
+// a directory we may not write, SQLite cannot create one, and the file is read as
+// immutable instead: complete, since nothing is left in a WAL.
+SQLite::Database open_read_only(const fs::path& file) {
+  try {
+    SQLite::Database database(file, SQLite::OPEN_READONLY, kBusyTimeoutMs);
+    database.execAndGet("PRAGMA application_id");
+    return database;
+  } catch (const SQLite::Exception& error) {
+    const fs::path directory = file.has_parent_path() ? file.parent_path() : fs::path(".");
+    std::error_code ignored;
+    if (fs::exists(file.string() + "-wal", ignored) || ::access(directory.c_str(), W_OK) == 0) throw;
+    return SQLite::Database(file_uri(file, "immutable=1"), SQLite::OPEN_READONLY | SQLite::OPEN_URI, kBusyTimeoutMs);
+  }
+}
+
+void check_writable(const fs::path& file, Contents contents) {
+  check_directory(file);
+  if (contents != Contents::kMissing && ::access(file.c_str(), W_OK) != 0) {
+    refuse(file, std::string("the database file is not writable (") + std::strerror(errno) + ")");
+  }
+}
+
+}  // namespace
+
+[[noreturn]] void rethrow_sqlite_error(const SQLite::Exception& error, const fs::path& file, const std::string& what) {
+  const std::string message = quoted(file) + ": " + what + ": " + error.what();
+  if ((error.getErrorCode() & 0xff) == SQLITE_CONSTRAINT) throw std::invalid_argument(message);
+  throw std::runtime_error(message);
+}
+
+SQLite::Database open_database(const fs::path& file, OpenMode mode) {
+  const Contents header = check_header(file);
+  if (mode == OpenMode::kRead) {
+    if (header == Contents::kMissing) refuse(file, "no such database file");
+    if (header == Contents::kBlank) refuse(file, "an empty file, not a teamtune database");
+  } else {
+    // permissions are checked before SQLite touches the file at all
+    check_writable(file, header);
+  }
+  if (header == Contents::kTeamtune) {
+    try {
+      SQLite::Database probe = open_read_only(file);
+      check_through_sqlite(file, mode, probe);
+      if (mode == OpenMode::kRead) {
+        set_connection_pragmas(probe);
+        // belt and braces: the connection is read-only, and SQL cannot write through it either
+        probe.exec("PRAGMA query_only = ON");
+        return probe;
+      }
+    } catch (const SQLite::Exception& error) {
+      refuse(file, std::string("cannot read it as a SQLite database: ") + error.what());
+    }
+  }
+  try {
+    SQLite::Database database(file, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE, kBusyTimeoutMs);
+    set_connection_pragmas(database);
+    // WAL lets readers query while the tuner commits; FULL syncs the WAL at every commit,
+    // so even a power loss loses at most the trial in flight (about 0.2 ms per commit here)
+    const std::string journal = database.execAndGet("PRAGMA journal_mode = WAL").getString();
+    if (journal != "wal") refuse(file, "SQLite cannot use WAL mode here (journal_mode stays " + journal + ")");
+    database.exec("PRAGMA synchronous = FULL");
+    migrate(database, file);
+    return database;
+  } catch (const SQLite::Exception& error) {
+    rethrow_sqlite_error(error, file, "cannot open for writing");
+  }
+}
+
+}  // namespace teamtune::db::detail

@@ -1,0 +1,496 @@
+#include "db/reader.h"
+
+#include <SQLiteCpp/Statement.h>
+#include <charconv>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "db/connection.h"
+
+namespace teamtune::db {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Resets a reused statement when its use ends, so no read snapshot stays open.
+class Use {
+ public:
+  explicit Use(SQLite::Statement& statement) : statement_(statement) {}
+  ~Use() { statement_.tryReset(); }
+  Use(const Use&) = delete;
+  Use& operator=(const Use&) = delete;
+  SQLite::Statement* operator->() const { return &statement_; }
+
+ private:
+  SQLite::Statement& statement_;
+};
+
+// One read transaction: the statements inside it see the same committed state, even
+// while the writer commits more trials (WAL snapshot isolation).
+class Snapshot {
+ public:
+  explicit Snapshot(SQLite::Database& database) : database_(database) { database_.exec("BEGIN"); }
+  ~Snapshot() {
+    try {
+      database_.exec("COMMIT");
+    } catch (const SQLite::Exception&) {
+      // a read transaction has nothing to lose; the connection ends it on the next BEGIN
+    }
+  }
+  Snapshot(const Snapshot&) = delete;
+  Snapshot& operator=(const Snapshot&) = delete;
+
+ private:
+  SQLite::Database& database_;
+};
+
+std::optional<double> optional_double(const SQLite::Column& column) {
+  if (column.isNull()) return std::nullopt;
+  return column.getDouble();
+}
+
+std::optional<std::int64_t> optional_int64(const SQLite::Column& column) {
+  if (column.isNull()) return std::nullopt;
+  return column.getInt64();
+}
+
+std::optional<std::string> optional_text(const SQLite::Column& column) {
+  if (column.isNull()) return std::nullopt;
+  return column.getString();
+}
+
+std::string text_or_empty(const SQLite::Column& column) { return column.isNull() ? "" : column.getString(); }
+
+// The per-trial summary columns; `chosen` picks and orders the trials.
+std::string trial_summary_sql(const std::string& chosen, const std::string& order) {
+  return "WITH chosen AS (SELECT trial_id, run_id, number, params_hash, objective, standard_error, status, "
+         "failure_reason, match_count, wall_seconds, finished_at FROM trials " +
+         chosen +
+         ") "
+         "SELECT c.trial_id, c.run_id, c.number, c.params_hash, c.objective, c.standard_error, c.status, "
+         "c.failure_reason, c.match_count, c.wall_seconds, c.finished_at, "
+         "coalesce(sum(m.goals_for > m.goals_against), 0), coalesce(sum(m.goals_for = m.goals_against), 0), "
+         "coalesce(sum(m.goals_for < m.goals_against), 0), coalesce(sum(m.goals_for), 0), "
+         "coalesce(sum(m.goals_against), 0) "
+         "FROM chosen AS c LEFT JOIN matches AS m ON m.trial_id = c.trial_id "
+         "GROUP BY c.trial_id " +
+         order;
+}
+
+constexpr const char* kRunColumns =
+    "SELECT run_id, name, algorithm, seed, status, git_commit, started_at, ended_at, trials, failed_trials, "
+    "last_trial_at, best_trial_id, best_number, best_objective, best_standard_error FROM run_overview ";
+
+constexpr const char* kMatchColumns =
+    "SELECT seed, opponent, side, goals_for, goals_against, state_hash, stats_json, wall_seconds FROM matches ";
+
+RunSummary run_summary(SQLite::Statement& row) {
+  RunSummary run;
+  run.id = row.getColumn(0).getInt64();
+  run.name = row.getColumn(1).getString();
+  run.algorithm = row.getColumn(2).getString();
+  run.seed = static_cast<std::uint64_t>(row.getColumn(3).getInt64());
+  run.status = parse_run_status(row.getColumn(4).getString(), "runs.status");
+  run.git_commit = row.getColumn(5).getString();
+  run.started_at = row.getColumn(6).getString();
+  run.ended_at = optional_text(row.getColumn(7));
+  run.trial_count = row.getColumn(8).getInt();
+  run.failed_count = row.getColumn(9).getInt();
+  run.last_trial_at = optional_text(row.getColumn(10));
+  run.best_trial_id = optional_int64(row.getColumn(11));
+  if (const auto number = optional_int64(row.getColumn(12))) run.best_number = static_cast<int>(*number);
+  run.best_objective = optional_double(row.getColumn(13));
+  run.best_standard_error = optional_double(row.getColumn(14));
+  return run;
+}
+
+TrialSummary trial_summary(SQLite::Statement& row) {
+  TrialSummary trial;
+  trial.id = row.getColumn(0).getInt64();
+  trial.run_id = row.getColumn(1).getInt64();
+  trial.number = row.getColumn(2).getInt();
+  trial.params_hash = parse_hash_hex(row.getColumn(3).getString(), "trials.params_hash");
+  trial.objective = optional_double(row.getColumn(4));
+  trial.standard_error = optional_double(row.getColumn(5));
+  trial.status = parse_trial_status(row.getColumn(6).getString(), "trials.status");
+  trial.failure_reason = text_or_empty(row.getColumn(7));
+  trial.match_count = row.getColumn(8).getInt();
+  trial.wall_seconds = row.getColumn(9).getDouble();
+  trial.finished_at = row.getColumn(10).getString();
+  trial.wins = row.getColumn(11).getInt();
+  trial.draws = row.getColumn(12).getInt();
+  trial.losses = row.getColumn(13).getInt();
+  trial.goals_for = row.getColumn(14).getInt();
+  trial.goals_against = row.getColumn(15).getInt();
+  return trial;
+}
+
+MatchRow match_row(SQLite::Statement& row) {
+  MatchRow match;
+  match.seed = static_cast<std::uint64_t>(row.getColumn(0).getInt64());
+  match.opponent = row.getColumn(1).getString();
+  match.side = parse_side(row.getColumn(2).getString(), "matches.side");
+  match.goals_for = row.getColumn(3).getInt();
+  match.goals_against = row.getColumn(4).getInt();
+  match.state_hash = parse_hash_hex(row.getColumn(5).getString(), "matches.state_hash");
+  match.stats_json = row.getColumn(6).getString();
+  match.wall_seconds = row.getColumn(7).getDouble();
+  return match;
+}
+
+}  // namespace
+
+struct Reader::Impl {
+  explicit Impl(const fs::path& path)
+      : file(path),
+        database(detail::open_database(path, detail::OpenMode::kRead)),
+        runs(database, std::string(kRunColumns) + "ORDER BY run_id"),
+        run_by_name(database, std::string(kRunColumns) + "WHERE name = ?"),
+        run_by_id(database, std::string(kRunColumns) + "WHERE run_id = ?"),
+        run_config(database, "SELECT config_json, seeds_json FROM runs WHERE run_id = ?"),
+        trials_by_objective(database, trial_summary_sql("WHERE run_id = ?1 ORDER BY objective DESC, number LIMIT ?2",
+                                                        "ORDER BY c.objective DESC, c.number")),
+        trials_by_number(database,
+                         trial_summary_sql("WHERE run_id = ?1 ORDER BY number LIMIT ?2", "ORDER BY c.number")),
+        trial_by_id(database, trial_summary_sql("WHERE trial_id = ?1", "")),
+        trial_id_by_number(database, "SELECT trial_id FROM trials WHERE run_id = ? AND number = ?"),
+        run_name(database, "SELECT name FROM runs WHERE run_id = ?"),
+        params(database, "SELECT situation, goal, value FROM trial_params WHERE trial_id = ? ORDER BY situation, goal"),
+        trial_matches(database, std::string(kMatchColumns) + "WHERE trial_id = ? ORDER BY position"),
+        validation_matches(database, std::string(kMatchColumns) + "WHERE validation_id = ? ORDER BY position"),
+        best_so_far(database,
+                    "SELECT number, objective, standard_error, best_objective FROM best_so_far WHERE run_id = ? "
+                    "ORDER BY number"),
+        events(database, "SELECT event_id, kind, at, detail_json FROM events WHERE run_id = ? ORDER BY event_id"),
+        validations(database,
+                    "SELECT validation_id, label, trial_id, weights_json, objective, standard_error, wall_seconds, "
+                    "finished_at FROM validations WHERE run_id = ? ORDER BY validation_id"),
+        learning_runs(database,
+                      "SELECT l.learning_run_id, l.name, l.algorithm, l.seed, l.status, l.started_at, l.ended_at, "
+                      "(SELECT count(*) FROM learning_episodes AS e WHERE e.learning_run_id = l.learning_run_id "
+                      "AND e.phase = 'train'), "
+                      "(SELECT count(*) FROM learning_episodes AS e WHERE e.learning_run_id = l.learning_run_id "
+                      "AND e.phase = 'eval'), "
+                      "(SELECT avg(e.success) FROM learning_episodes AS e WHERE e.learning_run_id = "
+                      "l.learning_run_id AND e.phase = 'eval') "
+                      "FROM learning_runs AS l ORDER BY l.learning_run_id"),
+        learning_episodes(database,
+                          "SELECT phase, number, trained_episodes, seed, noise, total_reward, success, steps, "
+                          "time_to_kick, stats_json FROM learning_episodes WHERE learning_run_id = ? "
+                          "ORDER BY phase DESC, number") {}
+
+  std::optional<TrialDetail> load_trial(std::int64_t trial_id) {
+    TrialDetail detail;
+    {
+      Use query(trial_by_id);
+      query->bind(1, trial_id);
+      if (!query->executeStep()) return std::nullopt;
+      detail.summary = trial_summary(trial_by_id);
+    }
+    {
+      Use query(run_name);
+      query->bind(1, detail.summary.run_id);
+      query->executeStep();
+      detail.run_name = query->getColumn(0).getString();
+    }
+    detail.params = load_params(trial_id);
+    detail.matches = load_matches(trial_matches, trial_id);
+    return detail;
+  }
+
+  std::vector<TrialParam> load_params(std::int64_t trial_id) {
+    std::vector<TrialParam> rows;
+    Use query(params);
+    query->bind(1, trial_id);
+    while (query->executeStep()) {
+      rows.push_back({query->getColumn(0).getString(), query->getColumn(1).getString(), query->getColumn(2).getDouble()});
+    }
+    return rows;
+  }
+
+  std::vector<MatchRow> load_matches(SQLite::Statement& statement, std::int64_t owner_id) {
+    std::vector<MatchRow> rows;
+    Use query(statement);
+    query->bind(1, owner_id);
+    while (query->executeStep()) rows.push_back(match_row(statement));
+    return rows;
+  }
+
+  // Runs `body`, turning a SQLite failure into an exception naming the file.
+  template <typename Body>
+  auto guarded(const std::string& what, Body body) {
+    try {
+      return body();
+    } catch (const SQLite::Exception& error) {
+      detail::rethrow_sqlite_error(error, file, what);
+    }
+  }
+
+  fs::path file;
+  // declared before the statements: they must be finalised before the connection closes
+  SQLite::Database database;
+  SQLite::Statement runs;
+  SQLite::Statement run_by_name;
+  SQLite::Statement run_by_id;
+  SQLite::Statement run_config;
+  SQLite::Statement trials_by_objective;
+  SQLite::Statement trials_by_number;
+  SQLite::Statement trial_by_id;
+  SQLite::Statement trial_id_by_number;
+  SQLite::Statement run_name;
+  SQLite::Statement params;
+  SQLite::Statement trial_matches;
+  SQLite::Statement validation_matches;
+  SQLite::Statement best_so_far;
+  SQLite::Statement events;
+  SQLite::Statement validations;
+  SQLite::Statement learning_runs;
+  SQLite::Statement learning_episodes;
+};
+
+Reader::Reader(const fs::path& file) {
+  try {
+    impl_ = std::make_unique<Impl>(file);
+  } catch (const SQLite::Exception& error) {
+    detail::rethrow_sqlite_error(error, file, "preparing the reader's statements");
+  }
+}
+
+Reader::~Reader() = default;
+Reader::Reader(Reader&&) noexcept = default;
+Reader& Reader::operator=(Reader&&) noexcept = default;
+
+const fs::path& Reader::file() const { return impl_->file; }
+
+std::vector<RunSummary> Reader::runs() const {
+  Impl& r = *impl_;
+  return r.guarded("listing the runs", [&r] {
+    std::vector<RunSummary> rows;
+    Use query(r.runs);
+    while (query->executeStep()) rows.push_back(run_summary(r.runs));
+    return rows;
+  });
+}
+
+std::optional<RunSummary> Reader::find_run(std::string_view name_or_id) const {
+  Impl& r = *impl_;
+  const std::string text(name_or_id);
+  return r.guarded("finding run '" + text + "'", [&r, &text]() -> std::optional<RunSummary> {
+    {
+      Use query(r.run_by_name);
+      query->bind(1, text);
+      if (query->executeStep()) return run_summary(r.run_by_name);
+    }
+    std::int64_t id = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), id);
+    if (error != std::errc() || end != text.data() + text.size()) return std::nullopt;
+    Use query(r.run_by_id);
+    query->bind(1, id);
+    if (query->executeStep()) return run_summary(r.run_by_id);
+    return std::nullopt;
+  });
+}
+
+std::optional<RunDetail> Reader::run_detail(std::int64_t run_id) const {
+  Impl& r = *impl_;
+  return r.guarded("reading run " + std::to_string(run_id), [&r, run_id]() -> std::optional<RunDetail> {
+    Snapshot snapshot(r.database);
+    RunDetail detail;
+    {
+      Use query(r.run_by_id);
+      query->bind(1, run_id);
+      if (!query->executeStep()) return std::nullopt;
+      detail.summary = run_summary(r.run_by_id);
+    }
+    Use query(r.run_config);
+    query->bind(1, run_id);
+    query->executeStep();
+    detail.config_json = query->getColumn(0).getString();
+    detail.seeds = nlohmann::json::parse(query->getColumn(1).getString()).get<std::vector<std::uint64_t>>();
+    return detail;
+  });
+}
+
+std::vector<TrialSummary> Reader::trials(std::int64_t run_id, TrialOrder order, std::optional<int> limit) const {
+  Impl& r = *impl_;
+  if (limit && *limit < 1) {
+    throw std::invalid_argument(r.file.string() + ": a limit of " + std::to_string(*limit) + " trials; must be >= 1");
+  }
+  return r.guarded("listing the trials of run " + std::to_string(run_id), [&r, run_id, order, limit] {
+    SQLite::Statement& statement = order == TrialOrder::kObjective ? r.trials_by_objective : r.trials_by_number;
+    std::vector<TrialSummary> rows;
+    Use query(statement);
+    query->bind(1, run_id);
+    query->bind(2, limit ? *limit : -1);  // LIMIT -1: no limit
+    while (query->executeStep()) rows.push_back(trial_summary(statement));
+    return rows;
+  });
+}
+
+std::optional<TrialDetail> Reader::trial(std::int64_t trial_id) const {
+  Impl& r = *impl_;
+  return r.guarded("reading trial " + std::to_string(trial_id), [&r, trial_id] {
+    Snapshot snapshot(r.database);
+    return r.load_trial(trial_id);
+  });
+}
+
+std::optional<TrialDetail> Reader::trial_by_number(std::int64_t run_id, int number) const {
+  Impl& r = *impl_;
+  const std::string what = "reading trial " + std::to_string(number) + " of run " + std::to_string(run_id);
+  return r.guarded(what, [&r, run_id, number]() -> std::optional<TrialDetail> {
+    Snapshot snapshot(r.database);
+    std::int64_t trial_id = 0;
+    {
+      Use query(r.trial_id_by_number);
+      query->bind(1, run_id);
+      query->bind(2, number);
+      if (!query->executeStep()) return std::nullopt;
+      trial_id = query->getColumn(0).getInt64();
+    }
+    return r.load_trial(trial_id);
+  });
+}
+
+std::vector<TrialParam> Reader::weights(std::int64_t trial_id) const {
+  Impl& r = *impl_;
+  return r.guarded("reading the weights of trial " + std::to_string(trial_id),
+                   [&r, trial_id] { return r.load_params(trial_id); });
+}
+
+std::vector<BestSoFarPoint> Reader::best_so_far(std::int64_t run_id) const {
+  Impl& r = *impl_;
+  return r.guarded("reading the best-so-far curve of run " + std::to_string(run_id), [&r, run_id] {
+    std::vector<BestSoFarPoint> points;
+    Use query(r.best_so_far);
+    query->bind(1, run_id);
+    while (query->executeStep()) {
+      points.push_back({query->getColumn(0).getInt(), optional_double(query->getColumn(1)),
+                        optional_double(query->getColumn(2)), optional_double(query->getColumn(3))});
+    }
+    return points;
+  });
+}
+
+std::vector<StoredEvent> Reader::events(std::int64_t run_id) const {
+  Impl& r = *impl_;
+  return r.guarded("reading the events of run " + std::to_string(run_id), [&r, run_id] {
+    std::vector<StoredEvent> rows;
+    Use query(r.events);
+    query->bind(1, run_id);
+    while (query->executeStep()) {
+      rows.push_back({query->getColumn(0).getInt64(), query->getColumn(1).getString(), query->getColumn(2).getString(),
+                      query->getColumn(3).getString()});
+    }
+    return rows;
+  });
+}
+
+std::vector<StoredValidation> Reader::validations(std::int64_t run_id) const {
+  Impl& r = *impl_;
+  return r.guarded("reading the validations of run " + std::to_string(run_id), [&r, run_id] {
+    Snapshot snapshot(r.database);
+    std::vector<StoredValidation> rows;
+    {
+      Use query(r.validations);
+      query->bind(1, run_id);
+      while (query->executeStep()) {
+        StoredValidation validation;
+        validation.id = query->getColumn(0).getInt64();
+        validation.label = query->getColumn(1).getString();
+        validation.trial_id = optional_int64(query->getColumn(2));
+        validation.weights_json = text_or_empty(query->getColumn(3));
+        validation.objective = query->getColumn(4).getDouble();
+        validation.standard_error = optional_double(query->getColumn(5));
+        validation.wall_seconds = query->getColumn(6).getDouble();
+        validation.finished_at = query->getColumn(7).getString();
+        rows.push_back(std::move(validation));
+      }
+    }
+    for (StoredValidation& validation : rows) validation.matches = r.load_matches(r.validation_matches, validation.id);
+    return rows;
+  });
+}
+
+std::vector<LearningRunSummary> Reader::learning_runs() const {
+  Impl& r = *impl_;
+  return r.guarded("listing the learning runs", [&r] {
+    std::vector<LearningRunSummary> rows;
+    Use query(r.learning_runs);
+    while (query->executeStep()) {
+      LearningRunSummary run;
+      run.id = query->getColumn(0).getInt64();
+      run.name = query->getColumn(1).getString();
+      run.algorithm = query->getColumn(2).getString();
+      run.seed = static_cast<std::uint64_t>(query->getColumn(3).getInt64());
+      run.status = parse_run_status(query->getColumn(4).getString(), "learning_runs.status");
+      run.started_at = query->getColumn(5).getString();
+      run.ended_at = optional_text(query->getColumn(6));
+      run.train_episodes = query->getColumn(7).getInt();
+      run.eval_episodes = query->getColumn(8).getInt();
+      run.eval_success_rate = optional_double(query->getColumn(9));
+      rows.push_back(std::move(run));
+    }
+    return rows;
+  });
+}
+
+std::vector<LearningEpisode> Reader::learning_episodes(std::int64_t learning_run_id) const {
+  Impl& r = *impl_;
+  return r.guarded("reading the episodes of learning run " + std::to_string(learning_run_id), [&r, learning_run_id] {
+    std::vector<LearningEpisode> rows;
+    Use query(r.learning_episodes);
+    query->bind(1, learning_run_id);
+    while (query->executeStep()) {
+      LearningEpisode episode;
+      episode.phase = parse_episode_phase(query->getColumn(0).getString(), "learning_episodes.phase");
+      episode.number = query->getColumn(1).getInt();
+      episode.trained_episodes = query->getColumn(2).getInt();
+      episode.seed = static_cast<std::uint64_t>(query->getColumn(3).getInt64());
+      episode.noise = query->getColumn(4).getDouble();
+      episode.total_reward = query->getColumn(5).getDouble();
+      episode.success = query->getColumn(6).getInt() != 0;
+      episode.steps = query->getColumn(7).getInt();
+      episode.time_to_kick = optional_double(query->getColumn(8));
+      episode.stats_json = query->getColumn(9).getString();
+      rows.push_back(std::move(episode));
+    }
+    return rows;
+  });
+}
+
+CheckReport Reader::check() const {
+  Impl& r = *impl_;
+  return r.guarded("checking the database", [&r] {
+    Snapshot snapshot(r.database);
+    CheckReport report;
+    {
+      SQLite::Statement integrity(r.database, "PRAGMA integrity_check");
+      while (integrity.executeStep()) {
+        const std::string line = integrity.getColumn(0).getString();
+        if (line != "ok") report.integrity_errors.push_back(line);
+      }
+    }
+    {
+      SQLite::Statement foreign_keys(r.database, "PRAGMA foreign_key_check");
+      while (foreign_keys.executeStep()) ++report.foreign_key_violations;
+    }
+    {
+      SQLite::Statement incomplete(r.database,
+                                   "SELECT trial_id FROM trials AS t WHERE match_count <> "
+                                   "(SELECT count(*) FROM matches AS m WHERE m.trial_id = t.trial_id) ORDER BY trial_id");
+      while (incomplete.executeStep()) report.incomplete_trials.push_back(incomplete.getColumn(0).getInt64());
+    }
+    {
+      SQLite::Statement incomplete(r.database,
+                                   "SELECT validation_id FROM validations AS v WHERE match_count <> "
+                                   "(SELECT count(*) FROM matches AS m WHERE m.validation_id = v.validation_id) "
+                                   "ORDER BY validation_id");
+      while (incomplete.executeStep()) report.incomplete_validations.push_back(incomplete.getColumn(0).getInt64());
+    }
+    return report;
+  });
+}
+
+}  // namespace teamtune::db

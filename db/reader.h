@@ -1,0 +1,65 @@
+// Reading a trial database: the commands (runs, trials, best, report) and reports.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "db/records.h"
+
+namespace teamtune::db {
+
+// A read-only connection: it never creates a database and never writes to one, and it
+// may run while the writer commits (WAL). Each call reads one consistent snapshot, so a
+// trial is seen with all its matches or not at all. One thread at a time.
+//
+// Like every SQLite reader of a WAL database, opening may leave empty FILE-wal and
+// FILE-shm files beside the database when no writer holds it open; they are SQLite's and
+// harmless.
+class Reader {
+ public:
+  // @throws std::invalid_argument naming the file when it is missing, not SQLite, another
+  // application's, or of another schema version; the file is left untouched.
+  explicit Reader(const std::filesystem::path& file);
+  ~Reader();
+  Reader(Reader&&) noexcept;
+  Reader& operator=(Reader&&) noexcept;
+
+  const std::filesystem::path& file() const;
+
+  // Every run, by run_id.
+  std::vector<RunSummary> runs() const;
+  // The run with this name; failing that, with this run_id when the text is a number.
+  std::optional<RunSummary> find_run(std::string_view name_or_id) const;
+  std::optional<RunDetail> run_detail(std::int64_t run_id) const;
+
+  // A run's trials in `order`, the first `limit` of them when given (limit >= 1).
+  std::vector<TrialSummary> trials(std::int64_t run_id, TrialOrder order = TrialOrder::kObjective,
+                                   std::optional<int> limit = std::nullopt) const;
+  // One trial with its weights and matches.
+  std::optional<TrialDetail> trial(std::int64_t trial_id) const;
+  // The same by run and number: what resume-by-replay and reproduce look up.
+  std::optional<TrialDetail> trial_by_number(std::int64_t run_id, int number) const;
+  // A trial's weights, ordered by situation, then goal.
+  std::vector<TrialParam> weights(std::int64_t trial_id) const;
+
+  std::vector<BestSoFarPoint> best_so_far(std::int64_t run_id) const;
+  std::vector<StoredEvent> events(std::int64_t run_id) const;
+  std::vector<StoredValidation> validations(std::int64_t run_id) const;
+
+  std::vector<LearningRunSummary> learning_runs() const;
+  std::vector<LearningEpisode> learning_episodes(std::int64_t learning_run_id) const;
+
+  // PRAGMA integrity_check and foreign_key_check, and every trial or validation whose
+  // stored matches differ from its match_count. Reads the whole file.
+  CheckReport check() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace teamtune::db

@@ -1,0 +1,584 @@
+#include "db/writer.h"
+
+#include <SQLiteCpp/Statement.h>
+#include <SQLiteCpp/Transaction.h>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "db/connection.h"
+
+namespace teamtune::db {
+namespace {
+
+namespace fs = std::filesystem;
+using detail::rethrow_sqlite_error;
+
+constexpr std::uint64_t kMaxSeed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+
+// Resets a reused statement when its use ends, however it ends: a statement left
+// mid-step would keep a read snapshot open and the next use would fail.
+class Use {
+ public:
+  explicit Use(SQLite::Statement& statement) : statement_(statement) {}
+  ~Use() { statement_.tryReset(); }
+  Use(const Use&) = delete;
+  Use& operator=(const Use&) = delete;
+  SQLite::Statement* operator->() const { return &statement_; }
+  SQLite::Statement& operator*() const { return statement_; }
+
+ private:
+  SQLite::Statement& statement_;
+};
+
+std::string shown(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+std::string shown(const std::string& text) {
+  constexpr std::size_t kLongest = 60;
+  const std::string cut = text.size() > kLongest ? text.substr(0, kLongest) + "..." : text;
+  return nlohmann::json(cut).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+// Where a field of bad input sits: "<file>: <record>: <field> = <value>: <problem>".
+class Place {
+ public:
+  Place(const fs::path& file, std::string record) : file_(file), record_(std::move(record)) {}
+  const std::string& record() const { return record_; }
+
+  [[noreturn]] void fail(const std::string& field, const std::string& value, const std::string& problem) const {
+    throw std::invalid_argument(file_.string() + ": " + record_ + ": " + field + " = " + value + ": " + problem);
+  }
+  [[noreturn]] void fail(const std::string& problem) const {
+    throw std::invalid_argument(file_.string() + ": " + record_ + ": " + problem);
+  }
+
+  void seed(const std::string& field, std::uint64_t value) const {
+    if (value > kMaxSeed) fail(field, std::to_string(value), "must be < 2^63 (SQLite integers are signed)");
+  }
+  void text(const std::string& field, const std::string& value) const {
+    if (value.empty()) fail(field, "\"\"", "must not be empty");
+  }
+  void json(const std::string& field, const std::string& value) const {
+    if (!nlohmann::json::accept(value)) fail(field, shown(value), "not valid JSON");
+  }
+  void finite(const std::string& field, double value) const {
+    if (!std::isfinite(value)) fail(field, shown(value), "must be a finite number");
+  }
+  void non_negative(const std::string& field, double value) const {
+    if (!(std::isfinite(value) && value >= 0)) fail(field, shown(value), "must be a finite number >= 0");
+  }
+
+ private:
+  const fs::path& file_;
+  std::string record_;
+};
+
+void check_match(const Place& place, std::size_t index, const MatchRow& match) {
+  const std::string prefix = "matches[" + std::to_string(index) + "].";
+  place.seed(prefix + "seed", match.seed);
+  place.text(prefix + "opponent", match.opponent);
+  if (match.goals_for < 0) place.fail(prefix + "goals_for", std::to_string(match.goals_for), "must be >= 0");
+  if (match.goals_against < 0) {
+    place.fail(prefix + "goals_against", std::to_string(match.goals_against), "must be >= 0");
+  }
+  place.json(prefix + "stats_json", match.stats_json);
+  place.non_negative(prefix + "wall_seconds", match.wall_seconds);
+}
+
+void check_params(const Place& place, const std::vector<TrialParam>& params) {
+  if (params.empty()) place.fail("params", "[]", "a trial stores the weights it played with");
+  std::vector<std::pair<std::string_view, std::string_view>> keys;
+  keys.reserve(params.size());
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const std::string prefix = "params[" + std::to_string(i) + "].";
+    place.text(prefix + "situation", params[i].situation);
+    place.text(prefix + "goal", params[i].goal);
+    place.finite(prefix + "value", params[i].value);
+    keys.emplace_back(params[i].situation, params[i].goal);
+  }
+  std::sort(keys.begin(), keys.end());
+  const auto twice = std::adjacent_find(keys.begin(), keys.end());
+  if (twice != keys.end()) {
+    place.fail("params", shown(std::string(twice->first) + "/" + std::string(twice->second)),
+               "the same (situation, goal) twice");
+  }
+}
+
+void check_trial(const Place& place, const TrialRecord& trial) {
+  check_params(place, trial.params);
+  if (trial.status == TrialStatus::kOk) {
+    if (!trial.objective) place.fail("objective", "none", "an ok trial needs an objective");
+    place.finite("objective", *trial.objective);
+    if (!trial.failure_reason.empty()) {
+      place.fail("failure_reason", shown(trial.failure_reason), "only a failed trial has one");
+    }
+    if (trial.matches.empty()) place.fail("matches", "[]", "an ok trial needs at least one match");
+  } else {
+    if (trial.objective) place.fail("objective", shown(*trial.objective), "a failed trial has no objective");
+    place.text("failure_reason", trial.failure_reason);
+  }
+  if (trial.standard_error) place.non_negative("standard_error", *trial.standard_error);
+  place.non_negative("wall_seconds", trial.wall_seconds);
+  for (std::size_t i = 0; i < trial.matches.size(); ++i) check_match(place, i, trial.matches[i]);
+}
+
+void check_episode(const Place& place, std::size_t index, const LearningEpisode& episode) {
+  const std::string prefix = "episodes[" + std::to_string(index) + "].";
+  if (episode.number < 1) place.fail(prefix + "number", std::to_string(episode.number), "must be >= 1");
+  if (episode.trained_episodes < 0) {
+    place.fail(prefix + "trained_episodes", std::to_string(episode.trained_episodes), "must be >= 0");
+  }
+  place.seed(prefix + "seed", episode.seed);
+  place.non_negative(prefix + "noise", episode.noise);
+  place.finite(prefix + "total_reward", episode.total_reward);
+  if (episode.steps < 0) place.fail(prefix + "steps", std::to_string(episode.steps), "must be >= 0");
+  if (episode.time_to_kick) place.non_negative(prefix + "time_to_kick", *episode.time_to_kick);
+  place.json(prefix + "stats_json", episode.stats_json);
+}
+
+void bind_optional(SQLite::Statement& statement, int index, const std::optional<double>& value) {
+  if (value) {
+    statement.bind(index, *value);
+  } else {
+    statement.bind(index);
+  }
+}
+
+std::string seeds_json(const std::vector<std::uint64_t>& seeds) { return nlohmann::json(seeds).dump(); }
+
+// The first difference between two JSON documents as "<pointer>: stored X, given Y".
+std::string first_difference(const nlohmann::json& stored, const nlohmann::json& given) {
+  const nlohmann::json patch = nlohmann::json::diff(stored, given);
+  if (patch.empty()) return "";
+  const nlohmann::json::json_pointer pointer(patch[0]["path"].get<std::string>());
+  const auto at = [&pointer](const nlohmann::json& document) {
+    return document.contains(pointer) ? document.at(pointer).dump() : std::string("(absent)");
+  };
+  return (pointer.empty() ? std::string("/") : pointer.to_string()) + ": stored " + at(stored) + ", given " + at(given);
+}
+
+}  // namespace
+
+struct Writer::Impl {
+  explicit Impl(const fs::path& path)
+      : file(path),
+        database(detail::open_database(path, detail::OpenMode::kWrite)),
+        find_run(database, "SELECT run_id, algorithm, seed, seeds_json, config_json, status FROM runs WHERE name = ?"),
+        insert_run(database,
+                   "INSERT INTO runs (name, algorithm, seed, seeds_json, config_json, git_commit) "
+                   "VALUES (?, ?, ?, ?, ?, ?)"),
+        run_name(database, "SELECT name FROM runs WHERE run_id = ?"),
+        last_trial(database, "SELECT count(*), coalesce(max(number), 0) FROM trials WHERE run_id = ?"),
+        set_status(database,
+                   "UPDATE runs SET status = ?2, ended_at = CASE WHEN ?2 = 'running' THEN NULL "
+                   "ELSE strftime('%Y-%m-%dT%H:%M:%fZ', 'now') END WHERE run_id = ?1"),
+        insert_trial(database,
+                     "INSERT INTO trials (run_id, number, params_hash, objective, standard_error, status, "
+                     "failure_reason, match_count, wall_seconds) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+        insert_param(database, "INSERT INTO trial_params (trial_id, situation, goal, value) VALUES (?, ?, ?, ?)"),
+        insert_match(database,
+                     "INSERT INTO matches (trial_id, validation_id, position, seed, opponent, side, goals_for, "
+                     "goals_against, state_hash, stats_json, wall_seconds) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+        insert_event(database, "INSERT INTO events (run_id, kind, detail_json) VALUES (?, ?, ?)"),
+        trial_run(database, "SELECT run_id FROM trials WHERE trial_id = ?"),
+        insert_validation(database,
+                          "INSERT INTO validations (run_id, label, trial_id, weights_json, objective, "
+                          "standard_error, match_count, wall_seconds) VALUES (?, ?, ?, ?, ?, ?, ?, ?)"),
+        find_learning_run(database,
+                          "SELECT learning_run_id, algorithm, seed, config_json, status FROM learning_runs "
+                          "WHERE name = ?"),
+        insert_learning_run(database,
+                            "INSERT INTO learning_runs (name, algorithm, seed, config_json, git_commit) "
+                            "VALUES (?, ?, ?, ?, ?)"),
+        learning_run_name(database, "SELECT name FROM learning_runs WHERE learning_run_id = ?"),
+        count_train_episodes(database,
+                             "SELECT count(*) FROM learning_episodes WHERE learning_run_id = ? AND phase = 'train'"),
+        set_learning_status(database,
+                            "UPDATE learning_runs SET status = ?2, ended_at = CASE WHEN ?2 = 'running' THEN NULL "
+                            "ELSE strftime('%Y-%m-%dT%H:%M:%fZ', 'now') END WHERE learning_run_id = ?1"),
+        insert_episode(database,
+                       "INSERT INTO learning_episodes (learning_run_id, phase, number, trained_episodes, seed, "
+                       "noise, total_reward, success, steps, time_to_kick, stats_json) "
+                       "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)") {}
+
+  // "run 'name'", or bad input when there is no such run
+  std::string run_label(std::int64_t run_id) {
+    Use query(run_name);
+    query->bind(1, run_id);
+    if (!query->executeStep()) {
+      throw std::invalid_argument(file.string() + ": no run with run_id " + std::to_string(run_id));
+    }
+    return "run '" + query->getColumn(0).getString() + "'";
+  }
+
+  std::string learning_run_label(std::int64_t learning_run_id) {
+    Use query(learning_run_name);
+    query->bind(1, learning_run_id);
+    if (!query->executeStep()) {
+      throw std::invalid_argument(file.string() + ": no learning run with learning_run_id " +
+                                  std::to_string(learning_run_id));
+    }
+    return "learning run '" + query->getColumn(0).getString() + "'";
+  }
+
+  // a match row belongs to a trial or to a validation: the columns of the statement
+  enum class Owner { kTrial = 1, kValidation = 2 };
+
+  void add_matches(Owner owner, std::int64_t owner_id, const std::vector<MatchRow>& matches) {
+    const int owner_column = static_cast<int>(owner);
+    const int other_column = 3 - owner_column;
+    for (std::size_t i = 0; i < matches.size(); ++i) {
+      const MatchRow& match = matches[i];
+      Use insert(insert_match);
+      insert->bind(owner_column, owner_id);
+      insert->bind(other_column);
+      insert->bind(3, static_cast<std::int64_t>(i + 1));
+      insert->bind(4, static_cast<std::int64_t>(match.seed));
+      insert->bindNoCopy(5, match.opponent);
+      insert->bindNoCopy(6, to_string(match.side).data());
+      insert->bind(7, match.goals_for);
+      insert->bind(8, match.goals_against);
+      insert->bind(9, hash_hex(match.state_hash));
+      insert->bindNoCopy(10, match.stats_json);
+      insert->bind(11, match.wall_seconds);
+      insert->exec();
+    }
+  }
+
+  fs::path file;
+  // declared before the statements: they must be finalised before the connection closes
+  SQLite::Database database;
+  SQLite::Statement find_run;
+  SQLite::Statement insert_run;
+  SQLite::Statement run_name;
+  SQLite::Statement last_trial;
+  SQLite::Statement set_status;
+  SQLite::Statement insert_trial;
+  SQLite::Statement insert_param;
+  SQLite::Statement insert_match;
+  SQLite::Statement insert_event;
+  SQLite::Statement trial_run;
+  SQLite::Statement insert_validation;
+  SQLite::Statement find_learning_run;
+  SQLite::Statement insert_learning_run;
+  SQLite::Statement learning_run_name;
+  SQLite::Statement count_train_episodes;
+  SQLite::Statement set_learning_status;
+  SQLite::Statement insert_episode;
+};
+
+Writer::Writer(const fs::path& file) {
+  try {
+    impl_ = std::make_unique<Impl>(file);
+  } catch (const SQLite::Exception& error) {
+    rethrow_sqlite_error(error, file, "preparing the writer's statements");
+  }
+}
+
+Writer::~Writer() = default;
+Writer::Writer(Writer&&) noexcept = default;
+Writer& Writer::operator=(Writer&&) noexcept = default;
+
+const fs::path& Writer::file() const { return impl_->file; }
+
+RunHandle Writer::create_or_find_run(const RunSpec& spec) {
+  Impl& w = *impl_;
+  const Place place(w.file, "run '" + spec.name + "'");
+  place.text("name", spec.name);
+  place.text("algorithm", spec.algorithm);
+  place.seed("seed", spec.seed);
+  for (std::size_t i = 0; i < spec.seeds.size(); ++i) place.seed("seeds[" + std::to_string(i) + "]", spec.seeds[i]);
+  place.json("config_json", spec.config_json);
+  try {
+    SQLite::Transaction transaction(w.database, SQLite::TransactionBehavior::IMMEDIATE);
+    RunHandle handle;
+    handle.name = spec.name;
+    {
+      Use find(w.find_run);
+      find->bind(1, spec.name);
+      if (find->executeStep()) {
+        handle.id = find->getColumn(0).getInt64();
+        const std::string stored_algorithm = find->getColumn(1).getString();
+        const auto stored_seed = static_cast<std::uint64_t>(find->getColumn(2).getInt64());
+        const auto stored_seeds = nlohmann::json::parse(find->getColumn(3).getString());
+        const auto stored_config = nlohmann::json::parse(find->getColumn(4).getString());
+        handle.status = parse_run_status(find->getColumn(5).getString(), "runs.status");
+        const std::string advice = "; a different run needs a new name";
+        if (stored_algorithm != spec.algorithm) {
+          place.fail("algorithm", shown(spec.algorithm), "the stored run has " + shown(stored_algorithm) + advice);
+        }
+        if (stored_seed != spec.seed) {
+          place.fail("seed", std::to_string(spec.seed), "the stored run has " + std::to_string(stored_seed) + advice);
+        }
+        if (stored_seeds != nlohmann::json(spec.seeds)) {
+          place.fail("seeds", seeds_json(spec.seeds), "the stored run has " + stored_seeds.dump() + advice);
+        }
+        const std::string difference = first_difference(stored_config, nlohmann::json::parse(spec.config_json));
+        if (!difference.empty()) place.fail("config_json differs at " + difference + advice);
+      }
+    }
+    if (handle.id == 0) {
+      Use insert(w.insert_run);
+      insert->bind(1, spec.name);
+      insert->bind(2, spec.algorithm);
+      insert->bind(3, static_cast<std::int64_t>(spec.seed));
+      insert->bind(4, seeds_json(spec.seeds));
+      insert->bind(5, spec.config_json);
+      insert->bind(6, spec.git_commit);
+      insert->exec();
+      handle.id = w.database.getLastInsertRowid();
+      handle.created = true;
+    } else {
+      Use count(w.last_trial);
+      count->bind(1, handle.id);
+      count->executeStep();
+      handle.trial_count = count->getColumn(0).getInt();
+    }
+    transaction.commit();
+    return handle;
+  } catch (const SQLite::Exception& error) {
+    rethrow_sqlite_error(error, w.file, "creating or finding " + place.record());
+  }
+}
+
+void Writer::set_run_status(std::int64_t run_id, RunStatus status) {
+  Impl& w = *impl_;
+  const std::string run = w.run_label(run_id);
+  try {
+    Use update(w.set_status);
+    update->bind(1, run_id);
+    update->bind(2, std::string(to_string(status)));
+    update->exec();
+  } catch (const SQLite::Exception& error) {
+    rethrow_sqlite_error(error, w.file, "setting the status of " + run);
+  }
+}
+
+std::int64_t Writer::record_trial(std::int64_t run_id, const TrialRecord& trial) {
+  Impl& w = *impl_;
+  const Place place(w.file, "trial " + std::to_string(trial.number) + " of " + w.run_label(run_id));
+  check_trial(place, trial);
+  try {
+    SQLite::Transaction transaction(w.database, SQLite::TransactionBehavior::IMMEDIATE);
+    {
+      Use last(w.last_trial);
+      last->bind(1, run_id);
+      last->executeStep();
+      const int expected = last->getColumn(1).getInt() + 1;
+      if (trial.number != expected) {
+        place.fail("number", std::to_string(trial.number),
+                   "the run has " + std::to_string(last->getColumn(0).getInt()) + " trials, the next is " +
+                       std::to_string(expected));
+      }
+    }
+    std::int64_t trial_id = 0;
+    {
+      Use insert(w.insert_trial);
+      insert->bind(1, run_id);
+      insert->bind(2, trial.number);
+      insert->bind(3, hash_hex(params_hash(trial.params)));
+      bind_optional(*insert, 4, trial.objective);
+      bind_optional(*insert, 5, trial.standard_error);
+      insert->bind(6, std::string(to_string(trial.status)));
+      if (trial.failure_reason.empty()) {
+        insert->bind(7);
+      } else {
+        insert->bindNoCopy(7, trial.failure_reason);
+      }
+      insert->bind(8, static_cast<std::int64_t>(trial.matches.size()));
+      insert->bind(9, trial.wall_seconds);
+      insert->exec();
+      trial_id = w.database.getLastInsertRowid();
+    }
+    for (const TrialParam& param : trial.params) {
+      Use insert(w.insert_param);
+      insert->bind(1, trial_id);
+      insert->bindNoCopy(2, param.situation);
+      insert->bindNoCopy(3, param.goal);
+      insert->bind(4, param.value);
+      insert->exec();
+    }
+    w.add_matches(Impl::Owner::kTrial, trial_id, trial.matches);
+    transaction.commit();
+    return trial_id;
+  } catch (const SQLite::Exception& error) {
+    rethrow_sqlite_error(error, w.file, "recording " + place.record());
+  }
+}
+
+std::int64_t Writer::record_event(std::int64_t run_id, std::string_view kind, std::string_view detail_json) {
+  Impl& w = *impl_;
+  const Place place(w.file, "event of " + w.run_label(run_id));
+  const std::string kind_text(kind);
+  const std::string detail(detail_json);
+  place.text("kind", kind_text);
+  place.json("detail_json", detail);
+  try {
+    Use insert(w.insert_event);
+    insert->bind(1, run_id);
+    insert->bind(2, kind_text);
+    insert->bind(3, detail);
+    insert->exec();
+    return w.database.getLastInsertRowid();
+  } catch (const SQLite::Exception& error) {
+    rethrow_sqlite_error(error, w.file, "recording the " + place.record());
+  }
+}
+
+std::int64_t Writer::record_validation(std::int64_t run_id, const ValidationRecord& validation) {
+  Impl& w = *impl_;
+  const std::string run = w.run_label(run_id);
+  const Place place(w.file, "validation '" + validation.label + "' of " + run);
+  place.text("label", validation.label);
+  if (!validation.trial_id && validation.weights_json.empty()) {
+    place.fail("the validated weights are needed: a trial_id or weights_json");
+  }
+  if (!validation.weights_json.empty()) place.json("weights_json", validation.weights_json);
+  place.finite("objective", validation.objective);
+  if (validation.standard_error) place.non_negative("standard_error", *validation.standard_error);
+  place.non_negative("wall_seconds", validation.wall_seconds);
+  if (validation.matches.empty()) place.fail("matches", "[]", "a validation needs at least one match");
+  for (std::size_t i = 0; i < validation.matches.size(); ++i) check_match(place, i, validation.matches[i]);
+  try {
+    SQLite::Transaction transaction(w.database, SQLite::TransactionBehavior::IMMEDIATE);
+    if (validation.trial_id) {
+      Use owner(w.trial_run);
+      owner->bind(1, *validation.trial_id);
+      if (!owner->executeStep() || owner->getColumn(0).getInt64() != run_id) {
+        place.fail("trial_id", std::to_string(*validation.trial_id), "not a trial of " + run);
+      }
+    }
+    std::int64_t validation_id = 0;
+    {
+      Use insert(w.insert_validation);
+      insert->bind(1, run_id);
+      insert->bind(2, validation.label);
+      if (validation.trial_id) {
+        insert->bind(3, *validation.trial_id);
+      } else {
+        insert->bind(3);
+      }
+      if (validation.weights_json.empty()) {
+        insert->bind(4);
+      } else {
+        insert->bind(4, validation.weights_json);
+      }
+      insert->bind(5, validation.objective);
+      bind_optional(*insert, 6, validation.standard_error);
+      insert->bind(7, static_cast<std::int64_t>(validation.matches.size()));
+      insert->bind(8, validation.wall_seconds);
+      insert->exec();
+      validation_id = w.database.getLastInsertRowid();
+    }
+    w.add_matches(Impl::Owner::kValidation, validation_id, validation.matches);
+    transaction.commit();
+    return validation_id;
+  } catch (const SQLite::Exception& error) {
+    rethrow_sqlite_error(error, w.file, "recording " + place.record());
+  }
+}
+
+LearningRunHandle Writer::create_or_find_learning_run(const LearningRunSpec& spec) {
+  Impl& w = *impl_;
+  const Place place(w.file, "learning run '" + spec.name + "'");
+  place.text("name", spec.name);
+  place.text("algorithm", spec.algorithm);
+  place.seed("seed", spec.seed);
+  place.json("config_json", spec.config_json);
+  try {
+    SQLite::Transaction transaction(w.database, SQLite::TransactionBehavior::IMMEDIATE);
+    LearningRunHandle handle;
+    handle.name = spec.name;
+    {
+      Use find(w.find_learning_run);
+      find->bind(1, spec.name);
+      if (find->executeStep()) {
+        handle.id = find->getColumn(0).getInt64();
+        const std::string stored_algorithm = find->getColumn(1).getString();
+        const auto stored_seed = static_cast<std::uint64_t>(find->getColumn(2).getInt64());
+        const auto stored_config = nlohmann::json::parse(find->getColumn(3).getString());
+        handle.status = parse_run_status(find->getColumn(4).getString(), "learning_runs.status");
+        const std::string advice = "; a different learning run needs a new name";
+        if (stored_algorithm != spec.algorithm) {
+          place.fail("algorithm", shown(spec.algorithm), "the stored run has " + shown(stored_algorithm) + advice);
+        }
+        if (stored_seed != spec.seed) {
+          place.fail("seed", std::to_string(spec.seed), "the stored run has " + std::to_string(stored_seed) + advice);
+        }
+        const std::string difference = first_difference(stored_config, nlohmann::json::parse(spec.config_json));
+        if (!difference.empty()) place.fail("config_json differs at " + difference + advice);
+      }
+    }
+    if (handle.id == 0) {
+      Use insert(w.insert_learning_run);
+      insert->bind(1, spec.name);
+      insert->bind(2, spec.algorithm);
+      insert->bind(3, static_cast<std::int64_t>(spec.seed));
+      insert->bind(4, spec.config_json);
+      insert->bind(5, spec.git_commit);
+      insert->exec();
+      handle.id = w.database.getLastInsertRowid();
+      handle.created = true;
+    } else {
+      Use count(w.count_train_episodes);
+      count->bind(1, handle.id);
+      count->executeStep();
+      handle.train_episodes = count->getColumn(0).getInt();
+    }
+    transaction.commit();
+    return handle;
+  } catch (const SQLite::Exception& error) {
+    rethrow_sqlite_error(error, w.file, "creating or finding " + place.record());
+  }
+}
+
+void Writer::set_learning_run_status(std::int64_t learning_run_id, RunStatus status) {
+  Impl& w = *impl_;
+  const std::string run = w.learning_run_label(learning_run_id);
+  try {
+    Use update(w.set_learning_status);
+    update->bind(1, learning_run_id);
+    update->bind(2, std::string(to_string(status)));
+    update->exec();
+  } catch (const SQLite::Exception& error) {
+    rethrow_sqlite_error(error, w.file, "setting the status of " + run);
+  }
+}
+
+void Writer::record_learning_episodes(std::int64_t learning_run_id, std::span<const LearningEpisode> episodes) {
+  Impl& w = *impl_;
+  const Place place(w.file, "episodes of " + w.learning_run_label(learning_run_id));
+  for (std::size_t i = 0; i < episodes.size(); ++i) check_episode(place, i, episodes[i]);
+  try {
+    SQLite::Transaction transaction(w.database, SQLite::TransactionBehavior::IMMEDIATE);
+    for (const LearningEpisode& episode : episodes) {
+      Use insert(w.insert_episode);
+      insert->bind(1, learning_run_id);
+      insert->bindNoCopy(2, to_string(episode.phase).data());
+      insert->bind(3, episode.number);
+      insert->bind(4, episode.trained_episodes);
+      insert->bind(5, static_cast<std::int64_t>(episode.seed));
+      insert->bind(6, episode.noise);
+      insert->bind(7, episode.total_reward);
+      insert->bind(8, episode.success ? 1 : 0);
+      insert->bind(9, episode.steps);
+      bind_optional(*insert, 10, episode.time_to_kick);
+      insert->bindNoCopy(11, episode.stats_json);
+      insert->exec();
+    }
+    transaction.commit();
+  } catch (const SQLite::Exception& error) {
+    rethrow_sqlite_error(error, w.file, "recording the " + place.record());
+  }
+}
+
+}  // namespace teamtune::db

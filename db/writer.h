@@ -1,0 +1,65 @@
+// The one writer of a trial database: the tuner's coordinator (DESIGN §7, §8).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string_view>
+
+#include "db/records.h"
+
+namespace teamtune::db {
+
+// Creates (or opens and migrates) a trial database and records runs, trials with their
+// matches, events, validations and learning episodes. Every record_* call is one
+// transaction: a reader, or the next open after a kill, sees all of it or none of it.
+// Statements are prepared once and reused. One thread at a time; one writing process
+// per database (readers may be many, see Reader).
+//
+// Bad input (a gap in trial numbers, an ok trial without objective, invalid JSON, a
+// seed ≥ 2^63, a run name reused with another config, ...) throws std::invalid_argument
+// naming the file, the record and the field; nothing of that call is stored. A SQLite
+// failure (disk full, I/O error) throws std::runtime_error naming the file.
+class Writer {
+ public:
+  // @throws std::invalid_argument when the file cannot be used (see detail::open_database):
+  // not SQLite, another application's, a newer schema, a missing or read-only directory.
+  explicit Writer(const std::filesystem::path& file);
+  ~Writer();
+  Writer(Writer&&) noexcept;
+  Writer& operator=(Writer&&) noexcept;
+
+  const std::filesystem::path& file() const;
+
+  // The run named spec.name: created if missing, otherwise returned as stored (a resume)
+  // provided algorithm, seed, seeds and config_json (compared as JSON values) are equal.
+  RunHandle create_or_find_run(const RunSpec& spec);
+  // Sets the status; a final status ('interrupted', 'finished', 'failed') also sets
+  // ended_at, 'running' clears it.
+  void set_run_status(std::int64_t run_id, RunStatus status);
+
+  // Stores the trial with its params and all its matches; returns its trial_id.
+  // trial.number must be the run's stored trial count + 1.
+  std::int64_t record_trial(std::int64_t run_id, const TrialRecord& trial);
+
+  // kind: 'started', 'resumed', 'interrupted', 'finished', 'failed', or any other word
+  // the tuner documents; detail_json: a JSON value with the particulars.
+  std::int64_t record_event(std::int64_t run_id, std::string_view kind, std::string_view detail_json = "{}");
+
+  // Stores a validation with all its matches; returns its validation_id. The validated
+  // trial, if any, must belong to the run.
+  std::int64_t record_validation(std::int64_t run_id, const ValidationRecord& validation);
+
+  LearningRunHandle create_or_find_learning_run(const LearningRunSpec& spec);
+  void set_learning_run_status(std::int64_t learning_run_id, RunStatus status);
+  // A batch of episodes in one transaction (a commit per episode would dominate short
+  // episodes). Episode numbers are unique per run and phase.
+  void record_learning_episodes(std::int64_t learning_run_id, std::span<const LearningEpisode> episodes);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace teamtune::db
