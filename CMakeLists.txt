@@ -13,6 +13,7 @@ option(TEAMTUNE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 include(cmake/teamtune_options.cmake)
 include(cmake/teamtune_dependencies.cmake)
 
+add_subdirectory(evaluator)
 add_subdirectory(agent)
 add_subdirectory(db)
 add_subdirectory(simcore)

@@ -1,7 +1,22 @@
+# The kick calibration table is data; it is compiled in so the agent needs no files.
+set(kick_calibration ${CMAKE_CURRENT_SOURCE_DIR}/data/kick_calibration.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${kick_calibration})
+file(READ ${kick_calibration} KICK_CALIBRATION_JSON)
+configure_file(kick_calibration_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/kick_calibration_data.cpp @ONLY)
+
 add_library(teamtune_agent
+  executor.cpp
   field.cpp
+  kick_model.cpp
+  player_agent.cpp
+  simple_team.cpp
+  skills.cpp
   team.cpp
+  world_model.cpp
   builtin/chaser.cpp
-  builtin/idle.cpp)
+  builtin/idle.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/kick_calibration_data.cpp)
 target_include_directories(teamtune_agent PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(teamtune_agent PUBLIC Eigen3::Eigen PRIVATE teamtune_options)
+target_link_libraries(teamtune_agent
+  PUBLIC teamtune_evaluator Eigen3::Eigen
+  PRIVATE teamtune_options nlohmann_json::nlohmann_json)

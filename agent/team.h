@@ -12,7 +12,7 @@ namespace teamtune::agent {
 
 // What the command line calls TEAM: a built-in team name.
 struct TeamSpec {
-  std::string name;  // "idle" or "chaser"
+  std::string name;  // "idle", "chaser" or "simple"
 };
 
 // The built-in team names, in the order --help lists them.

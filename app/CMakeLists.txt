@@ -2,7 +2,9 @@ add_library(teamtune_app_commands STATIC
   bench_command.cpp
   commands.cpp
   match_command.cpp
-  options.cpp)
+  options.cpp
+  skills_command.cpp
+  skills_lab.cpp)
 target_include_directories(teamtune_app_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_app_commands
   PUBLIC teamtune_simcore teamtune_agent CLI11::CLI11 nlohmann_json::nlohmann_json

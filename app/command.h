@@ -27,5 +27,6 @@ const std::vector<Command>& command_table();
 // One entry per file.
 Command match_command();
 Command bench_command();
+Command skills_command();
 
 }  // namespace teamtune::app

@@ -359,10 +359,11 @@ void Match::deliver_percepts() {
 
 // ---- scene set-up ---------------------------------------------------------------
 
-void Match::place_ball(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity) {
+void Match::place_ball(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
+                       const Eigen::Vector3d& angular_velocity) {
   physics_->set_ball_held(false);
   physics_->set_position(kBallBody, position);
-  physics_->set_velocity(kBallBody, velocity, Eigen::Vector3d::Zero());
+  physics_->set_velocity(kBallBody, velocity, angular_velocity);
 }
 
 void Match::place_player(Side side, int unum, const Eigen::Vector2d& position, const Eigen::Vector3d& velocity) {

@@ -59,7 +59,8 @@ class Match {
   int player_index(Side side, int unum) const { return index_of(side) * config_.player.per_team + unum - 1; }
 
   // Scene set-up for tests and tools (world frame).
-  void place_ball(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity = Eigen::Vector3d::Zero());
+  void place_ball(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity = Eigen::Vector3d::Zero(),
+                  const Eigen::Vector3d& angular_velocity = Eigen::Vector3d::Zero());
   void place_player(Side side, int unum, const Eigen::Vector2d& position,
                     const Eigen::Vector3d& velocity = Eigen::Vector3d::Zero());
   // Enters a mode as the referee would (ball placed and held, opponents cleared).

@@ -74,6 +74,7 @@ struct MatchState {
   std::array<int, 2> score{};
   bool restart_taken = false;   // a goal kick was touched; play on once the ball leaves the area
   int last_toucher = -1;        // player index, -1 before the first touch
+  std::int64_t last_touch_step = -1;  // step of the last touch (or kick)
   int open_kick = -1;           // player index of the last kick not yet resolved as pass/shot
   Eigen::Vector3d restart_spot = Eigen::Vector3d::Zero();  // m, where a held ball is kept
   std::vector<PlayerState> players;

@@ -129,6 +129,7 @@ void Match::record_touches(std::uint32_t touches, std::uint32_t kicks) {
   }
   resolve_open_kick(toucher);
   state_.last_toucher = toucher;
+  state_.last_touch_step = state_.step;
   if ((kicks >> toucher & 1U) != 0) state_.open_kick = toucher;
 }
 

@@ -1,0 +1,56 @@
+// What the agent assumes about the simulation: the 2005 server's documented figures
+// (REFERENCE.md), not values read from the simulator. If a match config changes them,
+// the agent's predictions are off, as a real team's would be.
+#pragma once
+
+#include <cmath>
+
+namespace teamtune::agent::model {
+
+inline constexpr double kPlayerMass = 75.0;          // kg
+inline constexpr double kPlayerDrag = 12.0;          // N per m/s
+inline constexpr double kPlayerAngularDrag = 12.0;   // N m per rad/s
+inline constexpr double kForcePerDrive = 4.2;        // N per drive unit
+inline constexpr double kMaxDrive = 100.0;           // drive vector length
+inline constexpr double kMaxDriveForce = kForcePerDrive * kMaxDrive;  // N
+inline constexpr double kBallMass = 0.43;            // kg
+inline constexpr double kBallDrag = 0.3;             // N per m/s
+inline constexpr double kGravity = 9.81;             // m/s^2
+inline constexpr double kVisionInterval = 0.2;       // s between percepts
+inline constexpr double kDistanceSigma = 0.0965;     // vision distance noise per 100 m
+inline constexpr double kThetaSigma = 0.148;         // deg
+inline constexpr double kPhiSigma = 0.1225;          // deg
+
+// A sphere rolling without slip under linear and angular drag obeys
+// 1.4 m dv/dt = F - R v with R = c + k / r^2: velocity relaxes to F / R with time
+// constant tau = 1.4 m / R.
+struct Rolling {
+  double resistance;  // N per m/s
+  double tau;         // s
+
+  // velocity after `dt` under constant force `force` (per axis, any units of force)
+  template <class V>
+  V velocity_after(const V& v, const V& force, double dt) const {
+    const double decay = std::exp(-dt / tau);
+    return force / resistance + (v - force / resistance) * decay;
+  }
+  // displacement during `dt` under constant force
+  template <class V>
+  V displacement(const V& v, const V& force, double dt) const {
+    const double decay = std::exp(-dt / tau);
+    const V terminal = force / resistance;
+    return terminal * dt + (v - terminal) * (tau * (1.0 - decay));
+  }
+  double terminal_speed() const { return kMaxDriveForce / resistance; }
+};
+
+inline Rolling player_rolling(double radius) {
+  const double resistance = kPlayerDrag + kPlayerAngularDrag / (radius * radius);
+  return {resistance, 1.4 * kPlayerMass / resistance};
+}
+
+// Ball speed time constants: rolling (with the rolling inertia) and in flight.
+inline constexpr double kBallRollingTau = 1.4 * kBallMass / kBallDrag;  // s
+inline constexpr double kBallFlightTau = kBallMass / kBallDrag;         // s
+
+}  // namespace teamtune::agent::model

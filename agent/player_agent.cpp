@@ -1,0 +1,22 @@
+#include "agent/player_agent.h"
+
+#include "agent/executor.h"
+#include "agent/field.h"
+
+namespace teamtune::agent {
+
+Commands PlayerAgent::think(const Percept& percept) {
+  world_.update(percept);
+  Commands commands;
+  if (percept.game.play_mode == PlayMode::kBeforeKickOff) {
+    commands.set_beam(kick_off_position(percept.game.unum, percept.game));
+    commands.set_drive(Eigen::Vector3d::Zero());
+  } else if (world_.has_seen() && world_.ball_known()) {
+    action_ = decider_->decide(world_);
+    commands = execute(action_, world_);
+  }
+  world_.note_sent(commands);
+  return commands;
+}
+
+}  // namespace teamtune::agent
