@@ -191,11 +191,9 @@ SQLite::Database open_database(const fs::path& file, OpenMode mode) {
   try {
     SQLite::Database database(file, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE, kBusyTimeoutMs);
     set_connection_pragmas(database);
-    // WAL lets readers query while the tuner commits; FULL syncs the WAL at every commit,
-    // so even a power loss loses at most the trial in flight (about 0.2 ms per commit here)
+    // WAL lets readers query while the tuner commits (the writer sets synchronous)
     const std::string journal = database.execAndGet("PRAGMA journal_mode = WAL").getString();
     if (journal != "wal") refuse(file, "SQLite cannot use WAL mode here (journal_mode stays " + journal + ")");
-    database.exec("PRAGMA synchronous = FULL");
     migrate(database, file);
     return database;
   } catch (const SQLite::Exception& error) {

@@ -57,7 +57,8 @@ std::uint64_t params_hash(std::span<const TrialParam> params) {
     bytes += '\0';
     bytes += param->goal;
     bytes += '\0';
-    const auto bits = std::bit_cast<std::uint64_t>(param->value);
+    // + 0.0 turns -0.0 into 0.0, as SQLite stores it, so a stored trial hashes the same
+    const auto bits = std::bit_cast<std::uint64_t>(param->value + 0.0);
     for (int shift = 0; shift < 64; shift += 8) bytes += static_cast<char>((bits >> shift) & 0xff);
   }
   return XXH3_64bits(bytes.data(), bytes.size());

@@ -240,8 +240,9 @@ struct CheckReport {
 
 // The params hash the writer stores with every trial: XXH3-64 over the rows sorted by
 // (situation, goal), each as situation bytes, a 0 byte, goal bytes, a 0 byte and the 8
-// bytes of the value's IEEE-754 bit pattern, little-endian. Bit-identical weights give
-// the same hash, so resume-by-replay can check a re-asked point cheaply.
+// bytes of the value's IEEE-754 bit pattern, little-endian, -0.0 taken as 0.0 (SQLite
+// stores -0.0 as 0.0). Bit-identical weights give the same hash, so resume-by-replay can
+// check a re-asked point cheaply.
 std::uint64_t params_hash(std::span<const TrialParam> params);
 
 // 16 lower-case hex digits, as hashes are stored and printed; parse_hash_hex is the

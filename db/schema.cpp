@@ -58,7 +58,7 @@ CREATE TABLE validations (
   run_id         INTEGER NOT NULL REFERENCES runs (run_id) ON DELETE CASCADE,
   label          TEXT    NOT NULL CHECK (length(label) > 0),
   trial_id       INTEGER REFERENCES trials (trial_id) ON DELETE CASCADE,
-  weights_json   TEXT    CHECK (json_valid(weights_json)),
+  weights_json   TEXT    CHECK (weights_json IS NULL OR json_valid(weights_json)),
   objective      REAL    NOT NULL,
   standard_error REAL    CHECK (standard_error >= 0),
   match_count    INTEGER NOT NULL CHECK (match_count >= 0),
@@ -165,8 +165,9 @@ JOIN trials AS t ON t.trial_id = p.trial_id
 JOIN runs AS r ON r.run_id = t.run_id;
 
 -- the weights as a situation x goal table: one row per situation, a JSON object goal -> value
+-- (printed with 17 digits: SQLite's JSON functions would round doubles to 15)
 CREATE VIEW trial_weight_matrix AS
-SELECT p.trial_id, p.situation, json_group_object(p.goal, p.value) AS weights
+SELECT p.trial_id, p.situation, json_group_object(p.goal, json(printf('%!.17g', p.value))) AS weights
 FROM (SELECT * FROM trial_params ORDER BY trial_id, situation, goal) AS p
 GROUP BY p.trial_id, p.situation;
 

@@ -166,12 +166,18 @@ std::string first_difference(const nlohmann::json& stored, const nlohmann::json&
   return (pointer.empty() ? std::string("/") : pointer.to_string()) + ": stored " + at(stored) + ", given " + at(given);
 }
 
+SQLite::Database open_for_writing(const fs::path& file, Durability durability) {
+  SQLite::Database database = detail::open_database(file, detail::OpenMode::kWrite);
+  database.exec(durability == Durability::kSynced ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = NORMAL");
+  return database;
+}
+
 }  // namespace
 
 struct Writer::Impl {
-  explicit Impl(const fs::path& path)
+  Impl(const fs::path& path, Durability durability)
       : file(path),
-        database(detail::open_database(path, detail::OpenMode::kWrite)),
+        database(open_for_writing(path, durability)),
         find_run(database, "SELECT run_id, algorithm, seed, seeds_json, config_json, status FROM runs WHERE name = ?"),
         insert_run(database,
                    "INSERT INTO runs (name, algorithm, seed, seeds_json, config_json, git_commit) "
@@ -276,9 +282,9 @@ struct Writer::Impl {
   SQLite::Statement insert_episode;
 };
 
-Writer::Writer(const fs::path& file) {
+Writer::Writer(const fs::path& file, Durability durability) {
   try {
-    impl_ = std::make_unique<Impl>(file);
+    impl_ = std::make_unique<Impl>(file, durability);
   } catch (const SQLite::Exception& error) {
     rethrow_sqlite_error(error, file, "preparing the writer's statements");
   }

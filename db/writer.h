@@ -21,11 +21,23 @@ namespace teamtune::db {
 // seed ≥ 2^63, a run name reused with another config, ...) throws std::invalid_argument
 // naming the file, the record and the field; nothing of that call is stored. A SQLite
 // failure (disk full, I/O error) throws std::runtime_error naming the file.
+// When a commit counts as stored. Either way a crash never corrupts the database and
+// never leaves part of a trial (WAL transactions are atomic).
+enum class Durability {
+  // PRAGMA synchronous = FULL: every commit waits for the disk (one fsync of the WAL),
+  // so even a power loss loses at most the trial in flight. The default: a trial takes
+  // seconds of matches, the fsync milliseconds.
+  kSynced,
+  // PRAGMA synchronous = NORMAL: the WAL is synced at checkpoints only. A killed process
+  // loses nothing committed, a power loss may lose the last commits. For bulk loads.
+  kProcessCrashSafe,
+};
+
 class Writer {
  public:
   // @throws std::invalid_argument when the file cannot be used (see detail::open_database):
   // not SQLite, another application's, a newer schema, a missing or read-only directory.
-  explicit Writer(const std::filesystem::path& file);
+  explicit Writer(const std::filesystem::path& file, Durability durability = Durability::kSynced);
   ~Writer();
   Writer(Writer&&) noexcept;
   Writer& operator=(Writer&&) noexcept;

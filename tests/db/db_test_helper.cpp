@@ -102,6 +102,8 @@ int read(const std::string& file, const std::string& stop_file, int interval_ms)
 }
 
 int fixture(const std::string& file) {
+  // always the same content: start from nothing
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(file + suffix);
   Writer writer(file);
   // run 1: twelve trials of 8 matches, one failed, two validations
   const RunHandle overnight = writer.create_or_find_run(sample::run("overnight", 8));
