@@ -17,6 +17,7 @@ add_subdirectory(evaluator)
 add_subdirectory(agent)
 add_subdirectory(db)
 add_subdirectory(simcore)
+add_subdirectory(learning)
 add_subdirectory(app)
 
 if(TEAMTUNE_BUILD_TESTS)

@@ -13,6 +13,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")"
 PACKAGES=(
   cmake ninja-build g++ pkg-config
   libode-dev libeigen3-dev nlohmann-json3-dev libcli11-dev libxxhash-dev
+  libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -2,6 +2,8 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode>=0.16)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+# cairo (libcairo2-dev): the PNG pictures of learning/ (trajectories, learning curve).
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)

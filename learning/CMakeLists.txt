@@ -1,0 +1,12 @@
+add_library(teamtune_learning
+  approach_learning.cpp
+  approach_task.cpp
+  growing_neural_gas.cpp
+  hand_coded_controller.cpp
+  plot.cpp
+  policy_file.cpp
+  reinforce_gng.cpp)
+target_include_directories(teamtune_learning PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(teamtune_learning
+  PUBLIC teamtune_simcore Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE teamtune_options PkgConfig::CAIRO)

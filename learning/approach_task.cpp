@@ -1,0 +1,312 @@
+#include "learning/approach_task.h"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <stdexcept>
+
+#include "learning/json_fields.h"
+
+namespace teamtune::learning {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+Eigen::Vector2d unit(double radians) { return {std::cos(radians), std::sin(radians)}; }
+
+// the vector v in the frame of a robot with this heading
+Eigen::Vector2d to_robot_frame(const Eigen::Vector2d& v, double heading) {
+  const double c = std::cos(heading);
+  const double s = std::sin(heading);
+  return {c * v.x() + s * v.y(), -s * v.x() + c * v.y()};
+}
+
+double angle_between(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+  return std::atan2(from.x() * to.y() - from.y() * to.x(), from.dot(to));
+}
+
+}  // namespace
+
+double wrap_angle(double radians) {
+  double wrapped = std::remainder(radians, 2.0 * std::numbers::pi);
+  if (wrapped <= -std::numbers::pi) wrapped += 2.0 * std::numbers::pi;
+  return wrapped;
+}
+
+ApproachTaskConfig ApproachTaskConfig::from_json(const nlohmann::json& document, const std::string& source) {
+  ApproachTaskConfig config;
+  JsonFields fields(document, source, "");
+  fields.read("robot_radius", config.robot_radius);
+  fields.read("wheel_base", config.wheel_base);
+  fields.read("max_wheel_speed", config.max_wheel_speed);
+  fields.read("ball_radius", config.ball_radius);
+  fields.read("ball_time_constant", config.ball_time_constant);
+  fields.read("kick_margin", config.kick_margin);
+  fields.read("kick_angle", config.kick_angle);
+  fields.read("target_tolerance", config.target_tolerance);
+  fields.read("physics_step", config.physics_step);
+  fields.read("decision_interval", config.decision_interval);
+  fields.read("time_limit", config.time_limit);
+  fields.read("failure_penalty", config.failure_penalty);
+  fields.read("ball_distance_min", config.ball_distance_min);
+  fields.read("ball_distance_max", config.ball_distance_max);
+  fields.read("ball_speed_max", config.ball_speed_max);
+  fields.read("target_distance", config.target_distance);
+  fields.read("region_radius", config.region_radius);
+  if (const nlohmann::json* noise = fields.object("noise")) {
+    JsonFields noise_fields(*noise, source, "noise.");
+    noise_fields.read("level", config.noise.level);
+    noise_fields.read("position_sigma", config.noise.position_sigma);
+    noise_fields.read("position_sigma_per_metre", config.noise.position_sigma_per_metre);
+    noise_fields.read("velocity_sigma", config.noise.velocity_sigma);
+    noise_fields.read("heading_sigma", config.noise.heading_sigma);
+    noise_fields.read("wheel_sigma", config.noise.wheel_sigma);
+    noise_fields.reject_unknown();
+  }
+  fields.reject_unknown();
+  config.validate(source);
+  return config;
+}
+
+nlohmann::json ApproachTaskConfig::to_json() const {
+  return {{"robot_radius", robot_radius},
+          {"wheel_base", wheel_base},
+          {"max_wheel_speed", max_wheel_speed},
+          {"ball_radius", ball_radius},
+          {"ball_time_constant", ball_time_constant},
+          {"kick_margin", kick_margin},
+          {"kick_angle", kick_angle},
+          {"target_tolerance", target_tolerance},
+          {"physics_step", physics_step},
+          {"decision_interval", decision_interval},
+          {"time_limit", time_limit},
+          {"failure_penalty", failure_penalty},
+          {"ball_distance_min", ball_distance_min},
+          {"ball_distance_max", ball_distance_max},
+          {"ball_speed_max", ball_speed_max},
+          {"target_distance", target_distance},
+          {"region_radius", region_radius},
+          {"noise",
+           {{"level", noise.level},
+            {"position_sigma", noise.position_sigma},
+            {"position_sigma_per_metre", noise.position_sigma_per_metre},
+            {"velocity_sigma", noise.velocity_sigma},
+            {"heading_sigma", noise.heading_sigma},
+            {"wheel_sigma", noise.wheel_sigma}}}};
+}
+
+void ApproachTaskConfig::validate(const std::string& source) const {
+  auto positive = [&source](const char* key, double value) {
+    if (!(value > 0) || !std::isfinite(value)) throw_field_error(source, key, value, "must be positive");
+  };
+  auto non_negative = [&source](const char* key, double value) {
+    if (!(value >= 0) || !std::isfinite(value)) throw_field_error(source, key, value, "must be >= 0");
+  };
+  positive("robot_radius", robot_radius);
+  positive("wheel_base", wheel_base);
+  positive("max_wheel_speed", max_wheel_speed);
+  positive("ball_radius", ball_radius);
+  positive("ball_time_constant", ball_time_constant);
+  non_negative("kick_margin", kick_margin);
+  positive("kick_angle", kick_angle);
+  positive("target_tolerance", target_tolerance);
+  if (kick_angle > 180) throw_field_error(source, "kick_angle", kick_angle, "must be <= 180 degrees");
+  if (target_tolerance > 180) {
+    throw_field_error(source, "target_tolerance", target_tolerance, "must be <= 180 degrees");
+  }
+  positive("physics_step", physics_step);
+  positive("decision_interval", decision_interval);
+  positive("time_limit", time_limit);
+  non_negative("failure_penalty", failure_penalty);
+  const double steps = decision_interval / physics_step;
+  if (std::abs(steps - std::round(steps)) > 1e-9 * steps) {
+    throw_field_error(source, "decision_interval", decision_interval, "must be a whole number of physics steps");
+  }
+  const double limit_steps = time_limit / physics_step;
+  if (std::abs(limit_steps - std::round(limit_steps)) > 1e-9 * limit_steps) {
+    throw_field_error(source, "time_limit", time_limit, "must be a whole number of physics steps");
+  }
+  const double kick_distance = robot_radius + ball_radius + kick_margin;
+  if (!(ball_distance_min > kick_distance)) {
+    throw_field_error(source, "ball_distance_min", ball_distance_min,
+                      "must exceed robot_radius + ball_radius + kick_margin");
+  }
+  if (!(ball_distance_max >= ball_distance_min)) {
+    throw_field_error(source, "ball_distance_max", ball_distance_max, "must be >= ball_distance_min");
+  }
+  non_negative("ball_speed_max", ball_speed_max);
+  positive("target_distance", target_distance);
+  if (!(region_radius > ball_distance_max)) {
+    throw_field_error(source, "region_radius", region_radius, "must exceed ball_distance_max");
+  }
+  non_negative("noise.level", noise.level);
+  non_negative("noise.position_sigma", noise.position_sigma);
+  non_negative("noise.position_sigma_per_metre", noise.position_sigma_per_metre);
+  non_negative("noise.velocity_sigma", noise.velocity_sigma);
+  non_negative("noise.heading_sigma", noise.heading_sigma);
+  non_negative("noise.wheel_sigma", noise.wheel_sigma);
+}
+
+int ApproachTaskConfig::steps_per_decision() const {
+  return static_cast<int>(std::lround(decision_interval / physics_step));
+}
+
+int ApproachTaskConfig::time_limit_steps() const {
+  return static_cast<int>(std::lround(time_limit / physics_step));
+}
+
+KickGeometry kick_geometry(const Observation& observation, const ApproachTaskConfig& config) {
+  KickGeometry geometry;
+  const double distance = observation.ball.norm();
+  geometry.gap = distance - config.robot_radius - config.ball_radius;
+  geometry.ball_angle = std::atan2(observation.ball.y(), observation.ball.x());
+  geometry.target_angle = angle_between(observation.ball, observation.target - observation.ball);
+  return geometry;
+}
+
+Observation observe_exactly(const ApproachState& state) {
+  Observation observation;
+  observation.ball = to_robot_frame(state.ball_position - state.robot_position, state.robot_heading);
+  observation.ball_velocity = to_robot_frame(state.ball_velocity, state.robot_heading);
+  observation.target = to_robot_frame(state.target - state.robot_position, state.robot_heading);
+  return observation;
+}
+
+bool kickable(const KickGeometry& geometry, const ApproachTaskConfig& config) {
+  return geometry.gap >= 0 && geometry.gap < config.kick_margin && std::abs(geometry.ball_angle) < config.kick_angle * kDegree &&
+         std::abs(geometry.target_angle) < config.target_tolerance * kDegree;
+}
+
+Observation predict_meeting(const Observation& observation, const ApproachTaskConfig& config, int iterations) {
+  const double kick_distance = config.robot_radius + config.ball_radius + config.kick_margin;
+  const double tau = config.ball_time_constant;
+  Observation predicted = observation;
+  for (int i = 0; i < iterations; ++i) {
+    const double meeting_time = std::max(0.0, predicted.ball.norm() - kick_distance) / config.max_wheel_speed;
+    const double decay = std::exp(-meeting_time / tau);
+    predicted.ball = observation.ball + tau * (1.0 - decay) * observation.ball_velocity;
+    predicted.ball_velocity = decay * observation.ball_velocity;
+  }
+  return predicted;
+}
+
+const char* outcome_name(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::kRunning: return "running";
+    case Outcome::kKicked: return "kicked";
+    case Outcome::kTimeLimit: return "time_limit";
+    case Outcome::kBallLeftRegion: return "ball_left_region";
+  }
+  return "unknown";
+}
+
+WheelSpeeds wheel_speeds(double action, double max_wheel_speed) {
+  const double clipped = std::clamp(action, -1.0, 1.0);
+  const double difference = 2.0 * max_wheel_speed * clipped;  // v_right - v_left
+  if (difference >= 0) return {max_wheel_speed - difference, max_wheel_speed};
+  return {max_wheel_speed, max_wheel_speed + difference};
+}
+
+ApproachState draw_start(const ApproachTaskConfig& config, simcore::Random& random) {
+  ApproachState state;
+  state.robot_heading = random.uniform(-std::numbers::pi, std::numbers::pi);
+  const double distance = random.uniform(config.ball_distance_min, config.ball_distance_max);
+  state.ball_position = distance * unit(random.uniform(-std::numbers::pi, std::numbers::pi));
+  const double speed = random.uniform(0, config.ball_speed_max);
+  state.ball_velocity = speed * unit(random.uniform(-std::numbers::pi, std::numbers::pi));
+  state.target = state.ball_position + config.target_distance * unit(random.uniform(-std::numbers::pi, std::numbers::pi));
+  return state;
+}
+
+ApproachEpisode::ApproachEpisode(const ApproachTaskConfig& config, const ApproachState& start,
+                                 std::uint64_t noise_seed)
+    : config_(config),
+      state_(start),
+      noise_(noise_seed),
+      ball_decay_per_step_(std::exp(-config.physics_step / config.ball_time_constant)),
+      ball_travel_per_step_(config.ball_time_constant * (1.0 - ball_decay_per_step_)) {}
+
+Observation ApproachEpisode::observe() {
+  const NoiseConfig& noise = config_.noise;
+  if (noise.level == 0) return observe_exactly(state_);
+  // the robot's belief: its heading off by a small angle, the ball's position and velocity
+  // off by errors that grow with distance (a vision model's) and the target exact
+  ApproachState believed = state_;
+  believed.robot_heading += noise_.normal(0, noise.level * noise.heading_sigma * kDegree);
+  const double distance = (state_.ball_position - state_.robot_position).norm();
+  const double position_sigma =
+      noise.level * (noise.position_sigma + noise.position_sigma_per_metre * distance);
+  believed.ball_position += Eigen::Vector2d(noise_.normal(0, position_sigma), noise_.normal(0, position_sigma));
+  const double velocity_sigma = noise.level * noise.velocity_sigma;
+  believed.ball_velocity += Eigen::Vector2d(noise_.normal(0, velocity_sigma), noise_.normal(0, velocity_sigma));
+  return observe_exactly(believed);
+}
+
+StepResult ApproachEpisode::step(double action) {
+  StepResult result;
+  if (finished()) {
+    result.outcome = outcome_;
+    return result;
+  }
+  WheelSpeeds wheels = wheel_speeds(action, config_.max_wheel_speed);
+  if (config_.noise.level > 0) {
+    const double sigma = config_.noise.level * config_.noise.wheel_sigma;
+    wheels.left *= noise_.normal(1, sigma);
+    wheels.right *= noise_.normal(1, sigma);
+  }
+  const int first_step = state_.step;
+  const double region_squared = config_.region_radius * config_.region_radius;
+  for (int s = 0; s < config_.steps_per_decision(); ++s) {
+    advance_one_physics_step(wheels);
+    if (kickable(kick_geometry(observe_exactly(state_), config_), config_)) {
+      outcome_ = Outcome::kKicked;
+    } else if (state_.ball_position.squaredNorm() > region_squared) {
+      outcome_ = Outcome::kBallLeftRegion;
+    } else if (state_.step >= config_.time_limit_steps()) {
+      outcome_ = Outcome::kTimeLimit;
+    }
+    if (finished()) break;
+  }
+  result.seconds = (state_.step - first_step) * config_.physics_step;
+  result.reward = -result.seconds;
+  if (outcome_ == Outcome::kTimeLimit || outcome_ == Outcome::kBallLeftRegion) result.reward -= config_.failure_penalty;
+  result.outcome = outcome_;
+  return result;
+}
+
+double ApproachEpisode::seconds() const { return state_.step * config_.physics_step; }
+
+double ApproachEpisode::kick_direction() const {
+  const Eigen::Vector2d to_ball = state_.ball_position - state_.robot_position;
+  return std::atan2(to_ball.y(), to_ball.x());
+}
+
+void ApproachEpisode::record_into(std::vector<ApproachState>* trajectory) {
+  trajectory_ = trajectory;
+  if (trajectory_ != nullptr) trajectory_->push_back(state_);
+}
+
+void ApproachEpisode::advance_one_physics_step(const WheelSpeeds& wheels) {
+  const double h = config_.physics_step;
+  // differential drive, exact for wheel speeds held over the step: an arc (or a line)
+  const double speed = 0.5 * (wheels.left + wheels.right);
+  const double turn_rate = (wheels.right - wheels.left) / config_.wheel_base;
+  const double heading = state_.robot_heading;
+  if (std::abs(turn_rate) < 1e-12) {
+    state_.robot_position += speed * h * unit(heading);
+  } else {
+    const double next_heading = heading + turn_rate * h;
+    const double radius = speed / turn_rate;
+    state_.robot_position += Eigen::Vector2d(radius * (std::sin(next_heading) - std::sin(heading)),
+                                             -radius * (std::cos(next_heading) - std::cos(heading)));
+    state_.robot_heading = wrap_angle(next_heading);
+  }
+  // a rolling ball under linear drag: v(t) = v0 exp(-t / tau), exact per step
+  state_.ball_position += ball_travel_per_step_ * state_.ball_velocity;
+  state_.ball_velocity *= ball_decay_per_step_;
+  ++state_.step;
+  if (trajectory_ != nullptr) trajectory_->push_back(state_);
+}
+
+}  // namespace teamtune::learning

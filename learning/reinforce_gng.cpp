@@ -1,0 +1,244 @@
+#include "learning/reinforce_gng.h"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "learning/gaussian_policy.h"
+#include "learning/json_fields.h"
+
+namespace teamtune::learning {
+namespace {
+
+GrowingNeuralGasConfig with_outputs(GrowingNeuralGasConfig gng) {
+  gng.outputs = ReinforceGng::kOutputs;
+  return gng;
+}
+
+GrowingNeuralGas new_network(const ReinforceGngConfig& config, std::uint64_t seed) {
+  config.validate("reinforce_gng config");
+  simcore::Random random(seed);
+  const int d = config.gng.dimension;
+  std::vector<double> first(d);
+  std::vector<double> second(d);
+  for (double& x : first) x = random.uniform(-1, 1);
+  for (double& x : second) x = random.uniform(-1, 1);
+  const std::vector<double> outputs{0.0, std::log(config.initial_sigma), config.initial_value};
+  return GrowingNeuralGas(with_outputs(config.gng), first, second, outputs);
+}
+
+}  // namespace
+
+ReinforceGngConfig ReinforceGngConfig::from_json(const nlohmann::json& document, const std::string& source,
+                                                 const ReinforceGngConfig& base) {
+  ReinforceGngConfig config = base;
+  JsonFields fields(document, source, "");
+  if (const nlohmann::json* gng = fields.object("gng")) {
+    JsonFields g(*gng, source, "gng.");
+    g.read("dimension", config.gng.dimension);
+    g.read("winner_rate", config.gng.winner_rate);
+    g.read("neighbour_rate", config.gng.neighbour_rate);
+    g.read("insertion_interval", config.gng.insertion_interval);
+    g.read("max_edge_age", config.gng.max_edge_age);
+    g.read("insertion_error_factor", config.gng.insertion_error_factor);
+    g.read("error_decay", config.gng.error_decay);
+    g.read("max_nodes", config.gng.max_nodes);
+    g.read("width_factor", config.gng.width_factor);
+    g.reject_unknown();
+  }
+  fields.read("discount", config.discount);
+  fields.read("trace_decay", config.trace_decay);
+  fields.read("critic_rate", config.critic_rate);
+  fields.read("mean_rate", config.mean_rate);
+  fields.read("sigma_rate", config.sigma_rate);
+  fields.read("initial_sigma", config.initial_sigma);
+  fields.read("min_sigma", config.min_sigma);
+  fields.read("max_sigma", config.max_sigma);
+  fields.read("mean_limit", config.mean_limit);
+  fields.read("action_bound", config.action_bound);
+  fields.read("initial_value", config.initial_value);
+  fields.read("adapt_network", config.adapt_network);
+  fields.read("td_error_weight", config.td_error_weight);
+  fields.reject_unknown();
+  config.validate(source);
+  return config;
+}
+
+nlohmann::json ReinforceGngConfig::to_json() const {
+  return {{"gng",
+           {{"dimension", gng.dimension},
+            {"winner_rate", gng.winner_rate},
+            {"neighbour_rate", gng.neighbour_rate},
+            {"insertion_interval", gng.insertion_interval},
+            {"max_edge_age", gng.max_edge_age},
+            {"insertion_error_factor", gng.insertion_error_factor},
+            {"error_decay", gng.error_decay},
+            {"max_nodes", gng.max_nodes},
+            {"width_factor", gng.width_factor}}},
+          {"discount", discount},
+          {"trace_decay", trace_decay},
+          {"critic_rate", critic_rate},
+          {"mean_rate", mean_rate},
+          {"sigma_rate", sigma_rate},
+          {"initial_sigma", initial_sigma},
+          {"min_sigma", min_sigma},
+          {"max_sigma", max_sigma},
+          {"mean_limit", mean_limit},
+          {"action_bound", action_bound},
+          {"initial_value", initial_value},
+          {"adapt_network", adapt_network},
+          {"td_error_weight", td_error_weight}};
+}
+
+void ReinforceGngConfig::validate(const std::string& source) const {
+  auto in_range = [&source](const char* key, double value, double lo, double hi) {
+    if (!(value >= lo && value <= hi)) {
+      std::ostringstream range;
+      range << "must be in [" << lo << ", " << hi << "]";
+      throw_field_error(source, key, value, range.str());
+    }
+  };
+  in_range("gng.dimension", gng.dimension, 1, 64);
+  in_range("gng.winner_rate", gng.winner_rate, 0, 1);
+  in_range("gng.neighbour_rate", gng.neighbour_rate, 0, 1);
+  in_range("gng.insertion_interval", gng.insertion_interval, 1, 1e9);
+  in_range("gng.max_edge_age", gng.max_edge_age, 1, 1e9);
+  in_range("gng.insertion_error_factor", gng.insertion_error_factor, 0, 1);
+  in_range("gng.error_decay", gng.error_decay, 0, 1);
+  in_range("gng.max_nodes", gng.max_nodes, 2, 100000);
+  in_range("gng.width_factor", gng.width_factor, 1e-6, 1e6);
+  in_range("discount", discount, 0, 1);
+  in_range("trace_decay", trace_decay, 0, 1);
+  in_range("critic_rate", critic_rate, 0, 10);
+  in_range("mean_rate", mean_rate, 0, 10);
+  in_range("sigma_rate", sigma_rate, 0, 10);
+  in_range("min_sigma", min_sigma, 1e-9, 1e9);
+  in_range("max_sigma", max_sigma, min_sigma, 1e9);
+  in_range("initial_sigma", initial_sigma, min_sigma, max_sigma);
+  in_range("mean_limit", mean_limit, 0, 1e9);
+  in_range("action_bound", action_bound, 1e-9, 1e9);
+  in_range("initial_value", initial_value, -1e9, 1e9);
+  in_range("td_error_weight", td_error_weight, 0, 1e9);
+}
+
+ReinforceGng::ReinforceGng(const ReinforceGngConfig& config, std::uint64_t seed)
+    : config_(config), network_(new_network(config, seed)) {
+  config_.gng.outputs = kOutputs;
+}
+
+ReinforceGng::ReinforceGng(const ReinforceGngConfig& config, GrowingNeuralGas network)
+    : config_(config), network_(std::move(network)) {
+  config_.gng.outputs = kOutputs;
+  config_.validate("reinforce_gng config");
+  if (network_.config().outputs != kOutputs || network_.config().dimension != config_.gng.dimension) {
+    throw std::invalid_argument("reinforce_gng: the network must have " + std::to_string(kOutputs) +
+                                " outputs per node and dimension " + std::to_string(config_.gng.dimension));
+  }
+}
+
+ReinforceGng::Output ReinforceGng::evaluate(std::span<const double> x) const {
+  std::vector<double> phi;
+  network_.activations(x, phi);
+  Output output;
+  double log_sigma = 0;
+  for (int i = 0; i < network_.size(); ++i) {
+    const std::span<const double> w = network_.outputs(i);
+    output.mean += phi[i] * w[kMean];
+    log_sigma += phi[i] * w[kLogSigma];
+    output.value += phi[i] * w[kValue];
+  }
+  output.sigma = std::exp(log_sigma);
+  return output;
+}
+
+void ReinforceGng::set_current(std::span<const double> x) {
+  double log_sigma = 0;
+  current_ = {};
+  for (int i = 0; i < network_.size(); ++i) {
+    const std::span<const double> w = network_.outputs(i);
+    current_.mean += phi_[i] * w[kMean];
+    log_sigma += phi_[i] * w[kLogSigma];
+    current_.value += phi_[i] * w[kValue];
+  }
+  current_.sigma = std::exp(log_sigma);
+  episode_states_.insert(episode_states_.end(), x.begin(), x.end());
+}
+
+void ReinforceGng::begin_episode(std::span<const double> x) {
+  if (x.size() != static_cast<std::size_t>(config_.gng.dimension)) {
+    throw std::invalid_argument("reinforce_gng: a state must have " + std::to_string(config_.gng.dimension) +
+                                " features");
+  }
+  const auto n = static_cast<std::size_t>(network_.size());
+  critic_trace_.assign(n, 0.0);
+  mean_trace_.assign(n, 0.0);
+  sigma_trace_.assign(n, 0.0);
+  episode_states_.clear();
+  episode_td_errors_.clear();
+  network_.activations(x, phi_);
+  set_current(x);
+  in_episode_ = true;
+}
+
+double ReinforceGng::sample_action(simcore::Random& exploration) {
+  const double sample = current_.mean + current_.sigma * exploration.normal();
+  action_ = std::clamp(sample, -config_.action_bound, config_.action_bound);
+  return action_;
+}
+
+void ReinforceGng::learn(double reward, std::span<const double> next) {
+  if (!in_episode_) throw std::logic_error("reinforce_gng: learn() outside an episode");
+  double next_value = 0;
+  if (!next.empty()) {
+    network_.activations(next, next_phi_);
+    for (int i = 0; i < network_.size(); ++i) next_value += next_phi_[i] * network_.outputs(i)[kValue];
+  }
+  const double td_error = reward + config_.discount * next_value - current_.value;
+  last_td_error_ = td_error;
+  episode_td_errors_.push_back(td_error);
+
+  const GaussianEligibility eligibility =
+      censored_gaussian_eligibility(action_, current_.mean, current_.sigma, config_.action_bound);
+  // Williams' alpha sigma^2 for the mean: the trace holds (a - mu) phi
+  const double mean_step = eligibility.mean * current_.sigma * current_.sigma;
+  const double decay = config_.discount * config_.trace_decay;
+  for (int i = 0; i < network_.size(); ++i) {
+    critic_trace_[i] = decay * critic_trace_[i] + phi_[i];
+    mean_trace_[i] = decay * mean_trace_[i] + mean_step * phi_[i];
+    sigma_trace_[i] = decay * sigma_trace_[i] + eligibility.log_sigma * phi_[i];
+    const std::span<double> w = network_.outputs(i);
+    w[kValue] += config_.critic_rate * td_error * critic_trace_[i];
+    w[kMean] += config_.mean_rate * td_error * mean_trace_[i];
+    w[kLogSigma] += config_.sigma_rate * td_error * sigma_trace_[i];
+    clamp_weights(i);
+  }
+  if (!next.empty()) {
+    phi_.swap(next_phi_);
+    set_current(next);
+  }
+}
+
+void ReinforceGng::clamp_weights(int node) {
+  const std::span<double> w = network_.outputs(node);
+  w[kMean] = std::clamp(w[kMean], -config_.mean_limit, config_.mean_limit);
+  w[kLogSigma] = std::clamp(w[kLogSigma], std::log(config_.min_sigma), std::log(config_.max_sigma));
+}
+
+void ReinforceGng::end_episode() {
+  if (!in_episode_) return;
+  in_episode_ = false;
+  if (!config_.adapt_network) return;
+  const auto d = static_cast<std::size_t>(config_.gng.dimension);
+  const std::size_t states = episode_states_.size() / d;
+  for (std::size_t t = 0; t < states; ++t) {
+    const std::span<const double> x(episode_states_.data() + t * d, d);
+    const int winner = network_.adapt(x);
+    // the last state has no TD error of its own when the episode was cut off before learning
+    if (config_.td_error_weight > 0 && t < episode_td_errors_.size()) {
+      network_.add_error(winner, config_.td_error_weight * episode_td_errors_[t] * episode_td_errors_[t]);
+    }
+  }
+}
+
+}  // namespace teamtune::learning

@@ -1,0 +1,106 @@
+// ReinforceGng: a Gaussian REINFORCE actor and a TD(lambda) critic on one extended
+// Growing Neural Gas (seed §4; Williams 1992, Fritzke 1995, Sutton & Barto 2000 ch. 6-7).
+//
+// Every GNG node i carries three weights: m_i, s_i and v_i. With the normalised RBF
+// activations phi_i(x) of the GNG,
+//   mu(x) = sum phi_i m_i,   ln sigma(x) = sum phi_i s_i,   V(x) = sum phi_i v_i.
+// The action is drawn from N(mu(x), sigma(x)). After each step the TD error
+//   delta = r + gamma V(x') - V(x)        (V(x') = 0 at the end of an episode)
+// moves the critic along its trace of phi and the actor along its traces of phi times
+// Williams' eligibilities (mean with step size alpha sigma^2, see gaussian_policy.h) of
+// the action actually taken: samples are clipped to +-action_bound, so the eligibility is
+// that of the Gaussian censored there.
+// The weights stay in bounds (|m_i| <= mean_limit, s_i in [ln min_sigma, ln max_sigma]),
+// so mu and sigma are always convex combinations within them.
+//
+// The GNG sees an episode's states, in order, once the episode has ended: the features
+// are fixed within an episode, which keeps the eligibility traces consistent.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "learning/growing_neural_gas.h"
+#include "simcore/random.h"
+
+namespace teamtune::learning {
+
+struct ReinforceGngConfig {
+  GrowingNeuralGasConfig gng;        // `outputs` is set to 3 by the learner
+  double discount = 1.0;             // gamma; 1: the return is minus the episode's cost
+  double trace_decay = 0.8;          // lambda of the actor's and the critic's traces
+  double critic_rate = 0.1;          // alpha of the critic
+  double mean_rate = 0.1;            // alpha of the mean (times sigma^2, Williams)
+  double sigma_rate = 0.02;          // alpha of ln sigma
+  double initial_sigma = 0.5;        // sigma of every new network
+  double min_sigma = 0.02;           // sigma stays in [min_sigma, max_sigma]
+  double max_sigma = 1.0;
+  double mean_limit = 1.0;           // |mu| <= this
+  double action_bound = 1.0;         // actions are clipped to +-this (the censored Gaussian's eligibility)
+  double initial_value = 0;          // V of every new network
+  bool adapt_network = true;         // present each episode's states to the GNG
+  double td_error_weight = 0;        // extension: adds weight * delta^2 to the state's winner's error
+
+  // Keys mirror the members (gng nested); a missing key keeps its value in `base`.
+  static ReinforceGngConfig from_json(const nlohmann::json& document, const std::string& source,
+                                      const ReinforceGngConfig& base);
+  nlohmann::json to_json() const;
+  void validate(const std::string& source) const;
+};
+
+class ReinforceGng {
+ public:
+  static constexpr int kMean = 0;      // output channels of a node
+  static constexpr int kLogSigma = 1;
+  static constexpr int kValue = 2;
+  static constexpr int kOutputs = 3;
+
+  // A new network: two nodes drawn uniformly from [-1, 1]^dimension with `seed`.
+  ReinforceGng(const ReinforceGngConfig& config, std::uint64_t seed);
+  // A trained network (from a policy file).
+  ReinforceGng(const ReinforceGngConfig& config, GrowingNeuralGas network);
+
+  struct Output {
+    double mean = 0;
+    double sigma = 0;
+    double value = 0;
+  };
+  Output evaluate(std::span<const double> x) const;
+
+  // One episode of learning: begin at x0, then per decision sample an action, act, and
+  // learn from the reward and the next state (empty at the end of the episode).
+  void begin_episode(std::span<const double> x);
+  // A sample of N(mu(x), sigma(x)), clipped to +-action_bound.
+  double sample_action(simcore::Random& exploration);
+  void learn(double reward, std::span<const double> next);
+  void end_episode();
+
+  // The TD error of the last learn() call.
+  double last_td_error() const { return last_td_error_; }
+  const ReinforceGngConfig& config() const { return config_; }
+  const GrowingNeuralGas& network() const { return network_; }
+
+ private:
+  void set_current(std::span<const double> x);
+  void clamp_weights(int node);
+
+  ReinforceGngConfig config_;
+  GrowingNeuralGas network_;
+  // the current episode
+  std::vector<double> phi_;          // activations of the current state
+  Output current_{};
+  double action_ = 0;
+  std::vector<double> critic_trace_;
+  std::vector<double> mean_trace_;
+  std::vector<double> sigma_trace_;
+  std::vector<double> episode_states_;     // flattened, for the GNG at the end
+  std::vector<double> episode_td_errors_;
+  std::vector<double> next_phi_;
+  double last_td_error_ = 0;
+  bool in_episode_ = false;
+};
+
+}  // namespace teamtune::learning
