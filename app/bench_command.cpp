@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "agent/team.h"
@@ -56,47 +57,59 @@ double physics_only(const simcore::MatchConfig& config, double seconds, std::uin
   return seconds_since(start);
 }
 
+struct Figure {
+  std::string name;
+  std::vector<double> wall;
+  double median_wall() const { return median(wall); }
+};
+
 int run_bench(const BenchOptions& options) {
   const simcore::MatchConfig config = options.config.load();
-  const agent::TeamSpec chaser = agent::parse_team_spec("chaser");
-  std::vector<double> match_wall;
-  std::vector<double> physics_wall;
+  // full matches of each reference team against itself, then the physics alone;
+  // interleaved run by run so that a noisy neighbour affects every figure alike
+  std::vector<std::string> teams{"chaser", "simple"};
+  std::vector<Figure> figures;
+  for (const std::string& team : teams) figures.push_back({team + " vs " + team + " match", {}});
+  figures.push_back({"physics only", {}});
   double simulated = 0;
   for (int run = 0; run < options.runs; ++run) {
-    simcore::Match match(config, static_cast<std::uint64_t>(run + 1), chaser, chaser);
-    const simcore::MatchResult result = match.run();
-    simulated = result.simulated_seconds;
-    match_wall.push_back(result.wall_seconds);
-    physics_wall.push_back(physics_only(config, simulated, static_cast<std::uint64_t>(run + 1)));
+    const auto seed = static_cast<std::uint64_t>(run + 1);
+    for (std::size_t t = 0; t < teams.size(); ++t) {
+      const agent::TeamSpec spec = agent::parse_team_spec(teams[t]);
+      simcore::Match match(config, seed, spec, spec);
+      const simcore::MatchResult result = match.run();
+      simulated = result.simulated_seconds;
+      figures[t].wall.push_back(result.wall_seconds);
+    }
+    figures.back().wall.push_back(physics_only(config, simulated, seed));
     if (!options.json) std::cerr << "bench: run " << run + 1 << "/" << options.runs << " done\n";
   }
-  const double match_median = median(match_wall);
-  const double physics_median = median(physics_wall);
+  const double chaser = figures[0].median_wall();
   if (options.json) {
-    std::cout << nlohmann::json{{"runs", options.runs},
-                                {"simulated_seconds", simulated},
-                                {"match_chaser_vs_chaser", {{"wall_median", match_median},
-                                                            {"realtime_factor", simulated / match_median}}},
-                                {"physics_only", {{"wall_median", physics_median},
-                                                  {"realtime_factor", simulated / physics_median}}}}
-                     .dump(2)
-              << '\n';
+    nlohmann::json out{{"runs", options.runs}, {"simulated_seconds", simulated}};
+    for (const Figure& f : figures) {
+      out["figures"].push_back({{"name", f.name},
+                                {"wall_median", f.median_wall()},
+                                {"realtime_factor", simulated / f.median_wall()},
+                                {"relative_to_chaser", f.median_wall() / chaser}});
+    }
+    std::cout << out.dump(2) << '\n';
     return kExitOk;
   }
-  std::cout << std::fixed << std::setprecision(3);
-  std::cout << "median of " << options.runs << " runs, " << simulated << " simulated seconds each, one core\n";
-  std::cout << "  chaser vs chaser match  " << match_median << " s wall  " << std::setprecision(0)
-            << simulated / match_median << "x real time\n"
-            << std::setprecision(3);
-  std::cout << "  physics only            " << physics_median << " s wall  " << std::setprecision(0)
-            << simulated / physics_median << "x real time\n";
+  std::cout << "median of " << options.runs << " runs, " << std::fixed << std::setprecision(1) << simulated
+            << " simulated seconds each, one core\n";
+  for (const Figure& f : figures) {
+    std::cout << "  " << std::left << std::setw(24) << f.name << std::right << std::setprecision(3) << std::setw(8)
+              << f.median_wall() << " s wall " << std::setprecision(0) << std::setw(6) << simulated / f.median_wall()
+              << "x real time " << std::setprecision(2) << std::setw(6) << f.median_wall() / chaser << "x chaser\n";
+  }
   return kExitOk;
 }
 
 }  // namespace
 
 Command bench_command() {
-  return {"bench", "Measure simulation speed (simulated seconds per wall second)",
+  return {"bench", "Measure simulation speed: full matches and the physics alone",
           [](CLI::App& sub) -> std::function<int()> {
             auto options = std::make_shared<BenchOptions>();
             sub.add_option("--runs", options->runs, "Runs per figure; the median is reported")
