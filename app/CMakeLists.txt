@@ -1,13 +1,14 @@
 add_library(teamtune_app_commands STATIC
   bench_command.cpp
   commands.cpp
+  learn_command.cpp
   match_command.cpp
   options.cpp
   skills_command.cpp
   skills_lab.cpp)
 target_include_directories(teamtune_app_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_app_commands
-  PUBLIC teamtune_simcore teamtune_agent CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC teamtune_simcore teamtune_agent teamtune_learning teamtune_db CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE teamtune_options)
 
 add_executable(teamtune main.cpp)

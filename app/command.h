@@ -27,6 +27,7 @@ const std::vector<Command>& command_table();
 // One entry per file.
 Command match_command();
 Command bench_command();
+Command learn_command();
 Command skills_command();
 
 }  // namespace teamtune::app

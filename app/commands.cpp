@@ -6,6 +6,7 @@ const std::vector<Command>& command_table() {
   static const std::vector<Command> kCommands{
       match_command(),
       bench_command(),
+      learn_command(),
       skills_command(),
   };
   return kCommands;

@@ -1,0 +1,142 @@
+// teamtune learn approach / evaluate, run as the real binary.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "db/reader.h"
+#include "tests/app/cli.h"
+
+namespace teamtune::app::testing {
+namespace {
+
+class LearnCommandTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ = std::filesystem::path(::testing::TempDir()) /
+                 ("teamtune_learn_" + std::to_string(::getpid()) + "_" +
+                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(directory_);
+    std::filesystem::create_directories(directory_);
+  }
+  void TearDown() override { std::filesystem::remove_all(directory_); }
+  std::string path(const std::string& name) const { return (directory_ / name).string(); }
+
+  std::filesystem::path directory_;
+};
+
+bool is_png(const std::string& path) {
+  const std::string bytes = read_file(path);
+  return bytes.size() > 8 && bytes.substr(1, 3) == "PNG";
+}
+
+TEST_F(LearnCommandTest, ApproachWritesAPolicyAndACurveAndTheSameSeedTheSamePolicy) {
+  const CommandOutput first =
+      teamtune("learn approach --episodes 200 --seed 3 -o " + path("a.json") + " --curve " + path("curve.png"));
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_NE(first.out.find("trained 200 episodes"), std::string::npos) << first.out;
+  EXPECT_TRUE(is_png(path("curve.png")));
+  const nlohmann::json policy = nlohmann::json::parse(read_file(path("a.json")));
+  EXPECT_EQ(policy["format"], "teamtune-approach-policy");
+  EXPECT_EQ(policy["version"], 1);
+  EXPECT_EQ(policy["training"]["seed"], 3);
+  EXPECT_EQ(policy["training"]["episodes"], 200);
+  EXPECT_LE(policy["network"]["nodes"].size(), policy["learner"]["reinforce"]["gng"]["max_nodes"].get<std::size_t>());
+
+  const CommandOutput second = teamtune("learn approach --episodes 200 --seed 3 -o " + path("b.json") + " --json");
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_EQ(read_file(path("a.json")), read_file(path("b.json")));
+  const nlohmann::json summary = nlohmann::json::parse(second.out);
+  EXPECT_EQ(summary["episodes"], 200);
+  EXPECT_TRUE(summary["last_episodes"].contains("success_rate"));
+}
+
+TEST_F(LearnCommandTest, EvaluateComparesWithTheHandCodedControllerAndDrawsTrajectories) {
+  ASSERT_EQ(teamtune("learn approach --episodes 300 --seed 1 -o " + path("p.json")).exit_code, 0);
+  const CommandOutput result = teamtune("learn evaluate --policy " + path("p.json") +
+                                        " --episodes 50 --noise 1 --json --plot " + path("trajectories.png"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json json = nlohmann::json::parse(result.out);
+  EXPECT_EQ(json["episodes"], 50);
+  EXPECT_EQ(json["noise"], 1.0);
+  for (const char* controller : {"learned", "hand_coded"}) {
+    EXPECT_EQ(json[controller]["episodes"], 50) << controller;
+    EXPECT_GE(json[controller]["success_rate"].get<double>(), 0.0);
+  }
+  EXPECT_LE(json["nodes"].get<int>(), json["max_nodes"].get<int>());
+  EXPECT_TRUE(is_png(path("trajectories.png")));
+
+  const CommandOutput table = teamtune("learn evaluate --policy " + path("p.json") + " --episodes 20");
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("learned"), std::string::npos);
+  EXPECT_NE(table.out.find("hand-coded"), std::string::npos);
+
+  const CommandOutput baseline = teamtune("learn evaluate --episodes 20 --json");
+  ASSERT_EQ(baseline.exit_code, 0) << baseline.err;
+  EXPECT_FALSE(nlohmann::json::parse(baseline.out).contains("learned"));
+}
+
+TEST_F(LearnCommandTest, BadInputIsOneLineOnStderrAndExitTwo) {
+  auto expect_bad = [](const CommandOutput& output, const std::string& mentions) {
+    EXPECT_EQ(output.exit_code, 2) << output.err;
+    EXPECT_EQ(output.err_lines(), 1) << output.err;
+    EXPECT_NE(output.err.find(mentions), std::string::npos) << output.err;
+  };
+  expect_bad(teamtune("learn evaluate --policy " + path("missing.json")), "missing.json");
+  expect_bad(teamtune("learn approach --episodes 10 --noise -1 -o " + path("p.json")), "--noise");
+  expect_bad(teamtune("learn approach --episodes 10"), "--output");
+  expect_bad(teamtune("learn"), "subcommand");
+  ASSERT_EQ(teamtune("learn approach --episodes 10 -o " + path("p.json")).exit_code, 0);
+  nlohmann::json policy = nlohmann::json::parse(read_file(path("p.json")));
+  policy["version"] = 99;
+  std::ofstream(path("newer.json")) << policy.dump();
+  expect_bad(teamtune("learn evaluate --policy " + path("newer.json")), "version = 99");
+  std::ofstream(path("config.json")) << R"({"task": {"kick_margin": -1}})";
+  expect_bad(teamtune("learn approach --episodes 10 --config " + path("config.json") + " -o " + path("q.json")),
+             "kick_margin = -1");
+  expect_bad(teamtune("learn approach --episodes 10 -o " + path("nodir/p.json")), "nodir/p.json");
+}
+
+TEST_F(LearnCommandTest, DatabaseKeepsTheRunItsTrainingAndItsEvaluations) {
+  const std::string database = path("teamtune.db");
+  const CommandOutput trained =
+      teamtune("learn approach --episodes 120 --seed 2 --db " + database + " -o " + path("p.json"));
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  EXPECT_EQ(nlohmann::json::parse(read_file(path("p.json")))["training"]["database_run"],
+            "approach-seed2-episodes120-noise0.00");
+  ASSERT_EQ(teamtune("learn evaluate --policy " + path("p.json") + " --episodes 30 --db " + database).exit_code, 0);
+  ASSERT_EQ(teamtune("learn evaluate --policy " + path("p.json") + " --episodes 30 --noise 1 --db " + database)
+                .exit_code,
+            0);
+  const db::Reader reader(database);
+  const std::vector<db::LearningRunSummary> runs = reader.learning_runs();
+  ASSERT_EQ(runs.size(), 1U);
+  EXPECT_EQ(runs[0].name, "approach-seed2-episodes120-noise0.00");
+  EXPECT_EQ(runs[0].algorithm, "reinforce-gng");
+  EXPECT_EQ(runs[0].seed, 2U);
+  EXPECT_EQ(runs[0].status, db::RunStatus::kFinished);
+  EXPECT_EQ(runs[0].train_episodes, 120);
+  EXPECT_EQ(runs[0].eval_episodes, 60);
+  int noisy = 0;
+  for (const db::LearningEpisode& episode : reader.learning_episodes(runs[0].id)) {
+    if (episode.phase == db::EpisodePhase::kEval) {
+      EXPECT_EQ(episode.trained_episodes, 120);
+      noisy += episode.noise == 1.0 ? 1 : 0;
+    } else {
+      EXPECT_EQ(episode.trained_episodes, episode.number - 1);
+    }
+    EXPECT_EQ(episode.success, episode.time_to_kick.has_value());
+  }
+  EXPECT_EQ(noisy, 30);
+
+  // the same run again is refused before training; the stored run is untouched
+  const CommandOutput again =
+      teamtune("learn approach --episodes 120 --seed 2 --db " + database + " -o " + path("p2.json"));
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find("already stored"), std::string::npos) << again.err;
+  EXPECT_EQ(db::Reader(database).learning_runs()[0].train_episodes, 120);
+}
+
+}  // namespace
+}  // namespace teamtune::app::testing
