@@ -15,6 +15,7 @@ PACKAGES=(
   libode-dev libeigen3-dev nlohmann-json3-dev libcli11-dev libxxhash-dev
   libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libsqlite3-dev libsqlitecpp-dev sqlite3 python3-pandas
 )
 
 usage() {

@@ -4,8 +4,11 @@ add_library(teamtune_app_commands STATIC
   learn_command.cpp
   match_command.cpp
   options.cpp
+  runs_command.cpp
   skills_command.cpp
-  skills_lab.cpp)
+  skills_lab.cpp
+  tabular.cpp
+  trials_command.cpp)
 target_include_directories(teamtune_app_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_app_commands
   PUBLIC teamtune_simcore teamtune_agent teamtune_learning teamtune_db CLI11::CLI11 nlohmann_json::nlohmann_json

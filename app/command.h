@@ -28,6 +28,8 @@ const std::vector<Command>& command_table();
 Command match_command();
 Command bench_command();
 Command learn_command();
+Command runs_command();
+Command trials_command();
 Command skills_command();
 
 }  // namespace teamtune::app

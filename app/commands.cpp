@@ -7,6 +7,8 @@ const std::vector<Command>& command_table() {
       match_command(),
       bench_command(),
       learn_command(),
+      runs_command(),
+      trials_command(),
       skills_command(),
   };
   return kCommands;

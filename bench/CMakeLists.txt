@@ -1,3 +1,13 @@
 # One agent cycle on recorded percepts (issue: the complete agent).
 add_executable(agent_bench agent_bench.cpp)
 target_link_libraries(agent_bench PRIVATE teamtune_simcore teamtune_agent benchmark::benchmark teamtune_options)
+
+# The trial database: commit one trial of 32 matches; `teamtune trials --top 10` on
+# 10 000 trials x 32 matches, end to end (docs/PERFORMANCE.md, "Trial database").
+add_executable(db_bench db_bench.cpp)
+target_include_directories(db_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(db_bench PRIVATE teamtune_db benchmark::benchmark teamtune_options)
+target_compile_definitions(db_bench PRIVATE
+  TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>"
+  TEAMTUNE_BENCH_FIXTURE="${CMAKE_CURRENT_BINARY_DIR}/trials-10000x32.db")
+add_dependencies(db_bench teamtune)

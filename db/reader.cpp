@@ -62,21 +62,20 @@ std::optional<std::string> optional_text(const SQLite::Column& column) {
 
 std::string text_or_empty(const SQLite::Column& column) { return column.isNull() ? "" : column.getString(); }
 
-// The per-trial summary columns; `chosen` picks and orders the trials.
-std::string trial_summary_sql(const std::string& chosen, const std::string& order) {
-  return "WITH chosen AS (SELECT trial_id, run_id, number, params_hash, objective, standard_error, status, "
-         "failure_reason, match_count, wall_seconds, finished_at FROM trials " +
-         chosen +
-         ") "
-         "SELECT c.trial_id, c.run_id, c.number, c.params_hash, c.objective, c.standard_error, c.status, "
-         "c.failure_reason, c.match_count, c.wall_seconds, c.finished_at, "
-         "coalesce(sum(m.goals_for > m.goals_against), 0), coalesce(sum(m.goals_for = m.goals_against), 0), "
-         "coalesce(sum(m.goals_for < m.goals_against), 0), coalesce(sum(m.goals_for), 0), "
-         "coalesce(sum(m.goals_against), 0) "
-         "FROM chosen AS c LEFT JOIN matches AS m ON m.trial_id = c.trial_id "
-         "GROUP BY c.trial_id " +
-         order;
+// The trial columns of a TrialSummary; `rest` picks and orders the trials. The match
+// outcomes come from match_outcomes per trial: a GROUP BY over a join would sort every
+// match of the run in a temporary B-tree, where a seek per trial reads only the covering
+// index matches_goals_by_trial.
+std::string trial_sql(const std::string& rest) {
+  return "SELECT trial_id, run_id, number, params_hash, objective, standard_error, status, failure_reason, "
+         "match_count, wall_seconds, finished_at FROM trials " +
+         rest;
 }
+
+constexpr const char* kMatchOutcomes =
+    "SELECT coalesce(sum(goals_for > goals_against), 0), coalesce(sum(goals_for = goals_against), 0), "
+    "coalesce(sum(goals_for < goals_against), 0), coalesce(sum(goals_for), 0), coalesce(sum(goals_against), 0) "
+    "FROM matches WHERE trial_id = ?";
 
 constexpr const char* kRunColumns =
     "SELECT run_id, name, algorithm, seed, status, git_commit, started_at, ended_at, trials, failed_trials, "
@@ -118,11 +117,6 @@ TrialSummary trial_summary(SQLite::Statement& row) {
   trial.match_count = row.getColumn(8).getInt();
   trial.wall_seconds = row.getColumn(9).getDouble();
   trial.finished_at = row.getColumn(10).getString();
-  trial.wins = row.getColumn(11).getInt();
-  trial.draws = row.getColumn(12).getInt();
-  trial.losses = row.getColumn(13).getInt();
-  trial.goals_for = row.getColumn(14).getInt();
-  trial.goals_against = row.getColumn(15).getInt();
   return trial;
 }
 
@@ -149,11 +143,10 @@ struct Reader::Impl {
         run_by_name(database, std::string(kRunColumns) + "WHERE name = ?"),
         run_by_id(database, std::string(kRunColumns) + "WHERE run_id = ?"),
         run_config(database, "SELECT config_json, seeds_json FROM runs WHERE run_id = ?"),
-        trials_by_objective(database, trial_summary_sql("WHERE run_id = ?1 ORDER BY objective DESC, number LIMIT ?2",
-                                                        "ORDER BY c.objective DESC, c.number")),
-        trials_by_number(database,
-                         trial_summary_sql("WHERE run_id = ?1 ORDER BY number LIMIT ?2", "ORDER BY c.number")),
-        trial_by_id(database, trial_summary_sql("WHERE trial_id = ?1", "")),
+        trials_by_objective(database, trial_sql("WHERE run_id = ?1 ORDER BY objective DESC, number LIMIT ?2")),
+        trials_by_number(database, trial_sql("WHERE run_id = ?1 ORDER BY number LIMIT ?2")),
+        trial_by_id(database, trial_sql("WHERE trial_id = ?1")),
+        match_outcomes(database, kMatchOutcomes),
         trial_id_by_number(database, "SELECT trial_id FROM trials WHERE run_id = ? AND number = ?"),
         run_name(database, "SELECT name FROM runs WHERE run_id = ?"),
         params(database, "SELECT situation, goal, value FROM trial_params WHERE trial_id = ? ORDER BY situation, goal"),
@@ -180,6 +173,18 @@ struct Reader::Impl {
                           "time_to_kick, stats_json FROM learning_episodes WHERE learning_run_id = ? "
                           "ORDER BY phase DESC, number") {}
 
+  // wins, draws, losses and goals of a trial read from its matches
+  void add_outcomes(TrialSummary& trial) {
+    Use query(match_outcomes);
+    query->bind(1, trial.id);
+    query->executeStep();
+    trial.wins = query->getColumn(0).getInt();
+    trial.draws = query->getColumn(1).getInt();
+    trial.losses = query->getColumn(2).getInt();
+    trial.goals_for = query->getColumn(3).getInt();
+    trial.goals_against = query->getColumn(4).getInt();
+  }
+
   std::optional<TrialDetail> load_trial(std::int64_t trial_id) {
     TrialDetail detail;
     {
@@ -188,6 +193,7 @@ struct Reader::Impl {
       if (!query->executeStep()) return std::nullopt;
       detail.summary = trial_summary(trial_by_id);
     }
+    add_outcomes(detail.summary);
     {
       Use query(run_name);
       query->bind(1, detail.summary.run_id);
@@ -237,6 +243,7 @@ struct Reader::Impl {
   SQLite::Statement trials_by_objective;
   SQLite::Statement trials_by_number;
   SQLite::Statement trial_by_id;
+  SQLite::Statement match_outcomes;
   SQLite::Statement trial_id_by_number;
   SQLite::Statement run_name;
   SQLite::Statement params;
@@ -319,11 +326,15 @@ std::vector<TrialSummary> Reader::trials(std::int64_t run_id, TrialOrder order, 
   }
   return r.guarded("listing the trials of run " + std::to_string(run_id), [&r, run_id, order, limit] {
     SQLite::Statement& statement = order == TrialOrder::kObjective ? r.trials_by_objective : r.trials_by_number;
+    Snapshot snapshot(r.database);
     std::vector<TrialSummary> rows;
-    Use query(statement);
-    query->bind(1, run_id);
-    query->bind(2, limit ? *limit : -1);  // LIMIT -1: no limit
-    while (query->executeStep()) rows.push_back(trial_summary(statement));
+    {
+      Use query(statement);
+      query->bind(1, run_id);
+      query->bind(2, limit ? *limit : -1);  // LIMIT -1: no limit
+      while (query->executeStep()) rows.push_back(trial_summary(statement));
+    }
+    for (TrialSummary& trial : rows) r.add_outcomes(trial);
     return rows;
   });
 }

@@ -142,7 +142,8 @@ JOIN trials AS t ON t.trial_id = (
 CREATE VIEW run_overview AS
 SELECT r.run_id, r.name, r.algorithm, r.seed, r.status, r.git_commit, r.started_at, r.ended_at,
        (SELECT count(*) FROM trials AS t WHERE t.run_id = r.run_id) AS trials,
-       (SELECT count(*) FROM trials AS t WHERE t.run_id = r.run_id AND t.status = 'failed') AS failed_trials,
+       -- objective IS NULL exactly when failed (a CHECK): counted in the index, not the table
+       (SELECT count(*) FROM trials AS t WHERE t.run_id = r.run_id AND t.objective IS NULL) AS failed_trials,
        (SELECT t.finished_at FROM trials AS t WHERE t.run_id = r.run_id ORDER BY t.number DESC LIMIT 1)
          AS last_trial_at,
        b.trial_id AS best_trial_id, b.number AS best_number, b.objective AS best_objective,

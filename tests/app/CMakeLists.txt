@@ -3,6 +3,10 @@ teamtune_test(app_match_command_test SOURCES match_command_test.cpp LIBS nlohman
 target_compile_definitions(app_match_command_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
 add_dependencies(app_match_command_test teamtune)
 
+teamtune_test(app_db_commands_test SOURCES db_commands_test.cpp LIBS teamtune_db nlohmann_json::nlohmann_json)
+target_compile_definitions(app_db_commands_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
+add_dependencies(app_db_commands_test teamtune)
+
 teamtune_test(app_learn_command_test SOURCES learn_command_test.cpp LIBS teamtune_db nlohmann_json::nlohmann_json)
 target_compile_definitions(app_learn_command_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
 add_dependencies(app_learn_command_test teamtune)

@@ -1,0 +1,194 @@
+// teamtune trials: the trials of a run (best first, or by number), or one trial with
+// its weights and matches.
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+#include "app/command.h"
+#include "app/tabular.h"
+#include "db/reader.h"
+
+namespace teamtune::app {
+namespace {
+
+struct TrialsOptions {
+  std::string db_path;
+  std::string run;
+  std::optional<int> top;
+  std::string order = "objective";
+  std::optional<std::int64_t> trial_id;
+  bool matches = false;
+  std::string format = "table";
+};
+
+constexpr std::size_t kSeconds = 19;  // times to the second in a table
+
+Tabular trial_list(const std::vector<db::TrialSummary>& trials) {
+  Tabular table;
+  table.columns = {{"id"},
+                   {"number"},
+                   {"objective", 4},
+                   {"se", 4},
+                   {"status"},
+                   {"match_count"},
+                   {"wins"},
+                   {"draws"},
+                   {"losses"},
+                   {"goals_for"},
+                   {"goals_against"},
+                   {"wall_seconds", 1},
+                   {"finished_at", -1, kSeconds},
+                   {"params_hash", -1, 0, false},
+                   {"failure_reason"}};
+  for (const db::TrialSummary& trial : trials) {
+    table.rows.push_back({trial.id, trial.number, cell(trial.objective), cell(trial.standard_error),
+                          std::string(db::to_string(trial.status)), trial.match_count, trial.wins, trial.draws,
+                          trial.losses, trial.goals_for, trial.goals_against, trial.wall_seconds, trial.finished_at,
+                          db::hash_hex(trial.params_hash),
+                          trial.failure_reason.empty() ? nlohmann::ordered_json(nullptr)
+                                                       : nlohmann::ordered_json(trial.failure_reason)});
+  }
+  return table;
+}
+
+// The weights in long form (CSV, JSON): one row per (situation, goal).
+Tabular weight_rows(const db::TrialDetail& trial) {
+  Tabular table;
+  table.columns = {{"situation"}, {"goal"}, {"value", 4}};
+  for (const db::TrialParam& param : trial.params) table.rows.push_back({param.situation, param.goal, param.value});
+  return table;
+}
+
+// The weights as a situation x goal table, goals in their stored (alphabetical) order.
+Tabular weight_matrix(const db::TrialDetail& trial) {
+  std::vector<std::string> goals;
+  std::vector<std::string> situations;
+  std::map<std::pair<std::string, std::string>, double> values;
+  for (const db::TrialParam& param : trial.params) {
+    if (std::find(goals.begin(), goals.end(), param.goal) == goals.end()) goals.push_back(param.goal);
+    if (situations.empty() || situations.back() != param.situation) situations.push_back(param.situation);
+    values[{param.situation, param.goal}] = param.value;
+  }
+  std::sort(goals.begin(), goals.end());
+  Tabular table;
+  table.columns.push_back({"situation"});
+  for (const std::string& goal : goals) table.columns.push_back({goal, 4});
+  for (const std::string& situation : situations) {
+    std::vector<nlohmann::ordered_json> row{situation};
+    for (const std::string& goal : goals) {
+      const auto found = values.find({situation, goal});
+      row.push_back(found == values.end() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(found->second));
+    }
+    table.rows.push_back(std::move(row));
+  }
+  return table;
+}
+
+Tabular match_rows(const db::TrialDetail& trial, bool with_stats) {
+  Tabular table;
+  table.columns = {{"position"},      {"seed"},       {"opponent"},          {"side"},
+                   {"goals_for"},     {"goals_against"}, {"goal_difference"}, {"state_hash"},
+                   {"wall_seconds", 3}, {"stats", -1, 0, false}};
+  int position = 0;
+  for (const db::MatchRow& match : trial.matches) {
+    nlohmann::ordered_json stats = with_stats ? nlohmann::ordered_json::parse(match.stats_json)
+                                              : nlohmann::ordered_json(match.stats_json);
+    table.rows.push_back({++position, match.seed, match.opponent, std::string(db::to_string(match.side)),
+                          match.goals_for, match.goals_against, match.goals_for - match.goals_against,
+                          db::hash_hex(match.state_hash), match.wall_seconds, std::move(stats)});
+  }
+  return table;
+}
+
+std::string headline(const db::TrialDetail& trial) {
+  const db::TrialSummary& s = trial.summary;
+  char objective[96] = "no objective";
+  if (s.objective) {
+    if (s.standard_error) {
+      std::snprintf(objective, sizeof objective, "objective %.4f ± %.4f", *s.objective, *s.standard_error);
+    } else {
+      std::snprintf(objective, sizeof objective, "objective %.4f", *s.objective);
+    }
+  }
+  std::string line = "trial " + std::to_string(s.id) + ": run '" + trial.run_name + "' number " +
+                     std::to_string(s.number) + ", " + objective + ", " + std::string(db::to_string(s.status)) +
+                     ", " + std::to_string(s.match_count) + " matches (" + std::to_string(s.wins) + " won, " +
+                     std::to_string(s.draws) + " drawn, " + std::to_string(s.losses) + " lost), params_hash " +
+                     db::hash_hex(s.params_hash) + ", finished " + s.finished_at.substr(0, kSeconds);
+  if (!s.failure_reason.empty()) line += ", failed: " + s.failure_reason;
+  return line;
+}
+
+int show_trial(const db::Reader& reader, const TrialsOptions& options) {
+  const auto trial = reader.trial(*options.trial_id);
+  if (!trial) {
+    throw std::invalid_argument(reader.file().string() + ": no trial with id " + std::to_string(*options.trial_id));
+  }
+  switch (parse_format(options.format)) {
+    case OutputFormat::kTable:
+      std::cout << headline(*trial) << "\n\n";
+      print_tabular(std::cout, weight_matrix(*trial), OutputFormat::kTable);
+      if (options.matches) {
+        std::cout << '\n';
+        print_tabular(std::cout, match_rows(*trial, false), OutputFormat::kTable);
+      }
+      break;
+    case OutputFormat::kCsv:
+      // CSV holds one table: the matches when asked for, otherwise the weights
+      print_tabular(std::cout, options.matches ? match_rows(*trial, false) : weight_rows(*trial), OutputFormat::kCsv);
+      break;
+    case OutputFormat::kJson: {
+      nlohmann::ordered_json document =
+          tabular_json(trial_list({trial->summary}))[0];
+      document["run"] = trial->run_name;
+      document["weights"] = tabular_json(weight_rows(*trial));
+      if (options.matches) document["matches"] = tabular_json(match_rows(*trial, true));
+      std::cout << document.dump(2) << '\n';
+      break;
+    }
+  }
+  return kExitOk;
+}
+
+int run_trials(const TrialsOptions& options) {
+  if (options.run.empty() == !options.trial_id.has_value()) {
+    throw std::invalid_argument("trials: give either --run R (a list) or --trial ID (one trial)");
+  }
+  const db::Reader reader(options.db_path);
+  if (options.trial_id) return show_trial(reader, options);
+  const auto run = reader.find_run(options.run);
+  if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + options.run + "'");
+  const db::TrialOrder order = options.order == "number" ? db::TrialOrder::kNumber : db::TrialOrder::kObjective;
+  print_tabular(std::cout, trial_list(reader.trials(run->id, order, options.top)), parse_format(options.format));
+  return kExitOk;
+}
+
+}  // namespace
+
+Command trials_command() {
+  return {"trials", "List the trials of a run, best first, or show one trial's weights and matches",
+          [](CLI::App& sub) -> std::function<int()> {
+            auto options = std::make_shared<TrialsOptions>();
+            sub.add_option("--db", options->db_path, "The trial database (never created by this command)")
+                ->required();
+            auto* run = sub.add_option("--run", options->run, "The run, by name or id (see teamtune runs)");
+            auto* top = sub.add_option("--top", options->top, "Only the first K trials of the order")
+                            ->check(CLI::Range(1, std::numeric_limits<int>::max()));
+            auto* order = sub.add_option("--order", options->order,
+                                         "objective: highest first, failed last, ties by number; number: as run")
+                              ->check(CLI::IsMember({"objective", "number"}))
+                              ->capture_default_str();
+            auto* trial = sub.add_option("--trial", options->trial_id, "One trial, by id: its weights")
+                              ->excludes(run)
+                              ->excludes(top)
+                              ->excludes(order);
+            sub.add_flag("--matches", options->matches, "With --trial: also its matches")->needs(trial);
+            add_format_option(sub, options->format);
+            return [options] { return run_trials(*options); };
+          }};
+}
+
+}  // namespace teamtune::app
