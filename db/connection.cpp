@@ -24,8 +24,6 @@ constexpr char kMagic[] = "SQLite format 3";  // followed by a 0 byte: 16 bytes 
 constexpr std::size_t kUserVersionOffset = 60;
 constexpr std::size_t kApplicationIdOffset = 68;
 
-std::string quoted(const fs::path& path) { return path.string(); }
-
 std::string hex32(std::uint32_t value) {
   std::array<char, 11> text{};
   std::snprintf(text.data(), text.size(), "0x%08x", value);
@@ -38,7 +36,7 @@ std::uint32_t big_endian_32(const unsigned char* bytes) {
 }
 
 [[noreturn]] void refuse(const fs::path& file, const std::string& why) {
-  throw std::invalid_argument(quoted(file) + ": " + why);
+  throw std::invalid_argument(file.string() + ": " + why);
 }
 
 std::string newer_schema(int version) {
@@ -56,16 +54,17 @@ void check_directory(const fs::path& file) {
   const fs::path directory = file.has_parent_path() ? file.parent_path() : fs::path(".");
   std::error_code error;
   const fs::file_status status = fs::status(directory, error);
-  if (!fs::exists(status)) refuse(file, "directory " + quoted(directory) + " does not exist");
-  if (!fs::is_directory(status)) refuse(file, quoted(directory) + " is not a directory");
+  if (!fs::exists(status)) refuse(file, "directory " + directory.string() + " does not exist");
+  if (!fs::is_directory(status)) refuse(file, directory.string() + " is not a directory");
   // access() asks the kernel with the real permissions, read-only mounts included
   if (::access(directory.c_str(), W_OK | X_OK) != 0) {
-    refuse(file, "directory " + quoted(directory) + " is not writable (" + std::strerror(errno) +
+    refuse(file, "directory " + directory.string() + " is not writable (" + std::strerror(errno) +
                      "); SQLite keeps its -wal and -shm files beside the database");
   }
 }
 
-enum class Contents { kMissing, kBlank, kTeamtune };
+// kSqlite: a SQLite header that passed the raw checks; the rest is asked through SQLite
+enum class Contents { kMissing, kBlank, kSqlite };
 
 // What the raw header says, read with plain file I/O so a foreign file is never touched
 // by SQLite at all. The header can lag behind a live WAL, so only facts that never change
@@ -74,7 +73,7 @@ Contents check_header(const fs::path& file) {
   std::error_code error;
   const fs::file_status status = fs::status(file, error);
   if (!fs::exists(status)) return Contents::kMissing;
-  if (fs::is_directory(status)) refuse(file, "is a directory, not a database file");
+  if (fs::is_directory(status)) refuse(file, "a directory, not a database file");
   std::ifstream in(file, std::ios::binary);
   if (!in) refuse(file, std::string("cannot read: ") + std::strerror(errno));
   std::array<unsigned char, kHeaderSize> header{};
@@ -88,7 +87,7 @@ Contents check_header(const fs::path& file) {
   const auto user_version = static_cast<int>(big_endian_32(header.data() + kUserVersionOffset));
   if (application_id != 0 && application_id != kApplicationId) refuse(file, foreign_application(application_id));
   if (application_id == kApplicationId && user_version > schema_version()) refuse(file, newer_schema(user_version));
-  return Contents::kTeamtune;
+  return Contents::kSqlite;
 }
 
 // The same questions through a read-only connection, which also sees what a live WAL
@@ -160,7 +159,7 @@ void check_writable(const fs::path& file, Contents contents) {
 }  // namespace
 
 [[noreturn]] void rethrow_sqlite_error(const SQLite::Exception& error, const fs::path& file, const std::string& what) {
-  const std::string message = quoted(file) + ": " + what + ": " + error.what();
+  const std::string message = file.string() + ": " + what + ": " + error.what();
   if ((error.getErrorCode() & 0xff) == SQLITE_CONSTRAINT) throw std::invalid_argument(message);
   throw std::runtime_error(message);
 }
@@ -174,7 +173,7 @@ SQLite::Database open_database(const fs::path& file, OpenMode mode) {
     // permissions are checked before SQLite touches the file at all
     check_writable(file, header);
   }
-  if (header == Contents::kTeamtune) {
+  if (header == Contents::kSqlite) {
     try {
       SQLite::Database probe = open_read_only(file);
       check_through_sqlite(file, mode, probe);

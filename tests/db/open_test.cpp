@@ -188,7 +188,7 @@ TEST_F(OpenTest, AMissingDirectoryIsNamed) {
 TEST_F(OpenTest, ADirectoryIsNotADatabase) {
   std::filesystem::create_directory(dir_ / "folder.db");
   const std::string message = refusal([&] { Writer writer(dir_ / "folder.db"); });
-  EXPECT_NE(message.find("is a directory"), std::string::npos) << message;
+  EXPECT_NE(message.find("folder.db: a directory, not a database file"), std::string::npos) << message;
 }
 
 // Runs `body` in a child process as an unprivileged user (root may write anywhere) and
