@@ -281,9 +281,12 @@ int run_evaluate(const EvaluateOptions& options) {
   }
 
   if (!options.plot_path.empty()) {
-    const std::vector<learning::TrajectoryPanel> panels =
-        policy ? learning::figure_panels(task, policy->greedy(), "learned")
-               : learning::figure_panels(task, hand_coded, "hand-coded");
+    // the learned policy's four (seed Fig. 2b), above the hand-coded controller's
+    std::vector<learning::TrajectoryPanel> panels;
+    if (policy) panels = learning::figure_panels(task, policy->greedy(), "learned");
+    for (learning::TrajectoryPanel& panel : learning::figure_panels(task, hand_coded, "hand-coded")) {
+      panels.push_back(std::move(panel));
+    }
     learning::plot_trajectories(options.plot_path, task, panels);
   }
 
@@ -344,7 +347,8 @@ void setup_evaluate(CLI::App& sub, EvaluateOptions& options) {
   sub.add_option("--noise", options.noise, "Observation and wheel noise level: 0 exact, 1 a 2005 world model's")
       ->capture_default_str();
   sub.add_option("--plot", options.plot_path,
-                 "Draw four sample trajectories (the ball rolling up, right, down, left; seed Fig. 2b) to this PNG");
+                 "Draw four sample trajectories (the ball rolling up, right, down, left; seed Fig. 2b) of the "
+                 "policy and of the hand-coded controller to this PNG");
   sub.add_option("--db", options.database, "Store the policy's evaluation episodes with its learning run in this database");
   sub.add_flag("--json", options.json, "Print the results as JSON");
 }

@@ -11,3 +11,8 @@ target_compile_definitions(db_bench PRIVATE
   TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>"
   TEAMTUNE_BENCH_FIXTURE="${CMAKE_CURRENT_BINARY_DIR}/trials-10000x32.db")
 add_dependencies(db_bench teamtune)
+
+# learning/: 10 000 training episodes (target <= 60 s on one core), one learning step,
+# 1 000 held-out episodes (docs/PERFORMANCE.md, "Learning").
+add_executable(learning_bench learning_bench.cpp)
+target_link_libraries(learning_bench PRIVATE teamtune_learning benchmark::benchmark teamtune_options)

@@ -116,8 +116,6 @@ std::vector<int> GrowingNeuralGas::neighbours(int node) const {
   return result;
 }
 
-void GrowingNeuralGas::add_error(int node, double amount) { errors_[node] += amount; }
-
 int GrowingNeuralGas::adapt(std::span<const double> signal) {
   if (signal.size() != static_cast<std::size_t>(config_.dimension)) {
     throw std::invalid_argument("growing neural gas: a signal must have " + std::to_string(config_.dimension) +

@@ -20,7 +20,6 @@
 //   - the nodes are used as a normalised radial-basis-function network: node i's
 //     Gaussian has width width_factor x the mean length of its edges, so resolution follows
 //     the density of the signals;
-//   - add_error() lets a learner add its own error (e.g. a squared TD error) to a node.
 // Everything is deterministic: ties go to the lower node index, nodes keep their order.
 #pragma once
 
@@ -63,7 +62,6 @@ class GrowingNeuralGas {
   // Fritzke's steps 1-8 for one input signal; returns the winner s1 (its index after any
   // removal in this step).
   int adapt(std::span<const double> signal);
-  void add_error(int node, double amount);
 
   // The nearest and second nearest node (squared Euclidean distance, lower index on ties).
   std::pair<int, int> nearest_two(std::span<const double> x) const;

@@ -129,9 +129,12 @@ void plot_trajectories(const std::string& path, const ApproachTaskConfig& task,
   const double scale = kDrawingHeight / (hi_y - lo_y);
   const double panel_width = std::max(220.0, (hi_x - lo_x) * scale + 2 * kMargin);
   const double panel_height = kDrawingHeight + 2 * kMargin + kTitle;
+  constexpr int kColumns = 4;
   const int count = std::max<int>(1, static_cast<int>(panels.size()));
-  SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(std::ceil(count * panel_width)),
-                                                static_cast<int>(std::ceil(panel_height))),
+  const int columns = std::min(count, kColumns);
+  const int rows = (count + kColumns - 1) / kColumns;
+  SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(std::ceil(columns * panel_width)),
+                                                static_cast<int>(std::ceil(rows * panel_height))),
                      &cairo_surface_destroy);
   ContextPtr context(cairo_create(surface.get()), &cairo_destroy);
   cairo_t* cr = context.get();
@@ -142,11 +145,12 @@ void plot_trajectories(const std::string& path, const ApproachTaskConfig& task,
 
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const TrajectoryPanel& panel = panels[p];
-    const double left = static_cast<double>(p) * panel_width;
+    const double left = static_cast<double>(p % kColumns) * panel_width;
+    const double top = static_cast<double>(p / kColumns) * panel_height;
     const double centre_x = left + panel_width / 2.0;
     const double mid_x = 0.5 * (lo_x + hi_x);
     auto px = [&](const Eigen::Vector2d& w) {
-      return Eigen::Vector2d(centre_x + (w.x() - mid_x) * scale, kTitle + kMargin + (hi_y - w.y()) * scale);
+      return Eigen::Vector2d(centre_x + (w.x() - mid_x) * scale, top + kTitle + kMargin + (hi_y - w.y()) * scale);
     };
 
     // a 1 m grid
@@ -210,18 +214,22 @@ void plot_trajectories(const std::string& path, const ApproachTaskConfig& task,
     set_colour(cr, kText);
     const std::size_t colon = panel.title.find(": ");
     if (colon == std::string::npos) {
-      text(cr, centre_x, 24, panel.title, 14, 0.5);
+      text(cr, centre_x, top + 24, panel.title, 14, 0.5);
     } else {
-      text(cr, centre_x, 22, panel.title.substr(0, colon), 14, 0.5);
-      text(cr, centre_x, 42, panel.title.substr(colon + 2), 13, 0.5);
+      text(cr, centre_x, top + 22, panel.title.substr(0, colon), 14, 0.5);
+      text(cr, centre_x, top + 42, panel.title.substr(colon + 2), 13, 0.5);
     }
-    if (p > 0) {
-      cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
-      cairo_set_line_width(cr, 1);
-      cairo_move_to(cr, std::round(left) + 0.5, 0);
-      cairo_line_to(cr, std::round(left) + 0.5, panel_height);
-      cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
+    cairo_set_line_width(cr, 1);
+    if (p % kColumns > 0) {
+      cairo_move_to(cr, std::round(left) + 0.5, top);
+      cairo_line_to(cr, std::round(left) + 0.5, top + panel_height);
     }
+    if (p >= kColumns) {
+      cairo_move_to(cr, left, std::round(top) + 0.5);
+      cairo_line_to(cr, left + panel_width, std::round(top) + 0.5);
+    }
+    cairo_stroke(cr);
   }
   write_png(surface.get(), path);
 }

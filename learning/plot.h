@@ -31,7 +31,7 @@ std::vector<FigureStart> figure_starts(double ball_speed = 1.0);
 std::vector<TrajectoryPanel> figure_panels(const ApproachTaskConfig& task, const Controller& controller,
                                            const std::string& controller_name);
 
-// Draws the panels side by side, at one scale: robot (larger empty circle with its
+// Draws the panels at one scale, four to a row: robot (larger empty circle with its
 // heading), ball (smaller empty circle) and target (filled circle) every `every` seconds,
 // and the kick direction from the ball at the end of each kicked episode. Throws
 // std::invalid_argument naming `path` if the PNG cannot be written.

@@ -59,7 +59,6 @@ ReinforceGngConfig ReinforceGngConfig::from_json(const nlohmann::json& document,
   fields.read("action_bound", config.action_bound);
   fields.read("initial_value", config.initial_value);
   fields.read("adapt_network", config.adapt_network);
-  fields.read("td_error_weight", config.td_error_weight);
   fields.reject_unknown();
   config.validate(source);
   return config;
@@ -87,8 +86,7 @@ nlohmann::json ReinforceGngConfig::to_json() const {
           {"mean_limit", mean_limit},
           {"action_bound", action_bound},
           {"initial_value", initial_value},
-          {"adapt_network", adapt_network},
-          {"td_error_weight", td_error_weight}};
+          {"adapt_network", adapt_network}};
 }
 
 void ReinforceGngConfig::validate(const std::string& source) const {
@@ -119,7 +117,6 @@ void ReinforceGngConfig::validate(const std::string& source) const {
   in_range("mean_limit", mean_limit, 0, 1e9);
   in_range("action_bound", action_bound, 1e-9, 1e9);
   in_range("initial_value", initial_value, -1e9, 1e9);
-  in_range("td_error_weight", td_error_weight, 0, 1e9);
 }
 
 ReinforceGng::ReinforceGng(const ReinforceGngConfig& config, std::uint64_t seed)
@@ -175,7 +172,6 @@ void ReinforceGng::begin_episode(std::span<const double> x) {
   mean_trace_.assign(n, 0.0);
   sigma_trace_.assign(n, 0.0);
   episode_states_.clear();
-  episode_td_errors_.clear();
   network_.activations(x, phi_);
   set_current(x);
   in_episode_ = true;
@@ -196,7 +192,6 @@ void ReinforceGng::learn(double reward, std::span<const double> next) {
   }
   const double td_error = reward + config_.discount * next_value - current_.value;
   last_td_error_ = td_error;
-  episode_td_errors_.push_back(td_error);
 
   const GaussianEligibility eligibility =
       censored_gaussian_eligibility(action_, current_.mean, current_.sigma, config_.action_bound);
@@ -231,14 +226,7 @@ void ReinforceGng::end_episode() {
   if (!config_.adapt_network) return;
   const auto d = static_cast<std::size_t>(config_.gng.dimension);
   const std::size_t states = episode_states_.size() / d;
-  for (std::size_t t = 0; t < states; ++t) {
-    const std::span<const double> x(episode_states_.data() + t * d, d);
-    const int winner = network_.adapt(x);
-    // the last state has no TD error of its own when the episode was cut off before learning
-    if (config_.td_error_weight > 0 && t < episode_td_errors_.size()) {
-      network_.add_error(winner, config_.td_error_weight * episode_td_errors_[t] * episode_td_errors_[t]);
-    }
-  }
+  for (std::size_t t = 0; t < states; ++t) network_.adapt(std::span<const double>(episode_states_.data() + t * d, d));
 }
 
 }  // namespace teamtune::learning

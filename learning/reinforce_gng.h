@@ -42,7 +42,6 @@ struct ReinforceGngConfig {
   double action_bound = 1.0;         // actions are clipped to +-this (the censored Gaussian's eligibility)
   double initial_value = 0;          // V of every new network
   bool adapt_network = true;         // present each episode's states to the GNG
-  double td_error_weight = 0;        // extension: adds weight * delta^2 to the state's winner's error
 
   // Keys mirror the members (gng nested); a missing key keeps its value in `base`.
   static ReinforceGngConfig from_json(const nlohmann::json& document, const std::string& source,
@@ -97,7 +96,6 @@ class ReinforceGng {
   std::vector<double> mean_trace_;
   std::vector<double> sigma_trace_;
   std::vector<double> episode_states_;     // flattened, for the GNG at the end
-  std::vector<double> episode_td_errors_;
   std::vector<double> next_phi_;
   double last_td_error_ = 0;
   bool in_episode_ = false;
