@@ -8,6 +8,7 @@ add_library(teamtune_agent
   executor.cpp
   field.cpp
   kick_model.cpp
+  mrb_team.cpp
   player_agent.cpp
   simple_team.cpp
   skills.cpp

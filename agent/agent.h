@@ -2,16 +2,29 @@
 // Commands out). Each player is one object holding all of its own state.
 #pragma once
 
+#include <cstdint>
+
 #include "agent/commands.h"
 #include "agent/percept.h"
 
 namespace teamtune::agent {
+
+// What an agent with a decision layer last decided, for the coordination metrics and
+// the match record (agents without one report nothing).
+struct DecisionReport {
+  bool valid = false;
+  double time = 0;                 // s, when it was decided
+  int situation = 0;               // evaluator::TacticalSituation
+  std::int32_t team_action = -1;   // evaluator::TeamAction::code()
+  std::int32_t previous_action = -1;  // the team action it held before (maintain)
+};
 
 class Agent {
  public:
   virtual ~Agent() = default;
   // Called once per delivered percept (every 0.2 s per agent, staggered).
   virtual Commands think(const Percept& percept) = 0;
+  virtual DecisionReport decision_report() const { return {}; }
 };
 
 }  // namespace teamtune::agent

@@ -16,6 +16,7 @@ class Decider {
  public:
   virtual ~Decider() = default;
   virtual evaluator::IndividualAction decide(const WorldModel& world) = 0;
+  virtual DecisionReport report() const { return {}; }
 };
 
 class PlayerAgent final : public Agent {
@@ -23,6 +24,7 @@ class PlayerAgent final : public Agent {
   explicit PlayerAgent(std::unique_ptr<Decider> decider) : decider_(std::move(decider)) {}
 
   Commands think(const Percept& percept) override;
+  DecisionReport decision_report() const override { return decider_->report(); }
 
   const WorldModel& world_model() const { return world_; }
   const evaluator::IndividualAction& last_action() const { return action_; }

@@ -46,9 +46,9 @@ Commands Skills::go_to(const Eigen::Vector2d& point, double arrival_speed) const
   const Eigen::Vector2d desired = distance > 1e-6 ? Eigen::Vector2d(offset * (speed / distance)) : Eigen::Vector2d::Zero();
   Eigen::Vector2d force = world_.rolling().resistance * desired + kVelocityGain * (desired - velocity);
   const double norm = force.norm();
-  if (norm > model::kMaxDriveForce) force *= model::kMaxDriveForce / norm;
+  if (norm > evaluator::model::kMaxDriveForce) force *= evaluator::model::kMaxDriveForce / norm;
   Commands commands;
-  commands.set_drive({force.x() / model::kForcePerDrive, force.y() / model::kForcePerDrive, 0});
+  commands.set_drive({force.x() / evaluator::model::kForcePerDrive, force.y() / evaluator::model::kForcePerDrive, 0});
   return commands;
 }
 

@@ -4,25 +4,34 @@
 
 #include "agent/builtin/chaser.h"
 #include "agent/builtin/idle.h"
+#include "agent/mrb_team.h"
 #include "agent/simple_team.h"
 
 namespace teamtune::agent {
 
 const std::vector<std::string>& builtin_team_names() {
-  static const std::vector<std::string> kNames{"idle", "chaser", "simple"};
+  static const std::vector<std::string> kNames{"idle", "chaser", "simple", "mrb"};
   return kNames;
 }
 
 TeamSpec parse_team_spec(std::string_view text) {
   for (const std::string& name : builtin_team_names()) {
-    if (text == name) return TeamSpec{name};
+    if (text == name) {
+      TeamSpec spec{name, name == "mrb", evaluator::Weights::defaults()};
+      return spec;
+    }
+  }
+  if (text.size() > 5 && text.substr(text.size() - 5) == ".json") {
+    return TeamSpec{std::string(text), true, evaluator::Weights::from_file(std::string(text))};
   }
   std::string choices;
   for (const std::string& name : builtin_team_names()) choices += (choices.empty() ? "" : ", ") + name;
-  throw std::invalid_argument("unknown team '" + std::string(text) + "' (expected one of: " + choices + ")");
+  throw std::invalid_argument("unknown team '" + std::string(text) + "' (expected one of: " + choices +
+                              ", or a weights file ending in .json)");
 }
 
 std::unique_ptr<Agent> make_agent(const TeamSpec& team, int /*unum*/) {
+  if (team.decision_layer) return std::make_unique<PlayerAgent>(std::make_unique<MrbDecider>(team.weights));
   if (team.name == "idle") return std::make_unique<IdleAgent>();
   if (team.name == "chaser") return std::make_unique<ChaserAgent>();
   if (team.name == "simple") return std::make_unique<PlayerAgent>(std::make_unique<SimpleDecider>());

@@ -7,18 +7,23 @@
 #include <vector>
 
 #include "agent/agent.h"
+#include "evaluator/weights.h"
 
 namespace teamtune::agent {
 
-// What the command line calls TEAM: a built-in team name.
+// What the command line calls TEAM: a built-in team name (idle, chaser, simple, mrb)
+// or the path of a weights file, which plays the mrb agent with those weights.
 struct TeamSpec {
-  std::string name;  // "idle", "chaser" or "simple"
+  std::string name;                 // the built-in name, or the weights file's path
+  bool decision_layer = false;      // an mrb team
+  evaluator::Weights weights;       // its weights (the defaults for `mrb`)
 };
 
 // The built-in team names, in the order --help lists them.
 const std::vector<std::string>& builtin_team_names();
 
-// Parses a TEAM argument; throws std::invalid_argument naming the value and the choices.
+// Parses a TEAM argument: a built-in name, or a path ending in .json (a weights file,
+// read and checked now). Throws std::invalid_argument naming the value and the choices.
 TeamSpec parse_team_spec(std::string_view text);
 
 // One agent of the team; `unum` 1 is the goalie.

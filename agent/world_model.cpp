@@ -27,8 +27,8 @@ constexpr double kPlayerSmoothing = 0.5;        // weight of the newest velocity
 
 // Variance of a sighting at horizontal distance d (radial and tangential parts, at noise 1).
 double sighting_variance(double d) {
-  const double radial = model::kDistanceSigma * d / 100.0;
-  const double tangential = d * model::kThetaSigma * kDegToRad;
+  const double radial = evaluator::model::kDistanceSigma * d / 100.0;
+  const double tangential = d * evaluator::model::kThetaSigma * kDegToRad;
   return radial * radial + tangential * tangential;
 }
 
@@ -39,18 +39,18 @@ Eigen::Vector2d PlayerEstimate::position_at(double t, double horizon) const {
   return position + velocity * dt;
 }
 
-WorldModel::WorldModel() : rolling_(model::player_rolling(0.22)) {}
+WorldModel::WorldModel() : rolling_(evaluator::model::player_rolling(0.22)) {}
 
 void WorldModel::note_sent(const Commands& commands) {
   if (!commands.has_drive) return;
   Eigen::Vector2d drive = commands.drive.head<2>();
   const double length = commands.drive.norm();
-  if (length > model::kMaxDrive) drive *= model::kMaxDrive / length;
+  if (length > evaluator::model::kMaxDrive) drive *= evaluator::model::kMaxDrive / length;
   if (drive_count_ == static_cast<int>(drives_.size())) {
     std::rotate(drives_.begin(), drives_.begin() + 1, drives_.end());
     --drive_count_;
   }
-  drives_[drive_count_++] = {action_time(), drive * model::kForcePerDrive};
+  drives_[drive_count_++] = {action_time(), drive * evaluator::model::kForcePerDrive};
 }
 
 Eigen::Vector2d WorldModel::drive_at(double t) const {
@@ -95,7 +95,7 @@ void WorldModel::update(const Percept& percept) {
     localised_ = false;  // we may beam; start afresh
   }
   game_ = percept.game;
-  rolling_ = model::player_rolling(game_.player_radius);
+  rolling_ = evaluator::model::player_rolling(game_.player_radius);
   localise(percept.vision);
   track_ball(percept.vision);
   track_players(percept.vision);
@@ -129,8 +129,8 @@ void WorldModel::localise(const Vision& vision) {
     const Eigen::Vector3d relative = to_cartesian(vision.flags[i]);
     const Eigen::Vector2d horizontal = relative.head<2>();
     const double d = horizontal.norm();
-    const double radial = std::max(kSigmaFloor, model::kDistanceSigma * d / 100.0) + kCalibrationSigma;
-    const double tangential = std::max(kSigmaFloor, d * model::kThetaSigma * kDegToRad) + kCalibrationSigma;
+    const double radial = std::max(kSigmaFloor, evaluator::model::kDistanceSigma * d / 100.0) + kCalibrationSigma;
+    const double tangential = std::max(kSigmaFloor, d * evaluator::model::kThetaSigma * kDegToRad) + kCalibrationSigma;
     const Eigen::Vector2d along = d > 0 ? Eigen::Vector2d(horizontal / d) : Eigen::Vector2d::UnitX();
     const Eigen::Vector2d across(-along.y(), along.x());
     const Eigen::Matrix2d info =
@@ -189,7 +189,7 @@ Eigen::Vector3d WorldModel::segment_position(const BallTrack& track, double t) c
   if (!track.flight) return {xy.x(), xy.y(), game_.ball_radius};
   const double h = track.tau * (1.0 - std::exp(-dt / track.tau));
   const double k = track.tau * (dt - h);
-  return {xy.x(), xy.y(), track.c + track.d * h - model::kGravity * k};
+  return {xy.x(), xy.y(), track.c + track.d * h - evaluator::model::kGravity * k};
 }
 
 void WorldModel::start_ball_segment(double t, const Eigen::Vector3d& seen, double weight,
@@ -197,7 +197,7 @@ void WorldModel::start_ball_segment(double t, const Eigen::Vector3d& seen, doubl
                                     bool flight) {
   ball_ = BallTrack{};
   ball_.flight = flight;
-  ball_.tau = flight ? model::kBallFlightTau : model::kBallRollingTau;
+  ball_.tau = flight ? evaluator::model::kBallFlightTau : evaluator::model::kBallRollingTau;
   ball_.t0 = t;
   ball_.guess = velocity;
   ball_.vertical_guess = vertical_velocity;
@@ -215,7 +215,7 @@ void WorldModel::add_ball_point(double t, const Eigen::Vector3d& seen, double we
   s.swx += weight * seen.head<2>();
   s.swgx += weight * g * seen.head<2>();
   const double k = s.tau * (dt - g);
-  const double lifted = seen.z() + model::kGravity * k;
+  const double lifted = seen.z() + evaluator::model::kGravity * k;
   s.swz += weight * lifted;
   s.swgz += weight * g * lifted;
   ++s.points;
@@ -266,7 +266,7 @@ void WorldModel::track_ball(const Vision& vision) {
     // segment restarts once more from two sightings after the kick.
     const BallTrack previous = ball_;
     const Eigen::Vector2d velocity = (seen - previous.last_seen).head<2>() / dt;
-    const double vertical = (seen.z() - previous.last_seen.z()) / dt + 0.5 * model::kGravity * dt;
+    const double vertical = (seen.z() - previous.last_seen.z()) / dt + 0.5 * evaluator::model::kGravity * dt;
     start_ball_segment(previous.last_t, previous.last_seen, previous.last_weight, velocity, vertical, kKickGuessSigma,
                        flight);
     add_ball_point(t, seen, weight);
@@ -275,7 +275,7 @@ void WorldModel::track_ball(const Vision& vision) {
   if (flight != ball_.flight) {
     // a landing or a bounce: the horizontal motion goes on
     const Eigen::Vector2d carried = ball_velocity_at(t);
-    const double vertical = flight ? (seen.z() - ball_.last_seen.z()) / dt + 0.5 * model::kGravity * dt : 0.0;
+    const double vertical = flight ? (seen.z() - ball_.last_seen.z()) / dt + 0.5 * evaluator::model::kGravity * dt : 0.0;
     start_ball_segment(t, seen, weight, carried, vertical, kBounceGuessSigma, flight);
     return;
   }

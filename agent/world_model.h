@@ -21,7 +21,7 @@
 
 #include "agent/commands.h"
 #include "agent/percept.h"
-#include "agent/physics_model.h"
+#include "evaluator/physics_model.h"
 
 namespace teamtune::agent {
 
@@ -57,7 +57,7 @@ class WorldModel {
   Eigen::Vector2d self_velocity_at(double t) const;
   double position_sigma() const;  // m, filter's standard deviation of own position
   double noise_level() const;     // estimated vision noise multiplier (1 = default)
-  const model::Rolling& rolling() const { return rolling_; }
+  const evaluator::model::Rolling& rolling() const { return rolling_; }
 
   // ball
   bool ball_known() const { return ball_.points > 0; }
@@ -87,7 +87,7 @@ class WorldModel {
     int points = 0;
     bool flight = false;
     double t0 = 0;
-    double tau = model::kBallRollingTau;
+    double tau = evaluator::model::kBallRollingTau;
     // sums of w, w g, w g^2, w x, w g x (x and y), and the vertical ones
     double sw = 0, swg = 0, swgg = 0;
     Eigen::Vector2d swx = Eigen::Vector2d::Zero(), swgx = Eigen::Vector2d::Zero();
@@ -117,7 +117,7 @@ class WorldModel {
   Vector4 advance(const Vector4& state, double from, double to) const;
 
   GameState game_;
-  model::Rolling rolling_;
+  evaluator::model::Rolling rolling_;
   bool localised_ = false;
   double vision_time_ = 0;
   Vector4 self_state_ = Vector4::Zero();  // px, py, vx, vy at vision_time_

@@ -16,3 +16,6 @@ add_dependencies(db_bench teamtune)
 # 1 000 held-out episodes (docs/PERFORMANCE.md, "Learning").
 add_executable(learning_bench learning_bench.cpp)
 target_link_libraries(learning_bench PRIVATE teamtune_learning benchmark::benchmark teamtune_options)
+# One full decision of the decision layer on recorded world situations.
+add_executable(decision_bench decision_bench.cpp)
+target_link_libraries(decision_bench PRIVATE teamtune_simcore teamtune_agent teamtune_evaluator benchmark::benchmark teamtune_options)

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-namespace teamtune::agent::model {
+namespace teamtune::evaluator::model {
 
 inline constexpr double kPlayerMass = 75.0;          // kg
 inline constexpr double kPlayerDrag = 12.0;          // N per m/s
@@ -49,8 +49,12 @@ inline Rolling player_rolling(double radius) {
   return {resistance, 1.4 * kPlayerMass / resistance};
 }
 
+// Where a full-power flat kick comes to rest (docs/SIMULATOR.md, the kick table): the
+// longest pass or shot the decision layer plans.
+inline constexpr double kMaxKickRest = 26.0;  // m
+
 // Ball speed time constants: rolling (with the rolling inertia) and in flight.
 inline constexpr double kBallRollingTau = 1.4 * kBallMass / kBallDrag;  // s
 inline constexpr double kBallFlightTau = kBallMass / kBallDrag;         // s
 
-}  // namespace teamtune::agent::model
+}  // namespace teamtune::evaluator::model

@@ -74,7 +74,7 @@ TEST(WorldModelTest, OwnDriveIsUsedToPredictOwnMotion) {
   const Eigen::Vector2d at_effect = world.self_position_at(1.2);
   EXPECT_NEAR(at_effect.x(), 0.0, 1e-9);
   // two seconds of full drive from rest: x = vt (t - tau (1 - e^{-t/tau}))
-  const model::Rolling rolling = world.rolling();
+  const evaluator::model::Rolling rolling = world.rolling();
   const double t = 2.0;
   const double expected = rolling.terminal_speed() * (t - rolling.tau * (1 - std::exp(-t / rolling.tau)));
   EXPECT_NEAR(world.self_position_at(1.2 + t).x(), expected, 1e-9);
@@ -84,7 +84,7 @@ TEST(WorldModelTest, OwnDriveIsUsedToPredictOwnMotion) {
 TEST(WorldModelTest, BallVelocityComesFromFittingTheRollingDragModel) {
   // a ball rolling at 4 m/s along x from (0, 2) at t = 0: x(t) = v tau (1 - e^{-t/tau})
   WorldModel world;
-  const double tau = model::kBallRollingTau;
+  const double tau = evaluator::model::kBallRollingTau;
   auto ball_at = [tau](double t) { return Eigen::Vector3d(4.0 * tau * (1 - std::exp(-t / tau)), 2.0, 0.111); };
   for (int k = 0; k <= 5; ++k) world.update(exact_percept(0.2 * k, {-3, 0}, ball_at(0.2 * k)));
   EXPECT_NEAR(world.ball_velocity_at(1.0).x(), 4.0 * std::exp(-1.0 / tau), 0.01);
@@ -99,7 +99,7 @@ TEST(WorldModelTest, AKickStartsANewSegment) {
   for (int k = 0; k < 5; ++k) world.update(exact_percept(0.2 * k, {-3, 0}, {1, 0, 0.111}));
   EXPECT_LT(world.ball_velocity_at(0.8).norm(), 0.01);
   // ... then kicked along y at 0.85 s: 6 m/s
-  const double tau = model::kBallRollingTau;
+  const double tau = evaluator::model::kBallRollingTau;
   auto kicked = [tau](double t) { return Eigen::Vector3d(1, 6.0 * tau * (1 - std::exp(-(t - 0.85) / tau)), 0.111); };
   world.update(exact_percept(1.0, {-3, 0}, kicked(1.0)));
   world.update(exact_percept(1.2, {-3, 0}, kicked(1.2)));

@@ -1,0 +1,67 @@
+#include "agent/mrb_team.h"
+
+namespace teamtune::agent {
+namespace {
+
+evaluator::Restart restart_of(PlayMode mode) {
+  switch (mode) {
+    case PlayMode::kKickOffOurs:
+    case PlayMode::kKickInOurs:
+    case PlayMode::kCornerKickOurs:
+    case PlayMode::kGoalKickOurs: return evaluator::Restart::kOurs;
+    case PlayMode::kKickOffTheirs:
+    case PlayMode::kKickInTheirs:
+    case PlayMode::kCornerKickTheirs:
+    case PlayMode::kGoalKickTheirs: return evaluator::Restart::kTheirs;
+    default: return evaluator::Restart::kNone;
+  }
+}
+
+}  // namespace
+
+evaluator::WorldSituation world_situation(const WorldModel& world, std::int32_t previous_action) {
+  const GameState& game = world.game();
+  const double t = world.action_time();
+  evaluator::WorldSituation s;
+  s.time = t;
+  s.field.length = game.field_length;
+  s.field.width = game.field_width;
+  s.field.goal_width = game.goal_width;
+  s.field.penalty_area_depth = game.penalty_area_depth;
+  s.field.penalty_area_width = game.penalty_area_width;
+  s.field.free_kick_distance = game.free_kick_distance;
+  s.field.player_radius = game.player_radius;
+  s.field.ball_radius = game.ball_radius;
+  s.restart = restart_of(game.play_mode);
+  s.kick_off = game.play_mode == PlayMode::kKickOffOurs || game.play_mode == PlayMode::kKickOffTheirs;
+  s.players_per_team = game.players_per_team;
+  s.self = game.unum;
+  const Eigen::Vector3d ball = world.ball_position_at(t);
+  s.ball = ball.head<2>();
+  s.ball_height = ball.z();
+  s.ball_velocity = world.ball_velocity_at(t);
+  for (int unum = 1; unum <= game.players_per_team; ++unum) {
+    evaluator::PlayerInfo& mine = s.ours[unum - 1];
+    if (unum == game.unum) {
+      mine = {true, world.self_position_at(t), world.self_velocity_at(t)};
+    } else if (const PlayerEstimate& e = world.teammate(unum); e.known) {
+      mine = {true, e.position_at(t), e.velocity};
+    }
+    if (const PlayerEstimate& e = world.opponent(unum); e.known) s.theirs[unum - 1] = {true, e.position_at(t), e.velocity};
+  }
+  s.previous_action = previous_action;
+  return s;
+}
+
+evaluator::IndividualAction MrbDecider::decide(const WorldModel& world) {
+  const evaluator::WorldSituation s = world_situation(world, report_.team_action);
+  decision_ = evaluator::decide(s, weights_);
+  report_.previous_action = report_.team_action;
+  report_.valid = true;
+  report_.time = world.now();
+  report_.situation = static_cast<int>(decision_.situation);
+  report_.team_action = decision_.action.code();
+  return evaluator::individual_action(decision_.action, decision_.situation, world.game().unum, s);
+}
+
+}  // namespace teamtune::agent

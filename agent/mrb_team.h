@@ -1,0 +1,32 @@
+// The `mrb` team: the complete agent with the decision layer of seed §2 — every player
+// classifies the situation, rates the candidate team actions by equation (1) with its
+// weights and plays its own part of the best one. No communication: the players agree
+// because they run the same procedure on similar world models.
+#pragma once
+
+#include "agent/player_agent.h"
+#include "agent/world_model.h"
+#include "evaluator/evaluator.h"
+#include "evaluator/weights.h"
+
+namespace teamtune::agent {
+
+// The world situation s^W as this agent sees it, predicted to its action time.
+evaluator::WorldSituation world_situation(const WorldModel& world, std::int32_t previous_action);
+
+class MrbDecider final : public Decider {
+ public:
+  explicit MrbDecider(const evaluator::Weights& weights) : weights_(weights) {}
+
+  evaluator::IndividualAction decide(const WorldModel& world) override;
+  DecisionReport report() const override { return report_; }
+  const evaluator::Decision& last_decision() const { return decision_; }
+  const evaluator::Weights& weights() const { return weights_; }
+
+ private:
+  evaluator::Weights weights_;
+  evaluator::Decision decision_;
+  DecisionReport report_;
+};
+
+}  // namespace teamtune::agent

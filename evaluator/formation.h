@@ -1,0 +1,19 @@
+// Positions for players not directly involved in a team action: a 4-4-2 scaled to the
+// field, shifted with the ball and, per tactical situation, pushed up or dropped back.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "evaluator/situation.h"
+#include "evaluator/world_situation.h"
+
+namespace teamtune::evaluator {
+
+// The kick-off position of `unum` (own half; 1 is the goalie on its line).
+Eigen::Vector2d kick_off_position(int unum, const FieldInfo& field);
+
+// The position of `unum` when the ball is at `ball` in `situation`.
+Eigen::Vector2d formation_position(int unum, const Eigen::Vector2d& ball, TacticalSituation situation,
+                                   const FieldInfo& field);
+
+}  // namespace teamtune::evaluator

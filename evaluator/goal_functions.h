@@ -1,0 +1,51 @@
+// Goal functions g_i(s^R) in [0, 1] (seed §2.3): how far a resulting situation
+// realises one goal. Each is named; docs/DECISION.md gives its formula and meaning.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+#include "evaluator/prediction.h"
+#include "evaluator/team_action.h"
+#include "evaluator/world_situation.h"
+
+namespace teamtune::evaluator {
+
+enum class GoalId : std::uint8_t {
+  kBallNearOpponentGoal,
+  kBallFarFromOwnGoal,
+  kPossession,
+  kFreePassPartners,
+  kShotChance,
+  kOpponentsCovered,
+  kPlayersInAttackingArea,
+  kDefensiveShape,
+  kSpaceAroundBallHolder,
+  kMaintain,
+};
+inline constexpr int kGoalCount = 10;
+
+const char* goal_name(GoalId goal);
+std::optional<GoalId> goal_from_name(std::string_view name);
+
+// g_goal(s^R); `world` gives the field and the previous team action (for maintain).
+// The result must be settled (prediction.h) for the goals that look at players.
+double goal_value(GoalId goal, const ResultingSituation& result, const WorldSituation& world, const TeamAction& action);
+
+// Whether a goal depends on where the players end up (then it needs a settled result).
+bool needs_players(GoalId goal);
+
+// The distances and counts the goal functions use, named so docs and tests can cite them.
+namespace goal_parameters {
+inline constexpr double kFreeRadius = 3.0;        // m: no opponent this close to a free partner
+inline constexpr double kLaneWidth = 1.5;         // m: ... nor this close to the pass lane
+inline constexpr double kFreePartnersFull = 4.0;  // free partners that count as 1
+inline constexpr double kShotRange = 25.0;        // m: beyond it no shot chance
+inline constexpr double kBlockRadius = 0.5;       // m an opponent covers of the goal mouth
+inline constexpr double kCoverRadius = 3.0;       // m: an opponent with one of ours this close is covered
+inline constexpr double kAttackersFull = 4.0;     // field players in the attacking third that count as 1
+inline constexpr double kSpaceFull = 10.0;        // m to the nearest opponent that count as 1
+}  // namespace goal_parameters
+
+}  // namespace teamtune::evaluator

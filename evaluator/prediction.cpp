@@ -1,0 +1,247 @@
+#include "evaluator/prediction.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "evaluator/formation.h"
+#include "evaluator/kinematics.h"
+
+namespace teamtune::evaluator {
+namespace {
+
+constexpr double kKickPreparation = 1.0;   // s from reaching the ball to the kick (approach, alignment)
+constexpr double kInterceptScale = 0.3;    // s: logistic scale of an interception race
+constexpr double kPossessionScale = 0.4;   // s: ... of the race for the ball before the kick
+constexpr double kReceiveScale = 0.4;      // s: ... of the receiver's race to a pass into space
+constexpr double kPassPace = 1.15;         // a pass comes to rest at 1.15 d + 2 m (the pass skill)
+constexpr double kPassExtra = 2.0;         // m
+constexpr double kDribbleSpeed = 1.2;      // m/s the ball moves with a dribbling player
+constexpr double kShotSpread = 0.035;      // rad: kick noise (0.02) plus alignment error
+constexpr double kClearSuccess = 0.9;      // a lofted clearance is rarely blocked
+constexpr double kClearFlight = 2.5;       // s
+constexpr double kPressScale = 0.5;        // s: logistic scale of pressing
+constexpr double kPressAdvantage = 0.7;    // s: the ball carrier must stop to kick, which a presser gains
+constexpr double kFormationHorizon = 2.0;  // s looked ahead for a formation move
+constexpr int kPathSamples = 6;
+
+double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+void to_settle(ResultingSituation& r, TacticalSituation as, int with_ball) {
+  r.settle_as = as;
+  r.with_ball = with_ball;
+}
+
+TacticalSituation attacking_situation_at(const Eigen::Vector2d& ball, const FieldInfo& field) {
+  const double third = field.length / 6;
+  if (ball.x() < -third) return TacticalSituation::kOursDefence;
+  return ball.x() > third ? TacticalSituation::kOursAttack : TacticalSituation::kOursMidfield;
+}
+
+TacticalSituation defending_situation_at(const Eigen::Vector2d& ball, const FieldInfo& field) {
+  const double third = field.length / 6;
+  if (ball.x() < -third) return TacticalSituation::kTheirsDefence;
+  return ball.x() > third ? TacticalSituation::kTheirsAttack : TacticalSituation::kTheirsMidfield;
+}
+
+// the probability that our holder gets to the ball before them (1 at our restarts)
+double first_to_ball(TacticalSituation situation, const BallAnalysis& ball) {
+  if (situation == TacticalSituation::kOwnRestart) return 1.0;
+  return logistic(ball.their_time - ball.our_time, kPossessionScale);
+}
+
+}  // namespace
+
+// The probability that no opponent reaches the ball on its path (points at times).
+double path_safety(const WorldSituation& world, const Eigen::Vector2d& from,
+                   const std::array<Eigen::Vector2d, kPathSamples>& points, const std::array<double, kPathSamples>& times) {
+  const model::Rolling rolling = model::player_rolling(world.field.player_radius);
+  const double reach = world.field.player_radius + world.field.ball_radius;
+  const double vmax = rolling.terminal_speed();
+  const double last = times[kPathSamples - 1];
+  // an opponent that cannot be within this lead of the ball anywhere is skipped: its
+  // chance of intercepting is below 0.03 %
+  const double hopeless = 8.0 * kInterceptScale;
+  double safety = 1.0;
+  for (int i = 0; i < world.players_per_team; ++i) {
+    const PlayerInfo& o = world.theirs[i];
+    if (!o.known) continue;
+    // a lower bound of its reach time anywhere on the path: straight-line distance at full speed
+    const Eigen::Vector2d ab = points[kPathSamples - 1] - from;
+    const double length2 = ab.squaredNorm();
+    const double t = length2 > 0 ? std::clamp((o.position - from).dot(ab) / length2, 0.0, 1.0) : 0.0;
+    const double gap = (o.position - (from + ab * t)).norm() - reach;
+    if (gap / vmax - last > hopeless) continue;
+    double margin = 1e9;
+    for (int k = 0; k < kPathSamples; ++k) {
+      margin = std::min(margin, reach_time(o.position, o.velocity, points[k], reach, rolling) - times[k]);
+    }
+    safety *= logistic(margin, kInterceptScale);
+  }
+  return safety;
+}
+
+double pass_safety(const WorldSituation& world, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                   double departure, double rest) {
+  const Eigen::Vector2d path = to - from;
+  const double length = path.norm();
+  std::array<Eigen::Vector2d, kPathSamples> points;
+  std::array<double, kPathSamples> times;
+  for (int k = 0; k < kPathSamples; ++k) {
+    const double s = length * (k + 1) / kPathSamples;
+    points[k] = from + path * ((k + 1.0) / kPathSamples);
+    times[k] = departure + ball_travel_time(s, rest);
+  }
+  return path_safety(world, from, points, times);
+}
+
+void settle(ResultingSituation& r, const WorldSituation& world) {
+  if (r.settled) return;
+  const model::Rolling rolling = model::player_rolling(world.field.player_radius);
+  const double travel = rolling.terminal_speed() * r.duration;
+  for (int i = 0; i < kMaxPlayers; ++i) {
+    r.ours_known[i] = world.ours[i].known;
+    r.theirs_known[i] = world.theirs[i].known;
+    const int unum = i + 1;
+    const Eigen::Vector2d& ours = world.ours[i].position;
+    if (unum == r.with_ball) {
+      r.ours[i] = r.ball;
+    } else if (world.ours[i].known && unum <= world.players_per_team) {
+      const Eigen::Vector2d spot = unum == 1 ? world.field.own_goal() + Eigen::Vector2d(1.0, 0)
+                                             : formation_position(unum, r.ball, r.settle_as, world.field);
+      const Eigen::Vector2d step = spot - ours;
+      const double d = step.norm();
+      r.ours[i] = d <= travel ? spot : Eigen::Vector2d(ours + step * (travel / d));
+    }
+    if (world.theirs[i].known && unum <= world.players_per_team) {
+      const Eigen::Vector2d& theirs = world.theirs[i].position;
+      const Eigen::Vector2d chase = r.ball - theirs;
+      const double d = chase.norm();
+      const double go = std::clamp(d - 2.0, 0.0, travel);
+      r.theirs[i] = d > 1e-9 ? Eigen::Vector2d(theirs + chase * (go / d)) : theirs;
+    }
+  }
+  r.settled = true;
+}
+
+Prediction predict(const TeamAction& action, TacticalSituation situation, const WorldSituation& world,
+                   const BallAnalysis& ball) {
+  Prediction p;
+  const FieldInfo& field = world.field;
+  const model::Rolling rolling = model::player_rolling(field.player_radius);
+  const Eigen::Vector2d start = ball.our_first != 0 ? ball.meeting_point : world.ball;
+  const double kick_time = ball.our_time + kKickPreparation;
+  const Eigen::Vector2d target = ball_target(action, world);
+  ResultingSituation& ok = p.result;
+  ResultingSituation& lost = p.failure;
+
+  switch (action.kind) {
+    case TeamActionKind::kPass:
+    case TeamActionKind::kPassIntoSpace: {
+      const double distance = (target - start).norm();
+      const double rest = std::min(kPassPace * distance + kPassExtra, model::kMaxKickRest);
+      const double arrival = kick_time + ball_travel_time(distance, rest);
+      // out of range, or a race against the interceptors
+      double success = distance >= rest ? 0.0 : first_to_ball(situation, ball) * pass_safety(world, start, target, kick_time, rest);
+      if (action.kind == TeamActionKind::kPassIntoSpace) {
+        const PlayerInfo& r = world.ours[action.receiver - 1];
+        const double receiver = reach_time(r.position, r.velocity, target, field.player_radius + field.ball_radius, rolling);
+        success *= logistic(arrival + 0.3 - receiver, kReceiveScale);
+      }
+      p.success = success;
+      ok.ball = target;
+      ok.duration = std::min(arrival, 10.0);
+      ok.control = Control::kOurs;
+      ok.holder = action.receiver;
+      to_settle(ok, attacking_situation_at(target, field), action.receiver);
+      lost.ball = start + (target - start) * 0.5;
+      lost.duration = ok.duration * 0.6;
+      lost.control = Control::kTheirs;
+      to_settle(lost, defending_situation_at(lost.ball, field), 0);
+      break;
+    }
+    case TeamActionKind::kDribble: {
+      const Eigen::Vector2d path = target - start;
+      const double length = path.norm();
+      std::array<Eigen::Vector2d, kPathSamples> points;
+      std::array<double, kPathSamples> times;
+      for (int k = 0; k < kPathSamples; ++k) {
+        points[k] = start + path * ((k + 1.0) / kPathSamples);
+        times[k] = ball.our_time + length * (k + 1) / kPathSamples / kDribbleSpeed;
+      }
+      const double safety = first_to_ball(situation, ball) * path_safety(world, start, points, times);
+      p.success = safety;
+      ok.ball = target;
+      ok.duration = ball.our_time + length / kDribbleSpeed;
+      ok.control = Control::kOurs;
+      ok.holder = action.player;
+      to_settle(ok, attacking_situation_at(target, field), action.player);
+      lost.ball = start + path * 0.3;
+      lost.duration = ok.duration * 0.5;
+      lost.control = Control::kTheirs;
+      to_settle(lost, defending_situation_at(lost.ball, field), 0);
+      break;
+    }
+    case TeamActionKind::kShoot: {
+      const double distance = (target - start).norm();
+      const double rest = model::kMaxKickRest;
+      // on target: the kick's lateral error must keep the ball inside the posts
+      const double spread = kShotSpread * distance + 0.05;
+      const double open = field.goal_width / 2 - field.ball_radius;
+      const double on_target = normal_cdf((open - target.y()) / spread) - normal_cdf((-open - target.y()) / spread);
+      // a shot that would stop short of the line cannot score
+      const double success = distance >= 0.95 * rest
+                                 ? 0.0
+                                 : first_to_ball(situation, ball) * on_target * pass_safety(world, start, target, kick_time, rest);
+      p.success = success;
+      ok.ball = target;
+      ok.duration = kick_time + ball_travel_time(distance, rest);
+      ok.control = Control::kGoal;
+      to_settle(ok, TacticalSituation::kOursAttack, 0);
+      lost.ball = target - Eigen::Vector2d(3.0, 0);
+      lost.duration = ok.duration;
+      lost.control = Control::kTheirs;
+      to_settle(lost, TacticalSituation::kTheirsDefence, 0);
+      break;
+    }
+    case TeamActionKind::kClear: {
+      p.success = first_to_ball(situation, ball) * kClearSuccess;
+      ok.ball = target;
+      ok.duration = kick_time + kClearFlight;
+      ok.control = Control::kLoose;
+      to_settle(ok, TacticalSituation::kLooseMidfield, 0);
+      lost.ball = start;
+      lost.duration = kick_time;
+      lost.control = Control::kTheirs;
+      to_settle(lost, defending_situation_at(start, field), 0);
+      break;
+    }
+    case TeamActionKind::kPress: {
+      const double ours = action.player == ball.our_first ? ball.our_time : ball.our_second_time;
+      p.success = logistic(ball.their_time + kPressAdvantage - ours, kPressScale);
+      ok.ball = ball.meeting_point;
+      ok.duration = ours;
+      ok.control = Control::kOurs;
+      ok.holder = action.player;
+      to_settle(ok, attacking_situation_at(ok.ball, field), action.player);
+      lost.ball = world.ball + Eigen::Vector2d(-3.0, 0);
+      lost.duration = ours;
+      lost.control = Control::kTheirs;
+      to_settle(lost, defending_situation_at(lost.ball, field), 0);
+      break;
+    }
+    case TeamActionKind::kFormation: {
+      p.success = 1.0;
+      ok.ball = ball_after(world.ball, world.ball_velocity, kFormationHorizon);
+      ok.duration = kFormationHorizon;
+      ok.control = ball.possession == Possession::kOurs
+                       ? Control::kOurs
+                       : (ball.possession == Possession::kTheirs ? Control::kTheirs : Control::kLoose);
+      to_settle(ok, situation, 0);
+      lost = ok;
+      break;
+    }
+  }
+  return p;
+}
+
+}  // namespace teamtune::evaluator

@@ -1,0 +1,53 @@
+// Effect prediction (seed §2.4): the resulting situation s^R of a team action and the
+// probability p that it succeeds. With the footnote's extension a failure outcome is
+// predicted too, so that utility can be an expectation over both.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+
+#include "evaluator/situation.h"
+#include "evaluator/team_action.h"
+#include "evaluator/world_situation.h"
+
+namespace teamtune::evaluator {
+
+enum class Control : std::uint8_t { kOurs, kLoose, kTheirs, kGoal };
+
+struct ResultingSituation {
+  Eigen::Vector2d ball = Eigen::Vector2d::Zero();  // m, where the ball ends up
+  double duration = 0;                             // s until then
+  Control control = Control::kLoose;               // who has it then
+  int holder = 0;                                  // our uniform number when ours
+  std::array<Eigen::Vector2d, kMaxPlayers> ours{};    // where our players are then
+  std::array<Eigen::Vector2d, kMaxPlayers> theirs{};  // and theirs
+  std::array<bool, kMaxPlayers> ours_known{};
+  std::array<bool, kMaxPlayers> theirs_known{};
+  // how the players settle (filled in by settle(), which only the goal functions need)
+  bool settled = false;
+  TacticalSituation settle_as = TacticalSituation::kLooseMidfield;  // the formation the others take
+  int with_ball = 0;  // our player who is at the ball then (0: none)
+};
+
+// Fills in where the players are at the end: ours (but the one with the ball) towards
+// their formation spots, theirs towards the ball, each at most at terminal speed.
+void settle(ResultingSituation& result, const WorldSituation& world);
+
+struct Prediction {
+  double success = 0;         // p(a^T, s^W) in [0, 1]
+  ResultingSituation result;  // s^R if it succeeds
+  ResultingSituation failure; // s^R if it fails (intercepted, missed, lost)
+};
+
+// p and the resulting ball, control and holder; the players' end positions are left to
+// settle(), which is only worth doing for a candidate that may win.
+Prediction predict(const TeamAction& action, TacticalSituation situation, const WorldSituation& world,
+                   const BallAnalysis& ball);
+
+// The probability that no opponent intercepts a ball kicked from `from` at `departure`
+// (s from now) towards `to`, coming to rest `rest` metres away.
+double pass_safety(const WorldSituation& world, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                   double departure, double rest);
+
+}  // namespace teamtune::evaluator

@@ -1,0 +1,121 @@
+#include "evaluator/team_action.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+namespace teamtune::evaluator {
+namespace {
+
+constexpr double kIntoSpace = 5.0;       // m ahead of the receiver a pass into space goes
+constexpr double kDribbleLength = 6.0;   // m
+constexpr double kDribbleSide = std::numbers::pi / 3;  // rad off forward for left and right
+constexpr double kClearLength = 25.0;    // m
+constexpr double kShotPostInset = 0.6;   // m inside the post that a post shot aims at
+constexpr double kFieldInset = 1.0;      // m inside the lines that targets are kept
+
+const char* kind_name(TeamActionKind kind) {
+  switch (kind) {
+    case TeamActionKind::kPass: return "pass";
+    case TeamActionKind::kPassIntoSpace: return "pass_into_space";
+    case TeamActionKind::kDribble: return "dribble";
+    case TeamActionKind::kShoot: return "shoot";
+    case TeamActionKind::kClear: return "clear";
+    case TeamActionKind::kPress: return "press";
+    case TeamActionKind::kFormation: return "formation";
+  }
+  return "?";
+}
+
+Eigen::Vector2d inside(const Eigen::Vector2d& p, const FieldInfo& field) {
+  return {std::clamp(p.x(), -field.half_length() + kFieldInset, field.half_length() - kFieldInset),
+          std::clamp(p.y(), -field.half_width() + kFieldInset, field.half_width() - kFieldInset)};
+}
+
+}  // namespace
+
+TeamAction TeamAction::from_code(std::int32_t code) {
+  TeamAction a;
+  a.kind = static_cast<TeamActionKind>((code >> 16) & 0xff);
+  a.player = (code >> 10) & 0x3f;
+  a.receiver = (code >> 4) & 0x3f;
+  a.variant = code & 0xf;
+  return a;
+}
+
+std::string TeamAction::name() const {
+  std::string text = kind_name(kind);
+  switch (kind) {
+    case TeamActionKind::kPass:
+    case TeamActionKind::kPassIntoSpace:
+      return text + " " + std::to_string(player) + "->" + std::to_string(receiver);
+    case TeamActionKind::kDribble: {
+      static constexpr std::array<const char*, 3> kDirections{"forward", "left", "right"};
+      return text + " " + std::to_string(player) + " " + kDirections[std::min(variant, 2)];
+    }
+    case TeamActionKind::kShoot: {
+      static constexpr std::array<const char*, 3> kTargets{"right_post", "centre", "left_post"};
+      return text + " " + std::to_string(player) + " " + kTargets[std::min(variant, 2)];
+    }
+    case TeamActionKind::kClear:
+    case TeamActionKind::kPress: return text + " " + std::to_string(player);
+    case TeamActionKind::kFormation: return text;
+  }
+  return text;
+}
+
+std::vector<TeamAction> candidate_actions(TacticalSituation situation, const WorldSituation& world,
+                                          const BallAnalysis& ball) {
+  std::vector<TeamAction> candidates;
+  const int holder = ball.our_first;
+  const bool with_ball = situation == TacticalSituation::kOwnRestart || situation == TacticalSituation::kOursDefence ||
+                         situation == TacticalSituation::kOursMidfield || situation == TacticalSituation::kOursAttack;
+  if (with_ball && holder != 0) {
+    for (int j = 2; j <= world.players_per_team; ++j) {
+      if (j != holder && world.ours[j - 1].known) candidates.push_back({TeamActionKind::kPass, holder, j, 0});
+    }
+    for (int j = 2; j <= world.players_per_team; ++j) {
+      if (j != holder && world.ours[j - 1].known) candidates.push_back({TeamActionKind::kPassIntoSpace, holder, j, 0});
+    }
+    for (int v : {kForward, kLeft, kRight}) candidates.push_back({TeamActionKind::kDribble, holder, 0, v});
+    for (int v : {kRightPost, kCentre, kLeftPost}) candidates.push_back({TeamActionKind::kShoot, holder, 0, v});
+    candidates.push_back({TeamActionKind::kClear, holder, 0, 0});
+    return candidates;
+  }
+  // without the ball: one of our two first players goes for it, or nobody does
+  if (ball.our_first != 0) candidates.push_back({TeamActionKind::kPress, ball.our_first, 0, 0});
+  if (ball.our_second != 0) candidates.push_back({TeamActionKind::kPress, ball.our_second, 0, 0});
+  if (situation == TacticalSituation::kTheirRestart || candidates.empty()) {
+    candidates.push_back({TeamActionKind::kFormation, 0, 0, 0});
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const TeamAction& a, const TeamAction& b) { return a.code() < b.code(); });
+  return candidates;
+}
+
+Eigen::Vector2d ball_target(const TeamAction& action, const WorldSituation& world) {
+  const FieldInfo& field = world.field;
+  const Eigen::Vector2d ball = world.ball;
+  switch (action.kind) {
+    case TeamActionKind::kPass: return world.ours[action.receiver - 1].position;
+    case TeamActionKind::kPassIntoSpace:
+      return inside(world.ours[action.receiver - 1].position + Eigen::Vector2d(kIntoSpace, 0), field);
+    case TeamActionKind::kDribble: {
+      const double angle = action.variant == kLeft ? kDribbleSide : (action.variant == kRight ? -kDribbleSide : 0.0);
+      return inside(ball + kDribbleLength * Eigen::Vector2d(std::cos(angle), std::sin(angle)), field);
+    }
+    case TeamActionKind::kShoot: {
+      const double post = field.goal_width / 2 - kShotPostInset;
+      const double y = action.variant == kLeftPost ? post : (action.variant == kRightPost ? -post : 0.0);
+      return {field.half_length(), y};
+    }
+    case TeamActionKind::kClear:
+      // upfield, towards the wing the ball is on
+      return inside(ball + Eigen::Vector2d(kClearLength, ball.y() >= 0 ? 8.0 : -8.0), field);
+    case TeamActionKind::kPress:
+    case TeamActionKind::kFormation: return ball;
+  }
+  return ball;
+}
+
+}  // namespace teamtune::evaluator

@@ -1,0 +1,45 @@
+// The weights w_{i, s^T} of equation (1): one per tactical situation and goal function,
+// read from a versioned JSON file keyed by names (docs/FILE-FORMATS.md).
+#pragma once
+
+#include <array>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+
+#include "evaluator/goal_functions.h"
+#include "evaluator/situation.h"
+
+namespace teamtune::evaluator {
+
+inline constexpr int kWeightsVersion = 1;
+
+struct Settings {
+  // the footnote's extension: utility as an expectation over success and failure
+  bool expected_utility = false;
+};
+
+class Weights {
+ public:
+  using Matrix = std::array<std::array<double, kGoalCount>, kSituationCount>;
+
+  // evaluator/data/default_weights.json, compiled in: the team `mrb`
+  static const Weights& defaults();
+  // Every situation needs every goal; names unknown, values negative or not finite,
+  // a missing entry or another version are errors naming `source` and the key.
+  static Weights from_json(const nlohmann::json& document, const std::string& source);
+  static Weights from_file(const std::string& path);
+  nlohmann::json to_json() const;
+
+  double get(TacticalSituation s, GoalId g) const { return values_[static_cast<int>(s)][static_cast<int>(g)]; }
+  void set(TacticalSituation s, GoalId g, double w) { values_[static_cast<int>(s)][static_cast<int>(g)] = w; }
+  const Matrix& values() const { return values_; }
+  const Settings& settings() const { return settings_; }
+  void set_settings(const Settings& settings) { settings_ = settings; }
+  bool operator==(const Weights& other) const = default;
+
+ private:
+  Matrix values_{};
+  Settings settings_;
+};
+
+}  // namespace teamtune::evaluator
