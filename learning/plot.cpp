@@ -97,7 +97,7 @@ std::vector<TrajectoryPanel> figure_panels(const ApproachTaskConfig& task, const
 
 void plot_trajectories(const std::string& path, const ApproachTaskConfig& task,
                        const std::vector<TrajectoryPanel>& panels, double every) {
-  constexpr double kDrawingHeight = 620;  // px for the world's extent in y
+  constexpr double kDrawingHeight = 460;  // px for the world's extent in y
   constexpr double kMargin = 24;
   constexpr double kTitle = 50;           // px above each panel's drawing
 
