@@ -1,12 +1,12 @@
 // teamtune learn: the approach skill of seed §4 (docs/LEARNING.md).
 //   learn approach  trains ReinforceGng and writes a policy file
 //   learn evaluate  runs held-out episodes with a policy and the hand-coded controller
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
