@@ -6,6 +6,7 @@
 
 #include "agent/commands.h"
 #include "agent/percept.h"
+#include "evaluator/weights.h"
 
 namespace teamtune::agent {
 
@@ -25,6 +26,9 @@ class Agent {
   // Called once per delivered percept (every 0.2 s per agent, staggered).
   virtual Commands think(const Percept& percept) = 0;
   virtual DecisionReport decision_report() const { return {}; }
+  // The weights it decides with, so that the simulator can decide again on the true
+  // state (the oracle of the coordination metric); nullptr without a decision layer.
+  virtual const evaluator::Weights* decision_weights() const { return nullptr; }
 };
 
 }  // namespace teamtune::agent

@@ -21,7 +21,7 @@ class MrbDecider final : public Decider {
   evaluator::IndividualAction decide(const WorldModel& world) override;
   DecisionReport report() const override { return report_; }
   const evaluator::Decision& last_decision() const { return decision_; }
-  const evaluator::Weights& weights() const { return weights_; }
+  const evaluator::Weights* weights() const override { return &weights_; }
 
  private:
   evaluator::Weights weights_;

@@ -17,6 +17,7 @@ class Decider {
   virtual ~Decider() = default;
   virtual evaluator::IndividualAction decide(const WorldModel& world) = 0;
   virtual DecisionReport report() const { return {}; }
+  virtual const evaluator::Weights* weights() const { return nullptr; }
 };
 
 class PlayerAgent final : public Agent {
@@ -25,6 +26,7 @@ class PlayerAgent final : public Agent {
 
   Commands think(const Percept& percept) override;
   DecisionReport decision_report() const override { return decider_->report(); }
+  const evaluator::Weights* decision_weights() const override { return decider_->weights(); }
 
   const WorldModel& world_model() const { return world_; }
   const evaluator::IndividualAction& last_action() const { return action_; }

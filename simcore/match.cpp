@@ -2,6 +2,9 @@
 
 #include <xxhash.h>
 
+#include "evaluator/evaluator.h"
+#include "evaluator/kinematics.h"
+
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -150,6 +153,7 @@ Match::~Match() = default;
 void Match::initialise() {
   const int per_team = config_.player.per_team;
   state_.players.resize(2 * per_team);
+  state_.decisions.resize(2 * per_team);
   for (int i = 0; i < 2 * per_team; ++i) {
     PlayerState& player = state_.players[i];
     player.side = agents_[i].side;
@@ -188,6 +192,7 @@ void Match::step() {
   }
   take_percepts();
   deliver_percepts();
+  if (state_.step % interval_steps_ == 0) sample_agreement();
   if (recorder_ && (state_.step % recorder_->every_steps() == 0 || finished())) {
     recorder_->frame(state_, *physics_, time(), game_time());
   }
@@ -353,8 +358,90 @@ void Match::deliver_percepts() {
       agent::Commands commands = slot.agent->think(percept);
       slot.percepts.pop();
       slot.commands.push(state_.step + action_latency_steps_) = commands;
+      note_decision(i);
     }
   }
+}
+
+void Match::note_decision(int player) {
+  const agent::DecisionReport report = agents_[player].agent->decision_report();
+  if (!report.valid || report.time != time()) return;
+  state_.decisions[player] = report;
+  const PlayerState& p = state_.players[player];
+  if (p.unum == 1) return;  // the goalie plays its own part
+  TeamTally& team = state_.tally.teams[index_of(p.side)];
+  ++team.decisions;
+  const evaluator::Weights* weights = agents_[player].agent->decision_weights();
+  if (options_.oracle_every <= 0 || weights == nullptr || team.decisions % options_.oracle_every != 0) return;
+  const evaluator::Decision truth = evaluator::decide(true_situation(player, report.previous_action), *weights);
+  ++team.oracle_samples;
+  if (truth.action.code() == report.team_action) ++team.oracle_hits;
+}
+
+void Match::sample_agreement() {
+  if (state_.mode == GameMode::kBeforeKickOff || state_.mode == GameMode::kGoal || state_.mode == GameMode::kGameOver) {
+    return;
+  }
+  const int per_team = config_.player.per_team;
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    std::int32_t code = -1;
+    bool all = per_team > 1;
+    bool same = true;
+    for (int unum = 2; unum <= per_team && all; ++unum) {
+      const agent::DecisionReport& r = state_.decisions[player_index(side, unum)];
+      all = r.valid;
+      if (!all) break;
+      if (unum == 2) code = r.team_action;
+      same = same && r.team_action == code;
+    }
+    if (!all) continue;
+    TeamTally& team = state_.tally.teams[index_of(side)];
+    ++team.agreement_samples;
+    if (same) ++team.agreement_hits;
+  }
+}
+
+evaluator::WorldSituation Match::true_situation(int player, std::int32_t previous_action) const {
+  const PlayerState& me = state_.players[player];
+  const Side side = me.side;
+  const double latency = config_.vision.action_latency;
+  evaluator::WorldSituation s;
+  s.time = time() + latency;
+  s.field.length = field_.length;
+  s.field.width = field_.width;
+  s.field.goal_width = config_.field.goal_width;
+  s.field.penalty_area_depth = config_.field.penalty_area_depth;
+  s.field.penalty_area_width = config_.field.penalty_area_width;
+  s.field.free_kick_distance = config_.referee.free_kick_distance;
+  s.field.player_radius = config_.player.radius;
+  s.field.ball_radius = config_.ball.radius;
+  const agent::PlayMode mode = play_mode_for(state_.mode, state_.mode_side, side);
+  using agent::PlayMode;
+  if (mode == PlayMode::kKickOffOurs || mode == PlayMode::kKickInOurs || mode == PlayMode::kCornerKickOurs ||
+      mode == PlayMode::kGoalKickOurs) {
+    s.restart = evaluator::Restart::kOurs;
+  } else if (mode == PlayMode::kKickOffTheirs || mode == PlayMode::kKickInTheirs ||
+             mode == PlayMode::kCornerKickTheirs || mode == PlayMode::kGoalKickTheirs) {
+    s.restart = evaluator::Restart::kTheirs;
+  }
+  s.kick_off = state_.mode == GameMode::kKickOff;
+  s.players_per_team = config_.player.per_team;
+  s.self = me.unum;
+  // the true state, carried forward by the action latency as the agents' own predictions are
+  const Eigen::Vector3d ball = to_team_frame(physics_->position(kBallBody), side);
+  const Eigen::Vector3d ball_velocity = to_team_frame(physics_->velocity(kBallBody), side);
+  s.ball = evaluator::ball_after(ball.head<2>(), ball_velocity.head<2>(), latency);
+  s.ball_velocity = ball_velocity.head<2>() * std::exp(-latency / evaluator::model::kBallRollingTau);
+  s.ball_height = ball.z();
+  for (int i = 0; i < player_count(); ++i) {
+    const PlayerState& p = state_.players[i];
+    const Eigen::Vector3d position = to_team_frame(physics_->position(player_body(i)), side);
+    const Eigen::Vector3d velocity = to_team_frame(physics_->velocity(player_body(i)), side);
+    evaluator::PlayerInfo& info = p.side == side ? s.ours[p.unum - 1] : s.theirs[p.unum - 1];
+    info = {true, Eigen::Vector2d(position.head<2>() + velocity.head<2>() * latency), velocity.head<2>()};
+  }
+  s.previous_action = previous_action;
+  return s;
 }
 
 // ---- scene set-up ---------------------------------------------------------------

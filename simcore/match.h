@@ -13,6 +13,7 @@
 
 #include "agent/agent.h"
 #include "agent/team.h"
+#include "evaluator/world_situation.h"
 #include "simcore/field.h"
 #include "simcore/match_config.h"
 #include "simcore/match_record.h"
@@ -27,6 +28,9 @@ namespace teamtune::simcore {
 struct MatchOptions {
   bool record = false;       // keep a match record (MatchRecorder) for the replay viewer
   int record_every_steps = 4;  // frame interval: 4 steps = 25 Hz
+  // every n-th decision of a player is taken again on the true state (oracle agreement;
+  // 0: never). Each costs one more decision, so not every one is checked.
+  int oracle_every = 10;
 };
 
 class Match {
@@ -84,6 +88,10 @@ class Match {
   void take_percepts();
   void deliver_percepts();
   agent::GameState game_state_for(int player) const;
+  // coordination metrics (match.cpp)
+  void note_decision(int player);
+  void sample_agreement();
+  evaluator::WorldSituation true_situation(int player, std::int32_t previous_action) const;
   // referee (referee.cpp)
   void referee_step(std::uint32_t touches, std::uint32_t kicks);
   void record_touches(std::uint32_t touches, std::uint32_t kicks);

@@ -5,6 +5,9 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "evaluator/situation.h"
+#include "evaluator/team_action.h"
+
 namespace teamtune::simcore {
 namespace {
 
@@ -28,6 +31,12 @@ void MatchRecorder::frame(const MatchState& state, const Physics& physics, doubl
     frames_.push_back(millimetres(p.x()));
     frames_.push_back(millimetres(p.y()));
   }
+  for (int i = 0; i < players_; ++i) {
+    const agent::DecisionReport& d = state.decisions[i];
+    frames_.push_back(d.valid ? d.situation : -1);
+    frames_.push_back(d.valid ? d.team_action : -1);
+    if (d.valid) team_actions_.insert(d.team_action);
+  }
 }
 
 void MatchRecorder::event(double time, double game_time, GameMode mode, Side side, const std::array<int, 2>& score) {
@@ -43,8 +52,16 @@ nlohmann::json MatchRecorder::to_json(const nlohmann::json& header, const MatchR
   record["format"] = "teamtune-match-record";
   record["version"] = kMatchRecordVersion;
   record["frame_interval_steps"] = every_steps_;
-  record["frame_columns"] = {"time_ms", "game_time_ms", "mode", "mode_side", "score_left", "score_right",
-                             "ball_x_mm", "ball_y_mm", "ball_z_mm", "players_xy_mm..."};
+  record["frame_columns"] = {"time_ms",   "game_time_ms", "mode",      "mode_side", "score_left",
+                             "score_right", "ball_x_mm",  "ball_y_mm", "ball_z_mm", "players_xy_mm...",
+                             "players_situation_and_team_action..."};
+  record["situations"] = nlohmann::json::array();
+  for (int s = 0; s < evaluator::kSituationCount; ++s) {
+    record["situations"].push_back(evaluator::situation_name(static_cast<evaluator::TacticalSituation>(s)));
+  }
+  nlohmann::json names = nlohmann::json::object();
+  for (const std::int32_t code : team_actions_) names[std::to_string(code)] = evaluator::TeamAction::from_code(code).name();
+  record["team_actions"] = names;
   record["modes"] = nlohmann::json::array();
   for (int m = 0; m <= static_cast<int>(GameMode::kGameOver); ++m) {
     record["modes"].push_back(game_mode_name(static_cast<GameMode>(m)));

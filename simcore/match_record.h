@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -30,11 +31,14 @@ class MatchRecorder {
   nlohmann::json to_json(const nlohmann::json& header, const MatchResult& result) const;
 
  private:
-  std::size_t frame_width() const { return 6 + 3 + 2 * static_cast<std::size_t>(players_); }
+  // time, clock, mode, side, score x2, ball xyz, then x, y per player, then situation and
+  // team-action code per player (-1 without a decision layer)
+  std::size_t frame_width() const { return 6 + 3 + 4 * static_cast<std::size_t>(players_); }
 
   int every_steps_;
   int players_;
   std::vector<std::int32_t> frames_;  // frame_width() integers per frame (see FILE-FORMATS)
+  std::set<std::int32_t> team_actions_;  // codes seen, named in the record's header
   nlohmann::json events_ = nlohmann::json::array();
 };
 

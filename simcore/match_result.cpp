@@ -14,13 +14,20 @@ std::string hash_hex(std::uint64_t hash) {
 
 namespace {
 
+nlohmann::json share(int hits, int samples) {
+  return samples > 0 ? nlohmann::json(static_cast<double>(hits) / samples) : nlohmann::json(nullptr);
+}
+
 nlohmann::json team_json(const TeamTally& team, double possession_total) {
   return {{"kicks", team.kicks},
           {"passes_attempted", team.passes_attempted},
           {"passes_completed", team.passes_completed},
           {"shots", team.shots},
           {"outs", team.outs},
-          {"possession", possession_total > 0 ? team.possession_seconds / possession_total : 0.0}};
+          {"possession", possession_total > 0 ? team.possession_seconds / possession_total : 0.0},
+          {"decisions", team.decisions},
+          {"team_agreement", share(team.agreement_hits, team.agreement_samples)},
+          {"oracle_agreement", share(team.oracle_hits, team.oracle_samples)}};
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "agent/agent.h"
 #include "agent/percept.h"
 #include "simcore/field.h"
 
@@ -52,6 +53,12 @@ struct TeamTally {
   int shots = 0;
   int outs = 0;                    // times the team put the ball out of play
   double possession_seconds = 0;   // play-on time with this team the last to touch the ball
+  // coordination (teams with a decision layer)
+  int decisions = 0;               // team decisions taken by its players
+  int agreement_samples = 0;       // instants (every vision interval) with all field players decided
+  int agreement_hits = 0;          // ... at which all of them held the same team action
+  int oracle_samples = 0;          // decisions also taken on the true state
+  int oracle_hits = 0;             // ... that the true state would have chosen too
 };
 
 struct Tally {
@@ -78,6 +85,7 @@ struct MatchState {
   int open_kick = -1;           // player index of the last kick not yet resolved as pass/shot
   Eigen::Vector3d restart_spot = Eigen::Vector3d::Zero();  // m, where a held ball is kept
   std::vector<PlayerState> players;
+  std::vector<agent::DecisionReport> decisions;  // each player's latest decision
   Tally tally;
 };
 

@@ -94,7 +94,8 @@ TEST(CliTest, RecordIsAVersionedDocumentEndingWithTheFinalScore) {
   EXPECT_EQ(last[4], result["score"]["left"]);
   EXPECT_EQ(last[5], result["score"]["right"]);
   EXPECT_EQ(record["modes"][last[2].get<int>()], "game_over");
-  EXPECT_EQ(last.size(), 9U + 2 * 22);
+  EXPECT_EQ(last.size(), 9U + 4 * 22);
+  EXPECT_EQ(last[9 + 2 * 22], -1) << "no decision layer: no situation";
   // frames every 4 steps: 40 ms apart
   EXPECT_EQ(frames[2][0].get<int>() - frames[1][0].get<int>(), 40);
   EXPECT_EQ(record["result"]["hash"], result["hash"]);
