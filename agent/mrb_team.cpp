@@ -43,11 +43,11 @@ evaluator::WorldSituation world_situation(const WorldModel& world, std::int32_t 
   for (int unum = 1; unum <= game.players_per_team; ++unum) {
     evaluator::PlayerInfo& mine = s.ours[unum - 1];
     if (unum == game.unum) {
-      mine = {true, world.self_position_at(t), world.self_velocity_at(t)};
+      mine = {true, world.self_position_at(t)};
     } else if (const PlayerEstimate& e = world.teammate(unum); e.known) {
-      mine = {true, e.position_at(t), e.velocity};
+      mine = {true, e.position_at(t)};
     }
-    if (const PlayerEstimate& e = world.opponent(unum); e.known) s.theirs[unum - 1] = {true, e.position_at(t), e.velocity};
+    if (const PlayerEstimate& e = world.opponent(unum); e.known) s.theirs[unum - 1] = {true, e.position_at(t)};
   }
   s.previous_action = previous_action;
   return s;

@@ -23,7 +23,8 @@ constexpr double kKickGuessSigma = 3.0;         // m/s, the velocity guessed aft
 // (5 v + 2 r w) / 7; a kick's topspin r w is close to v by the time the ball lands, so
 // the horizontal speed carries on almost unchanged (measured: within a few per cent).
 constexpr double kBounceGuessSigma = 0.5;
-constexpr double kPlayerSmoothing = 0.5;        // weight of the newest velocity difference
+constexpr double kPlayerAcceleration = 1.5;     // m/s^2, a tracked player's unmodelled acceleration
+constexpr double kPlayerJump = 3.0;             // m off the track: the referee moved it
 
 // Variance of a sighting at horizontal distance d (radial and tangential parts, at noise 1).
 double sighting_variance(double d) {
@@ -296,19 +297,36 @@ Eigen::Vector2d WorldModel::ball_velocity_at(double t) const {
 void WorldModel::track_players(const Vision& vision) {
   if (!localised_) return;
   const double t = vision.taken_at;
+  const double self_variance = position_sigma() * position_sigma();
   for (int i = 0; i < vision.player_count; ++i) {
     const PlayerSighting& seen = vision.players[i];
     if (seen.unum < 1 || seen.unum > kMaxPlayersPerTeam) continue;
     PlayerEstimate& e = seen.teammate ? teammates_[seen.unum - 1] : opponents_[seen.unum - 1];
-    const Eigen::Vector2d position = self_state_.head<2>() + to_cartesian(seen.where).head<2>();
+    const Eigen::Vector3d relative = to_cartesian(seen.where);
+    const Eigen::Vector2d measured = self_state_.head<2>() + relative.head<2>();
+    const double variance = noise_variance_ * sighting_variance(relative.norm()) + self_variance +
+                            kCalibrationSigma * kCalibrationSigma;
     const double dt = t - e.seen_at;
-    if (e.known && dt > 0 && dt < 1.0) {
-      e.velocity += kPlayerSmoothing * ((position - e.position) / dt - e.velocity);
-      if ((position - e.position).norm() > 3.0) e.velocity.setZero();  // moved by the referee
-    } else {
+    if (!e.known || dt <= 0 || dt > 1.0 || (measured - e.position_at(t)).norm() > kPlayerJump) {
+      e.position = measured;
       e.velocity.setZero();
+      e.covariance << variance, 0, 0, 1.0;
+    } else {
+      // predict (constant velocity, random acceleration), then correct with the sighting
+      Eigen::Matrix2d f;
+      f << 1, dt, 0, 1;
+      Eigen::Matrix2d q;
+      const double a2 = kPlayerAcceleration * kPlayerAcceleration;
+      q << a2 * dt * dt * dt / 3, a2 * dt * dt / 2, a2 * dt * dt / 2, a2 * dt;
+      const Eigen::Matrix2d p = f * e.covariance * f.transpose() + q;
+      const Eigen::Vector2d predicted = e.position + e.velocity * dt;
+      const double s = p(0, 0) + variance;
+      const Eigen::Vector2d gain(p(0, 0) / s, p(1, 0) / s);
+      const Eigen::Vector2d innovation = measured - predicted;
+      e.position = predicted + gain.x() * innovation;
+      e.velocity += gain.y() * innovation;
+      e.covariance = p - gain * p.row(0);
     }
-    e.position = position;
     e.seen_at = t;
     e.known = true;
   }

@@ -11,7 +11,8 @@
 //   flight) by weighted least squares, so velocity comes from simulating the ball
 //   forward from the kick; a sighting far off the fit starts a new segment (a kick or a
 //   deflection was seen).
-// - Teammates and opponents by uniform number: positions and filtered velocities.
+// - Teammates and opponents by uniform number: a constant-velocity Kalman filter each,
+//   whose sightings are weighted by their distance-dependent accuracy.
 //
 // All positions are in the team's own frame (m), velocities in m/s, times in s.
 #pragma once
@@ -30,6 +31,8 @@ struct PlayerEstimate {
   double seen_at = 0;  // s, vision time of the last sighting
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+  // a constant-velocity Kalman filter, the same for both axes: covariance of (p, v)
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();
 
   // straight-line extrapolation, at most `horizon` seconds ahead of the sighting
   Eigen::Vector2d position_at(double t, double horizon = 1.0) const;

@@ -69,18 +69,18 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     if (d.candidates[a].utility != d.candidates[b].utility) return d.candidates[a].utility > d.candidates[b].utility;
-    return candidates[a].code() < candidates[b].code();
+    return candidates[a].form_code() < candidates[b].form_code();
   });
   bool chosen = false;
   for (const std::size_t i : order) {
     RatedAction& rated = d.candidates[i];
     if (!every && chosen) {
       if (rated.utility < d.utility) break;
-      if (rated.utility == d.utility && rated.action.code() > d.action.code()) continue;
+      if (rated.utility == d.utility && rated.action.form_code() > d.action.form_code()) continue;
     }
     rated.utility = utility(predictions[i], world, rated.action, weights, d.situation);
     rated.rated = true;
-    const bool better = rated.utility > d.utility || (rated.utility == d.utility && rated.action.code() < d.action.code());
+    const bool better = rated.utility > d.utility || (rated.utility == d.utility && rated.action.form_code() < d.action.form_code());
     if (!chosen || better) {
       d.action = rated.action;
       d.utility = rated.utility;
@@ -123,7 +123,6 @@ IndividualAction individual_action(const TeamAction& action, TacticalSituation s
   const Eigen::Vector2d formation = formation_position(unum, world.ball, situation, world.field);
   switch (action.kind) {
     case TeamActionKind::kPass:
-    case TeamActionKind::kPassIntoSpace:
       if (unum == action.player) return IndividualAction::kick(target, KickStyle::kPass);
       if (unum == action.receiver) return IndividualAction::receive(target);
       break;

@@ -11,16 +11,16 @@
 
 namespace teamtune::evaluator {
 
-// Seconds a player at `position` moving at `velocity` needs to come within `reach` of
-// `point`: distance over the terminal speed plus the lag of getting up to speed.
-inline double reach_time(const Eigen::Vector2d& position, const Eigen::Vector2d& velocity,
-                         const Eigen::Vector2d& point, double reach, const model::Rolling& rolling) {
-  const Eigen::Vector2d offset = point - position;
-  const double distance = offset.norm();
-  const double vmax = rolling.terminal_speed();
+// Seconds a player at `position` needs to come within `reach` of `point`: distance over
+// the terminal speed plus the time constant of getting up to it. The player's current
+// velocity is left out on purpose: teammates estimate each other's velocities from
+// differences of sightings and disagree about them far more than about positions, and
+// the team only acts together if its players rate the same world (docs/DECISION.md).
+inline double reach_time(const Eigen::Vector2d& position, const Eigen::Vector2d& point, double reach,
+                         const model::Rolling& rolling) {
+  const double distance = (point - position).norm();
   if (distance <= reach) return 0.0;
-  const double along = velocity.dot(offset) / distance;
-  return (distance - reach) / vmax + rolling.tau * std::clamp(1.0 - along / vmax, 0.0, 2.0);
+  return (distance - reach) / rolling.terminal_speed() + rolling.tau;
 }
 
 // A rolling ball: position after t seconds.

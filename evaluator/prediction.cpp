@@ -73,7 +73,7 @@ double path_safety(const WorldSituation& world, const Eigen::Vector2d& from,
     if (gap / vmax - last > hopeless) continue;
     double margin = 1e9;
     for (int k = 0; k < kPathSamples; ++k) {
-      margin = std::min(margin, reach_time(o.position, o.velocity, points[k], reach, rolling) - times[k]);
+      margin = std::min(margin, reach_time(o.position, points[k], reach, rolling) - times[k]);
     }
     safety *= logistic(margin, kInterceptScale);
   }
@@ -135,16 +135,15 @@ Prediction predict(const TeamAction& action, TacticalSituation situation, const 
   ResultingSituation& lost = p.failure;
 
   switch (action.kind) {
-    case TeamActionKind::kPass:
-    case TeamActionKind::kPassIntoSpace: {
+    case TeamActionKind::kPass: {
       const double distance = (target - start).norm();
       const double rest = std::min(kPassPace * distance + kPassExtra, model::kMaxKickRest);
       const double arrival = kick_time + ball_travel_time(distance, rest);
       // out of range, or a race against the interceptors
       double success = distance >= rest ? 0.0 : first_to_ball(situation, ball) * pass_safety(world, start, target, kick_time, rest);
-      if (action.kind == TeamActionKind::kPassIntoSpace) {
+      if (action.form == kIntoSpace) {
         const PlayerInfo& r = world.ours[action.receiver - 1];
-        const double receiver = reach_time(r.position, r.velocity, target, field.player_radius + field.ball_radius, rolling);
+        const double receiver = reach_time(r.position, target, field.player_radius + field.ball_radius, rolling);
         success *= logistic(arrival + 0.3 - receiver, kReceiveScale);
       }
       p.success = success;

@@ -34,7 +34,7 @@ BallAnalysis analyse_ball(const WorldSituation& world) {
   // the earliest sample time at which the player can be at the ball
   auto first_time = [&](const PlayerInfo& p, Eigen::Vector2d* where) {
     for (int k = 0; k < kSamples; ++k) {
-      const double need = reach_time(p.position, p.velocity, path[k], reach, rolling);
+      const double need = reach_time(p.position, path[k], reach, rolling);
       if (need <= k * kSampleStep) {
         if (where != nullptr) *where = path[k];
         // interpolate within the step: we were late at k-1 by need(k-1) - t(k-1)
@@ -42,7 +42,7 @@ BallAnalysis analyse_ball(const WorldSituation& world) {
       }
     }
     if (where != nullptr) *where = path.back();
-    return reach_time(p.position, p.velocity, path.back(), reach, rolling);
+    return reach_time(p.position, path.back(), reach, rolling);
   };
   BallAnalysis a;
   for (int unum = 2; unum <= world.players_per_team; ++unum) {

@@ -8,7 +8,7 @@
 namespace teamtune::evaluator {
 namespace {
 
-constexpr double kIntoSpace = 5.0;       // m ahead of the receiver a pass into space goes
+constexpr double kIntoSpaceDistance = 5.0;  // m ahead of the receiver a pass into space goes
 constexpr double kDribbleLength = 6.0;   // m
 constexpr double kDribbleSide = std::numbers::pi / 3;  // rad off forward for left and right
 constexpr double kClearLength = 25.0;    // m
@@ -18,7 +18,6 @@ constexpr double kFieldInset = 1.0;      // m inside the lines that targets are 
 const char* kind_name(TeamActionKind kind) {
   switch (kind) {
     case TeamActionKind::kPass: return "pass";
-    case TeamActionKind::kPassIntoSpace: return "pass_into_space";
     case TeamActionKind::kDribble: return "dribble";
     case TeamActionKind::kShoot: return "shoot";
     case TeamActionKind::kClear: return "clear";
@@ -40,24 +39,16 @@ TeamAction TeamAction::from_code(std::int32_t code) {
   a.kind = static_cast<TeamActionKind>((code >> 16) & 0xff);
   a.player = (code >> 10) & 0x3f;
   a.receiver = (code >> 4) & 0x3f;
-  a.variant = code & 0xf;
+  a.form = code & 0xf;
   return a;
 }
 
 std::string TeamAction::name() const {
-  std::string text = kind_name(kind);
+  const std::string text = kind_name(kind);
   switch (kind) {
-    case TeamActionKind::kPass:
-    case TeamActionKind::kPassIntoSpace:
-      return text + " " + std::to_string(player) + "->" + std::to_string(receiver);
-    case TeamActionKind::kDribble: {
-      static constexpr std::array<const char*, 3> kDirections{"forward", "left", "right"};
-      return text + " " + std::to_string(player) + " " + kDirections[std::min(variant, 2)];
-    }
-    case TeamActionKind::kShoot: {
-      static constexpr std::array<const char*, 3> kTargets{"right_post", "centre", "left_post"};
-      return text + " " + std::to_string(player) + " " + kTargets[std::min(variant, 2)];
-    }
+    case TeamActionKind::kPass: return text + " " + std::to_string(player) + "->" + std::to_string(receiver);
+    case TeamActionKind::kDribble:
+    case TeamActionKind::kShoot:
     case TeamActionKind::kClear:
     case TeamActionKind::kPress: return text + " " + std::to_string(player);
     case TeamActionKind::kFormation: return text;
@@ -65,31 +56,49 @@ std::string TeamAction::name() const {
   return text;
 }
 
+std::string TeamAction::form_name() const {
+  static constexpr std::array<const char*, 2> kPasses{"to_feet", "into_space"};
+  static constexpr std::array<const char*, 3> kDirections{"forward", "left", "right"};
+  static constexpr std::array<const char*, 3> kTargets{"right_post", "centre", "left_post"};
+  switch (kind) {
+    case TeamActionKind::kPass: return kPasses[std::min(form, 1)];
+    case TeamActionKind::kDribble: return kDirections[std::min(form, 2)];
+    case TeamActionKind::kShoot: return kTargets[std::min(form, 2)];
+    default: return "";
+  }
+}
+
 std::vector<TeamAction> candidate_actions(TacticalSituation situation, const WorldSituation& world,
                                           const BallAnalysis& ball) {
   std::vector<TeamAction> candidates;
   const int holder = ball.our_first;
-  const bool with_ball = situation == TacticalSituation::kOwnRestart || situation == TacticalSituation::kOursDefence ||
-                         situation == TacticalSituation::kOursMidfield || situation == TacticalSituation::kOursAttack;
-  if (with_ball && holder != 0) {
+  // with the ball, or racing for it, our first player's ball actions; racing for it or
+  // without it, our two first players' pressing; at their restarts also holding
+  // formation. Loose shares candidates with ours and theirs, so that players who see the
+  // race for the ball a little differently can still choose the same plan.
+  const bool ours = situation == TacticalSituation::kOwnRestart || situation == TacticalSituation::kOursDefence ||
+                    situation == TacticalSituation::kOursMidfield || situation == TacticalSituation::kOursAttack;
+  const bool loose = situation == TacticalSituation::kLooseDefence ||
+                     situation == TacticalSituation::kLooseMidfield || situation == TacticalSituation::kLooseAttack;
+  if ((ours || loose) && holder != 0) {
     for (int j = 2; j <= world.players_per_team; ++j) {
-      if (j != holder && world.ours[j - 1].known) candidates.push_back({TeamActionKind::kPass, holder, j, 0});
-    }
-    for (int j = 2; j <= world.players_per_team; ++j) {
-      if (j != holder && world.ours[j - 1].known) candidates.push_back({TeamActionKind::kPassIntoSpace, holder, j, 0});
+      if (j == holder || !world.ours[j - 1].known) continue;
+      candidates.push_back({TeamActionKind::kPass, holder, j, kToFeet});
+      candidates.push_back({TeamActionKind::kPass, holder, j, kIntoSpace});
     }
     for (int v : {kForward, kLeft, kRight}) candidates.push_back({TeamActionKind::kDribble, holder, 0, v});
     for (int v : {kRightPost, kCentre, kLeftPost}) candidates.push_back({TeamActionKind::kShoot, holder, 0, v});
     candidates.push_back({TeamActionKind::kClear, holder, 0, 0});
-    return candidates;
   }
-  // without the ball: one of our two first players goes for it, or nobody does
-  if (ball.our_first != 0) candidates.push_back({TeamActionKind::kPress, ball.our_first, 0, 0});
-  if (ball.our_second != 0) candidates.push_back({TeamActionKind::kPress, ball.our_second, 0, 0});
+  if (!ours && !(loose && holder != 0)) {
+    if (ball.our_first != 0) candidates.push_back({TeamActionKind::kPress, ball.our_first, 0, 0});
+    if (ball.our_second != 0) candidates.push_back({TeamActionKind::kPress, ball.our_second, 0, 0});
+  }
   if (situation == TacticalSituation::kTheirRestart || candidates.empty()) {
     candidates.push_back({TeamActionKind::kFormation, 0, 0, 0});
   }
-  std::sort(candidates.begin(), candidates.end(), [](const TeamAction& a, const TeamAction& b) { return a.code() < b.code(); });
+  std::sort(candidates.begin(), candidates.end(),
+            [](const TeamAction& a, const TeamAction& b) { return a.form_code() < b.form_code(); });
   return candidates;
 }
 
@@ -97,16 +106,16 @@ Eigen::Vector2d ball_target(const TeamAction& action, const WorldSituation& worl
   const FieldInfo& field = world.field;
   const Eigen::Vector2d ball = world.ball;
   switch (action.kind) {
-    case TeamActionKind::kPass: return world.ours[action.receiver - 1].position;
-    case TeamActionKind::kPassIntoSpace:
-      return inside(world.ours[action.receiver - 1].position + Eigen::Vector2d(kIntoSpace, 0), field);
+    case TeamActionKind::kPass:
+      if (action.form == kToFeet) return world.ours[action.receiver - 1].position;
+      return inside(world.ours[action.receiver - 1].position + Eigen::Vector2d(kIntoSpaceDistance, 0), field);
     case TeamActionKind::kDribble: {
-      const double angle = action.variant == kLeft ? kDribbleSide : (action.variant == kRight ? -kDribbleSide : 0.0);
+      const double angle = action.form == kLeft ? kDribbleSide : (action.form == kRight ? -kDribbleSide : 0.0);
       return inside(ball + kDribbleLength * Eigen::Vector2d(std::cos(angle), std::sin(angle)), field);
     }
     case TeamActionKind::kShoot: {
       const double post = field.goal_width / 2 - kShotPostInset;
-      const double y = action.variant == kLeftPost ? post : (action.variant == kRightPost ? -post : 0.0);
+      const double y = action.form == kLeftPost ? post : (action.form == kRightPost ? -post : 0.0);
       return {field.half_length(), y};
     }
     case TeamActionKind::kClear:

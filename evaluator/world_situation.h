@@ -19,8 +19,7 @@ enum class Restart : std::uint8_t {
 
 struct PlayerInfo {
   bool known = false;
-  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // m
-  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // m/s
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // m, predicted to the decision's time
 };
 
 struct FieldInfo {

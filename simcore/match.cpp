@@ -438,7 +438,7 @@ evaluator::WorldSituation Match::true_situation(int player, std::int32_t previou
     const Eigen::Vector3d position = to_team_frame(physics_->position(player_body(i)), side);
     const Eigen::Vector3d velocity = to_team_frame(physics_->velocity(player_body(i)), side);
     evaluator::PlayerInfo& info = p.side == side ? s.ours[p.unum - 1] : s.theirs[p.unum - 1];
-    info = {true, Eigen::Vector2d(position.head<2>() + velocity.head<2>() * latency), velocity.head<2>()};
+    info = {true, Eigen::Vector2d(position.head<2>() + velocity.head<2>() * latency)};
   }
   s.previous_action = previous_action;
   return s;
