@@ -15,6 +15,7 @@ namespace teamtune::agent {
 struct DecisionReport {
   bool valid = false;
   double time = 0;                 // s, when it was decided
+  double instant = 0;              // s, the team's decision instant it was taken for
   int situation = 0;               // evaluator::TacticalSituation
   std::int32_t team_action = -1;   // evaluator::TeamAction::code()
   std::int32_t previous_action = -1;  // the team action it held before (maintain)

@@ -1,5 +1,7 @@
 #include "agent/mrb_team.h"
 
+#include <cmath>
+
 namespace teamtune::agent {
 namespace {
 
@@ -19,9 +21,13 @@ evaluator::Restart restart_of(PlayMode mode) {
 
 }  // namespace
 
-evaluator::WorldSituation world_situation(const WorldModel& world, std::int32_t previous_action) {
+double decision_instant(double action_time) {
+  // the tolerance keeps an action time that is a multiple of the period on its own instant
+  return kDecisionPeriod * std::ceil(action_time / kDecisionPeriod - 1e-6);
+}
+
+evaluator::WorldSituation world_situation(const WorldModel& world, std::int32_t previous_action, double t) {
   const GameState& game = world.game();
-  const double t = world.action_time();
   evaluator::WorldSituation s;
   s.time = t;
   s.field.length = game.field_length;
@@ -54,11 +60,13 @@ evaluator::WorldSituation world_situation(const WorldModel& world, std::int32_t 
 }
 
 evaluator::IndividualAction MrbDecider::decide(const WorldModel& world) {
-  const evaluator::WorldSituation s = world_situation(world, report_.team_action);
+  const double instant = decision_instant(world.action_time());
+  const evaluator::WorldSituation s = world_situation(world, report_.team_action, instant);
   decision_ = evaluator::decide(s, weights_);
   report_.previous_action = report_.team_action;
   report_.valid = true;
   report_.time = world.now();
+  report_.instant = instant;
   report_.situation = static_cast<int>(decision_.situation);
   report_.team_action = decision_.action.code();
   return evaluator::individual_action(decision_.action, decision_.situation, world.game().unum, s);

@@ -11,8 +11,15 @@
 
 namespace teamtune::agent {
 
-// The world situation s^W as this agent sees it, predicted to its action time.
-evaluator::WorldSituation world_situation(const WorldModel& world, std::int32_t previous_action);
+// Decisions are taken for instants on the match clock every kDecisionPeriod, which every
+// player knows without being told: each player decides, on its own percept, for the first
+// instant at or after its commands take effect. Players whose percepts are staggered then
+// still rate the same moment, so they differ only by what they have seen, not by when.
+inline constexpr double kDecisionPeriod = 0.2;  // s, the vision interval
+double decision_instant(double action_time);
+
+// The world situation s^W as this agent sees it, predicted to time t.
+evaluator::WorldSituation world_situation(const WorldModel& world, std::int32_t previous_action, double t);
 
 class MrbDecider final : public Decider {
  public:

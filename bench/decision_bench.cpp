@@ -22,7 +22,8 @@ class Recorder final : public agent::Agent {
   agent::Commands think(const agent::Percept& p) override {
     agent::Commands c = inner_.think(p);
     if (inner_.world_model().has_seen() && p.game.play_mode != agent::PlayMode::kBeforeKickOff) {
-      out_.push_back(agent::world_situation(inner_.world_model(), inner_.decision_report().previous_action));
+      out_.push_back(agent::world_situation(inner_.world_model(), inner_.decision_report().previous_action,
+                                                 agent::decision_instant(inner_.world_model().action_time())));
     }
     return c;
   }

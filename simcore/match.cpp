@@ -192,7 +192,6 @@ void Match::step() {
   }
   take_percepts();
   deliver_percepts();
-  if (state_.step % interval_steps_ == 0) sample_agreement();
   if (recorder_ && (state_.step % recorder_->every_steps() == 0 || finished())) {
     recorder_->frame(state_, *physics_, time(), game_time());
   }
@@ -371,42 +370,36 @@ void Match::note_decision(int player) {
   if (p.unum == 1) return;  // the goalie plays its own part
   TeamTally& team = state_.tally.teams[index_of(p.side)];
   ++team.decisions;
+  count_vote(p.side, report);
   const evaluator::Weights* weights = agents_[player].agent->decision_weights();
   if (options_.oracle_every <= 0 || weights == nullptr || team.decisions % options_.oracle_every != 0) return;
-  const evaluator::Decision truth = evaluator::decide(true_situation(player, report.previous_action), *weights);
+  const evaluator::Decision truth = evaluator::decide(true_situation(player, report.previous_action, report.instant), *weights);
   ++team.oracle_samples;
   if (truth.action.code() == report.team_action) ++team.oracle_hits;
 }
 
-void Match::sample_agreement() {
-  if (state_.mode == GameMode::kBeforeKickOff || state_.mode == GameMode::kGoal || state_.mode == GameMode::kGameOver) {
-    return;
-  }
-  const int per_team = config_.player.per_team;
-  for (const Side side : {Side::kLeft, Side::kRight}) {
-    std::int32_t code = -1;
-    bool all = per_team > 1;
-    bool same = true;
-    for (int unum = 2; unum <= per_team && all; ++unum) {
-      const agent::DecisionReport& r = state_.decisions[player_index(side, unum)];
-      all = r.valid;
-      if (!all) break;
-      if (unum == 2) code = r.team_action;
-      same = same && r.team_action == code;
-    }
-    if (!all) continue;
-    TeamTally& team = state_.tally.teams[index_of(side)];
-    ++team.agreement_samples;
-    if (same) ++team.agreement_hits;
-  }
+// Team agreement: at each decision instant, did all field players choose the same team
+// action? They decide for it on their own staggered percepts, so the instant is counted
+// once the last of them has.
+void Match::count_vote(Side side, const agent::DecisionReport& report) {
+  InstantVotes& votes = state_.votes[index_of(side)];
+  if (votes.instant != report.instant) votes = {report.instant, 0, report.team_action, true, true};
+  ++votes.count;
+  votes.same = votes.same && report.team_action == votes.team_action;
+  votes.in_play = votes.in_play && state_.mode != GameMode::kBeforeKickOff && state_.mode != GameMode::kGoal &&
+                  state_.mode != GameMode::kGameOver;
+  if (votes.count != config_.player.per_team - 1 || !votes.in_play) return;
+  TeamTally& team = state_.tally.teams[index_of(side)];
+  ++team.agreement_samples;
+  if (votes.same) ++team.agreement_hits;
 }
 
-evaluator::WorldSituation Match::true_situation(int player, std::int32_t previous_action) const {
+evaluator::WorldSituation Match::true_situation(int player, std::int32_t previous_action, double t) const {
   const PlayerState& me = state_.players[player];
   const Side side = me.side;
-  const double latency = config_.vision.action_latency;
+  const double ahead = t - time();
   evaluator::WorldSituation s;
-  s.time = time() + latency;
+  s.time = t;
   s.field.length = field_.length;
   s.field.width = field_.width;
   s.field.goal_width = config_.field.goal_width;
@@ -427,18 +420,18 @@ evaluator::WorldSituation Match::true_situation(int player, std::int32_t previou
   s.kick_off = state_.mode == GameMode::kKickOff;
   s.players_per_team = config_.player.per_team;
   s.self = me.unum;
-  // the true state, carried forward by the action latency as the agents' own predictions are
+  // the true state, carried forward to t as the agents' own predictions are
   const Eigen::Vector3d ball = to_team_frame(physics_->position(kBallBody), side);
   const Eigen::Vector3d ball_velocity = to_team_frame(physics_->velocity(kBallBody), side);
-  s.ball = evaluator::ball_after(ball.head<2>(), ball_velocity.head<2>(), latency);
-  s.ball_velocity = ball_velocity.head<2>() * std::exp(-latency / evaluator::model::kBallRollingTau);
+  s.ball = evaluator::ball_after(ball.head<2>(), ball_velocity.head<2>(), ahead);
+  s.ball_velocity = ball_velocity.head<2>() * std::exp(-ahead / evaluator::model::kBallRollingTau);
   s.ball_height = ball.z();
   for (int i = 0; i < player_count(); ++i) {
     const PlayerState& p = state_.players[i];
     const Eigen::Vector3d position = to_team_frame(physics_->position(player_body(i)), side);
     const Eigen::Vector3d velocity = to_team_frame(physics_->velocity(player_body(i)), side);
     evaluator::PlayerInfo& info = p.side == side ? s.ours[p.unum - 1] : s.theirs[p.unum - 1];
-    info = {true, Eigen::Vector2d(position.head<2>() + velocity.head<2>() * latency)};
+    info = {true, Eigen::Vector2d(position.head<2>() + velocity.head<2>() * ahead)};
   }
   s.previous_action = previous_action;
   return s;

@@ -90,8 +90,8 @@ class Match {
   agent::GameState game_state_for(int player) const;
   // coordination metrics (match.cpp)
   void note_decision(int player);
-  void sample_agreement();
-  evaluator::WorldSituation true_situation(int player, std::int32_t previous_action) const;
+  void count_vote(Side side, const agent::DecisionReport& report);
+  evaluator::WorldSituation true_situation(int player, std::int32_t previous_action, double t) const;
   // referee (referee.cpp)
   void referee_step(std::uint32_t touches, std::uint32_t kicks);
   void record_touches(std::uint32_t touches, std::uint32_t kicks);

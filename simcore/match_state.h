@@ -55,10 +55,19 @@ struct TeamTally {
   double possession_seconds = 0;   // play-on time with this team the last to touch the ball
   // coordination (teams with a decision layer)
   int decisions = 0;               // team decisions taken by its players
-  int agreement_samples = 0;       // instants (every vision interval) with all field players decided
+  int agreement_samples = 0;       // decision instants for which all field players decided in play
   int agreement_hits = 0;          // ... at which all of them held the same team action
   int oracle_samples = 0;          // decisions also taken on the true state
   int oracle_hits = 0;             // ... that the true state would have chosen too
+};
+
+// The field players' decisions for one decision instant, as they come in.
+struct InstantVotes {
+  double instant = -1;      // s, the decision instant
+  int count = 0;            // field players that decided for it
+  std::int32_t team_action = -1;  // the first one's team action
+  bool same = true;         // all so far chose it
+  bool in_play = true;      // all were taken outside kick-off set-up, goal pause and game over
 };
 
 struct Tally {
@@ -86,6 +95,7 @@ struct MatchState {
   Eigen::Vector3d restart_spot = Eigen::Vector3d::Zero();  // m, where a held ball is kept
   std::vector<PlayerState> players;
   std::vector<agent::DecisionReport> decisions;  // each player's latest decision
+  std::array<InstantVotes, 2> votes{};           // per team, the decision instant being voted
   Tally tally;
 };
 
