@@ -1,0 +1,37 @@
+// teamtune replay: the replay viewer (HTML, canvas) of a match record (docs/REPORTS.md).
+#include <iostream>
+
+#include "app/command.h"
+#include "reports/replay.h"
+
+namespace teamtune::app {
+namespace {
+
+struct ReplayOptions {
+  std::string record_path;
+  std::string output;
+};
+
+int run_replay(const ReplayOptions& options) {
+  const nlohmann::json record = reports::read_match_record(options.record_path);
+  const std::filesystem::path record_path(options.record_path);
+  reports::write_replay(record, record_path.filename().string(), options.output);
+  const nlohmann::json& last = record["frames"].back();  // its score columns: the final score
+  std::cout << options.output << ": " << record["teams"]["left"].get<std::string>() << " " << last[4] << " - " << last[5]
+            << " " << record["teams"]["right"].get<std::string>() << ", " << record["frames"].size() << " frames\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+Command replay_command() {
+  return {"replay", "Write the replay viewer (self-contained HTML) of a match record",
+          [](CLI::App& sub) -> std::function<int()> {
+            auto options = std::make_shared<ReplayOptions>();
+            sub.add_option("--record", options->record_path, "A match record (teamtune match --record FILE)")->required();
+            sub.add_option("-o,--output", options->output, "The HTML file to write (replaced atomically)")->required();
+            return [options] { return run_replay(*options); };
+          }};
+}
+
+}  // namespace teamtune::app

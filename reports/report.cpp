@@ -1,0 +1,458 @@
+// render_report(): the page around report_data()'s object. The text (summary, tables,
+// weights) is written here, escaped; the charts are drawn in the browser by web/report.js
+// with Vega-Lite from the same object, embedded as a JSON data island.
+#include "reports/report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "reports/assets.h"
+#include "reports/html.h"
+
+namespace teamtune::reports {
+namespace {
+
+using json = nlohmann::json;
+
+std::string fixed(double value, int decimals) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
+std::string fixed(const json& value, int decimals) {
+  return value.is_number() ? fixed(value.get<double>(), decimals) : std::string("–");
+}
+
+// "0.437 ± 0.112", the error left out when absent
+std::string with_error(const json& value, const json& error, int decimals = 3) {
+  if (!value.is_number()) return "–";
+  std::string text = fixed(value, decimals);
+  if (error.is_number()) text += " <span class=\"se\">± " + fixed(error, decimals) + "</span>";
+  return text;
+}
+
+std::string duration(const json& seconds) {
+  if (!seconds.is_number()) return "–";
+  const double s = seconds.get<double>();
+  if (s < 60) return fixed(s, 1) + " s";
+  const long long total = std::llround(s);
+  const long long hours = total / 3600;
+  const long long minutes = (total % 3600) / 60;
+  if (hours == 0) return std::to_string(minutes) + " min " + std::to_string(total % 60) + " s";
+  if (hours < 48) return std::to_string(hours) + " h " + std::to_string(minutes) + " min";
+  return std::to_string(hours / 24) + " d " + std::to_string(hours % 24) + " h";
+}
+
+std::string text(const json& value) {
+  if (value.is_string()) return escape_html(value.get<std::string>());
+  if (value.is_null()) return "–";
+  return escape_html(value.dump(-1, ' ', false, json::error_handler_t::replace));
+}
+
+std::string count(const json& value) { return value.is_number() ? value.dump() : "–"; }
+
+// every byte but the unreserved ones as %XX, for a data: URL
+std::string percent_encode(const std::string& bytes) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  std::string out;
+  out.reserve(bytes.size() * 2);
+  for (const char c : bytes) {
+    const auto u = static_cast<unsigned char>(c);
+    if ((u >= 'A' && u <= 'Z') || (u >= 'a' && u <= 'z') || (u >= '0' && u <= '9') || u == '-' || u == '_' ||
+        u == '.' || u == '~') {
+      out += c;
+    } else {
+      out += '%';
+      out += kHex[u >> 4];
+      out += kHex[u & 15];
+    }
+  }
+  return out;
+}
+
+std::string run_anchor(const json& run) { return "run-" + run["id"].dump(); }
+
+std::string chart(const std::string& kind, std::size_t run_index, const std::string& id, const std::string& label) {
+  return "<div class=\"chart\" id=\"" + id + "\" data-chart=\"" + kind + "\" data-run=\"" + std::to_string(run_index) +
+         "\" role=\"img\" aria-label=\"" + escape_html(label) + "\"></div>\n";
+}
+
+std::string empty_note(const std::string& message) { return "<p class=\"empty\">" + message + "</p>\n"; }
+
+// a label and a value in the facts list; `value` is HTML
+std::string fact(const std::string& label, const std::string& value) {
+  return "<dt>" + label + "</dt><dd>" + value + "</dd>";
+}
+
+std::string budget_text(const json& budget) {
+  if (!budget.is_object() || budget.empty()) return "–";
+  std::string parts;
+  for (const auto& [key, value] : budget.items()) {
+    if (!parts.empty()) parts += ", ";
+    if (key == "max_evals") {
+      parts += text(value) + " evaluations";
+    } else if (key == "max_time_seconds") {
+      parts += duration(value) + " of trials";
+    } else {
+      parts += "<code>" + escape_html(key) + "</code> " + text(value);
+    }
+  }
+  return parts;
+}
+
+// a list of names as "a, b, c"; anything else as JSON
+std::string names_text(const json& value) {
+  if (!value.is_array()) return text(value);
+  std::string names;
+  for (const json& name : value) names += (names.empty() ? "" : ", ") + text(name);
+  return names.empty() ? "–" : names;
+}
+
+std::string bounds_text(const json& summary) {
+  if (summary["lower"].is_number() && summary["upper"].is_number()) {
+    return "[" + text(summary["lower"]) + ", " + text(summary["upper"]) + "] for every tuned weight";
+  }
+  return text(summary["bounds"]);
+}
+
+// the weights the run tunes, named when they are not all of them
+std::string tuned_text(const json& summary, const json& heatmap) {
+  const json& situations = summary["tuned_situations"];
+  const json& goals = summary["tuned_goals"];
+  if (!situations.is_array() || !goals.is_array()) return "–";
+  const std::string size = std::to_string(situations.size()) + " situations × " + std::to_string(goals.size()) +
+                           " goal functions";
+  if (situations.size() >= heatmap["situations"].size() && goals.size() >= heatmap["goals"].size()) return "all " + size;
+  return size + " <span class=\"se\">(" + names_text(situations) + " × " + names_text(goals) + ")</span>";
+}
+
+// the validation of a label, if the run has one
+const json* validation(const json& run, const std::string& label) {
+  for (const json& row : run["validations"]) {
+    if (row["label"] == label) return &row;
+  }
+  return nullptr;
+}
+
+std::string summary_section(const json& run) {
+  const json& s = run["summary"];
+  const json& best = s["best"];
+  const json& budget = s["budget"];
+  std::string html = "<div class=\"block\" id=\"" + run_anchor(run) + "-summary\">\n<h3>Run summary</h3>\n<div class=\"cards\">\n";
+  html += "<div class=\"card card-best\"><div class=\"label\">best objective</div><div class=\"value\">" +
+          (best.is_null() ? std::string("–") : with_error(best["objective"], best["standard_error"])) +
+          "</div><div class=\"sub\">" +
+          (best.is_null() ? std::string("no trial succeeded")
+                          : "trial #" + best["number"].dump() + " (id " + best["trial_id"].dump() + ") · " +
+                                best["wins"].dump() + " won, " + best["draws"].dump() + " drawn, " +
+                                best["losses"].dump() + " lost") +
+          "</div></div>\n";
+  std::string trials = count(s["trials"]);
+  if (budget.contains("max_evals") && budget["max_evals"].is_number()) {
+    trials += " <span class=\"of\">/ " + budget["max_evals"].dump() + "</span>";
+  }
+  html += "<div class=\"card\"><div class=\"label\">trials</div><div class=\"value\">" + trials +
+          "</div><div class=\"sub\">" + count(s["failed_trials"]) + " failed · " + count(s["matches_per_trial"]) +
+          " matches per trial</div></div>\n";
+  html += "<div class=\"card\"><div class=\"label\">wall time</div><div class=\"value\">" +
+          duration(s["elapsed_seconds"]) + "</div><div class=\"sub\">" + duration(s["trial_seconds"]) +
+          " in trials · " + count(s["matches"]) + " matches</div></div>\n";
+  html += "<div class=\"card\"><div class=\"label\">algorithm</div><div class=\"value\">" + text(run["algorithm"]) +
+          "</div><div class=\"sub\">run seed " + text(run["seed"]) + "</div></div>\n";
+  html += "<div class=\"card\"><div class=\"label\">status</div><div class=\"value\"><span class=\"status status-" +
+          escape_html(run["status"].get<std::string>()) + "\">" + text(run["status"]) +
+          "</span></div><div class=\"sub\">" +
+          (run["ended_at"].is_null() ? "last trial " + text(run["last_trial_at"]) : "ended " + text(run["ended_at"])) +
+          "</div></div>\n</div>\n";
+
+  html += "<dl class=\"facts\">";
+  html += fact("started", text(run["started_at"]));
+  html += fact("ended", run["ended_at"].is_null() ? "– (last trial " + text(run["last_trial_at"]) + ")" : text(run["ended_at"]));
+  html += fact("budget", budget_text(budget));
+  html += fact("opponents", names_text(s["opponents"]));
+  html += fact("training seeds", count(s["training_seeds"]));
+  html += fact("tuned weights", tuned_text(s, run["heatmap"]));
+  html += fact("bounds", bounds_text(s));
+  html += fact("held-out matches", count(s["validation_matches"]));
+  html += fact("git commit", run["git_commit"].get<std::string>().empty() ? "–" : "<code>" + text(run["git_commit"]) + "</code>");
+  html += "</dl>\n";
+  html += "<details><summary>run config (JSON)</summary><pre class=\"config\">" +
+          escape_html(run["config"].dump(2, ' ', false, json::error_handler_t::replace)) + "</pre></details>\n";
+  const json& events = run["events"];
+  html += "<details><summary>events (" + std::to_string(events.size()) + ")</summary>";
+  if (!events.empty()) {
+    html += "<table class=\"small\"><thead><tr><th>at</th><th>event</th><th>detail</th></tr></thead><tbody>";
+    for (const json& event : events) {
+      html += "<tr><td>" + text(event["at"]) + "</td><td>" + text(event["kind"]) + "</td><td><code>" +
+              text(event["detail"]) + "</code></td></tr>";
+    }
+    html += "</tbody></table>";
+  }
+  html += "</details>\n</div>\n";
+  return html;
+}
+
+std::string weight_table(const json& heatmap, const json& values) {
+  const json& situations = heatmap["situations"];
+  const json& goals = heatmap["goals"];
+  double largest = 0;
+  for (const json& row : values) {
+    for (const json& value : row) {
+      if (value.is_number()) largest = std::max(largest, std::abs(value.get<double>()));
+    }
+  }
+  std::string html = "<div class=\"scroll\"><table class=\"weights\"><thead><tr><th>situation \\ goal</th>";
+  for (const json& goal : goals) html += "<th>" + text(goal) + "</th>";
+  html += "</tr></thead><tbody>";
+  for (std::size_t s = 0; s < situations.size(); ++s) {
+    html += "<tr><th>" + text(situations[s]) + "</th>";
+    for (std::size_t g = 0; g < goals.size(); ++g) {
+      const json& value = values[s][g];
+      if (!value.is_number()) {
+        html += "<td class=\"absent\">–</td>";
+        continue;
+      }
+      const double share = largest > 0 ? std::abs(value.get<double>()) / largest : 0;
+      html += "<td style=\"--w:" + fixed(share, 3) + "\">" + fixed(value, 3) + "</td>";
+    }
+    html += "</tr>";
+  }
+  return html + "</tbody></table></div>";
+}
+
+// a weights file `teamtune match --left FILE.json` plays (docs/FILE-FORMATS.md)
+std::string weights_file(const json& heatmap, const json& values) {
+  json weights = json::object();
+  for (std::size_t s = 0; s < heatmap["situations"].size(); ++s) {
+    json row = json::object();
+    for (std::size_t g = 0; g < heatmap["goals"].size(); ++g) {
+      if (values[s][g].is_number()) row[heatmap["goals"][g].get<std::string>()] = values[s][g];
+    }
+    weights[heatmap["situations"][s].get<std::string>()] = std::move(row);
+  }
+  const json document{{"format", "teamtune-weights"}, {"version", 1}, {"weights", std::move(weights)}};
+  return document.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+std::string top_trials_section(const json& run) {
+  const std::string anchor = run_anchor(run);
+  const json& top = run["top_trials"];
+  std::string html = "<div class=\"block\" id=\"" + anchor + "-top\">\n<h3>Top trials</h3>\n";
+  if (top.empty()) return html + empty_note("No successful trial yet.") + "</div>\n";
+  html += "<p class=\"note\">The " + std::to_string(top.size()) +
+          " best trials by objective (ties to the earlier trial). <em>weights</em> opens a trial's weights below; "
+          "<em>.json</em> saves them as a weights file that <code>teamtune match --left FILE.json</code> plays.</p>\n";
+  html += "<div class=\"scroll\"><table class=\"trials\"><thead><tr><th>rank</th><th>trial</th><th>id</th>"
+          "<th>objective ± SE</th><th>won</th><th>drawn</th><th>lost</th><th>goals</th><th>wall</th>"
+          "<th>finished</th><th>weights</th></tr></thead><tbody>\n";
+  for (const json& trial : top) {
+    const std::string id = trial["trial_id"].dump();
+    const std::string file = percent_encode(weights_file(run["heatmap"], trial["weights"]));
+    html += "<tr><td>" + trial["rank"].dump() + "</td><td>#" + trial["number"].dump() + "</td><td>" + id +
+            "</td><td class=\"num\">" + with_error(trial["objective"], trial["standard_error"]) + "</td><td>" +
+            trial["wins"].dump() + "</td><td>" + trial["draws"].dump() + "</td><td>" + trial["losses"].dump() +
+            "</td><td>" + trial["goals_for"].dump() + ":" + trial["goals_against"].dump() + "</td><td>" +
+            duration(trial["wall_seconds"]) + "</td><td>" + text(trial["finished_at"]) +
+            "</td><td><a class=\"weights-link\" href=\"#" + anchor + "-trial-" + id + "\">weights</a> · "
+            "<a class=\"download\" download=\"trial-" + id + "-weights.json\" href=\"data:application/json;charset=utf-8," +
+            file + "\">.json</a></td></tr>\n";
+  }
+  html += "</tbody></table></div>\n";
+  for (const json& trial : top) {
+    const std::string id = trial["trial_id"].dump();
+    html += "<details class=\"trial-weights\" id=\"" + anchor + "-trial-" + id + "\"><summary>trial #" +
+            trial["number"].dump() + " (id " + id + "), objective " +
+            with_error(trial["objective"], trial["standard_error"]) + ", params hash <code>" +
+            text(trial["params_hash"]) + "</code></summary>" + weight_table(run["heatmap"], trial["weights"]) +
+            "<p class=\"note\">From the shell: <code>teamtune trials --db FILE --trial " + id + "</code></p></details>\n";
+  }
+  return html + "</div>\n";
+}
+
+std::string validation_section(const json& run, std::size_t index) {
+  const std::string anchor = run_anchor(run);
+  std::string html = "<div class=\"block\" id=\"" + anchor + "-validation\">\n<h3>Training vs held-out validation</h3>\n";
+  const json& rows = run["validations"];
+  if (rows.empty()) {
+    return html +
+           empty_note("No validation stored for this run. The tuner validates the best and the default weights on "
+                      "held-out seeds at the end of a run; <code>teamtune validate</code> does it on demand.") +
+           "</div>\n";
+  }
+  html += "<p class=\"note\">Each set of weights on the run's training seeds (its trial's objective) and on "
+          "held-out seeds the tuner never saw, mean goal difference ± standard error. A best trial whose "
+          "held-out value falls far below its training value was partly lucky on the training seeds.</p>\n";
+  html += chart("validation", index, anchor + "-chart-validation", "training and held-out objectives");
+  html += "<div class=\"scroll\"><table><thead><tr><th>validation</th><th>trial</th><th>training ± SE</th>"
+          "<th>held-out ± SE</th><th>matches</th><th>wall</th><th>finished</th></tr></thead><tbody>";
+  for (const json& row : rows) {
+    html += "<tr><td>" + text(row["label"]) + "</td><td>" +
+            (row["trial_number"].is_null() ? std::string(row["trial_id"].is_null() ? "weights file" : "id " + row["trial_id"].dump())
+                                           : "#" + row["trial_number"].dump()) +
+            "</td><td class=\"num\">" + with_error(row["training_objective"], row["training_standard_error"]) +
+            "</td><td class=\"num\">" + with_error(row["objective"], row["standard_error"]) + "</td><td>" +
+            row["matches"].dump() + "</td><td>" + duration(row["wall_seconds"]) + "</td><td>" +
+            text(row["finished_at"]) + "</td></tr>";
+  }
+  return html + "</tbody></table></div>\n</div>\n";
+}
+
+std::string run_section(const json& run, std::size_t index) {
+  const std::string anchor = run_anchor(run);
+  std::string html = "<section class=\"run\" id=\"" + anchor + "\">\n<h2><span class=\"kicker\">run " +
+                     run["id"].dump() + "</span> <span class=\"run-name\">" + text(run["name"]) + "</span></h2>\n";
+  html += "<nav class=\"local\"><a href=\"#" + anchor + "-summary\">summary</a><a href=\"#" + anchor +
+          "-convergence\">convergence</a><a href=\"#" + anchor + "-weights\">weights</a><a href=\"#" + anchor +
+          "-importance\">importance</a><a href=\"#" + anchor + "-validation\">held-out</a><a href=\"#" + anchor +
+          "-matches\">match statistics</a><a href=\"#" + anchor + "-top\">top trials</a></nav>\n";
+  html += summary_section(run);
+
+  const json& summary = run["summary"];
+  html += "<div class=\"block\" id=\"" + anchor + "-convergence\">\n<h3>Convergence</h3>\n";
+  if (summary["trials"].get<int>() == 0) {
+    html += empty_note("No trial stored yet.");
+  } else {
+    const bool many = summary["trials"].get<int>() > kManyTrials;
+    html += "<p class=\"note\">Every trial's objective (mean goal difference plus the tie-break term) with its standard "
+            "error over the trial's matches, and the best so far with the standard error of the trial holding it; "
+            "dots on the best-so-far line mark the trials that took the lead. Failed trials have no objective and are "
+            "marked by crosses at the bottom." +
+            std::string(many ? " With more than " + std::to_string(kManyTrials) +
+                                   " trials the per-trial error bars are left out: hover a trial for its standard error."
+                             : "") +
+            "</p>\n";
+    html += chart("convergence", index, anchor + "-chart-convergence", "objective per trial and best so far");
+  }
+  html += "</div>\n";
+
+  const json& heatmap = run["heatmap"];
+  html += "<div class=\"block\" id=\"" + anchor + "-weights\">\n<h3>Weights: best trial beside the default</h3>\n";
+  if (heatmap["best"].is_null() && heatmap["default"].is_null()) {
+    html += empty_note("No weights to show.");
+  } else {
+    std::string note = "w(situation, goal) of equation (1), one row per tactical situation, one column per goal function; "
+                       "both maps share one colour scale. ";
+    note += heatmap["default"].is_null() ? std::string("No default weights are known for this run.")
+                                         : "Default: " + text(heatmap["default"]["source"]) + ".";
+    if (!heatmap["best"].is_null() && !heatmap["default"].is_null()) {
+      note += " Below, the change best − default.";
+    }
+    html += "<p class=\"note\">" + note + "</p>\n";
+    html += chart("heatmap", index, anchor + "-chart-heatmap", "weight heatmaps");
+  }
+  html += "</div>\n";
+
+  html += "<div class=\"block\" id=\"" + anchor + "-importance\">\n<h3>Parameter importance</h3>\n";
+  const json& importance = run["importance"];
+  if (importance.is_null() || importance["trials"].get<int>() < 3) {
+    html += empty_note("Needs at least 3 successful trials.");
+  } else {
+    html += "<p class=\"note\">Spearman's rank correlation ρ of each weight with the objective over the run's " +
+            importance["trials"].dump() + " successful trials (docs/REPORTS.md). Bars beyond the dashed lines (|ρ| > " +
+            fixed(importance["threshold"], 2) +
+            ") are unlikely under no association (about 5 %). A local search samples along its path, so ρ says which "
+            "weights moved with the objective there, not what would happen everywhere; grey cells were not varied.</p>\n";
+    html += chart("importance", index, anchor + "-chart-importance", "parameter importance");
+  }
+  html += "</div>\n";
+
+  html += validation_section(run, index);
+
+  html += "<div class=\"block\" id=\"" + anchor + "-matches\">\n<h3>Match statistics</h3>\n";
+  bool any_matches = false;
+  for (const json& group : run["match_stats"]) any_matches = any_matches || !group["matches"].empty();
+  if (!any_matches) {
+    html += empty_note("No matches stored.");
+  } else {
+    html += "<p class=\"note\">The tuned team's side of the best trial's training matches and of each validation's "
+            "held-out matches: goal difference, possession (share of play-on time), completed passes, shots, team "
+            "agreement (share of instants at which all field players held the same team action) and oracle "
+            "agreement (share of decisions equal to the one on the noise-free state).</p>\n";
+    html += chart("match-stats", index, anchor + "-chart-matches", "match statistic distributions");
+  }
+  html += "</div>\n";
+
+  html += top_trials_section(run);
+  return html + "</section>\n";
+}
+
+std::string compare_section(const json& runs) {
+  std::string html = "<section class=\"compare\" id=\"compare\">\n<h2>Runs side by side</h2>\n";
+  html += "<p class=\"note\">The best objective so far of each run against its trial number, and each run's best "
+          "values. Runs on different seeds or opponents are not comparable value for value.</p>\n";
+  html += chart("overlay", 0, "chart-overlay", "best so far of every run");
+  html += "<div class=\"scroll\"><table><thead><tr><th>run</th><th>algorithm</th><th>status</th><th>trials</th>"
+          "<th>best ± SE</th><th>best trial</th><th>held-out best ± SE</th><th>held-out default ± SE</th>"
+          "<th>wall time</th></tr></thead><tbody>";
+  for (const json& run : runs) {
+    const json& best = run["summary"]["best"];
+    const json* held_best = validation(run, "best");
+    const json* held_default = validation(run, "default");
+    html += "<tr><td><a href=\"#" + run_anchor(run) + "\">" + text(run["name"]) + "</a></td><td>" +
+            text(run["algorithm"]) + "</td><td><span class=\"status status-" +
+            escape_html(run["status"].get<std::string>()) + "\">" + text(run["status"]) + "</span></td><td>" +
+            count(run["summary"]["trials"]) + "</td><td class=\"num\">" +
+            (best.is_null() ? "–" : with_error(best["objective"], best["standard_error"])) + "</td><td>" +
+            (best.is_null() ? "–" : "#" + best["number"].dump()) + "</td><td class=\"num\">" +
+            (held_best ? with_error((*held_best)["objective"], (*held_best)["standard_error"]) : "–") +
+            "</td><td class=\"num\">" +
+            (held_default ? with_error((*held_default)["objective"], (*held_default)["standard_error"]) : "–") +
+            "</td><td>" + duration(run["summary"]["elapsed_seconds"]) + "</td></tr>";
+  }
+  return html + "</tbody></table></div>\n</section>\n";
+}
+
+}  // namespace
+
+std::string render_report(const json& data) {
+  const json& runs = data["runs"];
+  std::string names;
+  for (const json& run : runs) names += (names.empty() ? "" : ", ") + run["name"].get<std::string>();
+  std::string html;
+  html.reserve(2 << 20);
+  html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  // nothing may leave the page: no fetches, no images, fonts or frames from anywhere
+  html += "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src 'unsafe-inline' "
+          "'unsafe-eval'; style-src 'unsafe-inline'; img-src data: blob:\">\n";
+  html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+  html += "<title>teamtune report" + (names.empty() ? std::string() : " · " + escape_html(names)) + "</title>\n";
+  html += "<style>\n" + std::string(assets::report_css()) + "</style>\n</head>\n<body>\n";
+  html += "<header class=\"page\">\n<h1>teamtune report</h1>\n<p class=\"meta\">database <code>" +
+          text(data["database"]) + "</code> · " + std::to_string(runs.size()) + (runs.size() == 1 ? " run" : " runs");
+  if (!data["generated_at"].get<std::string>().empty()) html += " · written " + text(data["generated_at"]);
+  html += "</p>\n<nav class=\"runs\">";
+  if (runs.size() > 1) html += "<a href=\"#compare\">runs side by side</a>";
+  for (const json& run : runs) {
+    html += "<a href=\"#" + run_anchor(run) + "\">" + text(run["name"]) + "</a>";
+  }
+  html += "</nav>\n</header>\n<main>\n";
+  if (runs.empty()) html += empty_note("The database has no tuning run yet.");
+  if (runs.size() > 1) html += compare_section(runs);
+  for (std::size_t i = 0; i < runs.size(); ++i) html += run_section(runs[i], i);
+  html += "</main>\n<footer>teamtune · charts by Vega " + std::string(assets::vega_version()) + ", Vega-Lite " +
+          std::string(assets::vega_lite_version()) + ", vega-embed " + std::string(assets::vega_embed_version()) +
+          " (BSD-3-Clause), inlined · this page makes no network requests</footer>\n";
+  html += "<noscript><p class=\"empty\">The charts need JavaScript; the tables above are complete without it.</p></noscript>\n";
+  html += "<script type=\"application/json\" id=\"report-data\">" + script_json(data) + "</script>\n";
+  html += "<script>" + inline_script(assets::vega_js()) + "</script>\n";
+  html += "<script>" + inline_script(assets::vega_lite_js()) + "</script>\n";
+  html += "<script>" + inline_script(assets::vega_embed_js()) + "</script>\n";
+  html += "<script>" + inline_script(assets::report_js()) + "</script>\n";
+  html += "</body>\n</html>\n";
+  return html;
+}
+
+WrittenReport write_report(const db::Reader& reader, const ReportOptions& options, const std::filesystem::path& file) {
+  const json data = report_data(reader, options);
+  const std::string html = render_report(data);
+  write_file_atomically(file, html);
+  WrittenReport written;
+  written.runs = static_cast<int>(data["runs"].size());
+  for (const json& run : data["runs"]) written.trials += run["summary"]["trials"].get<int>();
+  written.bytes = html.size();
+  return written;
+}
+
+}  // namespace teamtune::reports

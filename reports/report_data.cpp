@@ -1,0 +1,498 @@
+// report_data(): reads the runs of a trial database into the JSON object the page embeds.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <initializer_list>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include "reports/importance.h"
+#include "reports/report.h"
+
+namespace teamtune::reports {
+namespace {
+
+using json = nlohmann::json;
+
+json optional_number(const std::optional<double>& value) { return value ? json(*value) : json(nullptr); }
+
+// s since the epoch of a time as SQLite writes it, 2026-12-14T17:21:04.123Z
+std::optional<double> parse_time(const std::string& text) {
+  int year = 0;
+  int month = 0;
+  int day = 0;
+  int hour = 0;
+  int minute = 0;
+  double second = 0;
+  if (std::sscanf(text.c_str(), "%d-%d-%dT%d:%d:%lfZ", &year, &month, &day, &hour, &minute, &second) != 6) {
+    return std::nullopt;
+  }
+  const std::chrono::sys_days date = std::chrono::year{year} / std::chrono::month{static_cast<unsigned>(month)} /
+                                     std::chrono::day{static_cast<unsigned>(day)};
+  return static_cast<double>(date.time_since_epoch().count()) * 86400.0 + hour * 3600.0 + minute * 60.0 + second;
+}
+
+// the value at `path` in the run config, absent (null) when any step is missing
+json at_path(const json& config, std::initializer_list<const char*> path) {
+  const json* place = &config;
+  for (const char* key : path) {
+    if (!place->is_object()) return nullptr;
+    const auto found = place->find(key);
+    if (found == place->end()) return nullptr;
+    place = &*found;
+  }
+  return *place;
+}
+
+// the first of several places the run config may hold a value (the tuner's config,
+// tuner/run_config.cpp, nests them; flat configs are read too)
+json first_of(const json& config, std::initializer_list<std::initializer_list<const char*>> paths) {
+  for (const auto& path : paths) {
+    json value = at_path(config, path);
+    if (!value.is_null()) return value;
+  }
+  return nullptr;
+}
+
+// what bounds the run's length: the stopping rules that are set
+json budget_of(const json& config) {
+  static constexpr const char* kKeys[] = {"max_evals", "max_time_seconds", "max_time", "stopval",
+                                          "ftol_rel",  "ftol_abs",         "xtol_rel", "xtol_abs"};
+  json budget = json::object();
+  for (const char* key : kKeys) {
+    json value = first_of(config, {{"stopping", key}, {key}});
+    if (!value.is_null()) budget[key] = std::move(value);
+  }
+  return budget;
+}
+
+// the opponents' names: the pool holds names or team objects with a name
+json opponent_names(const json& config) {
+  const json pool = first_of(config, {{"objective", "opponents"}, {"opponents"}});
+  if (!pool.is_array()) return pool;
+  json names = json::array();
+  for (const json& team : pool) {
+    if (team.is_object() && team.contains("name")) {
+      names.push_back(team["name"]);
+    } else {
+      names.push_back(team);
+    }
+  }
+  return names;
+}
+
+// catalogue names present in the data first, then the others alphabetically
+std::vector<std::string> ordered_names(const std::vector<std::string>& catalogue, const std::set<std::string>& present) {
+  std::vector<std::string> names;
+  for (const std::string& name : catalogue) {
+    if (present.contains(name) && std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
+  for (const std::string& name : present) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
+  return names;
+}
+
+// one match from the tuned team's side, with its statistics (docs/FILE-FORMATS.md, MatchResult)
+json match_stats_row(const db::MatchRow& match) {
+  const std::string side(db::to_string(match.side));
+  json row{{"opponent", match.opponent},
+           {"side", side},
+           {"seed", match.seed},
+           {"goals_for", match.goals_for},
+           {"goals_against", match.goals_against},
+           {"goal_difference", match.goals_for - match.goals_against}};
+  const json stats = json::parse(match.stats_json, nullptr, false);
+  const json* team = nullptr;
+  if (stats.is_object()) {
+    const auto found = stats.find(side);
+    if (found != stats.end() && found->is_object()) team = &*found;
+  }
+  for (const char* key : {"possession", "passes_attempted", "passes_completed", "shots", "kicks", "team_agreement",
+                          "oracle_agreement"}) {
+    json value = nullptr;
+    if (team != nullptr) {
+      const auto found = team->find(key);
+      if (found != team->end() && found->is_number()) value = *found;
+    }
+    row[key] = value;
+  }
+  return row;
+}
+
+json match_group(const std::string& name, const std::string& kind, const std::vector<db::MatchRow>& matches) {
+  json rows = json::array();
+  for (const db::MatchRow& match : matches) rows.push_back(match_stats_row(match));
+  return {{"name", name}, {"kind", kind}, {"matches", std::move(rows)}};
+}
+
+// the 'weights' object of a weights file (docs/FILE-FORMATS.md), or the object itself
+std::vector<db::TrialParam> weights_from_json(const std::string& text) {
+  std::vector<db::TrialParam> values;
+  const json document = json::parse(text, nullptr, false);
+  if (!document.is_object()) return values;
+  const auto inner = document.find("weights");
+  const json& table = inner != document.end() && inner->is_object() ? *inner : document;
+  for (const auto& [situation, goals] : table.items()) {
+    if (!goals.is_object()) continue;
+    for (const auto& [goal, value] : goals.items()) {
+      if (value.is_number()) values.push_back({situation, goal, value.get<double>()});
+    }
+  }
+  return values;
+}
+
+// The weights of every ok trial of a run as one dense table: trial x parameter.
+struct WeightTable {
+  std::vector<std::pair<std::string, std::string>> names;  // (situation, goal) per column
+  std::map<std::pair<std::string, std::string>, std::size_t> column;
+  std::map<std::int64_t, std::vector<double>> rows;        // trial id -> values, NaN when absent
+
+  void add(std::int64_t trial_id, const std::vector<db::TrialParam>& params) {
+    std::vector<double>& row = rows[trial_id];
+    for (const db::TrialParam& param : params) {
+      const auto key = std::make_pair(param.situation, param.goal);
+      auto found = column.find(key);
+      if (found == column.end()) {
+        found = column.emplace(key, names.size()).first;
+        names.push_back(key);
+      }
+      if (row.size() <= found->second) row.resize(found->second + 1, std::numeric_limits<double>::quiet_NaN());
+      row[found->second] = param.value;
+    }
+  }
+};
+
+// situations x goals, null where a weight is absent
+json weight_matrix(const std::vector<std::string>& situations, const std::vector<std::string>& goals,
+                   const std::map<std::pair<std::string, std::string>, double>& values) {
+  json matrix = json::array();
+  for (const std::string& situation : situations) {
+    json row = json::array();
+    for (const std::string& goal : goals) {
+      const auto found = values.find({situation, goal});
+      row.push_back(found == values.end() ? json(nullptr) : json(found->second));
+    }
+    matrix.push_back(std::move(row));
+  }
+  return matrix;
+}
+
+std::map<std::pair<std::string, std::string>, double> trial_values(const WeightTable& table, std::int64_t trial_id) {
+  std::map<std::pair<std::string, std::string>, double> values;
+  const auto row = table.rows.find(trial_id);
+  if (row == table.rows.end()) return values;
+  for (std::size_t c = 0; c < row->second.size(); ++c) {
+    if (!std::isnan(row->second[c])) values[table.names[c]] = row->second[c];
+  }
+  return values;
+}
+
+std::map<std::pair<std::string, std::string>, double> param_values(const std::vector<db::TrialParam>& params) {
+  std::map<std::pair<std::string, std::string>, double> values;
+  for (const db::TrialParam& param : params) values[{param.situation, param.goal}] = param.value;
+  return values;
+}
+
+json trial_row(const db::TrialSummary& trial) {
+  return {{"trial_id", trial.id},
+          {"number", trial.number},
+          {"objective", optional_number(trial.objective)},
+          {"standard_error", optional_number(trial.standard_error)},
+          {"status", std::string(db::to_string(trial.status))},
+          {"matches", trial.match_count},
+          {"wins", trial.wins},
+          {"draws", trial.draws},
+          {"losses", trial.losses},
+          {"goals_for", trial.goals_for},
+          {"goals_against", trial.goals_against},
+          {"wall_seconds", trial.wall_seconds},
+          {"finished_at", trial.finished_at},
+          {"params_hash", db::hash_hex(trial.params_hash)}};
+}
+
+// higher objective first, ties to the earlier trial (the database's best_trial_per_run)
+bool better(const db::TrialSummary& a, const db::TrialSummary& b) {
+  if (*a.objective != *b.objective) return *a.objective > *b.objective;
+  return a.number < b.number;
+}
+
+json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions& options) {
+  const std::optional<db::RunDetail> detail = reader.run_detail(run_id);
+  if (!detail) throw std::invalid_argument(reader.file().string() + ": run " + std::to_string(run_id) + " vanished");
+  const db::RunSummary& run = detail->summary;
+  // trials are never changed once stored, so everything up to the last trial read now
+  // is one consistent picture even while the tuner goes on
+  const std::vector<db::TrialSummary> trials = reader.trials(run_id, db::TrialOrder::kNumber);
+  const int last_number = trials.empty() ? 0 : trials.back().number;
+  std::vector<db::BestSoFarPoint> curve = reader.best_so_far(run_id);
+  std::erase_if(curve, [last_number](const db::BestSoFarPoint& point) { return point.number > last_number; });
+
+  std::vector<const db::TrialSummary*> ok;
+  int failed = 0;
+  long long matches = 0;
+  double trial_seconds = 0;
+  for (const db::TrialSummary& trial : trials) {
+    if (trial.status == db::TrialStatus::kOk && trial.objective) {
+      ok.push_back(&trial);
+    } else {
+      ++failed;
+    }
+    matches += trial.match_count;
+    trial_seconds += trial.wall_seconds;
+  }
+  std::vector<const db::TrialSummary*> ranked = ok;
+  std::sort(ranked.begin(), ranked.end(), [](const db::TrialSummary* a, const db::TrialSummary* b) { return better(*a, *b); });
+  const db::TrialSummary* best = ranked.empty() ? nullptr : ranked.front();
+
+  // convergence: each trial, the best so far and the standard error of the trial holding it
+  json number = json::array();
+  json objective = json::array();
+  json standard_error = json::array();
+  json best_objective = json::array();
+  json best_standard_error = json::array();
+  json best_number = json::array();
+  json status = json::array();
+  {
+    const db::TrialSummary* leader = nullptr;
+    std::size_t point = 0;
+    for (const db::TrialSummary& trial : trials) {
+      if (trial.objective && (leader == nullptr || *trial.objective > *leader->objective)) leader = &trial;
+      number.push_back(trial.number);
+      objective.push_back(optional_number(trial.objective));
+      standard_error.push_back(optional_number(trial.standard_error));
+      // the database's best so far (the best_so_far view); the running maximum where it has no row
+      while (point < curve.size() && curve[point].number < trial.number) ++point;
+      const bool stored = point < curve.size() && curve[point].number == trial.number;
+      if (stored) {
+        best_objective.push_back(optional_number(curve[point].best_objective));
+      } else {
+        best_objective.push_back(leader != nullptr ? json(*leader->objective) : json(nullptr));
+      }
+      best_standard_error.push_back(leader != nullptr ? optional_number(leader->standard_error) : json(nullptr));
+      best_number.push_back(leader != nullptr ? json(leader->number) : json(nullptr));
+      status.push_back(std::string(db::to_string(trial.status)));
+    }
+  }
+
+  // the weights of every ok trial: importance, the best trial, the top trials
+  WeightTable weights;
+  for (const db::TrialSummary* trial : ok) weights.add(trial->id, reader.weights(trial->id));
+
+  const std::vector<db::StoredValidation> validations = reader.validations(run_id);
+  std::optional<std::vector<db::TrialParam>> default_values;
+  std::string default_source;
+  for (const db::StoredValidation& validation : validations) {
+    if (validation.label != "default") continue;
+    if (!validation.weights_json.empty()) {
+      std::vector<db::TrialParam> values = weights_from_json(validation.weights_json);
+      if (!values.empty()) {
+        default_values = std::move(values);
+        default_source = "the weights of the run's 'default' validation";
+      }
+    } else if (validation.trial_id) {
+      default_values = reader.weights(*validation.trial_id);
+      default_source = "the weights of trial " + std::to_string(*validation.trial_id) + " (the 'default' validation)";
+    }
+  }
+  if (!default_values && options.default_weights) {
+    default_values = options.default_weights->values;
+    default_source = options.default_weights->source;
+  }
+
+  std::set<std::string> situation_names;
+  std::set<std::string> goal_names;
+  for (const auto& [situation, goal] : weights.names) {
+    situation_names.insert(situation);
+    goal_names.insert(goal);
+  }
+  if (default_values) {
+    for (const db::TrialParam& param : *default_values) {
+      situation_names.insert(param.situation);
+      goal_names.insert(param.goal);
+    }
+  }
+  const std::vector<std::string> situations = ordered_names(options.situation_order, situation_names);
+  const std::vector<std::string> goals = ordered_names(options.goal_order, goal_names);
+
+  json heatmap{{"situations", situations}, {"goals", goals}, {"best", nullptr}, {"default", nullptr}};
+  if (best != nullptr) {
+    heatmap["best"] = {{"trial_id", best->id},
+                       {"number", best->number},
+                       {"values", weight_matrix(situations, goals, trial_values(weights, best->id))}};
+  }
+  if (default_values) {
+    heatmap["default"] = {{"source", default_source},
+                          {"values", weight_matrix(situations, goals, param_values(*default_values))}};
+  }
+
+  // parameter importance over the ok trials, in heatmap order
+  json importance = nullptr;
+  if (!ok.empty()) {
+    std::vector<std::pair<std::string, std::string>> names;
+    for (const std::string& situation : situations) {
+      for (const std::string& goal : goals) {
+        if (weights.column.contains({situation, goal})) names.emplace_back(situation, goal);
+      }
+    }
+    std::vector<std::vector<double>> columns(names.size());
+    std::vector<double> objectives;
+    for (const db::TrialSummary* trial : ok) objectives.push_back(*trial->objective);
+    for (std::size_t p = 0; p < names.size(); ++p) {
+      const std::size_t c = weights.column.at(names[p]);
+      for (const db::TrialSummary* trial : ok) {
+        const std::vector<double>& row = weights.rows.at(trial->id);
+        columns[p].push_back(c < row.size() ? row[c] : std::numeric_limits<double>::quiet_NaN());
+      }
+    }
+    const ImportanceResult result = parameter_importance(names, columns, objectives);
+    json parameters = json::array();
+    for (const ParameterImportance& parameter : result.parameters) {
+      parameters.push_back({{"situation", parameter.situation},
+                            {"goal", parameter.goal},
+                            {"rho", optional_number(parameter.rho)},
+                            {"min", parameter.min},
+                            {"max", parameter.max}});
+    }
+    importance = {{"method", "spearman"},
+                  {"trials", result.trials},
+                  {"threshold", result.threshold},
+                  {"parameters", std::move(parameters)}};
+  }
+
+  // the top trials with their weights
+  json top = json::array();
+  for (std::size_t k = 0; k < ranked.size() && k < static_cast<std::size_t>(options.top_trials); ++k) {
+    json row = trial_row(*ranked[k]);
+    row["rank"] = k + 1;
+    row["weights"] = weight_matrix(situations, goals, trial_values(weights, ranked[k]->id));
+    top.push_back(std::move(row));
+  }
+
+  // training against held-out, and the matches behind both
+  std::map<std::int64_t, const db::TrialSummary*> by_id;
+  for (const db::TrialSummary& trial : trials) by_id[trial.id] = &trial;
+  json validation_rows = json::array();
+  json match_groups = json::array();
+  if (best != nullptr) {
+    const std::optional<db::TrialDetail> best_detail = reader.trial(best->id);
+    if (best_detail) {
+      match_groups.push_back(match_group("best trial #" + std::to_string(best->number) + " · training", "training",
+                                         best_detail->matches));
+    }
+  }
+  for (const db::StoredValidation& validation : validations) {
+    json row{{"validation_id", validation.id},
+             {"label", validation.label},
+             {"trial_id", validation.trial_id ? json(*validation.trial_id) : json(nullptr)},
+             {"trial_number", nullptr},
+             {"objective", validation.objective},
+             {"standard_error", optional_number(validation.standard_error)},
+             {"matches", validation.matches.size()},
+             {"wall_seconds", validation.wall_seconds},
+             {"finished_at", validation.finished_at},
+             {"training_objective", nullptr},
+             {"training_standard_error", nullptr}};
+    if (validation.trial_id) {
+      const auto trial = by_id.find(*validation.trial_id);
+      if (trial != by_id.end()) {
+        row["trial_number"] = trial->second->number;
+        row["training_objective"] = optional_number(trial->second->objective);
+        row["training_standard_error"] = optional_number(trial->second->standard_error);
+      }
+    }
+    validation_rows.push_back(std::move(row));
+    match_groups.push_back(match_group(validation.label + " · held-out", "held-out", validation.matches));
+  }
+
+  json events = json::array();
+  for (const db::StoredEvent& event : reader.events(run_id)) {
+    events.push_back({{"kind", event.kind}, {"at", event.at}, {"detail", event.detail_json}});
+  }
+
+  const json config = json::parse(detail->config_json, nullptr, false);
+  std::optional<double> elapsed;
+  const std::optional<std::string> end = run.ended_at ? run.ended_at
+                                         : trials.empty() ? std::nullopt
+                                                          : std::optional<std::string>(trials.back().finished_at);
+  if (end) {
+    const auto from = parse_time(run.started_at);
+    const auto to = parse_time(*end);
+    if (from && to) elapsed = std::max(0.0, *to - *from);
+  }
+
+  json summary{{"trials", trials.size()},
+               {"ok_trials", ok.size()},
+               {"failed_trials", failed},
+               {"matches", matches},
+               {"matches_per_trial", trials.empty() ? json(nullptr) : json(trials.front().match_count)},
+               {"training_seeds", detail->seeds.size()},
+               {"elapsed_seconds", optional_number(elapsed)},
+               {"trial_seconds", trial_seconds},
+               {"budget", budget_of(config)},
+               {"opponents", opponent_names(config)},
+               {"bounds", first_of(config, {{"bounds"}})},
+               {"lower", first_of(config, {{"parameters", "lower"}, {"lower"}})},
+               {"upper", first_of(config, {{"parameters", "upper"}, {"upper"}})},
+               {"tuned_situations", first_of(config, {{"parameters", "situations"}})},
+               {"tuned_goals", first_of(config, {{"parameters", "goals"}})},
+               {"validation_matches", first_of(config, {{"validation", "matches"}})},
+               {"best", best == nullptr ? json(nullptr) : trial_row(*best)}};
+
+  return {{"id", run.id},
+          {"name", run.name},
+          {"algorithm", run.algorithm},
+          {"seed", run.seed},
+          {"status", std::string(db::to_string(run.status))},
+          {"git_commit", run.git_commit},
+          {"started_at", run.started_at},
+          {"ended_at", run.ended_at ? json(*run.ended_at) : json(nullptr)},
+          {"last_trial_at", trials.empty() ? json(nullptr) : json(trials.back().finished_at)},
+          {"config", config.is_discarded() ? json(detail->config_json) : config},
+          {"summary", std::move(summary)},
+          {"convergence",
+           {{"number", std::move(number)},
+            {"objective", std::move(objective)},
+            {"standard_error", std::move(standard_error)},
+            {"best_objective", std::move(best_objective)},
+            {"best_standard_error", std::move(best_standard_error)},
+            {"best_number", std::move(best_number)},
+            {"status", std::move(status)}}},
+          {"heatmap", std::move(heatmap)},
+          {"importance", std::move(importance)},
+          {"validations", std::move(validation_rows)},
+          {"match_stats", std::move(match_groups)},
+          {"top_trials", std::move(top)},
+          {"events", std::move(events)}};
+}
+
+}  // namespace
+
+json report_data(const db::Reader& reader, const ReportOptions& options) {
+  if (options.top_trials < 1) {
+    throw std::invalid_argument("--top " + std::to_string(options.top_trials) + ": must be at least 1");
+  }
+  std::vector<std::int64_t> run_ids;
+  if (options.runs.empty()) {
+    for (const db::RunSummary& run : reader.runs()) run_ids.push_back(run.id);
+  } else {
+    for (const std::string& name : options.runs) {
+      const std::optional<db::RunSummary> run = reader.find_run(name);
+      if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + name + "'");
+      if (std::find(run_ids.begin(), run_ids.end(), run->id) == run_ids.end()) run_ids.push_back(run->id);
+    }
+  }
+  json runs = json::array();
+  for (const std::int64_t id : run_ids) runs.push_back(run_data(reader, id, options));
+  return {{"format", "teamtune-report"},
+          {"version", 1},
+          {"database", reader.file().string()},
+          {"generated_at", options.generated_at},
+          {"many_trials", kManyTrials},
+          {"runs", std::move(runs)}};
+}
+
+}  // namespace teamtune::reports

@@ -1,0 +1,32 @@
+# reports/: unit tests, and browser tests of the report and the replay viewer in headless
+# Chromium (Debian's chromium, driven by playwright-core from node_modules).
+set(reports_test_libs teamtune_reports teamtune_db teamtune_evaluator nlohmann_json::nlohmann_json)
+
+# the fixture databases of the browser tests and of bench/report_bench.mjs
+add_executable(report_fixture report_fixture.cpp)
+target_include_directories(report_fixture PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(report_fixture PRIVATE ${reports_test_libs} teamtune_options)
+
+teamtune_test(reports_test SOURCES reports_test.cpp LIBS ${reports_test_libs})
+target_compile_definitions(reports_test PRIVATE TEAMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Browser tests: labelled "slow" (a Chromium start and real matches: ~15 s each, left out by
+# ./dev.sh test --quick) and "browser" (ctest -LE browser leaves them out where Chromium
+# cannot be installed; ./dev.sh installs it). Screenshots go to test-artifacts/reports/.
+find_program(TEAMTUNE_NODE node)
+if(TEAMTUNE_NODE)
+  set(browser_dir ${CMAKE_CURRENT_SOURCE_DIR}/browser)
+  set(browser_args
+    --teamtune $<TARGET_FILE:teamtune>
+    --fixture $<TARGET_FILE:report_fixture>
+    --work ${CMAKE_CURRENT_BINARY_DIR}/browser-work
+    --artifacts ${PROJECT_BINARY_DIR}/test-artifacts/reports)
+  foreach(page report replay)
+    add_test(NAME reports_browser_${page}
+      COMMAND ${TEAMTUNE_NODE} ${browser_dir}/${page}.test.mjs ${browser_args})
+    set_tests_properties(reports_browser_${page} PROPERTIES LABELS "slow;browser" TIMEOUT 240)
+  endforeach()
+  add_dependencies(report_fixture teamtune)
+else()
+  message(WARNING "node not found: the browser tests of reports/ are not registered (./dev.sh installs nodejs)")
+endif()
