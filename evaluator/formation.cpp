@@ -20,9 +20,9 @@ constexpr double kFollowY = 0.35; // and of its y
 // per situation: how far (m) the whole block moves up (+) or back (-)
 double push(TacticalSituation situation) {
   switch (situation) {
-    case TacticalSituation::kOursAttack: return 8.0;
-    case TacticalSituation::kOursMidfield: return 6.0;
-    case TacticalSituation::kOursDefence: return 4.0;
+    case TacticalSituation::kOursAttack: return 14.0;
+    case TacticalSituation::kOursMidfield: return 12.0;
+    case TacticalSituation::kOursDefence: return 10.0;
     case TacticalSituation::kOwnRestart: return 4.0;
     case TacticalSituation::kLooseAttack:
     case TacticalSituation::kLooseMidfield:

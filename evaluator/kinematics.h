@@ -11,16 +11,19 @@
 
 namespace teamtune::evaluator {
 
-// Seconds a player at `position` needs to come within `reach` of `point`: distance over
-// the terminal speed plus the time constant of getting up to it. The player's current
-// velocity is left out on purpose: teammates estimate each other's velocities from
-// differences of sightings and disagree about them far more than about positions, and
-// the team only acts together if its players rate the same world (docs/DECISION.md).
+// Seconds a player at `position` needs to come within `reach` of `point`, starting from
+// rest: d / v + tau (1 - exp(-d / (v tau))) for the distance d beyond reach, which grows
+// like the drive model's distance and tends to d / v + tau (the time constant of getting
+// up to terminal speed v). It is continuous in d, so that centimetres between teammates'
+// estimates give milliseconds, not a whole tau. The player's current velocity is left out
+// on purpose: teammates estimate each other's velocities from differences of sightings
+// and disagree about them far more than about positions, and the team only acts together
+// if its players rate the same world (docs/DECISION.md).
 inline double reach_time(const Eigen::Vector2d& position, const Eigen::Vector2d& point, double reach,
                          const model::Rolling& rolling) {
-  const double distance = (point - position).norm();
-  if (distance <= reach) return 0.0;
-  return (distance - reach) / rolling.terminal_speed() + rolling.tau;
+  const double beyond = std::max(0.0, (point - position).norm() - reach);
+  const double v = rolling.terminal_speed();
+  return beyond / v + rolling.tau * (1.0 - std::exp(-beyond / (v * rolling.tau)));
 }
 
 // A rolling ball: position after t seconds.

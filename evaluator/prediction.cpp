@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "evaluator/formation.h"
 #include "evaluator/kinematics.h"
@@ -9,7 +10,9 @@
 namespace teamtune::evaluator {
 namespace {
 
-constexpr double kKickPreparation = 1.0;   // s from reaching the ball to the kick (approach, alignment)
+constexpr double kKickPreparation = 0.5;   // s from reaching the ball to the kick, approaching on the kick line
+constexpr double kTurnAround = 2.0;        // s more to get round the ball to kick back the way the player came
+constexpr double kTurnReach = 3.0;         // m: from further away the approach can curve onto the kick line
 constexpr double kInterceptScale = 0.3;    // s: logistic scale of an interception race
 constexpr double kPossessionScale = 0.4;   // s: ... of the race for the ball before the kick
 constexpr double kReceiveScale = 0.4;      // s: ... of the receiver's race to a pass into space
@@ -43,10 +46,27 @@ TacticalSituation defending_situation_at(const Eigen::Vector2d& ball, const Fiel
   return ball.x() > third ? TacticalSituation::kTheirsAttack : TacticalSituation::kTheirsMidfield;
 }
 
-// the probability that our holder gets to the ball before them (1 at our restarts)
-double first_to_ball(TacticalSituation situation, const BallAnalysis& ball) {
+// Seconds from our holder reaching the ball to its kick towards `target`. The kick goes
+// from the player's centre through the ball, so the player must come from behind the
+// ball: kicking on in the direction it arrives from is quick, kicking back means going
+// round the ball (the kick_to skill). Close to the ball that costs up to kTurnAround;
+// from further away the approach curves onto the line at little cost.
+double kick_preparation(const WorldSituation& world, const BallAnalysis& ball, const Eigen::Vector2d& start,
+                        const Eigen::Vector2d& target) {
+  if (ball.our_first == 0) return kKickPreparation;
+  const Eigen::Vector2d approach = start - world.ours[ball.our_first - 1].position;
+  const Eigen::Vector2d kick = target - start;
+  const double distance = approach.norm();
+  if (distance < 1e-6 || kick.norm() < 1e-6) return kKickPreparation;
+  const double turn = std::acos(std::clamp(approach.dot(kick) / (distance * kick.norm()), -1.0, 1.0));
+  return kKickPreparation + kTurnAround * (turn / std::numbers::pi) * std::exp(-distance / kTurnReach);
+}
+
+// the probability that our holder gets to the ball, and kicks it after `preparation`,
+// before they get there (1 at our restarts)
+double first_to_ball(TacticalSituation situation, const BallAnalysis& ball, double preparation) {
   if (situation == TacticalSituation::kOwnRestart) return 1.0;
-  return logistic(ball.their_time - ball.our_time, kPossessionScale);
+  return logistic(ball.their_time - ball.our_time - (preparation - kKickPreparation), kPossessionScale);
 }
 
 }  // namespace
@@ -129,8 +149,9 @@ Prediction predict(const TeamAction& action, TacticalSituation situation, const 
   const FieldInfo& field = world.field;
   const model::Rolling rolling = model::player_rolling(field.player_radius);
   const Eigen::Vector2d start = ball.our_first != 0 ? ball.meeting_point : world.ball;
-  const double kick_time = ball.our_time + kKickPreparation;
   const Eigen::Vector2d target = ball_target(action, world);
+  const double preparation = kick_preparation(world, ball, start, target);
+  const double kick_time = ball.our_time + preparation;
   ResultingSituation& ok = p.result;
   ResultingSituation& lost = p.failure;
 
@@ -140,7 +161,7 @@ Prediction predict(const TeamAction& action, TacticalSituation situation, const 
       const double rest = std::min(kPassPace * distance + kPassExtra, model::kMaxKickRest);
       const double arrival = kick_time + ball_travel_time(distance, rest);
       // out of range, or a race against the interceptors
-      double success = distance >= rest ? 0.0 : first_to_ball(situation, ball) * pass_safety(world, start, target, kick_time, rest);
+      double success = distance >= rest ? 0.0 : first_to_ball(situation, ball, preparation) * pass_safety(world, start, target, kick_time, rest);
       if (action.form == kIntoSpace) {
         const PlayerInfo& r = world.ours[action.receiver - 1];
         const double receiver = reach_time(r.position, target, field.player_radius + field.ball_radius, rolling);
@@ -165,12 +186,12 @@ Prediction predict(const TeamAction& action, TacticalSituation situation, const 
       std::array<double, kPathSamples> times;
       for (int k = 0; k < kPathSamples; ++k) {
         points[k] = start + path * ((k + 1.0) / kPathSamples);
-        times[k] = ball.our_time + length * (k + 1) / kPathSamples / kDribbleSpeed;
+        times[k] = kick_time + length * (k + 1) / kPathSamples / kDribbleSpeed;
       }
-      const double safety = first_to_ball(situation, ball) * path_safety(world, start, points, times);
+      const double safety = first_to_ball(situation, ball, preparation) * path_safety(world, start, points, times);
       p.success = safety;
       ok.ball = target;
-      ok.duration = ball.our_time + length / kDribbleSpeed;
+      ok.duration = kick_time + length / kDribbleSpeed;
       ok.control = Control::kOurs;
       ok.holder = action.player;
       to_settle(ok, attacking_situation_at(target, field), action.player);
@@ -190,7 +211,7 @@ Prediction predict(const TeamAction& action, TacticalSituation situation, const 
       // a shot that would stop short of the line cannot score
       const double success = distance >= 0.95 * rest
                                  ? 0.0
-                                 : first_to_ball(situation, ball) * on_target * pass_safety(world, start, target, kick_time, rest);
+                                 : first_to_ball(situation, ball, preparation) * on_target * pass_safety(world, start, target, kick_time, rest);
       p.success = success;
       ok.ball = target;
       ok.duration = kick_time + ball_travel_time(distance, rest);
@@ -203,7 +224,7 @@ Prediction predict(const TeamAction& action, TacticalSituation situation, const 
       break;
     }
     case TeamActionKind::kClear: {
-      p.success = first_to_ball(situation, ball) * kClearSuccess;
+      p.success = first_to_ball(situation, ball, preparation) * kClearSuccess;
       ok.ball = target;
       ok.duration = kick_time + kClearFlight;
       ok.control = Control::kLoose;

@@ -31,15 +31,20 @@ BallAnalysis analyse_ball(const WorldSituation& world) {
   const double reach = world.field.player_radius + world.field.ball_radius;
   std::array<Eigen::Vector2d, kSamples> path;
   for (int k = 0; k < kSamples; ++k) path[k] = ball_after(world.ball, world.ball_velocity, k * kSampleStep);
-  // the earliest sample time at which the player can be at the ball
+  // the earliest time at which the player can be at the ball: the first root of
+  // need(t) - t, found between path samples and interpolated linearly so that it moves
+  // continuously with the player's and the ball's positions
   auto first_time = [&](const PlayerInfo& p, Eigen::Vector2d* where) {
+    double late = 0;  // need - t at the previous sample
     for (int k = 0; k < kSamples; ++k) {
+      const double t = k * kSampleStep;
       const double need = reach_time(p.position, path[k], reach, rolling);
-      if (need <= k * kSampleStep) {
+      if (need <= t) {
         if (where != nullptr) *where = path[k];
-        // interpolate within the step: we were late at k-1 by need(k-1) - t(k-1)
-        return std::max(need, (k - 1) * kSampleStep);
+        if (k == 0) return 0.0;
+        return t - kSampleStep + kSampleStep * late / (late - (need - t));
       }
+      late = need - t;
     }
     if (where != nullptr) *where = path.back();
     return reach_time(p.position, path.back(), reach, rolling);

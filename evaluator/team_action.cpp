@@ -8,7 +8,7 @@
 namespace teamtune::evaluator {
 namespace {
 
-constexpr double kIntoSpaceDistance = 5.0;  // m ahead of the receiver a pass into space goes
+constexpr double kIntoSpaceDistance = 10.0;  // m ahead of the receiver a pass into space goes
 constexpr double kDribbleLength = 6.0;   // m
 constexpr double kDribbleSide = std::numbers::pi / 3;  // rad off forward for left and right
 constexpr double kClearLength = 25.0;    // m
@@ -88,7 +88,10 @@ std::vector<TeamAction> candidate_actions(TacticalSituation situation, const Wor
     }
     for (int v : {kForward, kLeft, kRight}) candidates.push_back({TeamActionKind::kDribble, holder, 0, v});
     for (int v : {kRightPost, kCentre, kLeftPost}) candidates.push_back({TeamActionKind::kShoot, holder, 0, v});
-    candidates.push_back({TeamActionKind::kClear, holder, 0, 0});
+    // a clearance from further up would fly over their goal line: a goal kick for them
+    if (world.ball.x() + kClearLength < world.field.half_length() - kFieldInset) {
+      candidates.push_back({TeamActionKind::kClear, holder, 0, 0});
+    }
   }
   if (!ours && !(loose && holder != 0)) {
     if (ball.our_first != 0) candidates.push_back({TeamActionKind::kPress, ball.our_first, 0, 0});
