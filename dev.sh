@@ -16,6 +16,10 @@ PACKAGES=(
   libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libsqlite3-dev libsqlitecpp-dev sqlite3 python3-pandas
+  libnlopt-cxx-dev
+  # reports/: node runs npm ci (the pinned Vega packages the report inlines) and the
+  # browser tests, which drive Debian's chromium headless
+  nodejs chromium
 )
 
 usage() {
@@ -29,6 +33,9 @@ install_packages() {
       missing+=("$package")
     fi
   done
+  # Debian's nodejs comes without npm (its own package); a nodejs that brings npm along
+  # (as NodeSource's does) conflicts with Debian's npm, so it is asked for only when absent
+  command -v npm >/dev/null 2>&1 || missing+=(npm)
   [ ${#missing[@]} -eq 0 ] && return 0
   if [ "$(id -u)" -ne 0 ]; then
     echo "dev.sh: missing Debian packages; install them with:" >&2

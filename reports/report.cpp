@@ -3,6 +3,7 @@
 // with Vega-Lite from the same object, embedded as a JSON data island.
 #include "reports/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -117,14 +118,28 @@ std::string bounds_text(const json& summary) {
   return text(summary["bounds"]);
 }
 
+// whether the run tunes every weight the heatmap shows (or does not say which it tunes)
+bool tunes_all(const json& summary, const json& heatmap) {
+  const json& situations = summary["tuned_situations"];
+  const json& goals = summary["tuned_goals"];
+  if (!situations.is_array() || !goals.is_array()) return true;
+  const auto covers = [](const json& tuned, const json& shown) {
+    for (const json& name : shown) {
+      if (std::find(tuned.begin(), tuned.end(), name) == tuned.end()) return false;
+    }
+    return true;
+  };
+  return covers(situations, heatmap["situations"]) && covers(goals, heatmap["goals"]);
+}
+
 // the weights the run tunes, named when they are not all of them
 std::string tuned_text(const json& summary, const json& heatmap) {
   const json& situations = summary["tuned_situations"];
   const json& goals = summary["tuned_goals"];
   if (!situations.is_array() || !goals.is_array()) return "–";
-  const std::string size = std::to_string(situations.size()) + " situations × " + std::to_string(goals.size()) +
-                           " goal functions";
-  if (situations.size() >= heatmap["situations"].size() && goals.size() >= heatmap["goals"].size()) return "all " + size;
+  const std::string size = std::to_string(situations.size()) + (situations.size() == 1 ? " situation × " : " situations × ") +
+                           std::to_string(goals.size()) + (goals.size() == 1 ? " goal function" : " goal functions");
+  if (tunes_all(summary, heatmap)) return "all " + size;
   return size + " <span class=\"se\">(" + names_text(situations) + " × " + names_text(goals) + ")</span>";
 }
 
@@ -339,6 +354,7 @@ std::string run_section(const json& run, std::size_t index) {
     if (!heatmap["best"].is_null() && !heatmap["default"].is_null()) {
       note += " Below, the change best − default.";
     }
+    if (!tunes_all(summary, heatmap)) note += " Outlined cells: the weights this run tunes; the others stay fixed.";
     html += "<p class=\"note\">" + note + "</p>\n";
     html += chart("heatmap", index, anchor + "-chart-heatmap", "weight heatmaps");
   }
@@ -346,8 +362,15 @@ std::string run_section(const json& run, std::size_t index) {
 
   html += "<div class=\"block\" id=\"" + anchor + "-importance\">\n<h3>Parameter importance</h3>\n";
   const json& importance = run["importance"];
+  bool any_correlation = false;
+  if (!importance.is_null()) {
+    for (const json& parameter : importance["parameters"]) any_correlation = any_correlation || parameter["rho"].is_number();
+  }
   if (importance.is_null() || importance["trials"].get<int>() < 3) {
     html += empty_note("Needs at least 3 successful trials.");
+  } else if (!any_correlation) {
+    html += empty_note("No weight and the objective both varied over the run's " + importance["trials"].dump() +
+                       " successful trials, so no weight can be associated with the objective.");
   } else {
     html += "<p class=\"note\">Spearman's rank correlation ρ of each weight with the objective over the run's " +
             importance["trials"].dump() + " successful trials (docs/REPORTS.md). Bars beyond the dashed lines (|ρ| > " +

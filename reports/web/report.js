@@ -35,6 +35,8 @@
   };
   // above this many trials the convergence chart is drawn on a canvas (thousands of SVG nodes are slow), without per-trial error bars
   const MANY_TRIALS = data.many_trials;
+  // trial numbers are whole
+  const TRIAL_AXIS = { tickMinStep: 1, format: 'd' };
 
   function valid(x) { return x !== null && x !== undefined && Number.isFinite(x); }
   function minus(a, b) { return valid(a) && valid(b) ? a - b : null; }
@@ -79,10 +81,9 @@
     const numbers = run.convergence.number;
     const last = numbers.length ? numbers[numbers.length - 1] : 1;
     const yTitle = 'objective (mean goal difference)';
-    const series = {
-      domain: ['trial objective ± SE', 'best so far ± SE', 'failed trial'],
-      range: [COLOURS.trial, COLOURS.best, COLOURS.failed],
-    };
+    const series = rows.failed.length
+      ? { domain: ['trial objective ± SE', 'best so far ± SE', 'failed trial'], range: [COLOURS.trial, COLOURS.best, COLOURS.failed] }
+      : { domain: ['trial objective ± SE', 'best so far ± SE'], range: [COLOURS.trial, COLOURS.best] };
     // a long run's thousands of error bars would only grey the chart: there each trial's SE is in its tooltip
     const errorBars = many ? [] : [{
       data: { name: 'ok' },
@@ -148,22 +149,31 @@
       spec: {
         width: 'container', height: 320, config: CONFIG, autosize: { type: 'fit-x', contains: 'padding' },
         datasets: rows,
-        encoding: { x: { field: 'number', type: 'quantitative', title: 'trial', scale: { domain: [1, Math.max(2, last)], nice: false } } },
+        encoding: { x: { field: 'number', type: 'quantitative', title: 'trial', scale: { domain: [1, Math.max(2, last)], nice: false }, axis: TRIAL_AXIS } },
         layer: layers,
       },
     };
   }
 
   // ---- weight heatmaps ----
-  function cells(heatmap, values, extra) {
+  function cells(heatmap, values, tuned) {
     const rows = [];
     heatmap.situations.forEach((situation, s) => {
       heatmap.goals.forEach((goal, g) => {
         const value = values[s][g];
-        rows.push(Object.assign({ situation: situation, goal: goal, value: valid(value) ? value : null }, extra ? extra(s, g) : {}));
+        rows.push({ situation: situation, goal: goal, value: valid(value) ? value : null, tuned: tuned(situation, goal) });
       });
     });
     return rows;
+  }
+
+  // whether the run tunes a weight, when it tunes only some (null: it tunes all, or says nothing)
+  function tunedTest(run) {
+    const situations = run.summary.tuned_situations;
+    const goals = run.summary.tuned_goals;
+    if (!Array.isArray(situations) || !Array.isArray(goals)) return null;
+    const all = run.heatmap.situations.every((s) => situations.includes(s)) && run.heatmap.goals.every((g) => goals.includes(g));
+    return all ? null : (situation, goal) => situations.includes(situation) && goals.includes(goal);
   }
 
   function matrixPanel(heatmap, title, rows, colour, showY, format) {
@@ -194,12 +204,17 @@
             color: { condition: { test: colour.darkTest, value: '#ffffff' }, value: '#1f2933' },
           },
         },
+        {
+          transform: [{ filter: 'datum.tuned' }],
+          mark: { type: 'rect', fillOpacity: 0, stroke: '#1f2933', strokeWidth: 2 },
+        },
       ],
     };
   }
 
   function heatmapSpec(run) {
     const h = run.heatmap;
+    const tuned = tunedTest(run) || (() => false);
     const panels = [];
     let largest = 0;
     [h.best, h.default].forEach((m) => {
@@ -213,18 +228,18 @@
       legend: { orient: 'right', gradientLength: Math.max(120, h.situations.length * 24 - 20) },
       darkTest: 'datum.value > ' + (0.6 * largest),
     };
-    if (h.best) panels.push(matrixPanel(h, 'best trial #' + h.best.number, cells(h, h.best.values), weightColour, true, '.2f'));
-    if (h.default) panels.push(matrixPanel(h, 'default', cells(h, h.default.values), weightColour, !h.best, '.2f'));
+    if (h.best) panels.push(matrixPanel(h, 'best trial #' + h.best.number, cells(h, h.best.values, tuned), weightColour, true, '.2f'));
+    if (h.default) panels.push(matrixPanel(h, 'default', cells(h, h.default.values, tuned), weightColour, !h.best, '.2f'));
     const top = { hconcat: panels, resolve: { scale: { color: 'shared' } } };
     if (!(h.best && h.default)) return { renderer: 'svg', spec: Object.assign({ config: CONFIG }, top) };
     let change = 0;
-    const diff = cells(h, h.best.values).map((cell, i) => {
+    const diff = cells(h, h.best.values, tuned).map((cell, i) => {
       const s = Math.floor(i / h.goals.length);
       const g = i % h.goals.length;
       const d = h.default.values[s][g];
       const value = valid(cell.value) && valid(d) ? cell.value - d : null;
       if (valid(value)) change = Math.max(change, Math.abs(value));
-      return { situation: cell.situation, goal: cell.goal, value: value };
+      return { situation: cell.situation, goal: cell.goal, value: value, tuned: cell.tuned };
     });
     change = change > 0 ? change : 1;
     const diffColour = {
@@ -411,7 +426,7 @@
           q3: quantile(sorted, 0.75), max: sorted[sorted.length - 1] });
       });
       const valueFormat = metric.format === 'd' ? '.2f' : '.3f';
-      const x = { type: 'quantitative', title: null, scale: { zero: false }, axis: { format: metric.format } };
+      const x = { type: 'quantitative', title: null, scale: { zero: false }, axis: { format: metric.format, tickCount: 6 } };
       const summary = [{ field: 'group' }, { field: 'n', title: 'matches' }, { field: 'min', format: valueFormat },
         { field: 'q1', format: valueFormat }, { field: 'median', format: valueFormat }, { field: 'q3', format: valueFormat },
         { field: 'max', format: valueFormat }];
@@ -455,7 +470,7 @@
         config: CONFIG, width: 'container', height: 300, autosize: { type: 'fit-x', contains: 'padding' },
         data: { values: rows },
         encoding: {
-          x: { field: 'number', type: 'quantitative', title: 'trial' },
+          x: { field: 'number', type: 'quantitative', title: 'trial', axis: TRIAL_AXIS },
           y: { field: 'best_objective', type: 'quantitative', title: 'best objective so far', scale: { zero: false } },
           color: colour,
         },

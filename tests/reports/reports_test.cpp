@@ -309,6 +309,58 @@ TEST_F(ReportTest, AnEmptyDatabaseGivesAPageWithoutCharts) {
   EXPECT_EQ(html.find("data-chart="), std::string::npos);
 }
 
+TEST_F(ReportTest, ARunTuningSomeWeightsOutlinesThemAndAFlatObjectiveHasNoImportanceChart) {
+  const std::filesystem::path file = *directory_ / "flat.db";
+  {
+    db::Writer writer(file);
+    nlohmann::json config = testing::run_config("LN_BOBYQA", 2, 0, 4);
+    config["parameters"]["situations"] = {"ours_attack"};
+    config["parameters"]["goals"] = {"possession", "shot_chance"};
+    db::RunSpec spec;
+    spec.name = "flat";
+    spec.algorithm = "LN_BOBYQA";
+    spec.config_json = config.dump();
+    const db::RunHandle run = writer.create_or_find_run(spec);
+    testing::Gaussian random(5);
+    for (int number = 1; number <= 4; ++number) {
+      db::TrialRecord trial;
+      trial.number = number;
+      trial.params = {{"ours_attack", "possession", 0.1 * number}, {"ours_attack", "shot_chance", 0.5}};
+      for (int position = 1; position <= 2; ++position) trial.matches.push_back(testing::fixture_match(random, position, 0, 1));
+      for (db::MatchRow& match : trial.matches) match.goals_for = match.goals_against = 1;
+      testing::score(trial);
+      writer.record_trial(run.id, trial);
+    }
+  }
+  const db::Reader reader(file);
+  ReportOptions report = options();
+  ReferenceWeights defaults{{}, "the fixture's defaults"};
+  const std::vector<double> values = testing::default_values();
+  const auto names = testing::fixture_parameters();
+  for (std::size_t p = 0; p < names.size(); ++p) defaults.values.push_back({names[p].first, names[p].second, values[p]});
+  report.default_weights = defaults;
+  const json data = report_data(reader, report);
+  const std::string html = render_report(data);
+  EXPECT_NE(html.find("1 situation × 2 goal functions"), std::string::npos);
+  EXPECT_NE(html.find("Outlined cells: the weights this run tunes"), std::string::npos);
+  // every trial drew, so nothing can be associated with the objective: a note, no chart
+  EXPECT_NE(html.find("No weight and the objective both varied over the run's 4 successful trials"), std::string::npos);
+  EXPECT_EQ(html.find("data-chart=\"importance\""), std::string::npos);
+  EXPECT_NE(html.find("data-chart=\"convergence\""), std::string::npos);
+  // the heatmap shows the defaults' weights too, in catalogue order; the trials hold only the tuned ones
+  const json& heatmap = data["runs"][0]["heatmap"];
+  ASSERT_EQ(heatmap["situations"].size(), 11u);
+  EXPECT_EQ(heatmap["situations"][4], "ours_attack");
+  EXPECT_EQ(heatmap["goals"][2], "possession");
+  EXPECT_DOUBLE_EQ(heatmap["best"]["values"][4][2].get<double>(), 0.1);
+  EXPECT_TRUE(heatmap["best"]["values"][0][0].is_null());
+  // without them, only what the trials hold
+  const json bare = report_data(reader, options())["runs"][0]["heatmap"];
+  EXPECT_EQ(bare["situations"], json({"ours_attack"}));
+  EXPECT_EQ(bare["goals"], json({"possession", "shot_chance"}));
+  EXPECT_EQ(render_report(report_data(reader, options())).find("Outlined cells"), std::string::npos);
+}
+
 // ---- the replay viewer ----
 
 json small_record() {
