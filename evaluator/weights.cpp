@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace teamtune::evaluator {
 
@@ -27,6 +29,51 @@ std::string list_goals() {
   std::string names;
   for (int g = 0; g < kGoalCount; ++g) names += (g ? ", " : "") + std::string(goal_name(static_cast<GoalId>(g)));
   return names;
+}
+
+// The key path (e.g. weights.ours_defence.possession) at `end` in JSON text: so that a
+// value JSON cannot hold, like NaN, is reported by its key rather than a byte offset.
+std::string key_path_at(const std::string& text, std::size_t end) {
+  std::vector<std::string> objects;  // keys of the enclosing objects
+  std::string key;                   // the last key seen in the innermost object
+  std::string string;
+  bool in_string = false;
+  bool escaped = false;
+  for (std::size_t i = 0; i < std::min(end, text.size()); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      } else {
+        string += c;
+      }
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+      string.clear();
+    } else if (c == ':') {
+      key = string;
+    } else if (c == '{') {
+      objects.push_back(key);
+      key.clear();
+    } else if (c == '}') {
+      if (!objects.empty()) objects.pop_back();
+      key.clear();
+    } else if (c == ',') {
+      key.clear();
+    }
+  }
+  std::string path;
+  for (const std::string& k : objects) {
+    if (!k.empty()) path += (path.empty() ? "" : ".") + k;
+  }
+  if (!key.empty()) path += (path.empty() ? "" : ".") + key;
+  return path;
 }
 
 }  // namespace
@@ -89,11 +136,14 @@ Weights Weights::from_json(const nlohmann::json& document, const std::string& so
 Weights Weights::from_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open the weights file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   nlohmann::json document;
   try {
-    document = nlohmann::json::parse(in);
+    document = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(path + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
+    const std::string key = key_path_at(text, e.byte);
+    throw std::invalid_argument(path + ": " + (key.empty() ? "" : key + ": ") + "not valid JSON (byte " +
+                                std::to_string(e.byte) + "; numbers must be finite, JSON has no NaN or Infinity)");
   }
   return from_json(document, path);
 }

@@ -16,6 +16,7 @@ inline constexpr int kWeightsVersion = 1;
 struct Settings {
   // the footnote's extension: utility as an expectation over success and failure
   bool expected_utility = false;
+  bool operator==(const Settings& other) const = default;
 };
 
 class Weights {

@@ -22,6 +22,7 @@ function(teamtune_test name)
 endfunction()
 
 add_subdirectory(agent)
+add_subdirectory(evaluator)
 add_subdirectory(db)
 add_subdirectory(simcore)
 add_subdirectory(learning)

@@ -50,6 +50,47 @@ TEST(CliTest, BadConfigFileNamesTheFileKeyAndValue) {
   EXPECT_NE(malformed.err.find(path + ": not valid JSON"), std::string::npos);
 }
 
+TEST(CliTest, BadWeightsFileIsExitTwoNamingTheKey) {
+  const std::string here = __FILE__;  // <source>/tests/app/match_command_test.cpp
+  std::ifstream in(here.substr(0, here.rfind("/tests/")) + "/evaluator/data/default_weights.json");
+  ASSERT_TRUE(in) << here;
+  const nlohmann::json defaults = nlohmann::json::parse(in);
+  const std::string path = ::testing::TempDir() + "/bad-weights.json";
+  auto expect_error = [&](const nlohmann::json& document, const std::string& key) {
+    std::ofstream(path, std::ios::trunc) << document.dump(1);
+    const auto run = teamtune("match --half-seconds 5 --left " + path);
+    EXPECT_EQ(run.exit_code, 2) << key;
+    EXPECT_EQ(run.err_lines(), 1) << run.err;
+    EXPECT_NE(run.err.find(path + ": " + key), std::string::npos) << run.err;
+  };
+  nlohmann::json j = defaults;
+  j["weights"]["ours_midfield"]["shot"] = 1.0;
+  expect_error(j, "weights.ours_midfield.shot: unknown goal function");
+  j = defaults;
+  j["weights"]["midfield"] = j["weights"]["ours_midfield"];
+  expect_error(j, "weights.midfield: unknown situation");
+  j = defaults;
+  j["weights"]["theirs_defence"]["possession"] = -1;
+  expect_error(j, "weights.theirs_defence.possession = -1: must be a finite number >= 0");
+  j = defaults;
+  j["weights"]["theirs_defence"].erase("possession");
+  expect_error(j, "weights.theirs_defence.possession: missing");
+  j = defaults;
+  j["version"] = 9;
+  expect_error(j, "version = 9");
+  // NaN cannot be written as JSON; a file that has it is refused by the key it stands at
+  std::string text = defaults.dump(1);
+  const std::size_t at = text.find("\"possession\": ", text.find("\"ours_attack\""));
+  text.replace(text.find_first_of("0123456789", at), text.find_first_of(",\n", at) - text.find_first_of("0123456789", at), "NaN");
+  std::ofstream(path, std::ios::trunc) << text;
+  const auto nan = teamtune("match --half-seconds 5 --right " + path);
+  EXPECT_EQ(nan.exit_code, 2);
+  EXPECT_NE(nan.err.find("weights.ours_attack.possession: not valid JSON"), std::string::npos) << nan.err;
+  // a valid weights file plays
+  std::ofstream(path, std::ios::trunc) << defaults.dump(1);
+  EXPECT_EQ(teamtune("match --half-seconds 5 --left " + path + " --right mrb").exit_code, 0);
+}
+
 TEST(CliTest, JsonResultHasTheDocumentedFields) {
   const auto run = teamtune("match --seed 5 --left chaser --right idle --half-seconds 20 --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
