@@ -10,6 +10,11 @@ target_link_libraries(report_fixture PRIVATE ${reports_test_libs} teamtune_optio
 teamtune_test(reports_test SOURCES reports_test.cpp LIBS ${reports_test_libs})
 target_compile_definitions(reports_test PRIVATE TEAMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# teamtune report, replay and match --replay: the real binary, bad input included
+teamtune_test(reports_commands_test SOURCES commands_test.cpp LIBS ${reports_test_libs})
+target_compile_definitions(reports_commands_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
+add_dependencies(reports_commands_test teamtune)
+
 # Browser tests: labelled "slow" (a Chromium start and real matches: ~15 s each, left out by
 # ./dev.sh test --quick) and "browser" (ctest -LE browser leaves them out where Chromium
 # cannot be installed; ./dev.sh installs it). Screenshots go to test-artifacts/reports/.
