@@ -159,7 +159,7 @@ std::string summary_section(const json& run) {
   html += "<div class=\"card card-best\"><div class=\"label\">best objective</div><div class=\"value\">" +
           (best.is_null() ? std::string("–") : with_error(best["objective"], best["standard_error"])) +
           "</div><div class=\"sub\">" +
-          (best.is_null() ? std::string("no trial succeeded")
+          (best.is_null() ? std::string(s["trials"].get<int>() == 0 ? "no trial yet" : "no trial succeeded")
                           : "trial #" + best["number"].dump() + " (id " + best["trial_id"].dump() + ") · " +
                                 best["wins"].dump() + " won, " + best["draws"].dump() + " drawn, " +
                                 best["losses"].dump() + " lost") +
