@@ -31,14 +31,14 @@ function(teamtune_npm_stale out)
   set(${out} ${stale} PARENT_SCOPE)
 endfunction()
 
-# the build fetches them (dev.sh does it too); a lock keeps two build directories that
-# configure at the same time from running npm ci together
+# configuring fetches them (dev.sh installs node and npm first); a lock keeps two build
+# directories that configure at the same time from running npm ci together
 teamtune_npm_stale(npm_stale)
 if(npm_stale)
   find_program(TEAMTUNE_NPM npm)
   if(NOT TEAMTUNE_NPM)
     message(FATAL_ERROR "reports/ needs the npm packages pinned in package-lock.json and npm is not installed: "
-                        "run ./dev.sh build (it installs nodejs and npm and runs npm ci)")
+                        "run ./dev.sh build (it installs nodejs and npm; configuring then runs npm ci)")
   endif()
   set(npm_lock ${PROJECT_SOURCE_DIR}/build/npm-ci.lock)
   file(LOCK ${npm_lock} GUARD FILE TIMEOUT 600)
