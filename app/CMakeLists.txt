@@ -4,14 +4,22 @@ add_library(teamtune_app_commands STATIC
   learn_command.cpp
   match_command.cpp
   options.cpp
+  replay_command.cpp
+  report_command.cpp
   runs_command.cpp
   skills_command.cpp
   skills_lab.cpp
   tabular.cpp
-  trials_command.cpp)
+  trials_command.cpp
+  best_command.cpp
+  reproduce_command.cpp
+  tune_command.cpp
+  tuner_support.cpp
+  validate_command.cpp
+  worker_command.cpp)
 target_include_directories(teamtune_app_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_app_commands
-  PUBLIC teamtune_simcore teamtune_agent teamtune_learning teamtune_db CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC teamtune_simcore teamtune_agent teamtune_learning teamtune_db teamtune_tuner teamtune_reports CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE teamtune_options)
 
 add_executable(teamtune main.cpp)

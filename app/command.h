@@ -31,5 +31,12 @@ Command learn_command();
 Command runs_command();
 Command trials_command();
 Command skills_command();
+Command tune_command();
+Command validate_command();
+Command best_command();
+Command reproduce_command();
+Command worker_command();
+Command report_command();
+Command replay_command();
 
 }  // namespace teamtune::app

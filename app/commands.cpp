@@ -10,6 +10,13 @@ const std::vector<Command>& command_table() {
       runs_command(),
       trials_command(),
       skills_command(),
+      tune_command(),
+      validate_command(),
+      best_command(),
+      reproduce_command(),
+      worker_command(),
+      report_command(),
+      replay_command(),
   };
   return kCommands;
 }

@@ -19,3 +19,11 @@ target_link_libraries(learning_bench PRIVATE teamtune_learning benchmark::benchm
 # One full decision of the decision layer on recorded world situations.
 add_executable(decision_bench decision_bench.cpp)
 target_link_libraries(decision_bench PRIVATE teamtune_simcore teamtune_agent teamtune_evaluator benchmark::benchmark teamtune_options)
+
+# The tuner: its overhead per trial against match time on one worker (target <= 1 %) and
+# matches/s on 1 and 2 worker processes (target >= 1.8x) (docs/PERFORMANCE.md, "Tuner").
+add_executable(tuner_bench tuner_bench.cpp)
+target_include_directories(tuner_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(tuner_bench PRIVATE teamtune_tuner teamtune_db nlohmann_json::nlohmann_json teamtune_options)
+target_compile_definitions(tuner_bench PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
+add_dependencies(tuner_bench teamtune)

@@ -10,3 +10,14 @@ add_dependencies(app_db_commands_test teamtune)
 teamtune_test(app_learn_command_test SOURCES learn_command_test.cpp LIBS teamtune_db nlohmann_json::nlohmann_json)
 target_compile_definitions(app_learn_command_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
 add_dependencies(app_learn_command_test teamtune)
+
+# The tuner's commands on small runs of the real binary: errors and the stored-run
+# commands (quick), and tune itself killed, interrupted and resumed (slow).
+teamtune_test(app_tuner_commands_test SOURCES tuner_commands_test.cpp
+  LIBS teamtune_db SQLiteCpp SQLite::SQLite3 nlohmann_json::nlohmann_json TIMEOUT 120)
+teamtune_test(app_tune_command_test SOURCES tune_command_test.cpp
+  LIBS teamtune_db nlohmann_json::nlohmann_json LABELS slow TIMEOUT 300)
+foreach(test app_tuner_commands_test app_tune_command_test)
+  target_compile_definitions(${test} PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
+  add_dependencies(${test} teamtune)
+endforeach()

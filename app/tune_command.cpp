@@ -1,0 +1,208 @@
+// teamtune tune: a tuning run (or its resumption) — NLopt over the goal-function
+// weights, each trial K matches on worker processes, everything into the trial database.
+#include <signal.h>
+#include <unistd.h>
+
+#include <iostream>
+#include <optional>
+
+#include "app/command.h"
+#include "app/options.h"
+#include "app/tuner_support.h"
+#include "tuner/duration.h"
+#include "tuner/search.h"
+#include "tuner/tuner.h"
+
+namespace teamtune::app {
+namespace {
+
+struct TuneOptions {
+  std::string db_path = "teamtune.db";
+  std::string run;
+  std::string algorithm = "LN_SBPLX";
+  std::string local_algorithm = "LN_SBPLX";
+  std::uint64_t seed = 1;
+  std::string start_path;
+  std::vector<std::string> situations;
+  std::vector<std::string> goals;
+  double lower = 0;
+  double upper = 1;
+  double initial_step = 0.25;
+  int matches = 16;
+  std::vector<std::string> opponents{"mrb", "chaser"};
+  std::uint64_t first_seed = 1;
+  std::uint64_t validation_first_seed = 1000001;
+  int validation_matches = 100;
+  MatchConfigOptions config;
+  std::optional<int> max_evals;
+  std::string max_time;
+  std::optional<double> stopval;
+  std::optional<double> ftol_rel;
+  std::optional<double> ftol_abs;
+  std::optional<double> xtol_rel;
+  std::optional<double> xtol_abs;
+  ExecutorOptions executor;
+  bool quiet = false;
+};
+
+constexpr int kDefaultMaxEvals = 100;
+
+tuner::RunConfig run_config(const TuneOptions& options) {
+  tuner::RunConfig config;
+  tuner::check_algorithm(options.algorithm, "--algorithm");
+  config.algorithm = options.algorithm;
+  if (tuner::needs_local_algorithm(options.algorithm)) {
+    tuner::check_algorithm(options.local_algorithm, "--local-algorithm");
+    config.local_algorithm = options.local_algorithm;
+  }
+  config.seed = options.seed;
+  if (!options.start_path.empty()) {
+    config.start = evaluator::Weights::from_file(options.start_path);
+  }
+  config.situations = tuner::parse_situations(options.situations, "--situations");
+  config.goals = tuner::parse_goals(options.goals, "--goals");
+  config.lower = options.lower;
+  config.upper = options.upper;
+  config.initial_step = options.initial_step;
+  config.matches = options.matches;
+  config.opponents.clear();
+  for (const std::string& opponent : options.opponents) {
+    try {
+      config.opponents.push_back(agent::parse_team_spec(opponent));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--opponents: ") + e.what());
+    }
+  }
+  config.first_seed = options.first_seed;
+  config.validation_first_seed = options.validation_first_seed;
+  config.validation_matches = options.validation_matches;
+  config.match_config = options.config.load();
+  config.stopping.max_evals = options.max_evals;
+  if (!options.max_time.empty()) config.stopping.max_time_seconds = tuner::parse_duration(options.max_time, "--max-time");
+  if (!config.stopping.max_evals && !config.stopping.max_time_seconds) config.stopping.max_evals = kDefaultMaxEvals;
+  config.stopping.stopval = options.stopval;
+  config.stopping.ftol_rel = options.ftol_rel;
+  config.stopping.ftol_abs = options.ftol_abs;
+  config.stopping.xtol_rel = options.xtol_rel;
+  config.stopping.xtol_abs = options.xtol_abs;
+  config.validate();
+  return config;
+}
+
+void print_summary(const tuner::TuneRequest& request, const tuner::TuneOutcome& outcome) {
+  const std::string run = "run '" + request.run_name + "'";
+  std::string state;
+  switch (outcome.end) {
+    case tuner::TuneEnd::kFinished: state = "finished (" + outcome.stop_reason + ")"; break;
+    case tuner::TuneEnd::kAlreadyFinished: state = "was already finished; nothing to do"; break;
+    case tuner::TuneEnd::kInterrupted:
+      state = std::string("interrupted by ") + tuner::signal_name(outcome.signal) +
+              " after the trial in flight; the same command resumes it";
+      break;
+    case tuner::TuneEnd::kAborted:
+      state = std::string("stopped at once by a second ") + tuner::signal_name(outcome.signal) +
+              " (the trial in flight was not stored); the same command resumes it";
+      break;
+  }
+  std::cout << run << " " << state << ": " << outcome.trials << " trials (" << outcome.failed << " failed)";
+  if (outcome.best_trial_id) {
+    std::cout << "; best trial " << *outcome.best_number << " (id " << *outcome.best_trial_id
+              << "): objective " << tuner::objective_text(outcome.best_objective, outcome.best_standard_error);
+  }
+  std::cout << '\n';
+  for (const tuner::ValidationResult& validation : outcome.validations) {
+    std::cout << "held-out '" << validation.label << "' (" << validation.matches
+              << " matches): mean goal difference "
+              << tuner::objective_text(validation.score.objective, validation.score.standard_error)
+              << ", possession difference " << tuner::objective_text(validation.score.mean_possession_difference, std::nullopt)
+              << '\n';
+  }
+  if (outcome.best_trial_id && outcome.end != tuner::TuneEnd::kAborted) {
+    std::cout << "best weights: teamtune best --db " << request.database.string() << " --run " << request.run_name
+              << " -o best.json\n";
+  }
+}
+
+int run_tune(const TuneOptions& options) {
+  tuner::TuneRequest request;
+  request.database = options.db_path;
+  request.run_name = options.run;
+  request.config = run_config(options);
+
+  tuner::SignalWatch signals;
+  auto pool = options.executor.make_pool(request.config.match_config, signals.fd(),
+                                         [&signals] { return signals.count() >= 2; });
+  const tuner::ProgressMode mode = options.quiet                ? tuner::ProgressMode::kQuiet
+                                   : ::isatty(STDOUT_FILENO) != 0 ? tuner::ProgressMode::kTerminal
+                                                                  : tuner::ProgressMode::kLines;
+  tuner::Progress progress(mode, std::cout);
+  tuner::TuneOutcome outcome;
+  try {
+    outcome = tuner::tune(request, *pool, progress, &signals);
+  } catch (const tuner::ReplayMismatch& e) {
+    progress.finish();
+    std::cerr << "teamtune: " << e.what() << '\n';
+    return kExitCheckFailed;
+  }
+  progress.finish();
+  if (!options.quiet) print_summary(request, outcome);
+  if (outcome.end == tuner::TuneEnd::kInterrupted || outcome.end == tuner::TuneEnd::kAborted) {
+    return 128 + (outcome.signal > 0 ? outcome.signal : SIGINT);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command tune_command() {
+  return {"tune", "Tune the goal-function weights with NLopt (or resume a run): trials of matches on worker processes",
+          [](CLI::App& sub) -> std::function<int()> {
+            auto options = std::make_shared<TuneOptions>();
+            sub.add_option("--db", options->db_path, "The trial database (created if missing)")->capture_default_str();
+            sub.add_option("--run", options->run, "The run's name; the same command with the same settings resumes it")
+                ->required();
+            sub.add_option("--algorithm", options->algorithm, "NLopt algorithm, e.g. LN_SBPLX, LN_BOBYQA, GN_ISRES")
+                ->capture_default_str();
+            sub.add_option("--local-algorithm", options->local_algorithm,
+                           "The local algorithm inside MLSL and AUGLAG")
+                ->capture_default_str();
+            sub.add_option("--seed", options->seed, "Run seed: nlopt_srand (stochastic algorithms)")->capture_default_str();
+            sub.add_option("--start", options->start_path, "Weights file to start from (default: the default weights)");
+            sub.add_option("--situations", options->situations, "Situations to tune, comma-separated (default: all)")
+                ->delimiter(',');
+            sub.add_option("--goals", options->goals, "Goal functions to tune, comma-separated (default: all)")
+                ->delimiter(',');
+            sub.add_option("--lower", options->lower, "Lower bound of every tuned weight")->capture_default_str();
+            sub.add_option("--upper", options->upper, "Upper bound of every tuned weight")->capture_default_str();
+            sub.add_option("--initial-step", options->initial_step, "NLopt's initial step of every weight")
+                ->capture_default_str();
+            sub.add_option("--matches", options->matches, "K: matches per trial (seeds x opponents x both sides)")
+                ->capture_default_str();
+            sub.add_option("--opponents", options->opponents,
+                           "Opponent pool, comma-separated: built-in teams or weights files")
+                ->delimiter(',')
+                ->capture_default_str();
+            sub.add_option("--first-seed", options->first_seed, "First training match seed (then +1, +2, ...)")
+                ->capture_default_str();
+            sub.add_option("--validation-first-seed", options->validation_first_seed,
+                           "First held-out match seed (must not meet the training seeds)")
+                ->capture_default_str();
+            sub.add_option("--validation-matches", options->validation_matches,
+                           "Held-out matches for best and default weights at the end (0: none)")
+                ->capture_default_str();
+            options->config.add_to(sub);
+            sub.add_option("--max-evals", options->max_evals,
+                           "Stop after this many trials in all (default 100 when --max-time is not given)");
+            sub.add_option("--max-time", options->max_time, "Stop after this much trial time in all, e.g. 90s, 30m, 8h");
+            sub.add_option("--stopval", options->stopval, "Stop once a trial's objective reaches this");
+            sub.add_option("--ftol-rel", options->ftol_rel, "NLopt relative tolerance on the objective");
+            sub.add_option("--ftol-abs", options->ftol_abs, "NLopt absolute tolerance on the objective");
+            sub.add_option("--xtol-rel", options->xtol_rel, "NLopt relative tolerance on the weights");
+            sub.add_option("--xtol-abs", options->xtol_abs, "NLopt absolute tolerance on the weights");
+            options->executor.add_to(sub);
+            sub.add_flag("--quiet", options->quiet, "Print nothing but errors");
+            return [options] { return run_tune(*options); };
+          }};
+}
+
+}  // namespace teamtune::app

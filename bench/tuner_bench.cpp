@@ -1,0 +1,222 @@
+// The tuner's performance targets (issue 6, docs/PERFORMANCE.md, "Tuner"):
+//
+//   overhead  a tuning run on one worker process: the tuner's own time per trial (NLopt,
+//             the database commit, the pipes and JSON of the worker protocol) against the
+//             match time the worker measured; target <= 1 %
+//   scaling   the same batch of matches on a pool of 1 and of 2 worker processes, runs
+//             interleaved; matches/s and their ratio; target >= 1.8x on 2 cores
+//
+//   tuner_bench [--trials N] [--matches K] [--half-seconds S] [--runs R] [--batch M] [--json]
+//
+// Real worker processes of the teamtune binary, real matches (mrb against the default
+// pool), a real trial database in a temporary directory.
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "db/reader.h"
+#include "tuner/objective.h"
+#include "tuner/progress.h"
+#include "tuner/tuner.h"
+#include "tuner/worker_pool.h"
+
+namespace {
+
+using namespace teamtune;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  int trials = 10;
+  int matches = 8;
+  double half_seconds = 30;
+  int runs = 3;
+  int batch = 16;
+  bool json = false;
+};
+
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+tuner::WorkerPool make_pool(int workers) {
+  tuner::WorkerPoolOptions options;
+  options.command = {TEAMTUNE_BINARY, "worker"};
+  options.workers = workers;
+  options.match_timeout_seconds = 600;
+  return tuner::WorkerPool(std::move(options));
+}
+
+tuner::RunConfig run_config(const Options& options) {
+  tuner::RunConfig config;
+  config.opponents = tuner::RunConfig::default_opponents();
+  config.matches = options.matches;
+  config.match_config.referee.half_seconds = options.half_seconds;
+  config.validation_matches = 0;
+  config.stopping.max_evals = options.trials;
+  return config;
+}
+
+struct Overhead {
+  double session = 0;     // s, the whole tune() call
+  double trials = 0;      // s, sum of the trials' wall time (executor.play: matches + IPC)
+  double matches = 0;     // s, sum of the matches' wall time measured inside the worker
+  int match_count = 0;
+  double ipc() const { return trials - matches; }
+  double coordinator() const { return session - trials; }
+  double fraction() const { return (session - matches) / matches; }
+};
+
+// One run of `trials` trials on one worker: everything but match time is overhead.
+Overhead overhead_run(const Options& options, const std::filesystem::path& file, int run) {
+  tuner::WorkerPool pool = make_pool(1);
+  std::ostringstream log;
+  tuner::Progress progress(tuner::ProgressMode::kQuiet, log);
+  tuner::TuneRequest request{file, "overhead-" + std::to_string(run), run_config(options)};
+  request.config.seed = static_cast<std::uint64_t>(run + 1);
+  const auto start = Clock::now();
+  const tuner::TuneOutcome outcome = tuner::tune(request, pool, progress, nullptr);
+  Overhead result;
+  result.session = seconds_since(start);
+  const db::Reader reader(file);
+  for (const db::TrialSummary& trial : reader.trials(outcome.run_id, db::TrialOrder::kNumber)) {
+    result.trials += trial.wall_seconds;
+    const std::optional<db::TrialDetail> detail = reader.trial(trial.id);
+    for (const db::MatchRow& match : detail->matches) {
+      result.matches += match.wall_seconds;
+      ++result.match_count;
+    }
+  }
+  return result;
+}
+
+// Matches per second of `pool` on one batch.
+double throughput(tuner::WorkerPool& pool, const simcore::MatchConfig& config,
+                  const std::vector<tuner::MatchTask>& tasks) {
+  const auto start = Clock::now();
+  const std::vector<tuner::MatchOutcome> outcomes = pool.play(config, tasks);
+  const double wall = seconds_since(start);
+  for (const tuner::MatchOutcome& outcome : outcomes) {
+    if (!outcome.played) throw std::runtime_error("a bench match failed");
+  }
+  return static_cast<double>(tasks.size()) / wall;
+}
+
+int run(const Options& options) {
+  char pattern[] = "/tmp/teamtune_tuner_bench_XXXXXX";
+  if (::mkdtemp(pattern) == nullptr) throw std::runtime_error("mkdtemp failed");
+  const std::filesystem::path dir = pattern;
+
+  // overhead: a few tuning runs on one worker
+  std::vector<Overhead> overheads;
+  for (int r = 0; r < options.runs; ++r) {
+    overheads.push_back(overhead_run(options, dir / "overhead.db", r));
+    if (!options.json) std::cerr << "tuner_bench: overhead run " << r + 1 << "/" << options.runs << " done\n";
+  }
+  std::vector<double> fractions;
+  std::vector<double> ipc_per_trial;
+  std::vector<double> coordinator_per_trial;
+  std::vector<double> match_seconds;
+  for (const Overhead& o : overheads) {
+    fractions.push_back(o.fraction());
+    ipc_per_trial.push_back(o.ipc() / options.trials);
+    coordinator_per_trial.push_back(o.coordinator() / options.trials);
+    match_seconds.push_back(o.matches / o.match_count);
+  }
+
+  // scaling: one batch on 1 and on 2 workers, interleaved
+  const tuner::RunConfig config = run_config(options);
+  tuner::RunConfig batch_config = config;
+  batch_config.matches = options.batch;
+  const std::vector<tuner::MatchTask> tasks =
+      tuner::plan_tasks(tuner::match_plan(batch_config.training_seeds(), 2, options.batch), config.opponents,
+                        evaluator::Weights::defaults(), "bench");
+  tuner::WorkerPool one = make_pool(1);
+  tuner::WorkerPool two = make_pool(2);
+  std::vector<double> rate_one;
+  std::vector<double> rate_two;
+  for (int r = 0; r < options.runs; ++r) {
+    rate_one.push_back(throughput(one, config.match_config, tasks));
+    rate_two.push_back(throughput(two, config.match_config, tasks));
+    if (!options.json) std::cerr << "tuner_bench: scaling run " << r + 1 << "/" << options.runs << " done\n";
+  }
+  std::vector<double> ratios;
+  for (int r = 0; r < options.runs; ++r) ratios.push_back(rate_two[r] / rate_one[r]);
+  std::filesystem::remove_all(dir);
+
+  const double simulated = 2 * (options.half_seconds + config.match_config.referee.wait_before_kick_off);
+  if (options.json) {
+    const nlohmann::json out{{"trials", options.trials},
+                             {"matches_per_trial", options.matches},
+                             {"half_seconds", options.half_seconds},
+                             {"runs", options.runs},
+                             {"match_wall_seconds", median(match_seconds)},
+                             {"overhead_fraction", median(fractions)},
+                             {"ipc_seconds_per_trial", median(ipc_per_trial)},
+                             {"coordinator_seconds_per_trial", median(coordinator_per_trial)},
+                             {"batch", options.batch},
+                             {"matches_per_second_1_worker", median(rate_one)},
+                             {"matches_per_second_2_workers", median(rate_two)},
+                             {"speedup_2_workers", median(ratios)}};
+    std::cout << out.dump(2) << '\n';
+    return 0;
+  }
+  std::printf("medians of %d runs; matches of 2 x %.0f s (%.0f simulated s), mrb against mrb and chaser\n", options.runs,
+              options.half_seconds, simulated);
+  std::printf("overhead, %d trials x %d matches on 1 worker:\n", options.trials, options.matches);
+  std::printf("  match time (in the worker)     %8.3f s per match\n", median(match_seconds));
+  std::printf("  pipes + worker protocol        %8.2f ms per trial\n", 1e3 * median(ipc_per_trial));
+  std::printf("  NLopt + database + coordinator %8.2f ms per trial\n", 1e3 * median(coordinator_per_trial));
+  std::printf("  overhead / match time          %8.3f %%   (target <= 1 %%)\n", 100 * median(fractions));
+  std::printf("scaling, a batch of %d matches:\n", options.batch);
+  std::printf("  1 worker                       %8.3f matches/s\n", median(rate_one));
+  std::printf("  2 workers                      %8.3f matches/s\n", median(rate_two));
+  std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", median(ratios));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string flag = argv[i];
+      if (flag == "--json") {
+        options.json = true;
+        continue;
+      }
+      if (i + 1 >= argc) throw std::invalid_argument(flag + ": needs a value");
+      const std::string value = argv[++i];
+      if (flag == "--trials") options.trials = std::stoi(value);
+      else if (flag == "--matches") options.matches = std::stoi(value);
+      else if (flag == "--half-seconds") options.half_seconds = std::stod(value);
+      else if (flag == "--runs") options.runs = std::stoi(value);
+      else if (flag == "--batch") options.batch = std::stoi(value);
+      else throw std::invalid_argument("unknown option " + flag);
+    }
+    if (options.trials < 1 || options.matches < 1 || options.runs < 1 || options.batch < 1 || !(options.half_seconds > 0)) {
+      throw std::invalid_argument("--trials, --matches, --runs, --batch and --half-seconds must be positive");
+    }
+    return run(options);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "tuner_bench: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "tuner_bench: " << e.what() << '\n';
+    return 1;
+  }
+}

@@ -1,0 +1,215 @@
+// teamtune tune with the real binary, real worker processes, the real simulator (short
+// matches) and real SQLite files: identical trials for the same command and any
+// --workers, resume after SIGKILL at random moments, SIGINT once (the trial in flight is
+// finished) and twice (it is dropped), and a worker killed in the middle of a match.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+
+#include "db/reader.h"
+#include "tests/app/tuning.h"
+#include "tests/db/process.h"
+#include "tests/db/sample_records.h"
+
+namespace teamtune::app {
+namespace {
+
+using db::testing::Child;
+using db::testing::TempDir;
+using testing::teamtune;
+using namespace testing::tuning;
+
+TEST(TuneCommand, TheSameCommandGivesIdenticalTrialsForAnyNumberOfWorkers) {
+  const TempDir dir;
+  const std::filesystem::path reference = reference_run(dir);
+  const auto again = teamtune(shell(tune_arguments(dir / "again.db")) + " --quiet");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto one = teamtune(shell(tune_arguments(dir / "one.db", "1")));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+
+  const std::vector<StoredTrial> trials = stored_trials(reference);
+  ASSERT_EQ(trials.size(), static_cast<std::size_t>(kTrials));
+  EXPECT_EQ(stored_trials(dir / "again.db"), trials);
+  EXPECT_EQ(stored_trials(dir / "one.db"), trials);
+  EXPECT_EQ(stored_validations(dir / "again.db"), stored_validations(reference));
+  EXPECT_EQ(stored_validations(dir / "one.db"), stored_validations(reference));
+  // the search moved: not every trial played the same weights
+  std::set<std::uint64_t> points;
+  for (const StoredTrial& t : trials) points.insert(t.params_hash);
+  EXPECT_GT(points.size(), 5u);
+  // one log line per trial when not on a terminal, then the summary and the validations
+  EXPECT_NE(one.out.find("trial 1/10: objective "), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find("trial 10/10: objective "), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find("matches/s; ETA"), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find("held-out 'best' (4 matches): mean goal difference"), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find("held-out 'default' (4 matches)"), std::string::npos) << one.out;
+  EXPECT_EQ(event_kinds(dir / "one.db"), (std::vector<std::string>{"started", "finished"}));
+}
+
+TEST(TuneCommand, SigkillAtFiveRandomMomentsAndResumingEndsWithTheTrialsOfAnUninterruptedRun) {
+  const TempDir dir;
+  const std::filesystem::path reference = reference_run(dir);
+  const std::vector<StoredTrial> expected = stored_trials(reference);
+  const std::filesystem::path file = dir / "killed.db";
+  db::sample::SplitMix64 random(6);  // fixed: the same moments every run
+  int stored = 0;
+  int killed_runs = 0;
+  int killed_mid_run = 0;
+  for (int kill = 0; kill < 5; ++kill) {
+    // from process start (before the database exists) to late in the run
+    const int delay_ms = kill == 0 ? random.below(40) : 100 + random.below(1400);
+    Child tune(tune_arguments(file));
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    tune.kill_now();
+    const int status = tune.wait();
+    const std::string output = tune.output();
+    if (WIFSIGNALED(status)) ++killed_runs;
+    SCOPED_TRACE("kill " + std::to_string(kill) + " after " + std::to_string(delay_ms) + " ms");
+    std::vector<StoredTrial> now;
+    try {
+      now = stored_trials(file);
+    } catch (const std::invalid_argument& e) {
+      // killed while it created the database: nothing can have been stored yet
+      ASSERT_EQ(stored, 0) << e.what();
+    }
+    // nothing committed is lost, and what is there is exactly the reference's beginning
+    ASSERT_GE(now.size(), static_cast<std::size_t>(stored));
+    ASSERT_LE(now.size(), expected.size());
+    EXPECT_TRUE(std::equal(now.begin(), now.end(), expected.begin()));
+    // every trial the run reported as done is stored
+    for (std::size_t n = now.size() + 1; n <= expected.size(); ++n) {
+      EXPECT_EQ(output.find("trial " + std::to_string(n) + "/"), std::string::npos) << output;
+    }
+    if (!now.empty()) {
+      EXPECT_TRUE(db::Reader(file).check().ok());
+    }
+    if (WIFSIGNALED(status) && now.size() > static_cast<std::size_t>(stored) && now.size() < expected.size()) {
+      ++killed_mid_run;
+    }
+    stored = static_cast<int>(now.size());
+  }
+  // most kills hit a run in progress: after new trials were stored, before the last
+  EXPECT_GE(killed_runs, 4);
+  EXPECT_GE(killed_mid_run, 3);
+  const auto last = teamtune(shell(tune_arguments(file)));
+  ASSERT_EQ(last.exit_code, 0) << last.err;
+  EXPECT_EQ(stored_trials(file), expected);
+  EXPECT_EQ(stored_validations(file), stored_validations(reference));
+  const std::vector<std::string> kinds = event_kinds(file);
+  EXPECT_EQ(kinds.front(), "started");
+  EXPECT_EQ(kinds.back(), "finished");
+  EXPECT_GE(std::count(kinds.begin(), kinds.end(), "resumed"), 1);
+}
+
+TEST(TuneCommand, SigintFinishesTheTrialInFlightAndTheSameCommandResumes) {
+  const TempDir dir;
+  const std::filesystem::path reference = reference_run(dir, "15");
+  const std::filesystem::path file = dir / "interrupted.db";
+  Child tune(tune_arguments(file, "2", "15"));
+  wait_for_trials(file, 2);
+  const int before = trial_count(file);
+  ::kill(tune.pid(), SIGINT);
+  const int status = tune.wait();
+  EXPECT_EQ(exit_code(status), 128 + SIGINT) << tune.output();
+  const std::vector<StoredTrial> trials = stored_trials(file);
+  // the trial in flight was finished and stored, and no other was started
+  EXPECT_GE(trials.size(), static_cast<std::size_t>(before + 1));
+  EXPECT_LE(trials.size(), static_cast<std::size_t>(before + 2));
+  const std::vector<StoredTrial> expected = stored_trials(reference);
+  EXPECT_TRUE(std::equal(trials.begin(), trials.end(), expected.begin()));
+  {
+    const db::Reader reader(file);
+    const auto run = reader.find_run("small");
+    EXPECT_EQ(run->status, db::RunStatus::kInterrupted);
+    const db::StoredEvent event = reader.events(run->id).back();
+    EXPECT_EQ(event.kind, "interrupted");
+    const nlohmann::json detail = nlohmann::json::parse(event.detail_json);
+    EXPECT_EQ(detail["signal"], "SIGINT");
+    EXPECT_EQ(detail["in_flight_trial_stored"], true);
+    EXPECT_TRUE(reader.validations(run->id).empty());
+  }
+  const auto resumed = teamtune(shell(tune_arguments(file, "2", "15")));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("resumed"), std::string::npos) << resumed.out;
+  EXPECT_EQ(stored_trials(file), expected);
+  EXPECT_EQ(stored_validations(file), stored_validations(reference));
+}
+
+TEST(TuneCommand, ASecondSigintStopsAtOnceWithoutTheTrialInFlight) {
+  const TempDir dir;
+  const std::filesystem::path file = dir / "aborted.db";
+  // matches of 2 x 30 s: a trial takes long enough to be caught in flight
+  Child tune(tune_arguments(file, "2", "30"));
+  wait_for_trials(file, 1);
+  const int before = trial_count(file);
+  ::kill(tune.pid(), SIGINT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ::kill(tune.pid(), SIGINT);
+  const int status = tune.wait();
+  EXPECT_EQ(exit_code(status), 128 + SIGINT) << tune.output();
+  const db::Reader reader(file);
+  const auto run = reader.find_run("small");
+  // at most the trial that was committed just when we looked
+  EXPECT_GE(run->trial_count, before);
+  EXPECT_LE(run->trial_count, before + 1);
+  EXPECT_EQ(run->status, db::RunStatus::kInterrupted);
+  const db::StoredEvent event = reader.events(run->id).back();
+  EXPECT_EQ(event.kind, "interrupted");
+  const nlohmann::json detail = nlohmann::json::parse(event.detail_json);
+  EXPECT_EQ(detail["in_flight_trial_stored"], false);
+  EXPECT_EQ(detail["dropped_trial"], run->trial_count + 1);
+  EXPECT_TRUE(reader.check().ok());
+}
+
+// The worker processes of `coordinator`, from /proc.
+std::vector<pid_t> children_of(pid_t coordinator) {
+  std::ifstream in("/proc/" + std::to_string(coordinator) + "/task/" + std::to_string(coordinator) + "/children");
+  std::vector<pid_t> pids;
+  for (pid_t pid; in >> pid;) pids.push_back(pid);
+  return pids;
+}
+
+TEST(TuneCommand, AWorkerKilledMidMatchIsReplacedTheMatchRetriedAndTheEventStored) {
+  const TempDir dir;
+  const std::filesystem::path reference = reference_run(dir, "15");
+  const std::filesystem::path file = dir / "worker-killed.db";
+  Child tune(tune_arguments(file, "1", "15"));
+  wait_for_trials(file, 1);
+  std::vector<pid_t> workers;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while ((workers = children_of(tune.pid())).empty()) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(workers.size(), 1u);
+  // into a match: a worker is idle only while the coordinator commits a trial
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_EQ(::kill(workers[0], SIGKILL), 0);
+  EXPECT_EQ(exit_code(tune.wait()), 0) << tune.output();
+
+  EXPECT_EQ(stored_trials(file), stored_trials(reference));
+  const db::Reader reader(file);
+  const auto run = reader.find_run("small");
+  EXPECT_EQ(run->failed_count, 0);
+  int retried = 0;
+  for (const db::StoredEvent& event : reader.events(run->id)) {
+    if (event.kind != "worker_failed") continue;
+    const nlohmann::json detail = nlohmann::json::parse(event.detail_json);
+    EXPECT_EQ(detail["retried"], true);
+    EXPECT_NE(detail["reason"].get<std::string>().find("was killed by signal 9 (Killed) while playing it"),
+              std::string::npos)
+        << detail.dump();
+    ++retried;
+  }
+  EXPECT_EQ(retried, 1);
+}
+
+}  // namespace
+}  // namespace teamtune::app

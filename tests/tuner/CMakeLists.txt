@@ -1,0 +1,18 @@
+# The tuner: the parameterisation, the objective, NLopt with a fake executor and a
+# synthetic objective on real SQLite files, and the worker pool with real processes.
+set(tuner_test_libs teamtune_tuner teamtune_db SQLiteCpp SQLite::SQLite3 nlohmann_json::nlohmann_json)
+
+teamtune_test(tuner_parameters_test SOURCES parameters_test.cpp LIBS ${tuner_test_libs})
+teamtune_test(tuner_run_config_test SOURCES run_config_test.cpp LIBS ${tuner_test_libs})
+teamtune_test(tuner_search_test SOURCES search_test.cpp LIBS ${tuner_test_libs})
+teamtune_test(tuner_progress_test SOURCES progress_test.cpp LIBS ${tuner_test_libs})
+
+# A worker that misbehaves on request (crash, hang, error) for the pool's failure tests.
+add_executable(tuner_fault_worker fault_worker.cpp)
+target_include_directories(tuner_fault_worker PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(tuner_fault_worker PRIVATE teamtune_tuner teamtune_options)
+
+teamtune_test(tuner_worker_pool_test SOURCES worker_pool_test.cpp LIBS ${tuner_test_libs} TIMEOUT 180)
+target_compile_definitions(tuner_worker_pool_test PRIVATE
+  TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>" TEAMTUNE_FAULT_WORKER="$<TARGET_FILE:tuner_fault_worker>")
+add_dependencies(tuner_worker_pool_test teamtune tuner_fault_worker)

@@ -1,0 +1,144 @@
+// The run config (what resume compares), durations, the match plan and the objective.
+#include "tuner/run_config.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "tuner/duration.h"
+#include "tuner/objective.h"
+#include "tuner/search.h"
+
+namespace teamtune::tuner {
+namespace {
+
+RunConfig sample() {
+  RunConfig config;
+  config.opponents = RunConfig::default_opponents();
+  config.matches = 8;
+  config.match_config.referee.half_seconds = 20;
+  config.stopping.max_evals = 30;
+  config.stopping.max_time_seconds = 3600;
+  return config;
+}
+
+TEST(Duration, ParsesTheUsualForms) {
+  EXPECT_EQ(parse_duration("90s", "--max-time"), 90);
+  EXPECT_EQ(parse_duration("30m", "--max-time"), 1800);
+  EXPECT_EQ(parse_duration("8h", "--max-time"), 28800);
+  EXPECT_EQ(parse_duration("1h30m", "--max-time"), 5400);
+  EXPECT_EQ(parse_duration("0.5h", "--max-time"), 1800);
+  EXPECT_EQ(parse_duration("1d", "--max-time"), 86400);
+  for (const char* bad : {"", "8", "8x", "h", "0s", "-5m", "1.2.3s", "5 m"}) {
+    EXPECT_THROW(parse_duration(bad, "--max-time"), std::invalid_argument) << bad;
+  }
+  try {
+    parse_duration("8x", "--max-time");
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "--max-time = '8x': unknown unit (a duration like 90s, 30m, 8h or 1h30m)");
+  }
+  EXPECT_EQ(format_duration(5400), "1h30m");
+  EXPECT_EQ(format_duration(42), "42s");
+  EXPECT_EQ(format_duration(125), "2m5s");
+}
+
+TEST(RunConfig, JsonRoundTripIsExact) {
+  RunConfig config = sample();
+  config.lower = 0.1;
+  config.upper = 1.0 / 3.0;
+  config.situations = parse_situations({"ours_attack", "loose_midfield"}, "s");
+  config.goals = parse_goals({"shot_chance", "possession"}, "g");
+  const nlohmann::json first = config.to_json();
+  const RunConfig back = RunConfig::from_json(nlohmann::json::parse(first.dump()), "test");
+  EXPECT_EQ(back.to_json(), first);
+  EXPECT_EQ(back.upper, 1.0 / 3.0);
+  EXPECT_EQ(back.situations, config.situations);
+  EXPECT_EQ(back.opponents.size(), 2u);
+  EXPECT_TRUE(back.opponents[0].decision_layer);
+  EXPECT_EQ(back.opponents[0].weights.values(), evaluator::Weights::defaults().values());
+}
+
+TEST(RunConfig, DifferencesNameTheSettings) {
+  RunConfig other = sample();
+  other.algorithm = "LN_BOBYQA";
+  other.matches = 4;
+  const std::vector<std::string> differences = config_differences(sample().to_json(), other.to_json());
+  ASSERT_EQ(differences.size(), 3u);
+  EXPECT_EQ(differences[0], "algorithm: stored LN_SBPLX, given LN_BOBYQA");
+  EXPECT_EQ(differences[1], "objective.matches: stored 8, given 4");
+  EXPECT_EQ(differences[2], "objective.seeds: stored [1,2], given [1]");
+  EXPECT_TRUE(config_differences(sample().to_json(), sample().to_json()).empty());
+}
+
+TEST(RunConfig, ChecksItsSettings) {
+  RunConfig config = sample();
+  config.matches = 0;
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  config = sample();
+  config.validation_first_seed = 2;  // meets the training seeds 1..2
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  config = sample();
+  config.opponents.clear();
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  EXPECT_NO_THROW(sample().validate());
+}
+
+TEST(MatchPlan, EverySeedMeetsEveryOpponentOnBothSides) {
+  const RunConfig config = sample();
+  EXPECT_EQ(config.training_seeds(), (std::vector<std::uint64_t>{1, 2}));
+  const std::vector<MatchSlot> plan = match_plan(config.training_seeds(), 2, 8);
+  ASSERT_EQ(plan.size(), 8u);
+  const int expected_opponent[] = {0, 0, 1, 1, 0, 0, 1, 1};
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_EQ(plan[i].seed, i < 4 ? 1u : 2u);
+    EXPECT_EQ(plan[i].opponent, expected_opponent[i]);
+    EXPECT_EQ(plan[i].side, i % 2 == 0 ? db::Side::kLeft : db::Side::kRight);
+  }
+  const std::vector<std::uint64_t> held_out = config.validation_seeds(100);
+  EXPECT_EQ(held_out.size(), 25u);
+  EXPECT_EQ(held_out.front(), 1000001u);
+}
+
+TEST(Objective, TieBreakNeverOutweighsAGoal) {
+  const MatchSlot left{1, 0, db::Side::kLeft};
+  const MatchSlot right{1, 0, db::Side::kRight};
+  PlayedMatch won;
+  won.score = {1, 0};
+  won.possession = {0.0, 1.0};  // won with no possession at all
+  PlayedMatch drawn;
+  drawn.possession = {1.0, 0.0};
+  // two matches each: one goal in all against a draw with full possession
+  const std::vector<db::MatchRow> a{match_row(left, "x", won), match_row(left, "x", drawn)};
+  const std::vector<double> pa{possession_difference(left, won), possession_difference(left, drawn)};
+  const std::vector<db::MatchRow> b{match_row(left, "x", drawn), match_row(left, "x", drawn)};
+  const std::vector<double> pb{1.0, 1.0};
+  EXPECT_GT(trial_score(a, pa).objective, trial_score(b, pb).objective);
+  EXPECT_DOUBLE_EQ(trial_score(b, pb).objective, 1.0 / 8.0);
+  // the right side sees the score and possession the other way round
+  EXPECT_EQ(match_row(right, "x", won).goals_for, 0);
+  EXPECT_EQ(possession_difference(right, won), 1.0);
+  const Score validation = validation_score(a, pa);
+  EXPECT_DOUBLE_EQ(validation.objective, 0.5);
+  ASSERT_TRUE(validation.standard_error.has_value());
+  EXPECT_DOUBLE_EQ(*validation.standard_error, 0.5);
+}
+
+TEST(Algorithms, NamesAreChecked) {
+  EXPECT_NO_THROW(check_algorithm("LN_SBPLX", "--algorithm"));
+  EXPECT_NO_THROW(check_algorithm("GN_ISRES", "--algorithm"));
+  try {
+    check_algorithm("LN_FOO", "--algorithm");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("--algorithm = 'LN_FOO': unknown NLopt algorithm (valid: "), std::string::npos) << what;
+    EXPECT_NE(what.find("LN_BOBYQA"), std::string::npos);
+    EXPECT_EQ(what.find("LD_LBFGS"), std::string::npos);
+  }
+  EXPECT_THROW(check_algorithm("LD_LBFGS", "--algorithm"), std::invalid_argument);
+  EXPECT_THROW(check_algorithm("GD_STOGO", "--algorithm"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace teamtune::tuner

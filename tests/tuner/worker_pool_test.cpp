@@ -1,0 +1,165 @@
+// The worker pool with real worker processes: the same results as in-process matches
+// for any number of workers, in task order; crashes, kills, hangs and errors retried on
+// a fresh worker; a second failure fails the match and stops the batch.
+#include "tuner/worker_pool.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <thread>
+
+#include "tests/db/temp_dir.h"
+#include "tuner/objective.h"
+
+namespace teamtune::tuner {
+namespace {
+
+using db::testing::TempDir;
+
+simcore::MatchConfig short_matches(double half_seconds) {
+  simcore::MatchConfig config;
+  config.referee.half_seconds = half_seconds;
+  return config;
+}
+
+// Tuned (default weights, one scaled situation) against the pool, seeds 1, 2, ...
+std::vector<MatchTask> tasks(int count) {
+  RunConfig config;
+  config.opponents = RunConfig::default_opponents();
+  config.matches = count;
+  return plan_tasks(match_plan(config.training_seeds(), 2, count), config.opponents, evaluator::Weights::defaults(),
+                    "test");
+}
+
+WorkerPoolOptions pool_options(int workers, std::vector<std::string> command = {TEAMTUNE_BINARY, "worker"}) {
+  WorkerPoolOptions options;
+  options.command = std::move(command);
+  options.workers = workers;
+  options.match_timeout_seconds = 120;
+  return options;
+}
+
+void expect_same(const std::vector<MatchOutcome>& a, const std::vector<MatchOutcome>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_TRUE(a[i].played && b[i].played) << "match " << i + 1;
+    EXPECT_EQ(a[i].played->hash, b[i].played->hash) << "match " << i + 1;
+    EXPECT_EQ(a[i].played->score, b[i].played->score);
+    EXPECT_EQ(a[i].played->stats_json, b[i].played->stats_json);
+    EXPECT_EQ(a[i].played->possession, b[i].played->possession);
+  }
+}
+
+TEST(WorkerPool, GivesTheInProcessResultsInTaskOrderForAnyNumberOfWorkers) {
+  const simcore::MatchConfig config = short_matches(8);
+  const std::vector<MatchTask> batch = tasks(6);
+  InProcessExecutor local;
+  const std::vector<MatchOutcome> reference = local.play(config, batch);
+  WorkerPool one(pool_options(1));
+  WorkerPool three(pool_options(3));
+  expect_same(one.play(config, batch), reference);
+  expect_same(three.play(config, batch), reference);
+  // the pool is reusable, and hashes differ between opponents and seeds (not between
+  // sides against mrb: the tuned team plays the default weights, the same team)
+  expect_same(three.play(config, batch), reference);
+  EXPECT_NE(reference[0].played->hash, reference[2].played->hash);
+  EXPECT_NE(reference[0].played->hash, reference[4].played->hash);
+  EXPECT_EQ(three.started(), 3);
+}
+
+TEST(WorkerPool, AWorkerKilledMidMatchIsReplacedAndTheMatchRetried) {
+  const simcore::MatchConfig config = short_matches(20);
+  const std::vector<MatchTask> batch = tasks(2);
+  WorkerPool pool(pool_options(1));
+  const pid_t victim = pool.pids()[0];
+  std::thread killer([victim] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    ::kill(victim, SIGKILL);
+  });
+  const std::vector<MatchOutcome> outcomes = pool.play(config, batch);
+  killer.join();
+  ASSERT_EQ(outcomes[0].failures.size(), 1u);
+  EXPECT_NE(outcomes[0].failures[0].find("was killed by signal 9"), std::string::npos) << outcomes[0].failures[0];
+  EXPECT_NE(outcomes[0].failures[0].find("while playing it"), std::string::npos);
+  EXPECT_NE(pool.pids()[0], victim);
+  EXPECT_EQ(pool.started(), 2);
+  InProcessExecutor local;
+  expect_same(outcomes, local.play(config, batch));
+}
+
+TEST(WorkerPool, AHangingWorkerIsKilledAfterTheTimeout) {
+  TempDir dir;
+  const simcore::MatchConfig config = short_matches(5);
+  const std::vector<MatchTask> batch = tasks(5);  // only the last has seed 2
+  WorkerPoolOptions options = pool_options(2, {TEAMTUNE_FAULT_WORKER, "--hang", "2", "--once", dir.path().string()});
+  options.match_timeout_seconds = 1.5;
+  WorkerPool pool(options);
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<MatchOutcome> outcomes = pool.play(config, batch);
+  EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(1500));
+  ASSERT_EQ(outcomes[4].failures.size(), 1u);
+  EXPECT_NE(outcomes[4].failures[0].find("within the match timeout of 1.5 s"), std::string::npos) << outcomes[4].failures[0];
+  InProcessExecutor local;
+  expect_same(outcomes, local.play(config, batch));
+}
+
+TEST(WorkerPool, AnErrorIsRetriedToo) {
+  TempDir dir;
+  const simcore::MatchConfig config = short_matches(5);
+  const std::vector<MatchTask> batch = tasks(2);
+  WorkerPool pool(pool_options(1, {TEAMTUNE_FAULT_WORKER, "--error", "1", "--once", dir.path().string()}));
+  const std::vector<MatchOutcome> outcomes = pool.play(config, batch);
+  ASSERT_EQ(outcomes[0].failures.size(), 1u);
+  EXPECT_NE(outcomes[0].failures[0].find("reported: injected error"), std::string::npos) << outcomes[0].failures[0];
+  EXPECT_TRUE(outcomes[0].played && outcomes[1].played);
+}
+
+TEST(WorkerPool, ASecondFailureFailsTheMatchAndStopsTheBatch) {
+  const simcore::MatchConfig config = short_matches(5);
+  const std::vector<MatchTask> batch = tasks(8);  // seeds 1, 1, 1, 1, 2, 2, 2, 2
+  WorkerPool pool(pool_options(1, {TEAMTUNE_FAULT_WORKER, "--crash", "2"}));
+  const std::vector<MatchOutcome> outcomes = pool.play(config, batch);
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(outcomes[i].played) << i;
+  EXPECT_FALSE(outcomes[4].played);
+  ASSERT_EQ(outcomes[4].failures.size(), 2u);
+  EXPECT_NE(outcomes[4].failures[1].find("test match 5 (seed 2, mrb, tuned left): worker 1"), std::string::npos)
+      << outcomes[4].failures[1];
+  for (int i = 5; i < 8; ++i) {
+    EXPECT_FALSE(outcomes[i].played) << i;
+    EXPECT_TRUE(outcomes[i].failures.empty()) << i;
+  }
+  // and the pool still works afterwards
+  const std::vector<MatchTask> fine = tasks(2);
+  const std::vector<MatchOutcome> again = pool.play(config, fine);
+  EXPECT_TRUE(again[0].played && again[1].played);
+}
+
+TEST(WorkerPool, AWorkerThatCannotStartIsAnError) {
+  EXPECT_THROW(WorkerPool(pool_options(1, {"/nonexistent/teamtune", "worker"})), std::runtime_error);
+}
+
+TEST(WorkerPool, ASecondSignalAbortsAtOnce) {
+  int ends[2];
+  ASSERT_EQ(::pipe(ends), 0);
+  WorkerPoolOptions options = pool_options(2);
+  options.cancel_fd = ends[0];
+  options.abort_now = [] { return true; };
+  WorkerPool pool(options);
+  const std::vector<pid_t> before = pool.pids();
+  std::thread signaller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    const char byte = 1;
+    EXPECT_EQ(::write(ends[1], &byte, 1), 1);
+  });
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_THROW(pool.play(short_matches(60), tasks(4)), Aborted);
+  signaller.join();
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(3));
+  for (const pid_t pid : before) EXPECT_NE(::kill(pid, 0), 0) << "worker " << pid << " still alive";
+  ::close(ends[0]);
+  ::close(ends[1]);
+}
+
+}  // namespace
+}  // namespace teamtune::tuner

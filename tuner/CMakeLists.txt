@@ -1,0 +1,36 @@
+# The tuner (DESIGN §8): NLopt search over per-situation weights, the match objective,
+# match executors (worker processes), resume by replay, validation. The only folder
+# that includes <nlopt.hpp>.
+#
+# The commit the binary is built from is stored with every run (runs.git_commit); it is
+# read at build time (not configure time) so it follows new commits without a re-run of
+# CMake. Only `git rev-parse` runs: it never takes the index lock other git users share.
+set(git_commit_cpp ${CMAKE_CURRENT_BINARY_DIR}/git_commit.cpp)
+add_custom_target(teamtune_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${git_commit_cpp}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/git_commit.cmake
+  BYPRODUCTS ${git_commit_cpp}
+  COMMENT "Reading the git commit"
+  VERBATIM)
+
+add_library(teamtune_tuner
+  database_lock.cpp
+  duration.cpp
+  executor.cpp
+  objective.cpp
+  parameters.cpp
+  progress.cpp
+  run_config.cpp
+  search.cpp
+  signals.cpp
+  text.cpp
+  tuner.cpp
+  validation.cpp
+  worker.cpp
+  worker_pool.cpp
+  ${git_commit_cpp})
+add_dependencies(teamtune_tuner teamtune_git_commit)
+target_include_directories(teamtune_tuner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(teamtune_tuner
+  PUBLIC teamtune_simcore teamtune_db nlohmann_json::nlohmann_json
+  PRIVATE teamtune_options PkgConfig::NLOPT_CXX)

@@ -1,0 +1,45 @@
+#include "tuner/executor.h"
+
+#include <nlohmann/json.hpp>
+
+#include "simcore/match.h"
+
+namespace teamtune::tuner {
+
+PlayedMatch played_match(const nlohmann::json& result) {
+  try {
+    PlayedMatch played;
+    played.score = {result.at("score").at("left").get<int>(), result.at("score").at("right").get<int>()};
+    const std::string hash = result.at("hash").get<std::string>();
+    std::size_t used = 0;
+    played.hash = std::stoull(hash, &used, 16);
+    if (used != hash.size() || hash.size() != 16) throw std::invalid_argument("hash '" + hash + "'");
+    const nlohmann::json& stats = result.at("stats");
+    played.stats_json = stats.dump();
+    played.possession = {stats.at("left").at("possession").get<double>(), stats.at("right").at("possession").get<double>()};
+    played.wall_seconds = result.at("wall_seconds").get<double>();
+    return played;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("match result: ") + e.what());
+  } catch (const std::logic_error& e) {
+    throw std::invalid_argument(std::string("match result: ") + e.what());
+  }
+}
+
+PlayedMatch played_match(const simcore::MatchResult& result) { return played_match(result.to_json()); }
+
+std::vector<MatchOutcome> InProcessExecutor::play(const simcore::MatchConfig& config, std::span<const MatchTask> tasks) {
+  std::vector<MatchOutcome> outcomes(tasks.size());
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    try {
+      simcore::Match match(config, tasks[i].seed, tasks[i].left, tasks[i].right);
+      outcomes[i].played = played_match(match.run());
+    } catch (const std::exception& e) {
+      outcomes[i].failures.push_back(tasks[i].label + ": " + e.what());
+      break;
+    }
+  }
+  return outcomes;
+}
+
+}  // namespace teamtune::tuner

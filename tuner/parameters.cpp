@@ -1,0 +1,140 @@
+#include "tuner/parameters.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "tuner/text.h"
+
+namespace teamtune::tuner {
+
+using evaluator::GoalId;
+using evaluator::kGoalCount;
+using evaluator::kSituationCount;
+using evaluator::TacticalSituation;
+
+namespace {
+
+std::string all_situation_names() {
+  std::string names;
+  for (int s = 0; s < kSituationCount; ++s) {
+    names += (s ? ", " : "") + std::string(evaluator::situation_name(static_cast<TacticalSituation>(s)));
+  }
+  return names;
+}
+
+std::string all_goal_names() {
+  std::string names;
+  for (int g = 0; g < kGoalCount; ++g) names += (g ? ", " : "") + std::string(evaluator::goal_name(static_cast<GoalId>(g)));
+  return names;
+}
+
+}  // namespace
+
+std::vector<TacticalSituation> parse_situations(const std::vector<std::string>& names, const std::string& what) {
+  std::vector<bool> chosen(kSituationCount, names.empty());
+  for (const std::string& name : names) {
+    const auto situation = evaluator::situation_from_name(name);
+    if (!situation) {
+      throw std::invalid_argument(what + ": unknown situation '" + name + "' (expected one of: " + all_situation_names() + ")");
+    }
+    chosen[static_cast<int>(*situation)] = true;
+  }
+  std::vector<TacticalSituation> result;
+  for (int s = 0; s < kSituationCount; ++s) {
+    if (chosen[s]) result.push_back(static_cast<TacticalSituation>(s));
+  }
+  return result;
+}
+
+std::vector<GoalId> parse_goals(const std::vector<std::string>& names, const std::string& what) {
+  std::vector<bool> chosen(kGoalCount, names.empty());
+  for (const std::string& name : names) {
+    const auto goal = evaluator::goal_from_name(name);
+    if (!goal) {
+      throw std::invalid_argument(what + ": unknown goal function '" + name + "' (expected one of: " + all_goal_names() + ")");
+    }
+    chosen[static_cast<int>(*goal)] = true;
+  }
+  std::vector<GoalId> result;
+  for (int g = 0; g < kGoalCount; ++g) {
+    if (chosen[g]) result.push_back(static_cast<GoalId>(g));
+  }
+  return result;
+}
+
+ParameterSpace::ParameterSpace(const evaluator::Weights& start, std::vector<TacticalSituation> situations,
+                               std::vector<GoalId> goals, double lower, double upper)
+    : base_(start), lower_(lower), upper_(upper) {
+  if (!std::isfinite(lower) || !std::isfinite(upper)) {
+    throw std::invalid_argument("bounds [" + exact_text(lower) + ", " + exact_text(upper) + "]: must be finite");
+  }
+  if (lower < 0) throw std::invalid_argument("--lower = " + exact_text(lower) + ": weights are >= 0, so the lower bound must be >= 0");
+  if (!(lower < upper)) {
+    throw std::invalid_argument("inverted bounds: --lower " + exact_text(lower) + " must be below --upper " + exact_text(upper));
+  }
+  std::sort(situations.begin(), situations.end());
+  situations.erase(std::unique(situations.begin(), situations.end()), situations.end());
+  std::sort(goals.begin(), goals.end());
+  goals.erase(std::unique(goals.begin(), goals.end()), goals.end());
+  if (situations.empty() || goals.empty()) throw std::invalid_argument("no situation or no goal function selected");
+
+  for (const TacticalSituation s : situations) {
+    std::vector<bool> selected(kGoalCount, false);
+    for (const GoalId g : goals) selected[static_cast<int>(g)] = true;
+    // the row's largest weight, and its largest selected one (ties to the catalogue's first)
+    int largest = -1;
+    int anchor = -1;
+    bool scale_free = true;  // the weights the tuner may not change are all 0
+    for (int g = 0; g < kGoalCount; ++g) {
+      const double w = start.get(s, static_cast<GoalId>(g));
+      if (!selected[g] && w != 0) scale_free = false;
+      if (w > 0 && (largest < 0 || w > start.get(s, static_cast<GoalId>(largest)))) largest = g;
+      if (selected[g] && w > 0 && (anchor < 0 || w > start.get(s, static_cast<GoalId>(anchor)))) anchor = g;
+    }
+    if (largest >= 0) {
+      // the whole row times a power of two puts its largest weight into (upper/2, upper]
+      // without rounding, so the start is inside the bounds and plays the same matches
+      const double top = start.get(s, static_cast<GoalId>(largest));
+      int exponent = 0;
+      while (std::ldexp(top, exponent) > upper) --exponent;
+      while (std::ldexp(top, exponent + 1) <= upper) ++exponent;
+      for (int g = 0; g < kGoalCount; ++g) {
+        base_.set(s, static_cast<GoalId>(g), std::ldexp(start.get(s, static_cast<GoalId>(g)), exponent));
+      }
+      if (scale_free && anchor >= 0) {
+        anchors_.push_back({s, static_cast<GoalId>(anchor), base_.get(s, static_cast<GoalId>(anchor)), exponent});
+      } else {
+        anchor = -1;
+      }
+      if (exponent != 0) scaled_.push_back({s, exponent});
+    } else {
+      anchor = -1;
+    }
+    for (const GoalId g : goals) {
+      if (static_cast<int>(g) == anchor) continue;
+      coordinates_.push_back({s, g});
+      const double w = base_.get(s, g);
+      const double inside = std::clamp(w, lower_, upper_);
+      if (inside != w) clamped_.push_back({s, g});
+      start_.push_back(inside);
+    }
+  }
+  if (coordinates_.empty()) {
+    throw std::invalid_argument(
+        "nothing to tune: the selection holds only the scale anchor of each situation (select more goal functions)");
+  }
+}
+
+evaluator::Weights ParameterSpace::weights(std::span<const double> x) const {
+  if (x.size() != coordinates_.size()) {
+    throw std::invalid_argument("a point of " + std::to_string(x.size()) + " values for a space of dimension " +
+                                std::to_string(coordinates_.size()));
+  }
+  evaluator::Weights w = base_;
+  for (std::size_t i = 0; i < x.size(); ++i) w.set(coordinates_[i].situation, coordinates_[i].goal, x[i] + 0.0);
+  return w;
+}
+
+}  // namespace teamtune::tuner

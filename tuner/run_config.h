@@ -1,0 +1,100 @@
+// Everything that decides a tuning run's trials: the search, the parameter space, the
+// objective (matches, seeds, opponents, match config), the validation and the stopping
+// rules. Stored as the run's config_json; the source of truth for resume, validate,
+// reproduce and best (docs/TUNER.md).
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "agent/team.h"
+#include "db/records.h"
+#include "evaluator/weights.h"
+#include "simcore/match_config.h"
+#include "tuner/parameters.h"
+
+namespace teamtune::tuner {
+
+inline constexpr int kRunConfigVersion = 1;
+// The objective as stored; a run made with another definition is not resumed.
+inline constexpr const char* kObjectiveDefinition =
+    "mean goal difference + mean possession difference / (4 K)";
+
+struct StoppingRules {
+  std::optional<int> max_evals;            // trials in all, replayed ones included
+  std::optional<double> max_time_seconds;  // wall time of the run's trials in all sessions
+  std::optional<double> stopval;           // stop once a trial's objective >= this
+  std::optional<double> ftol_rel;          // NLopt's tolerances
+  std::optional<double> ftol_abs;
+  std::optional<double> xtol_rel;
+  std::optional<double> xtol_abs;
+};
+
+struct RunConfig {
+  std::string algorithm = "LN_SBPLX";   // NLopt's name (nlopt_algorithm_to_string)
+  std::string local_algorithm;          // for algorithms that need one (MLSL, AUGLAG); "" otherwise
+  std::uint64_t seed = 1;               // nlopt_srand(seed), < 2^63
+  // parameter space
+  std::vector<evaluator::TacticalSituation> situations = parse_situations({}, "");  // catalogue order
+  std::vector<evaluator::GoalId> goals = parse_goals({}, "");
+  double lower = 0;
+  double upper = 1;
+  double initial_step = 0.25;           // NLopt's initial step of every coordinate
+  evaluator::Weights start = evaluator::Weights::defaults();
+  // objective
+  int matches = 16;                     // K per trial
+  std::vector<agent::TeamSpec> opponents;  // the pool; each is met on both sides
+  std::uint64_t first_seed = 1;         // training seeds first_seed, first_seed + 1, ...
+  simcore::MatchConfig match_config;
+  // validation on held-out seeds
+  int validation_matches = 100;         // at the end of a run, for best and default; 0: none
+  std::uint64_t validation_first_seed = 1000001;
+  StoppingRules stopping;
+
+  // The default opponent pool: mrb (the default weights) and chaser.
+  static std::vector<agent::TeamSpec> default_opponents();
+
+  ParameterSpace space() const;
+  // The training seeds: one per round of 2 x |opponents| matches.
+  std::vector<std::uint64_t> training_seeds() const;
+  // The held-out seeds for `count` matches; they never meet the training seeds (checked).
+  std::vector<std::uint64_t> validation_seeds(int count) const;
+  // Checks every setting; throws std::invalid_argument naming the flag.
+  void validate() const;
+
+  nlohmann::json to_json() const;
+  // @throws std::invalid_argument naming `source` and the key.
+  static RunConfig from_json(const nlohmann::json& document, const std::string& source);
+};
+
+// A team as stored in a run config: {"name": ..., "weights": {...}} for a decision-layer
+// team (the weights in full, so the run does not depend on files or compiled defaults),
+// {"name": ...} for a built-in one.
+nlohmann::json team_to_json(const agent::TeamSpec& team);
+agent::TeamSpec team_from_json(const nlohmann::json& document, const std::string& source);
+
+// The settings in which two stored configs differ, as "key: stored X, given Y" parts
+// (at most `limit`, then "and N more"); empty when equal.
+std::vector<std::string> config_differences(const nlohmann::json& stored, const nlohmann::json& given,
+                                            std::size_t limit = 6);
+
+// One match of a trial or validation: which seed, which opponent of the pool, and the
+// side the tuned team plays on. Match i (from 0) uses seed i / (2 P), opponent
+// (i / 2) mod P and the left side for even i: every seed is played against every
+// opponent on both sides before the next seed starts.
+struct MatchSlot {
+  std::uint64_t seed = 0;
+  int opponent = 0;
+  db::Side side = db::Side::kLeft;
+};
+std::vector<MatchSlot> match_plan(const std::vector<std::uint64_t>& seeds, int opponents, int matches);
+
+// The weights a trial stored, with the settings (expected utility) of the run's start.
+evaluator::Weights weights_of(const std::vector<db::TrialParam>& params, const RunConfig& config,
+                              const std::string& source);
+std::vector<db::TrialParam> trial_params(const evaluator::Weights& weights);
+
+}  // namespace teamtune::tuner

@@ -1,0 +1,88 @@
+#include "tuner/validation.h"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace teamtune::tuner {
+
+ValidationResult validate(db::Writer& writer, std::int64_t run_id, const RunConfig& config,
+                          const ValidationRequest& request, MatchExecutor& executor) {
+  if (request.matches < 1) {
+    throw std::invalid_argument("--matches = " + std::to_string(request.matches) + ": must be >= 1");
+  }
+  const std::vector<MatchSlot> plan =
+      match_plan(config.validation_seeds(request.matches), static_cast<int>(config.opponents.size()), request.matches);
+  const std::vector<MatchTask> tasks = plan_tasks(plan, config.opponents, request.weights, "validation '" + request.label + "'");
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<MatchOutcome> outcomes = executor.play(config.match_config, tasks);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  db::ValidationRecord record;
+  record.label = request.label;
+  record.trial_id = request.trial_id;
+  if (!request.trial_id) record.weights_json = request.weights.to_json().dump();
+  record.wall_seconds = wall;
+  std::vector<double> possession;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    if (!outcomes[i].played) {
+      const std::string reason = outcomes[i].failures.empty() ? tasks[i].label + ": not played" : outcomes[i].failures.back();
+      throw std::runtime_error("validation '" + request.label + "' failed: " + reason);
+    }
+    record.matches.push_back(match_row(plan[i], config.opponents[static_cast<std::size_t>(plan[i].opponent)].name,
+                                       *outcomes[i].played));
+    possession.push_back(possession_difference(plan[i], *outcomes[i].played));
+  }
+  ValidationResult result;
+  result.label = request.label;
+  result.trial_id = request.trial_id;
+  result.score = validation_score(record.matches, possession);
+  result.matches = static_cast<int>(record.matches.size());
+  result.wall_seconds = wall;
+  record.objective = result.score.objective;
+  record.standard_error = result.score.standard_error;
+  result.validation_id = writer.record_validation(run_id, record);
+  return result;
+}
+
+ReproduceReport reproduce(const db::TrialDetail& trial, const RunConfig& config, MatchExecutor& executor) {
+  if (trial.matches.empty()) {
+    throw std::invalid_argument("trial " + std::to_string(trial.summary.id) + " has no stored matches" +
+                                (trial.summary.failure_reason.empty() ? "" : " (it failed: " + trial.summary.failure_reason + ")"));
+  }
+  const evaluator::Weights weights = weights_of(trial.params, config, "trial " + std::to_string(trial.summary.id));
+  std::vector<MatchSlot> plan;
+  for (const db::MatchRow& row : trial.matches) {
+    int opponent = -1;
+    for (std::size_t i = 0; i < config.opponents.size(); ++i) {
+      if (config.opponents[i].name == row.opponent) {
+        opponent = static_cast<int>(i);
+        break;
+      }
+    }
+    if (opponent < 0) throw std::invalid_argument("trial " + std::to_string(trial.summary.id) + ": opponent '" + row.opponent + "' is not in its run's pool");
+    plan.push_back({row.seed, opponent, row.side});
+  }
+  const std::vector<MatchTask> tasks =
+      plan_tasks(plan, config.opponents, weights, "trial " + std::to_string(trial.summary.number));
+  const std::vector<MatchOutcome> outcomes = executor.play(config.match_config, tasks);
+  ReproduceReport report;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    const db::MatchRow& stored = trial.matches[i];
+    if (!outcomes[i].played) {
+      report.difference = outcomes[i].failures.empty() ? tasks[i].label + ": not played" : outcomes[i].failures.back();
+      return report;
+    }
+    const db::MatchRow now = match_row(plan[i], stored.opponent, *outcomes[i].played);
+    ++report.matches;
+    if (now.goals_for != stored.goals_for || now.goals_against != stored.goals_against || now.state_hash != stored.state_hash) {
+      report.difference = tasks[i].label + ": stored " + std::to_string(stored.goals_for) + "-" +
+                          std::to_string(stored.goals_against) + " hash " + db::hash_hex(stored.state_hash) + ", now " +
+                          std::to_string(now.goals_for) + "-" + std::to_string(now.goals_against) + " hash " +
+                          db::hash_hex(now.state_hash);
+      return report;
+    }
+  }
+  return report;
+}
+
+}  // namespace teamtune::tuner

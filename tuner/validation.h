@@ -1,0 +1,48 @@
+// Held-out validation and reproduction of stored trials (DESIGN §8).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "db/records.h"
+#include "db/writer.h"
+#include "tuner/executor.h"
+#include "tuner/objective.h"
+#include "tuner/run_config.h"
+
+namespace teamtune::tuner {
+
+struct ValidationRequest {
+  std::string label;                     // e.g. "best", "default"
+  evaluator::Weights weights;
+  std::optional<std::int64_t> trial_id;  // the stored trial the weights are from, if any
+  int matches = 100;
+};
+
+struct ValidationResult {
+  std::string label;
+  std::optional<std::int64_t> trial_id;
+  std::int64_t validation_id = 0;
+  Score score;                           // objective = mean goal difference
+  int matches = 0;
+  double wall_seconds = 0;
+};
+
+// Plays the weights on the run's held-out seeds (disjoint from its training seeds), the
+// same opponents, sides and match config, and stores the validation with its matches.
+// @throws std::runtime_error naming the match when one failed twice (nothing stored).
+ValidationResult validate(db::Writer& writer, std::int64_t run_id, const RunConfig& config,
+                          const ValidationRequest& request, MatchExecutor& executor);
+
+struct ReproduceReport {
+  int matches = 0;                       // matches compared
+  std::optional<std::string> difference; // the first, when one differs
+};
+
+// Plays a stored trial's matches again and compares each match's score and state hash.
+// @throws std::invalid_argument when the trial has no matches (a failed trial) or names
+// an opponent its run does not have.
+ReproduceReport reproduce(const db::TrialDetail& trial, const RunConfig& config, MatchExecutor& executor);
+
+}  // namespace teamtune::tuner

@@ -1,0 +1,55 @@
+#include "tuner/worker.h"
+
+#include <signal.h>
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <iostream>
+
+#include "simcore/match.h"
+#include "tuner/run_config.h"
+
+namespace teamtune::tuner {
+
+std::string encode_request(long id, const nlohmann::json& config, const MatchTask& task) {
+  const nlohmann::json request{{"id", id},
+                               {"seed", task.seed},
+                               {"config", config},
+                               {"left", team_to_json(task.left)},
+                               {"right", team_to_json(task.right)}};
+  return request.dump() + "\n";
+}
+
+void prepare_worker_process(pid_t parent) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  // the coordinator may have died before the line above: then we were re-parented
+  if (parent > 0 && ::getppid() != parent) ::_exit(0);
+  ::signal(SIGINT, SIG_IGN);
+}
+
+std::string answer_request(const std::string& request_line) {
+  nlohmann::json response;
+  try {
+    const nlohmann::json request = nlohmann::json::parse(request_line);
+    response["id"] = request.at("id");
+    const simcore::MatchConfig config = simcore::MatchConfig::from_json(request.at("config"), "request config");
+    const agent::TeamSpec left = team_from_json(request.at("left"), "request left");
+    const agent::TeamSpec right = team_from_json(request.at("right"), "request right");
+    simcore::Match match(config, request.at("seed").get<std::uint64_t>(), left, right);
+    response["result"] = match.run().to_json();
+  } catch (const std::exception& e) {
+    response["error"] = e.what();
+  }
+  return response.dump();
+}
+
+int run_worker(std::istream& in, std::ostream& out) {
+  out << nlohmann::json{{"ready", true}, {"pid", ::getpid()}}.dump() << std::endl;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty()) out << answer_request(line) << std::endl;
+  }
+  return 0;
+}
+
+}  // namespace teamtune::tuner

@@ -1,0 +1,34 @@
+// The worker side of the pool (`teamtune worker`, internal): reads match requests, one
+// JSON object per line, on stdin, plays each (one at a time: DESIGN §3) and writes one
+// JSON line per result on stdout.
+//
+//   hello     worker -> {"ready": true, "pid": P}           once, at start
+//   request   coordinator -> {"id": N, "seed": S, "config": {...}, "left": TEAM, "right": TEAM}
+//   response  worker -> {"id": N, "result": MatchResult JSON} or {"id": N, "error": "..."}
+//
+// TEAM is team_to_json() of run_config.h. The worker never opens the database.
+#pragma once
+
+#include <iosfwd>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <sys/types.h>
+
+#include "tuner/executor.h"
+
+namespace teamtune::tuner {
+
+std::string encode_request(long id, const nlohmann::json& config, const MatchTask& task);
+
+// Makes this process a well-behaved worker of `parent` (0: unknown): it dies with its
+// coordinator (PR_SET_PDEATHSIG), and ignores SIGINT, which the terminal sends to the
+// whole foreground group — the coordinator decides what Ctrl-C means.
+void prepare_worker_process(pid_t parent);
+
+// The response line (without newline) to one request line: the match played, or the error.
+std::string answer_request(const std::string& request_line);
+
+// The request loop; returns 0 at the end of input.
+int run_worker(std::istream& in, std::ostream& out);
+
+}  // namespace teamtune::tuner
