@@ -67,7 +67,7 @@ int run_bench(const BenchOptions& options) {
   const simcore::MatchConfig config = options.config.load();
   // full matches of each reference team against itself, then the physics alone;
   // interleaved run by run so that a noisy neighbour affects every figure alike
-  std::vector<std::string> teams{"chaser", "simple"};
+  std::vector<std::string> teams{"chaser", "simple", "mrb"};
   std::vector<Figure> figures;
   for (const std::string& team : teams) figures.push_back({team + " vs " + team + " match", {}});
   figures.push_back({"physics only", {}});
