@@ -5,6 +5,7 @@
 #include "agent/team.h"
 #include "app/command.h"
 #include "app/options.h"
+#include "reports/replay.h"
 #include "simcore/match.h"
 
 namespace teamtune::app {
@@ -16,6 +17,7 @@ struct MatchOptions {
   std::string right = "chaser";
   MatchConfigOptions config;
   std::string record_path;
+  std::string replay_path;
   bool json = false;
 };
 
@@ -32,7 +34,7 @@ int run_match(const MatchOptions& options) {
   const agent::TeamSpec left = parse_team_option("--left", options.left);
   const agent::TeamSpec right = parse_team_option("--right", options.right);
   simcore::MatchOptions match_options;
-  match_options.record = !options.record_path.empty();
+  match_options.record = !options.record_path.empty() || !options.replay_path.empty();
   simcore::Match match(config, options.seed, left, right, match_options);
   const simcore::MatchResult result = match.run();
   if (match.recorder() != nullptr) {
@@ -49,7 +51,11 @@ int run_match(const MatchOptions& options) {
                                 {"players_per_team", config.player.per_team},
                                 {"step", config.physics.step},
                                 {"config", config.to_json()}};
-    simcore::write_json_file(options.record_path, match.recorder()->to_json(header, result));
+    const nlohmann::json record = match.recorder()->to_json(header, result);
+    if (!options.record_path.empty()) simcore::write_json_file(options.record_path, record);
+    if (!options.replay_path.empty()) {
+      reports::write_replay(record, "teamtune match", options.replay_path);
+    }
   }
   if (options.json) {
     std::cout << result.to_json().dump(2) << '\n';
@@ -71,6 +77,7 @@ Command match_command() {
             sub.add_option("--right", options->right, "Right team, as --left")->capture_default_str();
             options->config.add_to(sub);
             sub.add_option("--record", options->record_path, "Write the match record (JSON) to this file");
+            sub.add_option("--replay", options->replay_path, "Write the replay viewer (self-contained HTML) to this file");
             sub.add_flag("--json", options->json, "Print the MatchResult as JSON");
             return [options] { return run_match(*options); };
           }};
