@@ -2,14 +2,16 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <sqlite3.h>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
 #include "db/schema.h"
 
@@ -66,19 +68,44 @@ void check_directory(const fs::path& file) {
 // kSqlite: a SQLite header that passed the raw checks; the rest is asked through SQLite
 enum class Contents { kMissing, kBlank, kSqlite };
 
-// What the raw header says, read with plain file I/O so a foreign file is never touched
-// by SQLite at all. The header can lag behind a live WAL, so only facts that never change
-// once written are decided here (not SQLite, another application, a newer version).
+// Up to header.size() bytes from the start of the file, read as plain bytes through
+// SQLite's OS layer (no connection, no lock, no journal). Not through a descriptor of our
+// own: closing any descriptor of a file drops all POSIX locks this process holds on it
+// (fcntl semantics), so a plain read while another connection of this process is open
+// (the tuner opens a reader beside its writer) would silently take away that connection's
+// locks, and another process could then checkpoint and delete the live WAL. SQLite's unix
+// layer keeps such a descriptor open until the locks are released.
+std::size_t read_header(const fs::path& file, std::array<unsigned char, kHeaderSize>& header) {
+  sqlite3_vfs* vfs = sqlite3_vfs_find(nullptr);
+  std::vector<std::max_align_t> storage(static_cast<std::size_t>(vfs->szOsFile) / sizeof(std::max_align_t) + 1);
+  auto* handle = reinterpret_cast<sqlite3_file*>(storage.data());
+  int opened_as = 0;
+  const std::string name = file.string();
+  if (vfs->xOpen(vfs, name.c_str(), handle, SQLITE_OPEN_READONLY | SQLITE_OPEN_MAIN_DB, &opened_as) != SQLITE_OK) {
+    refuse(file, std::string("cannot read: ") + std::strerror(errno));
+  }
+  sqlite3_int64 size = 0;
+  int result = handle->pMethods->xFileSize(handle, &size);
+  const auto length = static_cast<std::size_t>(std::clamp<sqlite3_int64>(size, 0, kHeaderSize));
+  if (result == SQLITE_OK && length > 0) {
+    result = handle->pMethods->xRead(handle, header.data(), static_cast<int>(length), 0);
+  }
+  handle->pMethods->xClose(handle);
+  if (result != SQLITE_OK) refuse(file, "cannot read (SQLite error " + std::to_string(result) + ")");
+  return length;
+}
+
+// What the raw header says, read as plain bytes so a foreign file is never opened as a
+// database by SQLite at all. The header can lag behind a live WAL, so only facts that
+// never change once written are decided here (not SQLite, another application, a newer
+// version).
 Contents check_header(const fs::path& file) {
   std::error_code error;
   const fs::file_status status = fs::status(file, error);
   if (!fs::exists(status)) return Contents::kMissing;
   if (fs::is_directory(status)) refuse(file, "a directory, not a database file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) refuse(file, std::string("cannot read: ") + std::strerror(errno));
   std::array<unsigned char, kHeaderSize> header{};
-  in.read(reinterpret_cast<char*>(header.data()), static_cast<std::streamsize>(header.size()));
-  const auto length = static_cast<std::size_t>(in.gcount());
+  const std::size_t length = read_header(file, header);
   if (length == 0) return Contents::kBlank;
   if (length < kHeaderSize || std::memcmp(header.data(), kMagic, sizeof kMagic) != 0) {
     refuse(file, "not a SQLite database (no SQLite header); not opened");
