@@ -63,9 +63,12 @@ TEST(TuneCommand, SigkillAtFiveRandomMomentsAndResumingEndsWithTheTrialsOfAnUnin
   int killed_runs = 0;
   int killed_mid_run = 0;
   for (int kill = 0; kill < 5; ++kill) {
-    // from process start (before the database exists) to late in the run
-    const int delay_ms = kill == 0 ? random.below(40) : 100 + random.below(1400);
+    // the first right after process start (before the database exists); the others at a
+    // random moment after the resumed run has stored a trial of its own, so that they
+    // fall in the middle of the run however fast or loaded the machine is
     Child tune(tune_arguments(file));
+    if (kill > 0) wait_for_trials(file, stored + 1);
+    const int delay_ms = kill == 0 ? random.below(40) : random.below(250);
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     tune.kill_now();
     const int status = tune.wait();
