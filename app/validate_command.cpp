@@ -62,8 +62,9 @@ int run_validate(const ValidateOptions& options) {
   if (!options.label.empty()) request.label = options.label;
   (void)config.validation_seeds(options.matches);
 
-  db::Writer writer(options.db_path);
+  // the lock is released last: closing its descriptor drops the writer's POSIX locks
   const tuner::DatabaseLock lock(options.db_path);
+  db::Writer writer(options.db_path);
   auto pool = options.executor.make_pool(config.match_config);
   const tuner::ValidationResult result = tuner::validate(writer, run_id, config, request, *pool);
   const std::vector<std::uint64_t> seeds = config.validation_seeds(options.matches);

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 #include "tuner/text.h"
@@ -16,52 +16,37 @@ using evaluator::TacticalSituation;
 
 namespace {
 
-std::string all_situation_names() {
-  std::string names;
-  for (int s = 0; s < kSituationCount; ++s) {
-    names += (s ? ", " : "") + std::string(evaluator::situation_name(static_cast<TacticalSituation>(s)));
+// The catalogue entries named in `names` (all when empty), in catalogue order without
+// repeats; an unknown name throws, listing the valid ones.
+template <typename Id, typename NameOf, typename FromName>
+std::vector<Id> parse_names(const std::vector<std::string>& names, const std::string& what, const char* kind, int count,
+                            NameOf name_of, FromName from_name) {
+  std::vector<bool> chosen(static_cast<std::size_t>(count), names.empty());
+  for (const std::string& name : names) {
+    const std::optional<Id> id = from_name(name);
+    if (!id) {
+      std::string valid;
+      for (int i = 0; i < count; ++i) valid += (i ? ", " : "") + std::string(name_of(static_cast<Id>(i)));
+      throw std::invalid_argument(what + ": unknown " + kind + " '" + name + "' (expected one of: " + valid + ")");
+    }
+    chosen[static_cast<std::size_t>(*id)] = true;
   }
-  return names;
-}
-
-std::string all_goal_names() {
-  std::string names;
-  for (int g = 0; g < kGoalCount; ++g) names += (g ? ", " : "") + std::string(evaluator::goal_name(static_cast<GoalId>(g)));
-  return names;
+  std::vector<Id> result;
+  for (int i = 0; i < count; ++i) {
+    if (chosen[static_cast<std::size_t>(i)]) result.push_back(static_cast<Id>(i));
+  }
+  return result;
 }
 
 }  // namespace
 
 std::vector<TacticalSituation> parse_situations(const std::vector<std::string>& names, const std::string& what) {
-  std::vector<bool> chosen(kSituationCount, names.empty());
-  for (const std::string& name : names) {
-    const auto situation = evaluator::situation_from_name(name);
-    if (!situation) {
-      throw std::invalid_argument(what + ": unknown situation '" + name + "' (expected one of: " + all_situation_names() + ")");
-    }
-    chosen[static_cast<int>(*situation)] = true;
-  }
-  std::vector<TacticalSituation> result;
-  for (int s = 0; s < kSituationCount; ++s) {
-    if (chosen[s]) result.push_back(static_cast<TacticalSituation>(s));
-  }
-  return result;
+  return parse_names<TacticalSituation>(names, what, "situation", kSituationCount, evaluator::situation_name,
+                                        evaluator::situation_from_name);
 }
 
 std::vector<GoalId> parse_goals(const std::vector<std::string>& names, const std::string& what) {
-  std::vector<bool> chosen(kGoalCount, names.empty());
-  for (const std::string& name : names) {
-    const auto goal = evaluator::goal_from_name(name);
-    if (!goal) {
-      throw std::invalid_argument(what + ": unknown goal function '" + name + "' (expected one of: " + all_goal_names() + ")");
-    }
-    chosen[static_cast<int>(*goal)] = true;
-  }
-  std::vector<GoalId> result;
-  for (int g = 0; g < kGoalCount; ++g) {
-    if (chosen[g]) result.push_back(static_cast<GoalId>(g));
-  }
-  return result;
+  return parse_names<GoalId>(names, what, "goal function", kGoalCount, evaluator::goal_name, evaluator::goal_from_name);
 }
 
 ParameterSpace::ParameterSpace(const evaluator::Weights& start, std::vector<TacticalSituation> situations,
