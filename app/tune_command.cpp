@@ -19,8 +19,8 @@ namespace {
 struct TuneOptions {
   std::string db_path = "teamtune.db";
   std::string run;
-  std::string algorithm = "LN_SBPLX";
-  std::string local_algorithm = "LN_SBPLX";
+  std::string algorithm = tuner::RunConfig{}.algorithm;
+  std::string local_algorithm = tuner::RunConfig{}.algorithm;
   std::uint64_t seed = 1;
   std::string start_path;
   std::vector<std::string> situations;
@@ -161,7 +161,7 @@ Command tune_command() {
             sub.add_option("--db", options->db_path, "The trial database (created if missing)")->capture_default_str();
             sub.add_option("--run", options->run, "The run's name; the same command with the same settings resumes it")
                 ->required();
-            sub.add_option("--algorithm", options->algorithm, "NLopt algorithm, e.g. LN_SBPLX, LN_BOBYQA, GN_ISRES")
+            sub.add_option("--algorithm", options->algorithm, "NLopt algorithm, e.g. LN_COBYLA, LN_SBPLX, LN_BOBYQA, GN_ISRES (docs/TUNING.md compares them)")
                 ->capture_default_str();
             sub.add_option("--local-algorithm", options->local_algorithm,
                            "The local algorithm inside MLSL and AUGLAG")

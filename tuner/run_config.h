@@ -34,7 +34,8 @@ struct StoppingRules {
 };
 
 struct RunConfig {
-  std::string algorithm = "LN_SBPLX";   // NLopt's name (nlopt_algorithm_to_string)
+  // NLopt's name (nlopt_algorithm_to_string); the default won the comparison of docs/TUNING.md
+  std::string algorithm = "LN_COBYLA";
   std::string local_algorithm;          // for algorithms that need one (MLSL, AUGLAG); "" otherwise
   std::uint64_t seed = 1;               // nlopt_srand(seed), < 2^63
   // parameter space

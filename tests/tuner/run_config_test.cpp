@@ -65,7 +65,7 @@ TEST(RunConfig, DifferencesNameTheSettings) {
   other.matches = 4;
   const std::vector<std::string> differences = config_differences(sample().to_json(), other.to_json());
   ASSERT_EQ(differences.size(), 3u);
-  EXPECT_EQ(differences[0], "algorithm: stored LN_SBPLX, given LN_BOBYQA");
+  EXPECT_EQ(differences[0], "algorithm: stored LN_COBYLA, given LN_BOBYQA");
   EXPECT_EQ(differences[1], "objective.matches: stored 8, given 4");
   EXPECT_EQ(differences[2], "objective.seeds: stored [1,2], given [1]");
   EXPECT_TRUE(config_differences(sample().to_json(), sample().to_json()).empty());

@@ -201,14 +201,14 @@ TEST(Search, OtherSettingsForAStoredRunAreRefused) {
   run(dir / "t.db", synthetic_config(5), executor);
   RunConfig other = synthetic_config(5);
   other.matches = 4;
-  other.algorithm = "LN_COBYLA";
+  other.algorithm = "LN_BOBYQA";
   try {
     run(dir / "t.db", other, executor);
     FAIL();
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("run 'synthetic' was started with other settings"), std::string::npos) << what;
-    EXPECT_NE(what.find("algorithm: stored LN_SBPLX, given LN_COBYLA"), std::string::npos) << what;
+    EXPECT_NE(what.find("algorithm: stored LN_COBYLA, given LN_BOBYQA"), std::string::npos) << what;
     EXPECT_NE(what.find("objective.matches: stored 2, given 4"), std::string::npos) << what;
   }
 }
