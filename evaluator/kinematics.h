@@ -19,11 +19,29 @@ namespace teamtune::evaluator {
 // on purpose: teammates estimate each other's velocities from differences of sightings
 // and disagree about them far more than about positions, and the team only acts together
 // if its players rate the same world (docs/DECISION.md).
-inline double reach_time(const Eigen::Vector2d& position, const Eigen::Vector2d& point, double reach,
-                         const model::Rolling& rolling) {
-  const double beyond = std::max(0.0, (point - position).norm() - reach);
+//
+// reach_time is reach_time_beyond(reach_distance(...)); the two halves are apart so that
+// a caller can test the cheap reach_time_floor first and skip the exp.
+inline double reach_distance(const Eigen::Vector2d& position, const Eigen::Vector2d& point, double reach) {
+  return std::max(0.0, (point - position).norm() - reach);
+}
+
+inline double reach_time_beyond(double beyond, const model::Rolling& rolling) {
   const double v = rolling.terminal_speed();
   return beyond / v + rolling.tau * (1.0 - std::exp(-beyond / (v * rolling.tau)));
+}
+
+inline double reach_time(const Eigen::Vector2d& position, const Eigen::Vector2d& point, double reach,
+                         const model::Rolling& rolling) {
+  return reach_time_beyond(reach_distance(position, point, reach), rolling);
+}
+
+// A lower bound of reach_time_beyond(beyond) that is exact in floating point, not only in
+// the reals: reach_time_beyond rounds beyond / v (this very value) plus a term that is
+// >= 0 (tau > 0 and exp(-x) <= 1 for x >= 0), and rounding is monotone. So a test
+// against it gives the same answer as against reach_time, without the exp.
+inline double reach_time_floor(double beyond, const model::Rolling& rolling) {
+  return beyond / rolling.terminal_speed();
 }
 
 // A rolling ball: position after t seconds.

@@ -91,9 +91,22 @@ double path_safety(const WorldSituation& world, const Eigen::Vector2d& from,
     const double t = length2 > 0 ? std::clamp((o.position - from).dot(ab) / length2, 0.0, 1.0) : 0.0;
     const double gap = (o.position - (from + ab * t)).norm() - reach;
     if (gap / vmax - last > hopeless) continue;
-    double margin = 1e9;
+    // margin = min over k of reach_time - times[k]. reach_time_floor - times[k] bounds
+    // each term from below exactly (kinematics.h), so the sample with the lowest bound is
+    // computed first and every other only if its bound could still lower the minimum:
+    // the same minimum, mostly without the exp.
+    std::array<double, kPathSamples> beyond;
+    std::array<double, kPathSamples> floor;
+    int first = 0;
     for (int k = 0; k < kPathSamples; ++k) {
-      margin = std::min(margin, reach_time(o.position, points[k], reach, rolling) - times[k]);
+      beyond[k] = reach_distance(o.position, points[k], reach);
+      floor[k] = reach_time_floor(beyond[k], rolling) - times[k];
+      if (floor[k] < floor[first]) first = k;
+    }
+    double margin = std::min(1e9, reach_time_beyond(beyond[first], rolling) - times[first]);
+    for (int k = 0; k < kPathSamples; ++k) {
+      if (k == first || !(floor[k] < margin)) continue;
+      margin = std::min(margin, reach_time_beyond(beyond[k], rolling) - times[k]);
     }
     safety *= logistic(margin, kInterceptScale);
   }

@@ -1,6 +1,8 @@
 #include "evaluator/situation.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "evaluator/kinematics.h"
 
@@ -14,6 +16,22 @@ constexpr std::array<const char*, kSituationCount> kNames{
 // ball positions sampled ahead for the reach race
 constexpr int kSamples = 24;
 constexpr double kSampleStep = 0.2;  // s
+
+// ball_after's offsets along the velocity at the sample times, the same every decision.
+// The step is read through a volatile so that exp runs at run time as it did inline:
+// a constant folded by the compiler might differ from the library's exp in the last bit.
+const std::array<double, kSamples>& path_offsets() {
+  static const std::array<double, kSamples> offsets = [] {
+    volatile double step = kSampleStep;
+    std::array<double, kSamples> out{};
+    for (int k = 0; k < kSamples; ++k) {
+      const double t = k * step;
+      out[k] = model::kBallRollingTau * (1.0 - std::exp(-t / model::kBallRollingTau));
+    }
+    return out;
+  }();
+  return offsets;
+}
 
 }  // namespace
 
@@ -29,30 +47,53 @@ std::optional<TacticalSituation> situation_from_name(std::string_view name) {
 BallAnalysis analyse_ball(const WorldSituation& world) {
   const model::Rolling rolling = model::player_rolling(world.field.player_radius);
   const double reach = world.field.player_radius + world.field.ball_radius;
+  const std::array<double, kSamples>& along = path_offsets();
   std::array<Eigen::Vector2d, kSamples> path;
-  for (int k = 0; k < kSamples; ++k) path[k] = ball_after(world.ball, world.ball_velocity, k * kSampleStep);
+  for (int k = 0; k < kSamples; ++k) path[k] = world.ball + world.ball_velocity * along[k];
   // the earliest time at which the player can be at the ball: the first root of
   // need(t) - t, found between path samples and interpolated linearly so that it moves
-  // continuously with the player's and the ball's positions
+  // continuously with the player's and the ball's positions. need is computed only
+  // where reach_time_floor does not already show need > t (then t is no root); the
+  // interpolation's previous sample is computed when a root needs it.
   auto first_time = [&](const PlayerInfo& p, Eigen::Vector2d* where) {
-    double late = 0;  // need - t at the previous sample
+    double late_beyond = 0;  // reach_distance at the previous sample
     for (int k = 0; k < kSamples; ++k) {
       const double t = k * kSampleStep;
-      const double need = reach_time(p.position, path[k], reach, rolling);
+      const double beyond = reach_distance(p.position, path[k], reach);
+      if (reach_time_floor(beyond, rolling) > t) {
+        late_beyond = beyond;
+        continue;
+      }
+      const double need = reach_time_beyond(beyond, rolling);
       if (need <= t) {
         if (where != nullptr) *where = path[k];
         if (k == 0) return 0.0;
+        const double late = reach_time_beyond(late_beyond, rolling) - (k - 1) * kSampleStep;  // need - t there
         return t - kSampleStep + kSampleStep * late / (late - (need - t));
       }
-      late = need - t;
+      late_beyond = beyond;
     }
     if (where != nullptr) *where = path.back();
-    return reach_time(p.position, path.back(), reach, rolling);
+    return reach_time_beyond(late_beyond, rolling);
+  };
+  // A lower bound of first_time without any exp: every path sample lies on the segment
+  // from the first to the last (up to rounding), the root is at most one sample step
+  // before a sample where need <= t, and need >= distance beyond reach / v. The slack
+  // covers rounding many times over. A player whose bound is not below the time to beat
+  // cannot change the analysis (the comparisons below are strict), so it is skipped.
+  const Eigen::Vector2d from = path.front();
+  const Eigen::Vector2d span = path.back() - from;
+  const double span2 = span.squaredNorm();
+  const double speed = rolling.terminal_speed();
+  auto earliest = [&](const PlayerInfo& p) {
+    const double u = span2 > 0 ? std::clamp((p.position - from).dot(span) / span2, 0.0, 1.0) : 0.0;
+    const double distance = (p.position - (from + span * u)).norm();
+    return (distance - reach) / speed - kSampleStep - 1e-6;
   };
   BallAnalysis a;
   for (int unum = 2; unum <= world.players_per_team; ++unum) {
     const PlayerInfo& p = world.ours[unum - 1];
-    if (!p.known) continue;
+    if (!p.known || earliest(p) >= a.our_second_time) continue;
     Eigen::Vector2d where;
     const double t = first_time(p, &where);
     if (t < a.our_time) {
@@ -68,7 +109,7 @@ BallAnalysis analyse_ball(const WorldSituation& world) {
   }
   for (int unum = 1; unum <= world.players_per_team; ++unum) {
     const PlayerInfo& p = world.theirs[unum - 1];
-    if (!p.known) continue;
+    if (!p.known || earliest(p) >= a.their_time) continue;
     const double t = first_time(p, nullptr);
     if (t < a.their_time) {
       a.their_first = unum;
