@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <utility>
 
 #include "evaluator/kinematics.h"
 
@@ -79,8 +81,7 @@ BallAnalysis analyse_ball(const WorldSituation& world) {
   // A lower bound of first_time without any exp: every path sample lies on the segment
   // from the first to the last (up to rounding), the root is at most one sample step
   // before a sample where need <= t, and need >= distance beyond reach / v. The slack
-  // covers rounding many times over. A player whose bound is not below the time to beat
-  // cannot change the analysis (the comparisons below are strict), so it is skipped.
+  // covers rounding many times over.
   const Eigen::Vector2d from = path.front();
   const Eigen::Vector2d span = path.back() - from;
   const double span2 = span.squaredNorm();
@@ -88,30 +89,57 @@ BallAnalysis analyse_ball(const WorldSituation& world) {
   auto earliest = [&](const PlayerInfo& p) {
     const double u = span2 > 0 ? std::clamp((p.position - from).dot(span) / span2, 0.0, 1.0) : 0.0;
     const double distance = (p.position - (from + span * u)).norm();
-    return (distance - reach) / speed - kSampleStep - 1e-6;
+    const double bound = (distance - reach) / speed - kSampleStep - 1e-6;
+    // a position that is not a number has no bound (first_time's max gives it 0)
+    return std::isnan(bound) ? -std::numeric_limits<double>::infinity() : bound;
+  };
+  // The players of a team in the order of their bounds, so that the times to beat drop
+  // early and the rest stop at the first bound that cannot beat them. The first and second
+  // by (time, uniform number) are what taking them in uniform-number order with strict
+  // comparisons gives, whatever the order.
+  struct Candidate {
+    double bound;
+    int unum;
+  };
+  auto by_bound = [&](const std::array<PlayerInfo, kMaxPlayers>& team, int first_unum) {
+    std::array<Candidate, kMaxPlayers> out{};
+    int n = 0;
+    for (int unum = first_unum; unum <= world.players_per_team; ++unum) {
+      const PlayerInfo& p = team[unum - 1];
+      if (!p.known) continue;
+      const Candidate c{earliest(p), unum};
+      int i = n++;
+      for (; i > 0 && (out[i - 1].bound > c.bound || (out[i - 1].bound == c.bound && out[i - 1].unum > c.unum)); --i) {
+        out[i] = out[i - 1];
+      }
+      out[i] = c;
+    }
+    return std::pair{out, n};
   };
   BallAnalysis a;
-  for (int unum = 2; unum <= world.players_per_team; ++unum) {
-    const PlayerInfo& p = world.ours[unum - 1];
-    if (!p.known || earliest(p) >= a.our_second_time) continue;
+  const auto [ours, our_count] = by_bound(world.ours, 2);
+  for (int i = 0; i < our_count; ++i) {
+    const auto [bound, unum] = ours[i];
+    if (bound > a.our_second_time) break;
     Eigen::Vector2d where;
-    const double t = first_time(p, &where);
-    if (t < a.our_time) {
+    const double t = first_time(world.ours[unum - 1], &where);
+    if (t < a.our_time || (t == a.our_time && unum < a.our_first)) {
       a.our_second = a.our_first;
       a.our_second_time = a.our_time;
       a.our_first = unum;
       a.our_time = t;
       a.meeting_point = where;
-    } else if (t < a.our_second_time) {
+    } else if (t < a.our_second_time || (t == a.our_second_time && unum < a.our_second)) {
       a.our_second = unum;
       a.our_second_time = t;
     }
   }
-  for (int unum = 1; unum <= world.players_per_team; ++unum) {
-    const PlayerInfo& p = world.theirs[unum - 1];
-    if (!p.known || earliest(p) >= a.their_time) continue;
-    const double t = first_time(p, nullptr);
-    if (t < a.their_time) {
+  const auto [theirs, their_count] = by_bound(world.theirs, 1);
+  for (int i = 0; i < their_count; ++i) {
+    const auto [bound, unum] = theirs[i];
+    if (bound > a.their_time) break;
+    const double t = first_time(world.theirs[unum - 1], nullptr);
+    if (t < a.their_time || (t == a.their_time && unum < a.their_first)) {
       a.their_first = unum;
       a.their_time = t;
     }
