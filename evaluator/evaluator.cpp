@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "evaluator/formation.h"
 
@@ -34,12 +35,32 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   d.ball = analyse_ball(world);
   d.situation = classify(world, d.ball);
   const std::vector<TeamAction> candidates = candidate_actions(d.situation, world, d.ball);
+  // the row of this situation: its sums, and its goals of nonzero weight in goal order,
+  // apart by whether they need the players' end positions
+  struct Weighted {
+    GoalId goal;
+    double weight;
+  };
+  std::array<Weighted, kGoalCount> ball_goals{};
+  std::array<Weighted, kGoalCount> player_goals{};
+  int ball_goal_count = 0;
+  int player_goal_count = 0;
   double weight_sum = 0;
   double player_weight = 0;  // of the goals that need the players' end positions
+  bool nonnegative = true;   // the bounds below assume weights >= 0 (weights files must have them)
   for (int g = 0; g < kGoalCount; ++g) {
-    const double w = weights.get(d.situation, static_cast<GoalId>(g));
+    const auto goal = static_cast<GoalId>(g);
+    const double w = weights.get(d.situation, goal);
+    nonnegative = nonnegative && w >= 0 && std::isfinite(w);
     weight_sum += w;
-    if (needs_players(static_cast<GoalId>(g))) player_weight += w;
+    if (needs_players(goal)) player_weight += w;
+    if (w != 0) {
+      if (needs_players(goal)) {
+        player_goals[player_goal_count++] = {goal, w};
+      } else {
+        ball_goals[ball_goal_count++] = {goal, w};
+      }
+    }
   }
   const bool expected = weights.settings().expected_utility;
 
@@ -56,10 +77,8 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
     double bound = weight_sum;
     if (!expected) {
       double cheap = player_weight;
-      for (int g = 0; g < kGoalCount; ++g) {
-        const auto goal = static_cast<GoalId>(g);
-        const double w = weights.get(d.situation, goal);
-        if (w != 0 && !needs_players(goal)) cheap += w * goal_value(goal, p.result, world, action);
+      for (int i = 0; i < ball_goal_count; ++i) {
+        cheap += ball_goals[i].weight * goal_value(ball_goals[i].goal, p.result, world, action);
       }
       bound = p.success * cheap;
     }
@@ -71,12 +90,27 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
     if (d.candidates[a].utility != d.candidates[b].utility) return d.candidates[a].utility > d.candidates[b].utility;
     return candidates[a].form_code() < candidates[b].form_code();
   });
+  // A second, tighter bound (goal_bound: the player goals that the ball and control rule
+  // out at 0) skips rating a candidate that cannot beat the best so far. It only skips
+  // candidates that would not have changed the best, so the search takes the same path
+  // and makes the same choice. Its slack covers the rounding of summing in another order.
+  auto cannot_beat = [&](const Prediction& p, const TeamAction& action, double best) {
+    double sum = 0;
+    for (int i = 0; i < ball_goal_count; ++i) {
+      sum += ball_goals[i].weight * goal_value(ball_goals[i].goal, p.result, world, action);
+    }
+    for (int i = 0; i < player_goal_count; ++i) {
+      sum += player_goals[i].weight * goal_bound(player_goals[i].goal, p.result, world, action);
+    }
+    return p.success * sum * (1.0 + 1e-9) < best;
+  };
   bool chosen = false;
   for (const std::size_t i : order) {
     RatedAction& rated = d.candidates[i];
     if (!every && chosen) {
       if (rated.utility < d.utility) break;
       if (rated.utility == d.utility && rated.action.form_code() > d.action.form_code()) continue;
+      if (!expected && nonnegative && cannot_beat(predictions[i], rated.action, d.utility)) continue;
     }
     rated.utility = utility(predictions[i], world, rated.action, weights, d.situation);
     rated.rated = true;

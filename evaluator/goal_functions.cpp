@@ -142,6 +142,25 @@ bool needs_players(GoalId goal) {
   }
 }
 
+double goal_bound(GoalId goal, const ResultingSituation& r, const WorldSituation& world, const TeamAction& action) {
+  switch (goal) {
+    case GoalId::kFreePassPartners: return ours(r) ? 1.0 : 0.0;
+    case GoalId::kShotChance: {
+      // shot_chance is a share <= 1 times this factor
+      if (r.control == Control::kGoal) return 1.0;
+      if (!ours(r)) return 0.0;
+      const double distance = (world.field.opponent_goal() - r.ball).norm();
+      if (distance >= kShotRange || r.ball.x() >= world.field.half_length()) return 0.0;
+      return 1.0 - distance / kShotRange;
+    }
+    case GoalId::kOpponentsCovered:
+    case GoalId::kPlayersInAttackingArea:
+    case GoalId::kDefensiveShape: return 1.0;
+    case GoalId::kSpaceAroundBallHolder: return r.control == Control::kOurs ? 1.0 : 0.0;
+    default: return goal_value(goal, r, world, action);
+  }
+}
+
 std::optional<GoalId> goal_from_name(std::string_view name) {
   for (int i = 0; i < kGoalCount; ++i) {
     if (name == kNames[i]) return static_cast<GoalId>(i);

@@ -36,6 +36,12 @@ double goal_value(GoalId goal, const ResultingSituation& result, const WorldSitu
 // Whether a goal depends on where the players end up (then it needs a settled result).
 bool needs_players(GoalId goal);
 
+// An upper bound of goal_value(goal, result, ...) from the result's ball and control
+// alone, so before settling: exact for the goals that do not need the players, and for
+// the others 0 where the ball or control rules them out, the shot chance's distance
+// factor, else 1.
+double goal_bound(GoalId goal, const ResultingSituation& result, const WorldSituation& world, const TeamAction& action);
+
 // The distances and counts the goal functions use, named so docs and tests can cite them.
 namespace goal_parameters {
 inline constexpr double kFreeRadius = 3.0;        // m: no opponent this close to a free partner
