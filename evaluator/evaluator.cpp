@@ -71,14 +71,18 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   std::vector<Prediction> predictions;
   predictions.reserve(candidates.size());
   d.candidates.reserve(candidates.size());
-  for (const TeamAction& action : candidates) {
+  std::vector<double> ball_part(candidates.size());  // sum of the weighted goals that need no players
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const TeamAction& action = candidates[c];
     predictions.push_back(predict(action, d.situation, world, d.ball));
     const Prediction& p = predictions.back();
     double bound = weight_sum;
     if (!expected) {
       double cheap = player_weight;
       for (int i = 0; i < ball_goal_count; ++i) {
-        cheap += ball_goals[i].weight * goal_value(ball_goals[i].goal, p.result, world, action);
+        const double term = ball_goals[i].weight * goal_value(ball_goals[i].goal, p.result, world, action);
+        cheap += term;
+        ball_part[c] += term;
       }
       bound = p.success * cheap;
     }
@@ -94,11 +98,10 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   // out at 0) skips rating a candidate that cannot beat the best so far. It only skips
   // candidates that would not have changed the best, so the search takes the same path
   // and makes the same choice. Its slack covers the rounding of summing in another order.
-  auto cannot_beat = [&](const Prediction& p, const TeamAction& action, double best) {
-    double sum = 0;
-    for (int i = 0; i < ball_goal_count; ++i) {
-      sum += ball_goals[i].weight * goal_value(ball_goals[i].goal, p.result, world, action);
-    }
+  auto cannot_beat = [&](std::size_t c, double best) {
+    const Prediction& p = predictions[c];
+    const TeamAction& action = candidates[c];
+    double sum = ball_part[c];
     for (int i = 0; i < player_goal_count; ++i) {
       sum += player_goals[i].weight * goal_bound(player_goals[i].goal, p.result, world, action);
     }
@@ -110,7 +113,7 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
     if (!every && chosen) {
       if (rated.utility < d.utility) break;
       if (rated.utility == d.utility && rated.action.form_code() > d.action.form_code()) continue;
-      if (!expected && nonnegative && cannot_beat(predictions[i], rated.action, d.utility)) continue;
+      if (!expected && nonnegative && cannot_beat(i, d.utility)) continue;
     }
     rated.utility = utility(predictions[i], world, rated.action, weights, d.situation);
     rated.rated = true;

@@ -71,6 +71,7 @@ std::string TeamAction::form_name() const {
 std::vector<TeamAction> candidate_actions(TacticalSituation situation, const WorldSituation& world,
                                           const BallAnalysis& ball) {
   std::vector<TeamAction> candidates;
+  candidates.reserve(2 * kMaxPlayers + 8);  // passes to everyone in two forms, and the rest: one allocation
   const int holder = ball.our_first;
   // with the ball, or racing for it, our first player's ball actions; racing for it or
   // without it, our two first players' pressing; at their restarts also holding
