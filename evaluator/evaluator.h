@@ -19,8 +19,8 @@ namespace teamtune::evaluator {
 struct RatedAction {
   TeamAction action;
   double probability = 0;  // p
-  double utility = 0;      // u; when not `rated`, an upper bound of it
-  bool rated = true;       // false: its bound p * sum_i w_i could not beat the best so far
+  double utility = 0;      // u; when not `rated`, an upper bound of it (the first bound below)
+  bool rated = true;       // false: one of its bounds could not beat the best so far
 };
 
 struct Decision {
@@ -42,7 +42,8 @@ double utility(Prediction& prediction, const WorldSituation& world, const TeamAc
 
 // Chooses the candidate of highest utility, ties to the earlier in the catalogue. Since
 // every g_i <= 1, a candidate whose p * sum_i w_i cannot beat the best utility found is
-// not rated further (`every` rates them all, for inspection); the choice is the same.
+// not rated further, nor one whose tighter bound from goal_bound cannot (`every` rates
+// them all, for inspection); the choice is the same.
 Decision decide(const WorldSituation& world, const Weights& weights, bool every = false);
 
 // The part of `action` for the player with uniform number `unum`.
