@@ -119,6 +119,14 @@ evaluator::Weights ParameterSpace::weights(std::span<const double> x) const {
   }
   evaluator::Weights w = base_;
   for (std::size_t i = 0; i < x.size(); ++i) w.set(coordinates_[i].situation, coordinates_[i].goal, x[i] + 0.0);
+  // back to the start's units, so that the untuned weights are the start's own; exact, like
+  // the scaling, and the same team
+  for (const RowScale& row : scaled_) {
+    for (int g = 0; g < evaluator::kGoalCount; ++g) {
+      const auto goal = static_cast<evaluator::GoalId>(g);
+      w.set(row.situation, goal, std::ldexp(w.get(row.situation, goal), -row.exponent));
+    }
+  }
   return w;
 }
 

@@ -9,6 +9,8 @@
 //   by a power of two so that its largest weight lies in (upper/2, upper]. That is exact
 //   in floating point, so the scaled start plays bit for bit the same matches as the
 //   given one, and it lies inside the bounds even when a default weight is above upper.
+//   The coordinates are in the scaled units; the weights of a point are scaled back (also
+//   exact), so a trial's weights keep the start's fixed weights as they are.
 // - When all weights of s that the tuner may not change are 0 (in particular when all of
 //   s's goals are selected), s's row has one dimension that only sets its scale. The
 //   tuner removes it: the largest selected weight (the situation's *anchor*; ties to the
@@ -66,7 +68,8 @@ class ParameterSpace {
   const std::vector<RowScale>& scaled_rows() const { return scaled_; }
   double lower() const { return lower_; }
   double upper() const { return upper_; }
-  // The start weights with the selected rows scaled: the weights x = start_point() plays.
+  // The start weights with the selected rows scaled: the units of the coordinates. It
+  // plays the same matches as the start.
   const evaluator::Weights& base() const { return base_; }
   // The start point, each coordinate clamped into [lower, upper].
   const std::vector<double>& start_point() const { return start_; }
@@ -74,7 +77,9 @@ class ParameterSpace {
   const std::vector<Coordinate>& clamped() const { return clamped_; }
 
   // The weights of point x (dimension() values): base() with the coordinates set from x,
-  // -0.0 written as 0.0 (the database cannot tell them apart).
+  // -0.0 written as 0.0 (the database cannot tell them apart), each scaled row scaled
+  // back by its power of two. weights(start_point()) is the start itself unless a start
+  // weight was clamped.
   evaluator::Weights weights(std::span<const double> x) const;
 
  private:

@@ -59,10 +59,12 @@ TEST(ParameterSpace, ScalingIsAnExactPowerOfTwo) {
   }
 }
 
-TEST(ParameterSpace, StartPointGivesTheScaledStartWeights) {
+TEST(ParameterSpace, StartPointGivesTheStartWeightsInTheirOwnUnits) {
   const ParameterSpace space(Weights::defaults(), all_situations(), all_goals(), 0, 1);
   EXPECT_TRUE(space.clamped().empty());
-  EXPECT_EQ(space.weights(space.start_point()).values(), space.base().values());
+  EXPECT_FALSE(space.scaled_rows().empty());
+  EXPECT_NE(space.base().values(), Weights::defaults().values());
+  EXPECT_EQ(space.weights(space.start_point()).values(), Weights::defaults().values());
   for (const double x : space.start_point()) {
     EXPECT_GE(x, 0.0);
     EXPECT_LE(x, 1.0);
@@ -88,6 +90,14 @@ TEST(ParameterSpace, FixedNonZeroWeightsKeepTheScaleButTheRowIsStillScaledIntoTh
   EXPECT_EQ(space.start_point(), (std::vector<double>{0.125, 1.25, 0.125}));
   // the other rows are as given
   EXPECT_EQ(space.base().values()[0], start.values()[0]);
+  // a point's weights are in the start's units: coordinates doubled, the fixed weights kept
+  const std::vector<double> x{0.5, 2.0, 0.0};
+  const Weights w = space.weights(x);
+  EXPECT_EQ(w.get(TacticalSituation::kOursAttack, GoalId::kPossession), 1.0);
+  EXPECT_EQ(w.get(TacticalSituation::kOursAttack, GoalId::kShotChance), 4.0);
+  EXPECT_EQ(w.get(TacticalSituation::kOursAttack, GoalId::kMaintain), 0.0);
+  EXPECT_EQ(w.get(TacticalSituation::kOursAttack, GoalId::kBallNearOpponentGoal), 3.0);
+  EXPECT_EQ(w.get(TacticalSituation::kOursAttack, GoalId::kDefensiveShape), 0.25);
 }
 
 TEST(ParameterSpace, StartWeightsBelowTheLowerBoundAreClamped) {
