@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # teamtune's one set-up script: installs missing Debian packages, builds Release, runs.
 #
-#   ./dev.sh demo          build, then play a full match and show the result
+#   ./dev.sh demo          build, then a short tuning run, its validation and its report
 #   ./dev.sh test          build, then run the whole test suite (ctest)
 #   ./dev.sh test --quick  ... without the tests labelled slow
 #   ./dev.sh build         configure and build the release preset only
@@ -58,13 +58,21 @@ TEAMTUNE=build/release/app/teamtune
 case "${1:-}" in
   demo)
     build
+    # the overnight job in miniature: a short tuning run into ./teamtune.db (a new run
+    # each time), held-out validation of the best and the default weights, the report
+    run="demo-$(date +%Y%m%d-%H%M%S)"
     mkdir -p demo
     echo
-    echo "== chaser against idle, a full 2 x 5 min match =="
-    "$TEAMTUNE" match --seed 1 --left chaser --right idle
+    echo "== teamtune tune: 20 trials of 16 matches (2 x 2 min) against chaser, run '$run' in ./teamtune.db =="
+    "$TEAMTUNE" tune --db teamtune.db --run "$run" --max-evals 20 --matches 16 --half-seconds 120 \
+      --opponents chaser --situations ours_midfield,ours_attack \
+      --goals possession,free_pass_partners,space_around_ball_holder --validation-matches 50
     echo
-    echo "== chaser against chaser, recorded to demo/match-record.json =="
-    "$TEAMTUNE" match --seed 1 --left chaser --right chaser --record demo/match-record.json
+    echo "== the best weights: demo/best.json =="
+    "$TEAMTUNE" best --db teamtune.db --run "$run" -o demo/best.json
+    echo
+    echo "== the report: demo/report.html =="
+    "$TEAMTUNE" report --db teamtune.db --run "$run" -o demo/report.html
     ;;
   test)
     build
