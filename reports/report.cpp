@@ -113,7 +113,7 @@ std::string names_text(const json& value) {
 
 std::string bounds_text(const json& summary) {
   if (summary["lower"].is_number() && summary["upper"].is_number()) {
-    return "[" + text(summary["lower"]) + ", " + text(summary["upper"]) + "] for every tuned weight";
+    return "[" + text(summary["lower"]) + ", " + text(summary["upper"]) + "] for every tuned weight, its row scaled by a power of two (docs/TUNING.md)";
   }
   return text(summary["bounds"]);
 }
