@@ -69,7 +69,9 @@ TEST(WorkerPool, GivesTheInProcessResultsInTaskOrderForAnyNumberOfWorkers) {
 }
 
 TEST(WorkerPool, AWorkerKilledMidMatchIsReplacedAndTheMatchRetried) {
-  const simcore::MatchConfig config = short_matches(20);
+  // matches of a few tenths of a second each, so that the kill lands in one of them
+  // however fast or loaded the machine is; which one does not matter
+  const simcore::MatchConfig config = short_matches(60);
   const std::vector<MatchTask> batch = tasks(2);
   WorkerPool pool(pool_options(1));
   const pid_t victim = pool.pids()[0];
@@ -79,9 +81,11 @@ TEST(WorkerPool, AWorkerKilledMidMatchIsReplacedAndTheMatchRetried) {
   });
   const std::vector<MatchOutcome> outcomes = pool.play(config, batch);
   killer.join();
-  ASSERT_EQ(outcomes[0].failures.size(), 1u);
-  EXPECT_NE(outcomes[0].failures[0].find("was killed by signal 9"), std::string::npos) << outcomes[0].failures[0];
-  EXPECT_NE(outcomes[0].failures[0].find("while playing it"), std::string::npos);
+  std::vector<std::string> failures;
+  for (const MatchOutcome& outcome : outcomes) failures.insert(failures.end(), outcome.failures.begin(), outcome.failures.end());
+  ASSERT_EQ(failures.size(), 1u);
+  EXPECT_NE(failures[0].find("was killed by signal 9"), std::string::npos) << failures[0];
+  EXPECT_NE(failures[0].find("while playing it"), std::string::npos) << failures[0];
   EXPECT_NE(pool.pids()[0], victim);
   EXPECT_EQ(pool.started(), 2);
   InProcessExecutor local;
