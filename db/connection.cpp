@@ -200,6 +200,9 @@ SQLite::Database open_database(const fs::path& file, OpenMode mode) {
     // permissions are checked before SQLite touches the file at all
     check_writable(file, header);
   }
+  // a process killed while writing can leave a hot journal (or a WAL that needs
+  // recovery); only a connection that may write can roll it back to the last commit
+  bool unfinished_write = false;
   if (header == Contents::kSqlite) {
     try {
       SQLite::Database probe = open_read_only(file);
@@ -211,12 +214,20 @@ SQLite::Database open_database(const fs::path& file, OpenMode mode) {
         return probe;
       }
     } catch (const SQLite::Exception& error) {
-      refuse(file, std::string("cannot read it as a SQLite database: ") + error.what());
+      const int code = error.getExtendedErrorCode();
+      unfinished_write = code == SQLITE_READONLY_ROLLBACK || code == SQLITE_READONLY_RECOVERY;
+      if (!unfinished_write) refuse(file, std::string("cannot read it as a SQLite database: ") + error.what());
+      if (mode == OpenMode::kRead) {
+        refuse(file, "holds a write that was cut off (a process died while writing); only a writing command "
+                     "(e.g. teamtune tune) can roll it back to the last commit; not opened");
+      }
     }
   }
   try {
     SQLite::Database database(file, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE, kBusyTimeoutMs);
     set_connection_pragmas(database);
+    // the first read rolls the cut-off write back; then the same checks as above
+    if (unfinished_write) check_through_sqlite(file, mode, database);
     // WAL lets readers query while the tuner commits (the writer sets synchronous)
     const std::string journal = database.execAndGet("PRAGMA journal_mode = WAL").getString();
     if (journal != "wal") refuse(file, "SQLite cannot use WAL mode here (journal_mode stays " + journal + ")");

@@ -51,14 +51,17 @@ TEST(CrashTest, SigkillAtTwentyRandomMomentsLosesNoCommittedTrial) {
     if (reported > 0) ++kills_after_commits;
 
     if (stored == 0 && reported == 0) {
-      // killed before the first commit: there may be no database, a blank one or an empty run
+      // killed before the first commit: there may be no database, a blank one, an empty
+      // run, or a first write cut off, which the next writer (the next kill's) rolls back
       std::error_code ignored;
       if (!std::filesystem::exists(file, ignored)) continue;
       try {
         const Reader reader(file);
         EXPECT_TRUE(reader.check().ok());
       } catch (const std::invalid_argument& error) {
-        EXPECT_NE(std::string(error.what()).find("empty"), std::string::npos) << error.what();
+        const std::string what = error.what();
+        EXPECT_TRUE(what.find("empty") != std::string::npos || what.find("a write that was cut off") != std::string::npos)
+            << what;
       }
       continue;
     }

@@ -175,6 +175,32 @@ TEST_F(OpenTest, ABlankSqliteFileIsInitialisedByTheWriterOnly) {
   EXPECT_TRUE(Reader(zero).runs().empty());
 }
 
+// A process killed in the middle of its first transaction leaves a hot journal, which a
+// read-only connection cannot roll back: the reader says so, the writer rolls it back.
+TEST_F(OpenTest, AWriteCutOffByADeadProcessIsRefusedByTheReaderAndRolledBackByTheWriter) {
+  const auto file = dir_ / "cut.db";
+  { SQLite::Database blank(file.string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE); blank.exec("VACUUM"); }
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // a cache of one page spills the transaction into the file, journal first
+    SQLite::Database database(file.string(), SQLite::OPEN_READWRITE);
+    database.exec("PRAGMA cache_size = 1; BEGIN; CREATE TABLE cut (x)");
+    for (int i = 0; i < 500; ++i) database.exec("INSERT INTO cut VALUES (zeroblob(500))");
+    ::_exit(0);  // dies without commit or rollback
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  ASSERT_TRUE(std::filesystem::exists(file.string() + "-journal"));
+  const std::string before = file_bytes(file);
+  const std::string message = refusal([&] { Reader reader(file); });
+  EXPECT_NE(message.find("a write that was cut off"), std::string::npos) << message;
+  EXPECT_EQ(file_bytes(file), before);
+  { Writer writer(file); }
+  EXPECT_TRUE(Reader(file).runs().empty());
+}
+
 TEST_F(OpenTest, AMissingDirectoryIsNamed) {
   const auto file = dir_ / "no" / "such" / "dir" / "t.db";
   const std::string message = refusal([&] { Writer writer(file); });
