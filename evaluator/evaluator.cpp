@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 
 #include "evaluator/formation.h"
 
@@ -47,11 +46,9 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   int player_goal_count = 0;
   double weight_sum = 0;
   double player_weight = 0;  // of the goals that need the players' end positions
-  bool nonnegative = true;   // the bounds below assume weights >= 0 (weights files must have them)
   for (int g = 0; g < kGoalCount; ++g) {
     const auto goal = static_cast<GoalId>(g);
     const double w = weights.get(d.situation, goal);
-    nonnegative = nonnegative && w >= 0 && std::isfinite(w);
     weight_sum += w;
     if (needs_players(goal)) player_weight += w;
     if (w != 0) {
@@ -64,7 +61,8 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   }
   const bool expected = weights.settings().expected_utility;
 
-  // p of every candidate first; then branch and bound, most promising first. The bound:
+  // p of every candidate first; then branch and bound, most promising first (both bounds
+  // hold for weights >= 0, which weights files and the tuner's bounds guarantee). The bound:
   // the goals that look only at the ball, control and action exactly, the others at
   // their maximum 1. Once the bound cannot beat the best, no later candidate can. Ties
   // go to the lower code, as if rated in catalogue order.
@@ -113,7 +111,7 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
     if (!every && chosen) {
       if (rated.utility < d.utility) break;
       if (rated.utility == d.utility && rated.action.form_code() > d.action.form_code()) continue;
-      if (!expected && nonnegative && cannot_beat(i, d.utility)) continue;
+      if (!expected && cannot_beat(i, d.utility)) continue;
     }
     rated.utility = utility(predictions[i], world, rated.action, weights, d.situation);
     rated.rated = true;

@@ -43,7 +43,8 @@ double utility(Prediction& prediction, const WorldSituation& world, const TeamAc
 // Chooses the candidate of highest utility, ties to the earlier in the catalogue. Since
 // every g_i <= 1, a candidate whose p * sum_i w_i cannot beat the best utility found is
 // not rated further, nor one whose tighter bound from goal_bound cannot (`every` rates
-// them all, for inspection); the choice is the same.
+// them all, for inspection); the choice is the same. The weights must be >= 0, as every
+// weights file and every point of the tuner are.
 Decision decide(const WorldSituation& world, const Weights& weights, bool every = false);
 
 // The part of `action` for the player with uniform number `unum`.

@@ -44,9 +44,13 @@ inline double reach_time_floor(double beyond, const model::Rolling& rolling) {
   return beyond / rolling.terminal_speed();
 }
 
+// A rolling ball: how far along its velocity it has come after t seconds, in seconds of
+// that velocity.
+inline double ball_rolled(double t) { return model::kBallRollingTau * (1.0 - std::exp(-t / model::kBallRollingTau)); }
+
 // A rolling ball: position after t seconds.
 inline Eigen::Vector2d ball_after(const Eigen::Vector2d& ball, const Eigen::Vector2d& velocity, double t) {
-  return ball + velocity * (model::kBallRollingTau * (1.0 - std::exp(-t / model::kBallRollingTau)));
+  return ball + velocity * ball_rolled(t);
 }
 
 // Seconds a ball kicked to come to rest `rest` metres away needs to travel `s` metres

@@ -19,17 +19,14 @@ constexpr std::array<const char*, kSituationCount> kNames{
 constexpr int kSamples = 24;
 constexpr double kSampleStep = 0.2;  // s
 
-// ball_after's offsets along the velocity at the sample times, the same every decision.
+// ball_rolled at the sample times, the same every decision.
 // The step is read through a volatile so that exp runs at run time as it did inline:
 // a constant folded by the compiler might differ from the library's exp in the last bit.
 const std::array<double, kSamples>& path_offsets() {
   static const std::array<double, kSamples> offsets = [] {
     volatile double step = kSampleStep;
     std::array<double, kSamples> out{};
-    for (int k = 0; k < kSamples; ++k) {
-      const double t = k * step;
-      out[k] = model::kBallRollingTau * (1.0 - std::exp(-t / model::kBallRollingTau));
-    }
+    for (int k = 0; k < kSamples; ++k) out[k] = ball_rolled(k * step);
     return out;
   }();
   return offsets;
