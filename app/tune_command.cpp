@@ -172,8 +172,8 @@ Command tune_command() {
                 ->delimiter(',');
             sub.add_option("--goals", options->goals, "Goal functions to tune, comma-separated (default: all)")
                 ->delimiter(',');
-            sub.add_option("--lower", options->lower, "Lower bound of every tuned weight")->capture_default_str();
-            sub.add_option("--upper", options->upper, "Upper bound of every tuned weight")->capture_default_str();
+            sub.add_option("--lower", options->lower, "Lower bound of every tuned weight (in its row's power-of-two scaled units)")->capture_default_str();
+            sub.add_option("--upper", options->upper, "Upper bound of every tuned weight (in its row's power-of-two scaled units)")->capture_default_str();
             sub.add_option("--initial-step", options->initial_step, "NLopt's initial step of every weight")
                 ->capture_default_str();
             sub.add_option("--matches", options->matches, "K: matches per trial (seeds x opponents x both sides)")
