@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <queue>
 
 #include "evaluator/formation.h"
 
@@ -34,8 +35,8 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   d.ball = analyse_ball(world);
   d.situation = classify(world, d.ball);
   const std::vector<TeamAction> candidates = candidate_actions(d.situation, world, d.ball);
-  // the row of this situation: its sums, and its goals of nonzero weight in goal order,
-  // apart by whether they need the players' end positions
+  // the row of this situation: the weight of its player goals, and its goals of nonzero
+  // weight in goal order, apart by whether they need the players' end positions
   struct Weighted {
     GoalId goal;
     double weight;
@@ -44,12 +45,10 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   std::array<Weighted, kGoalCount> player_goals{};
   int ball_goal_count = 0;
   int player_goal_count = 0;
-  double weight_sum = 0;
   double player_weight = 0;  // of the goals that need the players' end positions
   for (int g = 0; g < kGoalCount; ++g) {
     const auto goal = static_cast<GoalId>(g);
     const double w = weights.get(d.situation, goal);
-    weight_sum += w;
     if (needs_players(goal)) player_weight += w;
     if (w != 0) {
       if (needs_players(goal)) {
@@ -61,41 +60,70 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   }
   const bool expected = weights.settings().expected_utility;
 
-  // p of every candidate first; then branch and bound, most promising first (both bounds
-  // hold for weights >= 0, which weights files and the tuner's bounds guarantee). The bound:
-  // the goals that look only at the ball, control and action exactly, the others at
-  // their maximum 1. Once the bound cannot beat the best, no later candidate can. Ties
-  // go to the lower code, as if rated in catalogue order.
+  // p of every candidate first (an upper bound of it where the race against their
+  // interceptors is left for later); then branch and bound, most promising first (the
+  // bounds hold for weights >= 0, which weights files and the tuner's bounds guarantee).
+  // The first bound: the goals that look only at the ball, control and action exactly,
+  // the others at their maximum 1. Once it cannot beat the best, no later candidate can.
+  // A candidate whose race was left for later gets it computed when it comes up, and goes
+  // back in line with the bound of its exact p. Ties go to the lower code, as if rated in
+  // catalogue order.
   std::vector<Prediction> predictions;
   predictions.reserve(candidates.size());
   d.candidates.reserve(candidates.size());
-  std::vector<double> ball_part(candidates.size());  // sum of the weighted goals that need no players
+  // per candidate: the first bound's sum without p; with expected utility the sums of the
+  // weighted goals that need no players, of the success and of the failure outcome
+  std::vector<double> cheap(candidates.size());
+  std::vector<double> ball_part(candidates.size());
+  std::vector<double> failure_ball_part(candidates.size());
+  auto ball_goals_of = [&](const ResultingSituation& result, const TeamAction& action) {
+    double sum = 0;
+    for (int i = 0; i < ball_goal_count; ++i) sum += ball_goals[i].weight * goal_value(ball_goals[i].goal, result, world, action);
+    return sum;
+  };
+  // p S + (1 - p) F with S and F bounded alike is linear in p: while p is only bounded
+  // by p_max, its maximum is at p = 0 or p_max. The slack covers the rounding of summing
+  // in another order than utility() does.
+  auto first_bound = [&](std::size_t c) {
+    const Prediction& p = predictions[c];
+    if (!expected) return p.success * cheap[c];
+    const double success = ball_part[c] + player_weight;
+    const double failure = failure_ball_part[c] + player_weight;
+    const double at_p = p.success * success + (1.0 - p.success) * failure;
+    return (p.pending ? std::max(failure, at_p) : at_p) * (1.0 + 1e-9);
+  };
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     const TeamAction& action = candidates[c];
-    predictions.push_back(predict(action, d.situation, world, d.ball));
+    predictions.push_back(predict(action, d.situation, world, d.ball, /*defer_race=*/!every));
     const Prediction& p = predictions.back();
-    double bound = weight_sum;
     if (!expected) {
-      double cheap = player_weight;
+      cheap[c] = player_weight;
       for (int i = 0; i < ball_goal_count; ++i) {
         const double term = ball_goals[i].weight * goal_value(ball_goals[i].goal, p.result, world, action);
-        cheap += term;
+        cheap[c] += term;
         ball_part[c] += term;
       }
-      bound = p.success * cheap;
+    } else {
+      ball_part[c] = ball_goals_of(p.result, action);
+      failure_ball_part[c] = ball_goals_of(p.failure, action);
     }
-    d.candidates.push_back({action, p.success, bound, false});
+    d.candidates.push_back({action, p.success, first_bound(c), false});
   }
-  std::vector<std::size_t> order(candidates.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    if (d.candidates[a].utility != d.candidates[b].utility) return d.candidates[a].utility > d.candidates[b].utility;
-    return candidates[a].form_code() < candidates[b].form_code();
-  });
+  struct InLine {
+    double bound;
+    std::int32_t form_code;
+    std::size_t index;
+  };
+  auto after = [](const InLine& a, const InLine& b) {
+    if (a.bound != b.bound) return a.bound < b.bound;
+    return a.form_code > b.form_code;
+  };
+  std::priority_queue<InLine, std::vector<InLine>, decltype(after)> line(after);
+  for (std::size_t c = 0; c < candidates.size(); ++c) line.push({d.candidates[c].utility, candidates[c].form_code(), c});
   // A second, tighter bound (goal_bound: the player goals that the ball and control rule
   // out at 0) skips rating a candidate that cannot beat the best so far. It only skips
-  // candidates that would not have changed the best, so the search takes the same path
-  // and makes the same choice. Its slack covers the rounding of summing in another order.
+  // candidates that would not have changed the best, so the choice is the same. Its
+  // slack covers the rounding of summing in another order.
   auto cannot_beat = [&](std::size_t c, double best) {
     const Prediction& p = predictions[c];
     const TeamAction& action = candidates[c];
@@ -103,17 +131,32 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
     for (int i = 0; i < player_goal_count; ++i) {
       sum += player_goals[i].weight * goal_bound(player_goals[i].goal, p.result, world, action);
     }
-    return p.success * sum * (1.0 + 1e-9) < best;
+    if (!expected) return p.success * sum * (1.0 + 1e-9) < best;
+    double failure = failure_ball_part[c];
+    for (int i = 0; i < player_goal_count; ++i) {
+      failure += player_goals[i].weight * goal_bound(player_goals[i].goal, p.failure, world, action);
+    }
+    return (p.success * sum + (1.0 - p.success) * failure) * (1.0 + 1e-9) < best;
   };
   bool chosen = false;
-  for (const std::size_t i : order) {
-    RatedAction& rated = d.candidates[i];
+  while (!line.empty()) {
+    const InLine next = line.top();
+    line.pop();
+    RatedAction& rated = d.candidates[next.index];
     if (!every && chosen) {
-      if (rated.utility < d.utility) break;
-      if (rated.utility == d.utility && rated.action.form_code() > d.action.form_code()) continue;
-      if (!expected && cannot_beat(i, d.utility)) continue;
+      if (next.bound < d.utility) break;
+      if (next.bound == d.utility && next.form_code > d.action.form_code()) continue;
     }
-    rated.utility = utility(predictions[i], world, rated.action, weights, d.situation);
+    Prediction& p = predictions[next.index];
+    if (p.pending) {
+      resolve(p, world);
+      rated.probability = p.success;
+      rated.utility = first_bound(next.index);
+      line.push({rated.utility, next.form_code, next.index});
+      continue;
+    }
+    if (!every && chosen && cannot_beat(next.index, d.utility)) continue;
+    rated.utility = utility(p, world, rated.action, weights, d.situation);
     rated.rated = true;
     const bool better = rated.utility > d.utility || (rated.utility == d.utility && rated.action.form_code() < d.action.form_code());
     if (!chosen || better) {

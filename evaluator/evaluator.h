@@ -18,7 +18,7 @@ namespace teamtune::evaluator {
 
 struct RatedAction {
   TeamAction action;
-  double probability = 0;  // p
+  double probability = 0;  // p; when not `rated`, possibly only an upper bound of it
   double utility = 0;      // u; when not `rated`, an upper bound of it (the first bound below)
   bool rated = true;       // false: one of its bounds could not beat the best so far
 };

@@ -25,7 +25,6 @@ constexpr double kClearFlight = 2.5;       // s
 constexpr double kPressScale = 0.5;        // s: logistic scale of pressing
 constexpr double kPressAdvantage = 0.7;    // s: the ball carrier must stop to kick, which a presser gains
 constexpr double kFormationHorizon = 2.0;  // s looked ahead for a formation move
-constexpr int kPathSamples = 6;
 
 double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 
@@ -71,9 +70,10 @@ double first_to_ball(TacticalSituation situation, const BallAnalysis& ball, doub
 
 }  // namespace
 
-// The probability that no opponent reaches the ball on its path (points at times).
-double path_safety(const WorldSituation& world, const Eigen::Vector2d& from,
-                   const std::array<Eigen::Vector2d, kPathSamples>& points, const std::array<double, kPathSamples>& times) {
+double path_safety(const WorldSituation& world, const PathRace& race) {
+  const Eigen::Vector2d& from = race.from;
+  const std::array<Eigen::Vector2d, kPathSamples>& points = race.points;
+  const std::array<double, kPathSamples>& times = race.times;
   const model::Rolling rolling = model::player_rolling(world.field.player_radius);
   const double reach = world.field.player_radius + world.field.ball_radius;
   const double vmax = rolling.terminal_speed();
@@ -113,18 +113,43 @@ double path_safety(const WorldSituation& world, const Eigen::Vector2d& from,
   return safety;
 }
 
-double pass_safety(const WorldSituation& world, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
-                   double departure, double rest) {
-  const Eigen::Vector2d path = to - from;
+PathRace kick_race(const KickPath& kick) {
+  PathRace race;
+  race.from = kick.from;
+  const Eigen::Vector2d path = kick.to - kick.from;
   const double length = path.norm();
-  std::array<Eigen::Vector2d, kPathSamples> points;
-  std::array<double, kPathSamples> times;
   for (int k = 0; k < kPathSamples; ++k) {
     const double s = length * (k + 1) / kPathSamples;
-    points[k] = from + path * ((k + 1.0) / kPathSamples);
-    times[k] = departure + ball_travel_time(s, rest);
+    race.points[k] = kick.from + path * ((k + 1.0) / kPathSamples);
+    race.times[k] = kick.departure + ball_travel_time(s, kick.rest);
   }
-  return path_safety(world, from, points, times);
+  return race;
+}
+
+namespace {
+
+// p = before * path_safety * after for the race in p (p.race, or p.kick when kicked):
+// now, or (defer) when resolve() is called
+void race_for_success(Prediction& p, const WorldSituation& world, double before, double after, bool defer) {
+  p.pending = true;
+  p.before = before;
+  p.after = after;
+  p.success = before * after;
+  if (!defer) resolve(p, world);
+}
+
+}  // namespace
+
+double pass_safety(const WorldSituation& world, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                   double departure, double rest) {
+  return path_safety(world, kick_race({from, to, departure, rest}));
+}
+
+void resolve(Prediction& prediction, const WorldSituation& world) {
+  if (!prediction.pending) return;
+  const double safety = path_safety(world, prediction.kicked ? kick_race(prediction.kick) : prediction.race);
+  prediction.success = prediction.before * safety * prediction.after;
+  prediction.pending = false;
 }
 
 void settle(ResultingSituation& r, const WorldSituation& world) {
@@ -157,7 +182,7 @@ void settle(ResultingSituation& r, const WorldSituation& world) {
 }
 
 Prediction predict(const TeamAction& action, TacticalSituation situation, const WorldSituation& world,
-                   const BallAnalysis& ball) {
+                   const BallAnalysis& ball, bool defer_race) {
   Prediction p;
   const FieldInfo& field = world.field;
   const model::Rolling rolling = model::player_rolling(field.player_radius);
@@ -173,14 +198,20 @@ Prediction predict(const TeamAction& action, TacticalSituation situation, const 
       const double distance = (target - start).norm();
       const double rest = std::min(kPassPace * distance + kPassExtra, model::kMaxKickRest);
       const double arrival = kick_time + ball_travel_time(distance, rest);
-      // out of range, or a race against the interceptors
-      double success = distance >= rest ? 0.0 : first_to_ball(situation, ball, preparation) * pass_safety(world, start, target, kick_time, rest);
+      // out of range, or a race against the interceptors (and of the receiver, into space)
+      double receive = 1.0;
       if (action.form == kIntoSpace) {
         const PlayerInfo& r = world.ours[action.receiver - 1];
         const double receiver = reach_time(r.position, target, field.player_radius + field.ball_radius, rolling);
-        success *= logistic(arrival + 0.3 - receiver, kReceiveScale);
+        receive = logistic(arrival + 0.3 - receiver, kReceiveScale);
       }
-      p.success = success;
+      if (distance >= rest) {
+        p.success = 0.0;
+      } else {
+        p.kicked = true;
+        p.kick = {start, target, kick_time, rest};
+        race_for_success(p, world, first_to_ball(situation, ball, preparation), receive, defer_race);
+      }
       ok.ball = target;
       ok.duration = std::min(arrival, 10.0);
       ok.control = Control::kOurs;
@@ -195,14 +226,12 @@ Prediction predict(const TeamAction& action, TacticalSituation situation, const 
     case TeamActionKind::kDribble: {
       const Eigen::Vector2d path = target - start;
       const double length = path.norm();
-      std::array<Eigen::Vector2d, kPathSamples> points;
-      std::array<double, kPathSamples> times;
+      p.race.from = start;
       for (int k = 0; k < kPathSamples; ++k) {
-        points[k] = start + path * ((k + 1.0) / kPathSamples);
-        times[k] = kick_time + length * (k + 1) / kPathSamples / kDribbleSpeed;
+        p.race.points[k] = start + path * ((k + 1.0) / kPathSamples);
+        p.race.times[k] = kick_time + length * (k + 1) / kPathSamples / kDribbleSpeed;
       }
-      const double safety = first_to_ball(situation, ball, preparation) * path_safety(world, start, points, times);
-      p.success = safety;
+      race_for_success(p, world, first_to_ball(situation, ball, preparation), 1.0, defer_race);
       ok.ball = target;
       ok.duration = kick_time + length / kDribbleSpeed;
       ok.control = Control::kOurs;
@@ -222,10 +251,13 @@ Prediction predict(const TeamAction& action, TacticalSituation situation, const 
       const double open = field.goal_width / 2 - field.ball_radius;
       const double on_target = normal_cdf((open - target.y()) / spread) - normal_cdf((-open - target.y()) / spread);
       // a shot that would stop short of the line cannot score
-      const double success = distance >= 0.95 * rest
-                                 ? 0.0
-                                 : first_to_ball(situation, ball, preparation) * on_target * pass_safety(world, start, target, kick_time, rest);
-      p.success = success;
+      if (distance >= 0.95 * rest) {
+        p.success = 0.0;
+      } else {
+        p.kicked = true;
+        p.kick = {start, target, kick_time, rest};
+        race_for_success(p, world, first_to_ball(situation, ball, preparation) * on_target, 1.0, defer_race);
+      }
       ok.ball = target;
       ok.duration = kick_time + ball_travel_time(distance, rest);
       ok.control = Control::kGoal;
@@ -249,7 +281,7 @@ Prediction predict(const TeamAction& action, TacticalSituation situation, const 
       break;
     }
     case TeamActionKind::kPress: {
-      const double ours = action.player == ball.our_first ? ball.our_time : ball.our_second_time;
+      const double ours = ball.our_time;
       p.success = logistic(ball.their_time + kPressAdvantage - ours, kPressScale);
       ok.ball = ball.meeting_point;
       ok.duration = ours;

@@ -34,20 +34,55 @@ struct ResultingSituation {
 // their formation spots, theirs towards the ball, each at most at terminal speed.
 void settle(ResultingSituation& result, const WorldSituation& world);
 
+inline constexpr int kPathSamples = 6;
+
+// The ball's path for the race against their interceptors (path_safety): sample points
+// and the ball's times there.
+struct PathRace {
+  Eigen::Vector2d from = Eigen::Vector2d::Zero();
+  std::array<Eigen::Vector2d, kPathSamples> points{};
+  std::array<double, kPathSamples> times{};
+};
+
+// A kick's path, before its samples are worked out: kicked from `from` at `departure`
+// (s from now) towards `to`, coming to rest `rest` metres away.
+struct KickPath {
+  Eigen::Vector2d from = Eigen::Vector2d::Zero();
+  Eigen::Vector2d to = Eigen::Vector2d::Zero();
+  double departure = 0;
+  double rest = 0;
+};
+PathRace kick_race(const KickPath& kick);
+
 struct Prediction {
-  double success = 0;         // p(a^T, s^W) in [0, 1]
+  double success = 0;         // p(a^T, s^W) in [0, 1]; while `pending`, an upper bound of it
   ResultingSituation result;  // s^R if it succeeds
   ResultingSituation failure; // s^R if it fails (intercepted, missed, lost)
+  // A race left for later (predict with defer_race): p = before * path_safety(race) * after,
+  // computed by resolve(). `success` is before * after meanwhile, which is >= p.
+  bool pending = false;
+  double before = 1;
+  double after = 1;
+  bool kicked = false;  // the race is that of `kick` (else `race`)
+  KickPath kick;
+  PathRace race;
 };
 
 // p and the resulting ball, control and holder; the players' end positions are left to
-// settle(), which is only worth doing for a candidate that may win.
+// settle(), which is only worth doing for a candidate that may win. With `defer_race`
+// the costly race against their interceptors is left to resolve(), which is only worth
+// doing for a candidate whose bound may win.
 Prediction predict(const TeamAction& action, TacticalSituation situation, const WorldSituation& world,
-                   const BallAnalysis& ball);
+                   const BallAnalysis& ball, bool defer_race = false);
+
+// Computes the exact p of a prediction whose race was deferred (nothing when none was).
+void resolve(Prediction& prediction, const WorldSituation& world);
 
 // The probability that no opponent intercepts a ball kicked from `from` at `departure`
 // (s from now) towards `to`, coming to rest `rest` metres away.
 double pass_safety(const WorldSituation& world, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
                    double departure, double rest);
+// The probability that no opponent reaches the ball on its path.
+double path_safety(const WorldSituation& world, const PathRace& race);
 
 }  // namespace teamtune::evaluator

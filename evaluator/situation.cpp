@@ -91,9 +91,9 @@ BallAnalysis analyse_ball(const WorldSituation& world) {
     return std::isnan(bound) ? -std::numeric_limits<double>::infinity() : bound;
   };
   // The players of a team in the order of their bounds, so that the times to beat drop
-  // early and the rest stop at the first bound that cannot beat them. The first and second
-  // by (time, uniform number) are what taking them in uniform-number order with strict
-  // comparisons gives, whatever the order.
+  // early and the rest stop at the first bound that cannot beat them. The first by (time,
+  // uniform number) is what taking them in uniform-number order with strict comparisons
+  // gives, whatever the order.
   struct Candidate {
     double bound;
     int unum;
@@ -114,21 +114,33 @@ BallAnalysis analyse_ball(const WorldSituation& world) {
     return std::pair{out, n};
   };
   BallAnalysis a;
+  // Every player of ours that may be within kFirstTie of the fastest, with its time.
+  struct Arrival {
+    double time;
+    int unum;
+    Eigen::Vector2d where;
+  };
+  std::array<Arrival, kMaxPlayers> arrivals{};
+  int arrived = 0;
+  double our_fastest = 1e9;
   const auto [ours, our_count] = by_bound(world.ours, 2);
   for (int i = 0; i < our_count; ++i) {
     const auto [bound, unum] = ours[i];
-    if (bound > a.our_second_time) break;
-    Eigen::Vector2d where;
-    const double t = first_time(world.ours[unum - 1], &where);
-    if (t < a.our_time || (t == a.our_time && unum < a.our_first)) {
-      a.our_second = a.our_first;
-      a.our_second_time = a.our_time;
-      a.our_first = unum;
-      a.our_time = t;
-      a.meeting_point = where;
-    } else if (t < a.our_second_time || (t == a.our_second_time && unum < a.our_second)) {
-      a.our_second = unum;
-      a.our_second_time = t;
+    if (bound > our_fastest + kFirstTie) break;
+    Arrival& r = arrivals[arrived++];
+    r.unum = unum;
+    r.time = first_time(world.ours[unum - 1], &r.where);
+    our_fastest = std::min(our_fastest, r.time);
+  }
+  // Of ours about as fast as the fastest, the lowest uniform number is first: teammates
+  // then name the same player although their estimates of the times differ by a few
+  // hundredths (at their kick-off several of ours wait on the centre circle).
+  for (int i = 0; i < arrived; ++i) {
+    const Arrival& r = arrivals[i];
+    if (r.time <= our_fastest + kFirstTie && (a.our_first == 0 || r.unum < a.our_first)) {
+      a.our_first = r.unum;
+      a.our_time = r.time;
+      a.meeting_point = r.where;
     }
   }
   const auto [theirs, their_count] = by_bound(world.theirs, 1);
@@ -141,9 +153,9 @@ BallAnalysis analyse_ball(const WorldSituation& world) {
       a.their_time = t;
     }
   }
-  if (a.our_time + kPossessionMargin < a.their_time) {
+  if (our_fastest + kOursMargin < a.their_time) {
     a.possession = Possession::kOurs;
-  } else if (a.their_time + kPossessionMargin < a.our_time) {
+  } else if (a.their_time + kTheirsMargin < our_fastest) {
     a.possession = Possession::kTheirs;
   } else {
     a.possession = Possession::kLoose;

@@ -32,18 +32,24 @@ enum class Possession : std::uint8_t { kOurs, kLoose, kTheirs };
 
 // Who gets to the ball first, by the reach-time model (evaluator/kinematics.h).
 struct BallAnalysis {
-  int our_first = 0;            // uniform number of our field player (not the goalie) first at the ball
-  double our_time = 1e9;        // s from now
-  int our_second = 0;           // the next of ours
-  double our_second_time = 1e9;
+  int our_first = 0;            // uniform number of our field player (not the goalie) first at the ball:
+                                // the lowest of those within kFirstTie of the fastest
+  double our_time = 1e9;        // s from now, its time
   int their_first = 0;          // their player first at the ball (goalie included)
   double their_time = 1e9;
   Eigen::Vector2d meeting_point = Eigen::Vector2d::Zero();  // where our first player meets the ball
   Possession possession = Possession::kLoose;
 };
 
-// The margin (s) by which one team must be first for the ball to count as theirs.
-inline constexpr double kPossessionMargin = 0.3;
+// The margins (s) by which a team must be first to the ball for it to count as its own.
+// Theirs needs the wider one: loose and theirs have different candidates (our first
+// player's ball actions, pressing), so teammates who see the race a little differently
+// near that boundary would split; the loose band keeps the boundary where the race is
+// clearly lost.
+inline constexpr double kOursMargin = 0.3;
+inline constexpr double kTheirsMargin = 1.0;
+// Of our players within this (s) of the fastest to the ball, the lowest uniform number is first.
+inline constexpr double kFirstTie = 0.2;
 
 BallAnalysis analyse_ball(const WorldSituation& world);
 

@@ -74,7 +74,7 @@ std::vector<TeamAction> candidate_actions(TacticalSituation situation, const Wor
   candidates.reserve(2 * kMaxPlayers + 8);  // passes to everyone in two forms, and the rest: one allocation
   const int holder = ball.our_first;
   // with the ball, or racing for it, our first player's ball actions; racing for it or
-  // without it, our two first players' pressing; at their restarts also holding
+  // without it, our first player's pressing; at their restarts also holding
   // formation. Loose shares candidates with ours and theirs, so that players who see the
   // race for the ball a little differently can still choose the same plan.
   const bool ours = situation == TacticalSituation::kOwnRestart || situation == TacticalSituation::kOursDefence ||
@@ -94,9 +94,8 @@ std::vector<TeamAction> candidate_actions(TacticalSituation situation, const Wor
       candidates.push_back({TeamActionKind::kClear, holder, 0, 0});
     }
   }
-  if (!ours && !(loose && holder != 0)) {
+  if (!ours && !(loose && holder != 0) && situation != TacticalSituation::kTheirRestart) {
     if (ball.our_first != 0) candidates.push_back({TeamActionKind::kPress, ball.our_first, 0, 0});
-    if (ball.our_second != 0) candidates.push_back({TeamActionKind::kPress, ball.our_second, 0, 0});
   }
   if (situation == TacticalSituation::kTheirRestart || candidates.empty()) {
     candidates.push_back({TeamActionKind::kFormation, 0, 0, 0});

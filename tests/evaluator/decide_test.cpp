@@ -30,23 +30,32 @@ Weights only(GoalId goal, double w = 1.0) {
   return weights;
 }
 
+// u = p * sum_i w_i g_i(s^R) (equation 1); with expected_utility (the seed's footnote,
+// on in the default file) also + (1 - p) * sum_i w_i g_i(s^R of the failure).
 TEST(Decide, UtilityIsEquationOneComputedByHand) {
-  std::mt19937_64 random(7);
-  const Weights& weights = Weights::defaults();
-  for (int n = 0; n < 100; ++n) {
-    const WorldSituation w = test::random_scene(random);
-    const Decision d = decide(w, weights, /*every=*/true);
-    for (const RatedAction& rated : d.candidates) {
-      ASSERT_TRUE(rated.rated);
-      Prediction p = predict(rated.action, d.situation, w, d.ball);
-      settle(p.result, w);
-      double sum = 0;
-      for (int g = 0; g < kGoalCount; ++g) {
-        const auto goal = static_cast<GoalId>(g);
-        sum += weights.get(d.situation, goal) * goal_value(goal, p.result, w, rated.action);
+  for (const bool expected : {false, true}) {
+    std::mt19937_64 random(7);
+    Weights weights = Weights::defaults();
+    weights.set_settings({.expected_utility = expected});
+    for (int n = 0; n < 100; ++n) {
+      const WorldSituation w = test::random_scene(random);
+      const Decision d = decide(w, weights, /*every=*/true);
+      for (const RatedAction& rated : d.candidates) {
+        ASSERT_TRUE(rated.rated);
+        Prediction p = predict(rated.action, d.situation, w, d.ball);
+        settle(p.result, w);
+        settle(p.failure, w);
+        double success = 0;
+        double failure = 0;
+        for (int g = 0; g < kGoalCount; ++g) {
+          const auto goal = static_cast<GoalId>(g);
+          success += weights.get(d.situation, goal) * goal_value(goal, p.result, w, rated.action);
+          failure += weights.get(d.situation, goal) * goal_value(goal, p.failure, w, rated.action);
+        }
+        const double by_hand = p.success * success + (expected ? (1 - p.success) * failure : 0.0);
+        EXPECT_DOUBLE_EQ(rated.probability, p.success);
+        EXPECT_NEAR(rated.utility, by_hand, 1e-12) << rated.action.name() << (expected ? " (expected utility)" : "");
       }
-      EXPECT_DOUBLE_EQ(rated.probability, p.success);
-      EXPECT_NEAR(rated.utility, p.success * sum, 1e-12) << rated.action.name();
     }
   }
 }
@@ -157,7 +166,7 @@ TEST(Decide, CandidatesFollowTheSituation) {
   EXPECT_EQ(ours, (std::set<TeamActionKind>{TeamActionKind::kPass, TeamActionKind::kDribble, TeamActionKind::kShoot,
                                             TeamActionKind::kClear}));
   EXPECT_EQ(theirs, (std::set<TeamActionKind>{TeamActionKind::kPress}));
-  EXPECT_EQ(restart, (std::set<TeamActionKind>{TeamActionKind::kPress, TeamActionKind::kFormation}));
+  EXPECT_EQ(restart, (std::set<TeamActionKind>{TeamActionKind::kFormation}));
 }
 
 TEST(Decide, ProbabilityFallsWithAnOpponentInTheLane) {

@@ -48,7 +48,7 @@ TEST(Situation, PossessionByTheRaceCrossedWithTheThird) {
   }
 }
 
-TEST(Situation, TheRaceUsesThePossessionMargin) {
+TEST(Situation, TheRaceUsesThePossessionMargins) {
   WorldSituation w = empty_scene();
   w.ours[6].position = {-2.0, 0};
   const BallAnalysis equal = [&] {
@@ -59,17 +59,44 @@ TEST(Situation, TheRaceUsesThePossessionMargin) {
   EXPECT_EQ(equal.their_first, 9);
   EXPECT_NEAR(equal.our_time, equal.their_time, 1e-12);
   EXPECT_EQ(equal.possession, Possession::kLoose);
-  // their player further back: loose while they are within the margin, then ours
-  int loose = 0, ours = 0;
-  for (double back = 0.0; back <= 2.0; back += 0.05) {
-    w.theirs[8].position = {2.0 + back, 0};
-    const BallAnalysis a = analyse_ball(w);
-    const bool beyond = a.their_time > a.our_time + kPossessionMargin;
-    EXPECT_EQ(a.possession, beyond ? Possession::kOurs : Possession::kLoose) << back;
-    ++(beyond ? ours : loose);
+  // one player further back: loose while the other is first by less than its margin
+  // (kOursMargin for ours, the wider kTheirsMargin for theirs), then that team's
+  for (const bool theirs_back : {true, false}) {
+    int loose = 0, won = 0;
+    for (double back = 0.0; back <= 3.0; back += 0.05) {
+      w.ours[6].position = {theirs_back ? -2.0 : -2.0 - back, 0};
+      w.theirs[8].position = {theirs_back ? 2.0 + back : 2.0, 0};
+      const BallAnalysis a = analyse_ball(w);
+      const bool beyond = theirs_back ? a.their_time > a.our_time + kOursMargin : a.our_time > a.their_time + kTheirsMargin;
+      const Possession winner = theirs_back ? Possession::kOurs : Possession::kTheirs;
+      EXPECT_EQ(a.possession, beyond ? winner : Possession::kLoose) << back;
+      ++(beyond ? won : loose);
+    }
+    EXPECT_GT(loose, 0);
+    EXPECT_GT(won, 0);
   }
-  EXPECT_GT(loose, 0);
-  EXPECT_GT(ours, 0);
+}
+
+TEST(Situation, OfOursAboutAsFastTheLowestNumberIsFirst) {
+  WorldSituation w = empty_scene();
+  w.ball = {0, 0};
+  w.ours[9].position = {-9.2, 0.0};   // 10, the fastest
+  w.ours[6].position = {0.0, -10.4};  // 7, 1.2 m further (0.7 s): 10 is first
+  const BallAnalysis apart = analyse_ball(w);
+  EXPECT_EQ(apart.our_first, 10);
+  // 7 only 0.2 m further: within kFirstTie, and the lower number
+  w.ours[6].position = {0.0, -9.4};
+  const BallAnalysis near = analyse_ball(w);
+  EXPECT_EQ(near.our_first, 7);
+  EXPECT_GT(near.our_time, apart.our_time);  // its own time, not the fastest's
+  EXPECT_LT(near.our_time, apart.our_time + kFirstTie);
+  // a third within the tie of the fastest, with a lower number still: it is first
+  w.ours[2].position = {0.0, 9.3};
+  EXPECT_EQ(analyse_ball(w).our_first, 3);
+  // possession is decided by the fastest: their player 0.52 m behind our 10 (0.32 s,
+  // beyond kOursMargin) but only 0.42 m behind our 3 (0.26 s): ours
+  w.theirs[8].position = {9.72, 0.0};
+  EXPECT_EQ(analyse_ball(w).possession, Possession::kOurs);
 }
 
 TEST(Situation, TheGoalieDoesNotCountAsOurHolder) {
