@@ -71,9 +71,8 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   std::vector<Prediction> predictions;
   predictions.reserve(candidates.size());
   d.candidates.reserve(candidates.size());
-  // per candidate: the first bound's sum without p; with expected utility the sums of the
-  // weighted goals that need no players, of the success and of the failure outcome
-  std::vector<double> cheap(candidates.size());
+  // per candidate: the sums of the weighted goals that need no players, of the success
+  // and (with expected utility) of the failure outcome
   std::vector<double> ball_part(candidates.size());
   std::vector<double> failure_ball_part(candidates.size());
   auto ball_goals_of = [&](const ResultingSituation& result, const TeamAction& action) {
@@ -81,13 +80,13 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
     for (int i = 0; i < ball_goal_count; ++i) sum += ball_goals[i].weight * goal_value(ball_goals[i].goal, result, world, action);
     return sum;
   };
-  // p S + (1 - p) F with S and F bounded alike is linear in p: while p is only bounded
-  // by p_max, its maximum is at p = 0 or p_max. The slack covers the rounding of summing
-  // in another order than utility() does.
+  // p S (+ (1 - p) F with expected utility), S and F bounded alike. That is linear in p:
+  // while p is only bounded by p_max, its maximum is at p = 0 or p_max. The slack covers
+  // the rounding of summing in another order than utility() does.
   auto first_bound = [&](std::size_t c) {
     const Prediction& p = predictions[c];
-    if (!expected) return p.success * cheap[c];
     const double success = ball_part[c] + player_weight;
+    if (!expected) return p.success * success * (1.0 + 1e-9);
     const double failure = failure_ball_part[c] + player_weight;
     const double at_p = p.success * success + (1.0 - p.success) * failure;
     return (p.pending ? std::max(failure, at_p) : at_p) * (1.0 + 1e-9);
@@ -96,17 +95,8 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
     const TeamAction& action = candidates[c];
     predictions.push_back(predict(action, d.situation, world, d.ball, /*defer_race=*/!every));
     const Prediction& p = predictions.back();
-    if (!expected) {
-      cheap[c] = player_weight;
-      for (int i = 0; i < ball_goal_count; ++i) {
-        const double term = ball_goals[i].weight * goal_value(ball_goals[i].goal, p.result, world, action);
-        cheap[c] += term;
-        ball_part[c] += term;
-      }
-    } else {
-      ball_part[c] = ball_goals_of(p.result, action);
-      failure_ball_part[c] = ball_goals_of(p.failure, action);
-    }
+    ball_part[c] = ball_goals_of(p.result, action);
+    if (expected) failure_ball_part[c] = ball_goals_of(p.failure, action);
     d.candidates.push_back({action, p.success, first_bound(c), false});
   }
   struct InLine {

@@ -73,10 +73,10 @@ std::vector<TeamAction> candidate_actions(TacticalSituation situation, const Wor
   std::vector<TeamAction> candidates;
   candidates.reserve(2 * kMaxPlayers + 8);  // passes to everyone in two forms, and the rest: one allocation
   const int holder = ball.our_first;
-  // with the ball, or racing for it, our first player's ball actions; racing for it or
-  // without it, our first player's pressing; at their restarts also holding
-  // formation. Loose shares candidates with ours and theirs, so that players who see the
-  // race for the ball a little differently can still choose the same plan.
+  // with the ball, or racing for it, our first player's ball actions (loose shares them
+  // with ours, so that players who see the race a little differently can still choose the
+  // same plan); without it, our first player's pressing; at their restarts only holding
+  // formation, since nobody may come near the ball before they kick (docs/DECISION.md).
   const bool ours = situation == TacticalSituation::kOwnRestart || situation == TacticalSituation::kOursDefence ||
                     situation == TacticalSituation::kOursMidfield || situation == TacticalSituation::kOursAttack;
   const bool loose = situation == TacticalSituation::kLooseDefence ||
