@@ -110,13 +110,10 @@ double players_in_attacking_area(const ResultingSituation& r, const WorldSituati
 
 double defensive_shape(const ResultingSituation& r, const WorldSituation& world) {
   int n = 0;
-  int known = 0;
   for (int j = 1; j < world.players_per_team; ++j) {
-    if (!r.ours_known[j]) continue;
-    ++known;
-    if (r.ours[j].x() < r.ball.x()) ++n;
+    if (r.ours_known[j] && r.ours[j].x() < r.ball.x()) ++n;
   }
-  return known > 0 ? static_cast<double>(n) / known : 0.0;
+  return clamp01(n / kCoverFull);
 }
 
 double space_around_ball_holder(const ResultingSituation& r, const WorldSituation& world) {
@@ -173,7 +170,8 @@ double goal_value(GoalId goal, const ResultingSituation& r, const WorldSituation
   switch (goal) {
     case GoalId::kBallNearOpponentGoal:
       return r.control == Control::kGoal ? 1.0 : clamp01(1.0 - (r.ball - field.opponent_goal()).norm() / field.length);
-    case GoalId::kBallFarFromOwnGoal: return clamp01((r.ball - field.own_goal()).norm() / field.length);
+    case GoalId::kBallFarFromOwnGoal:
+      return clamp01((r.ball - field.own_goal()).norm() / (kSafeFraction * field.length));
     case GoalId::kPossession:
       return ours(r) ? 1.0 : (r.control == Control::kLoose ? 0.5 : 0.0);
     case GoalId::kFreePassPartners: return free_pass_partners(r, world);

@@ -46,8 +46,17 @@ TEST(GoalFunctions, BallNearOpponentGoalAndFarFromOwnGoal) {
   EXPECT_DOUBLE_EQ(value(GoalId::kBallNearOpponentGoal, result_at(kField.own_goal(), Control::kOurs)), 0.0);
   EXPECT_DOUBLE_EQ(value(GoalId::kBallNearOpponentGoal, result_at({0, 0}, Control::kTheirs)), 0.5);
   EXPECT_DOUBLE_EQ(value(GoalId::kBallNearOpponentGoal, result_at({0, 0}, Control::kGoal)), 1.0);
-  EXPECT_DOUBLE_EQ(value(GoalId::kBallFarFromOwnGoal, result_at({0, 0}, Control::kOurs)), 0.5);
+  const double safe = kSafeFraction * kField.length;
   EXPECT_DOUBLE_EQ(value(GoalId::kBallFarFromOwnGoal, result_at(kField.own_goal(), Control::kOurs)), 0.0);
+  EXPECT_DOUBLE_EQ(
+      value(GoalId::kBallFarFromOwnGoal, result_at(kField.own_goal() + Eigen::Vector2d(0.5 * safe, 0), Control::kTheirs)),
+      0.5);
+  // the distance from the goal centre, in any direction
+  EXPECT_DOUBLE_EQ(
+      value(GoalId::kBallFarFromOwnGoal, result_at(kField.own_goal() + safe * Eigen::Vector2d(0.6, 0.8), Control::kOurs)),
+      1.0);
+  // saturated: out of the defensive third the ball is no safer further up
+  EXPECT_DOUBLE_EQ(value(GoalId::kBallFarFromOwnGoal, result_at({0, 0}, Control::kOurs)), 1.0);
   EXPECT_DOUBLE_EQ(value(GoalId::kBallFarFromOwnGoal, result_at(kField.opponent_goal(), Control::kOurs)), 1.0);
 }
 
@@ -103,10 +112,14 @@ TEST(GoalFunctions, OpponentsCoveredCountsTheirFieldPlayers) {
 
 TEST(GoalFunctions, PlayersInAttackingAreaAndDefensiveShape) {
   ResultingSituation r = result_at({0, 0}, Control::kOurs);
-  for (int j = 2; j <= 11; ++j) place_ours(r, j, {j <= 8 ? -5.0 : kField.length / 6 + 1, 0});
+  for (int j = 2; j <= 11; ++j) place_ours(r, j, {j <= 4 ? -5.0 : kField.length / 6 + 1, 0});
   place_ours(r, 1, kField.own_goal());  // the goalie counts in neither
+  EXPECT_DOUBLE_EQ(value(GoalId::kPlayersInAttackingArea, r), 1.0);  // 7 beyond L/6, saturated
+  EXPECT_DOUBLE_EQ(value(GoalId::kDefensiveShape, r), 3 / kCoverFull);
+  for (int j = 5; j <= 6; ++j) place_ours(r, j, {-1.0, 3});
+  EXPECT_DOUBLE_EQ(value(GoalId::kDefensiveShape, r), 1.0);  // five behind: saturates at kCoverFull
+  for (int j = 2; j <= 11; ++j) place_ours(r, j, {j <= 8 ? -5.0 : kField.length / 6 + 1, 0});
   EXPECT_DOUBLE_EQ(value(GoalId::kPlayersInAttackingArea, r), 3 / kAttackersFull);
-  EXPECT_DOUBLE_EQ(value(GoalId::kDefensiveShape, r), 0.7);
   for (int j = 2; j <= 11; ++j) place_ours(r, j, {kField.length / 6 + 1, 0});
   EXPECT_DOUBLE_EQ(value(GoalId::kPlayersInAttackingArea, r), 1.0);  // saturates at kAttackersFull
   EXPECT_DOUBLE_EQ(value(GoalId::kDefensiveShape, r), 0.0);

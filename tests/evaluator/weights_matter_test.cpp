@@ -3,12 +3,14 @@
 // shape), each over the same 20 seeds against the same opponent, on both sides. Slow.
 //
 // Head to head the two cancel out: over 20 matches neither got a shot away (docs/DECISION.md),
-// so the difference is measured against chaser, which lets both play.
+// so the difference is measured against chaser, which lets both play. The ball's position
+// is measured where the attacking goals aim it: within shot range of the opponent goal.
 #include <gtest/gtest.h>
 
 #include <iostream>
 
 #include "agent/team.h"
+#include "evaluator/goal_functions.h"
 #include "simcore/match.h"
 
 namespace teamtune::simcore {
@@ -26,6 +28,7 @@ struct Play {
   int shots = 0;
   double ball_x = 0;          // m, mean over play-on time in the team's own frame (+x: towards the opponent goal)
   double attacking_third = 0;  // share of play-on time with the ball in the opponent's third
+  double near_goal = 0;        // share of play-on time with the ball within kShotRange of the opponent goal centre
 };
 
 Play play(const agent::TeamSpec& team, int seeds) {
@@ -40,9 +43,11 @@ Play play(const agent::TeamSpec& team, int seeds) {
     while (!match.finished()) {
       match.step();
       if (match.state().step % 50 == 0 && match.state().mode == GameMode::kPlayOn) {
-        const double x = sign * match.physics().position(kBallBody).x();
-        p.ball_x += x;
-        p.attacking_third += x > config.field.length / 6 ? 1.0 : 0.0;
+        const Eigen::Vector3d ball = sign * match.physics().position(kBallBody);
+        const Eigen::Vector2d to_goal(config.field.length / 2 - ball.x(), ball.y());
+        p.ball_x += ball.x();
+        p.attacking_third += ball.x() > config.field.length / 6 ? 1.0 : 0.0;
+        p.near_goal += to_goal.norm() < evaluator::goal_parameters::kShotRange ? 1.0 : 0.0;
         ++samples;
       }
     }
@@ -50,10 +55,11 @@ Play play(const agent::TeamSpec& team, int seeds) {
   }
   p.ball_x /= static_cast<double>(samples);
   p.attacking_third /= static_cast<double>(samples);
+  p.near_goal /= static_cast<double>(samples);
   return p;
 }
 
-TEST(WeightsMatter, AttackingWeightsShootMore) {
+TEST(WeightsMatter, AttackingWeightsShootMoreAndKeepTheBallNearerTheirGoal) {
   using evaluator::GoalId;
   const int seeds = 20;
   const Play attacking = play(team_with_only({GoalId::kBallNearOpponentGoal, GoalId::kShotChance}, "attacking"), seeds);
@@ -61,13 +67,15 @@ TEST(WeightsMatter, AttackingWeightsShootMore) {
   std::cout << "against chaser over " << seeds << " matches each: shots attacking " << attacking.shots
             << ", defensive " << defensive.shots << "; mean ball x attacking " << attacking.ball_x << " m, defensive "
             << defensive.ball_x << " m; ball in the attacking third " << attacking.attacking_third << " vs "
-            << defensive.attacking_third << " of the time\n";
+            << defensive.attacking_third << "; within shot range of their goal " << attacking.near_goal << " vs "
+            << defensive.near_goal << "\n";
   RecordProperty("attacking_shots", attacking.shots);
   RecordProperty("defensive_shots", defensive.shots);
   EXPECT_GT(attacking.shots, defensive.shots);
-  // Ball position is reported, not asserted: against chaser the defensive file keeps the
-  // ball in the attacking third longer, since its two goals reward the ball upfield too and
-  // it does not shoot (shots end in goal kicks and kick-offs). docs/DECISION.md.
+  EXPECT_GT(attacking.near_goal, defensive.near_goal);
+  // The mean x is reported, not asserted: the defensive file keeps the ball (passing, with
+  // no shot that would end in a goal kick) and so holds it upfield against chaser, near the
+  // halfway line of the attacking half. docs/DECISION.md.
 }
 
 }  // namespace
