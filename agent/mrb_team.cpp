@@ -62,11 +62,22 @@ evaluator::WorldSituation world_situation(const WorldModel& world, std::int32_t 
 evaluator::IndividualAction MrbDecider::decide(const WorldModel& world) {
   const double instant = decision_instant(world.action_time());
   const evaluator::WorldSituation s = world_situation(world, report_.team_action, instant);
-  decision_ = evaluator::decide(s, weights_);
   report_.previous_action = report_.team_action;
   report_.valid = true;
   report_.time = world.now();
   report_.instant = instant;
+  if (world.game().unum == 1) {
+    // The goalie plays its own part whatever the team chose, so it only classifies the
+    // situation (for the record) and takes no team action: rating the candidates would
+    // change nothing it does, and cost a tenth of the team's decisions.
+    decision_ = {};
+    decision_.ball = evaluator::analyse_ball(s);
+    decision_.situation = evaluator::classify(s, decision_.ball);
+    report_.situation = static_cast<int>(decision_.situation);
+    report_.team_action = -1;
+    return evaluator::IndividualAction::goalie();
+  }
+  decision_ = evaluator::decide(s, weights_);
   report_.situation = static_cast<int>(decision_.situation);
   report_.team_action = decision_.action.code();
   return evaluator::individual_action(decision_.action, decision_.situation, world.game().unum, s);

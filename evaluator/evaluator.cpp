@@ -77,7 +77,9 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   std::vector<double> failure_ball_part(candidates.size());
   auto ball_goals_of = [&](const ResultingSituation& result, const TeamAction& action) {
     double sum = 0;
-    for (int i = 0; i < ball_goal_count; ++i) sum += ball_goals[i].weight * goal_value(ball_goals[i].goal, result, world, action);
+    for (int i = 0; i < ball_goal_count; ++i) {
+      sum += ball_goals[i].weight * ball_goal_value(ball_goals[i].goal, result, world, action);
+    }
     return sum;
   };
   // p S (+ (1 - p) F with expected utility), S and F bounded alike. That is linear in p:
@@ -93,7 +95,7 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   };
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     const TeamAction& action = candidates[c];
-    predictions.push_back(predict(action, d.situation, world, d.ball, /*defer_race=*/!every));
+    predict_into(predictions.emplace_back(), action, d.situation, world, d.ball, /*defer_race=*/!every);
     const Prediction& p = predictions.back();
     ball_part[c] = ball_goals_of(p.result, action);
     if (expected) failure_ball_part[c] = ball_goals_of(p.failure, action);

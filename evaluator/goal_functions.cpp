@@ -166,21 +166,17 @@ std::optional<GoalId> goal_from_name(std::string_view name) {
 }
 
 double goal_value(GoalId goal, const ResultingSituation& r, const WorldSituation& world, const TeamAction& action) {
-  const FieldInfo& field = world.field;
   switch (goal) {
     case GoalId::kBallNearOpponentGoal:
-      return r.control == Control::kGoal ? 1.0 : clamp01(1.0 - (r.ball - field.opponent_goal()).norm() / field.length);
     case GoalId::kBallFarFromOwnGoal:
-      return clamp01((r.ball - field.own_goal()).norm() / (kSafeFraction * field.length));
     case GoalId::kPossession:
-      return ours(r) ? 1.0 : (r.control == Control::kLoose ? 0.5 : 0.0);
+    case GoalId::kMaintain: return ball_goal_value(goal, r, world, action);
     case GoalId::kFreePassPartners: return free_pass_partners(r, world);
     case GoalId::kShotChance: return shot_chance(r, world);
     case GoalId::kOpponentsCovered: return opponents_covered(r, world);
     case GoalId::kPlayersInAttackingArea: return players_in_attacking_area(r, world);
     case GoalId::kDefensiveShape: return defensive_shape(r, world);
     case GoalId::kSpaceAroundBallHolder: return space_around_ball_holder(r, world);
-    case GoalId::kMaintain: return action.code() == world.previous_action ? 1.0 : 0.0;
   }
   return 0.0;
 }

@@ -2,6 +2,7 @@
 // realises one goal. Each is named; docs/DECISION.md gives its formula and meaning.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -36,6 +37,11 @@ double goal_value(GoalId goal, const ResultingSituation& result, const WorldSitu
 // Whether a goal depends on where the players end up (then it needs a settled result).
 bool needs_players(GoalId goal);
 
+// goal_value of a goal that does not need the players (!needs_players), inline: decide()
+// rates every candidate's outcomes by these before it settles any.
+double ball_goal_value(GoalId goal, const ResultingSituation& result, const WorldSituation& world,
+                       const TeamAction& action);
+
 // An upper bound of goal_value(goal, result, ...) from the result's ball and control
 // alone, so before settling: exact for the goals that do not need the players, and for
 // the others 0 where the ball or control rules them out, the shot chance's distance
@@ -60,5 +66,21 @@ inline constexpr double kSafeFraction = 1.0 / 3.0;
 // team, defensive_shape rose with every player the ball passed, up to the opponent goal.
 inline constexpr double kCoverFull = 4.0;  // field players behind the ball that count as 1
 }  // namespace goal_parameters
+
+inline double ball_goal_value(GoalId goal, const ResultingSituation& r, const WorldSituation& world,
+                              const TeamAction& action) {
+  const FieldInfo& field = world.field;
+  const auto clamp01 = [](double x) { return std::clamp(x, 0.0, 1.0); };
+  switch (goal) {
+    case GoalId::kBallNearOpponentGoal:
+      return r.control == Control::kGoal ? 1.0 : clamp01(1.0 - (r.ball - field.opponent_goal()).norm() / field.length);
+    case GoalId::kBallFarFromOwnGoal:
+      return clamp01((r.ball - field.own_goal()).norm() / (goal_parameters::kSafeFraction * field.length));
+    case GoalId::kPossession:
+      return r.control == Control::kOurs || r.control == Control::kGoal ? 1.0 : (r.control == Control::kLoose ? 0.5 : 0.0);
+    case GoalId::kMaintain: return action.code() == world.previous_action ? 1.0 : 0.0;
+    default: return 0.0;  // a goal that needs the players
+  }
+}
 
 }  // namespace teamtune::evaluator

@@ -184,6 +184,12 @@ void settle(ResultingSituation& r, const WorldSituation& world) {
 Prediction predict(const TeamAction& action, TacticalSituation situation, const WorldSituation& world,
                    const BallAnalysis& ball, bool defer_race) {
   Prediction p;
+  predict_into(p, action, situation, world, ball, defer_race);
+  return p;
+}
+
+void predict_into(Prediction& p, const TeamAction& action, TacticalSituation situation, const WorldSituation& world,
+                  const BallAnalysis& ball, bool defer_race) {
   const FieldInfo& field = world.field;
   const model::Rolling rolling = model::player_rolling(field.player_radius);
   const Eigen::Vector2d start = ball.our_first != 0 ? ball.meeting_point : world.ball;
@@ -306,7 +312,6 @@ Prediction predict(const TeamAction& action, TacticalSituation situation, const 
       break;
     }
   }
-  return p;
 }
 
 }  // namespace teamtune::evaluator

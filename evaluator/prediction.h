@@ -74,6 +74,10 @@ struct Prediction {
 // doing for a candidate whose bound may win.
 Prediction predict(const TeamAction& action, TacticalSituation situation, const WorldSituation& world,
                    const BallAnalysis& ball, bool defer_race = false);
+// The same into `out`, which must be default-constructed: decide() predicts every
+// candidate in place, since a Prediction (two resulting situations) is costly to move.
+void predict_into(Prediction& out, const TeamAction& action, TacticalSituation situation, const WorldSituation& world,
+                  const BallAnalysis& ball, bool defer_race = false);
 
 // Computes the exact p of a prediction whose race was deferred (nothing when none was).
 void resolve(Prediction& prediction, const WorldSituation& world);

@@ -35,7 +35,7 @@ void MatchRecorder::frame(const MatchState& state, const Physics& physics, doubl
     const agent::DecisionReport& d = state.decisions[i];
     frames_.push_back(d.valid ? d.situation : -1);
     frames_.push_back(d.valid ? d.team_action : -1);
-    if (d.valid) team_actions_.insert(d.team_action);
+    if (d.valid && d.team_action >= 0) team_actions_.insert(d.team_action);  // the goalie takes none
   }
 }
 
