@@ -58,9 +58,9 @@ inline constexpr double kBlockRadius = 0.5;       // m an opponent covers of the
 inline constexpr double kCoverRadius = 3.0;       // m: an opponent with one of ours this close is covered
 inline constexpr double kAttackersFull = 4.0;     // field players in the attacking third that count as 1
 inline constexpr double kSpaceFull = 10.0;        // m to the nearest opponent that count as 1
-// Safety saturates: beyond a third of the field length from the own goal centre the ball
-// is out of the defensive third, and further upfield is no safer. Unsaturated, this goal
-// rewarded every metre upfield like ball_near_opponent_goal does.
+// Safety saturates: a third of the field length from the own goal centre (about where
+// the defensive third ends) the ball is safe, and further upfield is no safer.
+// Unsaturated, this goal rewarded every metre upfield as ball_near_opponent_goal does.
 inline constexpr double kSafeFraction = 1.0 / 3.0;
 // Cover saturates too: a back four behind the ball is full cover. As a share of the whole
 // team, defensive_shape rose with every player the ball passed, up to the opponent goal.

@@ -73,9 +73,9 @@ TEST(WeightsMatter, AttackingWeightsShootMoreAndKeepTheBallNearerTheirGoal) {
   RecordProperty("defensive_shots", defensive.shots);
   EXPECT_GT(attacking.shots, defensive.shots);
   EXPECT_GT(attacking.near_goal, defensive.near_goal);
-  // The mean x is reported, not asserted: the defensive file keeps the ball (passing, with
-  // no shot that would end in a goal kick) and so holds it upfield against chaser, near the
-  // halfway line of the attacking half. docs/DECISION.md.
+  // The mean x is reported, not asserted: the defensive file keeps the ball longer (safe
+  // passes, no shot that would end in a goal kick), and so on average further up against
+  // chaser. docs/DECISION.md.
 }
 
 }  // namespace
