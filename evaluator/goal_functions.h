@@ -37,10 +37,11 @@ double goal_value(GoalId goal, const ResultingSituation& result, const WorldSitu
 // Whether a goal depends on where the players end up (then it needs a settled result).
 bool needs_players(GoalId goal);
 
-// goal_value of a goal that does not need the players (!needs_players), inline: decide()
-// rates every candidate's outcomes by these before it settles any.
-double ball_goal_value(GoalId goal, const ResultingSituation& result, const WorldSituation& world,
-                       const TeamAction& action);
+// goal_value of a goal that does not need the players (!needs_players), 0 for the others;
+// inline (below), since decide() rates every candidate's outcomes by these before it
+// settles any.
+inline double ball_goal_value(GoalId goal, const ResultingSituation& result, const WorldSituation& world,
+                              const TeamAction& action);
 
 // An upper bound of goal_value(goal, result, ...) from the result's ball and control
 // alone, so before settling: exact for the goals that do not need the players, and for
