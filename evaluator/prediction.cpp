@@ -140,11 +140,6 @@ void race_for_success(Prediction& p, const WorldSituation& world, double before,
 
 }  // namespace
 
-double pass_safety(const WorldSituation& world, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
-                   double departure, double rest) {
-  return path_safety(world, kick_race({from, to, departure, rest}));
-}
-
 void resolve(Prediction& prediction, const WorldSituation& world) {
   if (!prediction.pending) return;
   const double safety = path_safety(world, prediction.kicked ? kick_race(prediction.kick) : prediction.race);

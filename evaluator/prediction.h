@@ -82,10 +82,6 @@ void predict_into(Prediction& out, const TeamAction& action, TacticalSituation s
 // Computes the exact p of a prediction whose race was deferred (nothing when none was).
 void resolve(Prediction& prediction, const WorldSituation& world);
 
-// The probability that no opponent intercepts a ball kicked from `from` at `departure`
-// (s from now) towards `to`, coming to rest `rest` metres away.
-double pass_safety(const WorldSituation& world, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
-                   double departure, double rest);
 // The probability that no opponent reaches the ball on its path.
 double path_safety(const WorldSituation& world, const PathRace& race);
 
