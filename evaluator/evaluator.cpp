@@ -60,25 +60,29 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   }
   const bool expected = weights.settings().expected_utility;
 
-  // p of every candidate first (an upper bound of it where the race against their
-  // interceptors is left for later); then branch and bound, most promising first (the
-  // bounds hold for weights >= 0, which weights files and the tuner's bounds guarantee).
-  // The first bound: the goals that look only at the ball, control and action exactly,
-  // the others at their maximum 1. Once it cannot beat the best, no later candidate can.
-  // A candidate whose race was left for later gets it computed when it comes up, and goes
-  // back in line with the bound of its exact p. Ties go to the lower code, as if rated in
-  // catalogue order.
+  // An outline of every candidate first: its ball outcomes and an upper bound of p, for
+  // which the kick's preparation, the ball's travel and the races are left out. Then
+  // branch and bound, most promising first (the bounds hold for weights >= 0, which
+  // weights files and the tuner's bounds guarantee). The first bound: the goals that look
+  // only at the ball, control and action exactly, the others at their maximum 1. Once it
+  // cannot beat the best, no later candidate can. A candidate that comes up with only its
+  // outline is predicted (leaving the race against their interceptors for later), one
+  // whose race was left for later gets it computed; either goes back in line with the
+  // bound of its better p. Ties go to the lower code, as if rated in catalogue order.
+  // `every` predicts every candidate fully at once.
+  std::vector<Outline> outlines(every ? 0 : candidates.size());
   std::vector<Prediction> predictions;
-  predictions.reserve(candidates.size());
+  predictions.reserve(candidates.size());  // never reallocated: references into it stay valid
+  std::vector<int> predicted(candidates.size(), -1);  // index in predictions, -1 while only outlined
   d.candidates.reserve(candidates.size());
   // per candidate: the sums of the weighted goals that need no players, of the success
   // and (with expected utility) of the failure outcome
   std::vector<double> ball_part(candidates.size());
   std::vector<double> failure_ball_part(candidates.size());
-  auto ball_goals_of = [&](const ResultingSituation& result, const TeamAction& action) {
+  auto ball_goals_of = [&](const BallOutcome& outcome, const TeamAction& action) {
     double sum = 0;
     for (int i = 0; i < ball_goal_count; ++i) {
-      sum += ball_goals[i].weight * ball_goal_value(ball_goals[i].goal, result, world, action);
+      sum += ball_goals[i].weight * ball_goal_value(ball_goals[i].goal, outcome, world, action);
     }
     return sum;
   };
@@ -86,20 +90,32 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   // while p is only bounded by p_max, its maximum is at p = 0 or p_max. The slack covers
   // the rounding of summing in another order than utility() does.
   auto first_bound = [&](std::size_t c) {
-    const Prediction& p = predictions[c];
+    const Prediction* p = predicted[c] >= 0 ? &predictions[predicted[c]] : nullptr;
+    const double p_max = p != nullptr ? p->success : outlines[c].success_max;
+    const bool exact = p != nullptr && !p->pending;
     const double success = ball_part[c] + player_weight;
-    if (!expected) return p.success * success * (1.0 + 1e-9);
+    if (!expected) return p_max * success * (1.0 + 1e-9);
     const double failure = failure_ball_part[c] + player_weight;
-    const double at_p = p.success * success + (1.0 - p.success) * failure;
-    return (p.pending ? std::max(failure, at_p) : at_p) * (1.0 + 1e-9);
+    const double at_p = p_max * success + (1.0 - p_max) * failure;
+    return (exact ? at_p : std::max(failure, at_p)) * (1.0 + 1e-9);
   };
+  auto predict_candidate = [&](std::size_t c, bool defer_race) {
+    predicted[c] = static_cast<int>(predictions.size());
+    predict_into(predictions.emplace_back(), candidates[c], d.situation, world, d.ball, defer_race);
+  };
+  const double kick_first = kick_first_max(d.situation, d.ball);
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     const TeamAction& action = candidates[c];
-    predict_into(predictions.emplace_back(), action, d.situation, world, d.ball, /*defer_race=*/!every);
-    const Prediction& p = predictions.back();
-    ball_part[c] = ball_goals_of(p.result, action);
-    if (expected) failure_ball_part[c] = ball_goals_of(p.failure, action);
-    d.candidates.push_back({action, p.success, first_bound(c), false});
+    if (every) {
+      predict_candidate(c, /*defer_race=*/false);
+    } else {
+      outlines[c] = outline(action, world, d.ball, kick_first);
+    }
+    const BallOutcome& success = every ? predictions[c].result : outlines[c].success;
+    const BallOutcome& failure = every ? predictions[c].failure : outlines[c].failure;
+    ball_part[c] = ball_goals_of(success, action);
+    if (expected) failure_ball_part[c] = ball_goals_of(failure, action);
+    d.candidates.push_back({action, every ? predictions[c].success : outlines[c].success_max, first_bound(c), false});
   }
   struct InLine {
     double bound;
@@ -117,7 +133,7 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
   // candidates that would not have changed the best, so the choice is the same. Its
   // slack covers the rounding of summing in another order.
   auto cannot_beat = [&](std::size_t c, double best) {
-    const Prediction& p = predictions[c];
+    const Prediction& p = predictions[predicted[c]];
     const TeamAction& action = candidates[c];
     double sum = ball_part[c];
     for (int i = 0; i < player_goal_count; ++i) {
@@ -139,7 +155,14 @@ Decision decide(const WorldSituation& world, const Weights& weights, bool every)
       if (next.bound < d.utility) break;
       if (next.bound == d.utility && next.form_code > d.action.form_code()) continue;
     }
-    Prediction& p = predictions[next.index];
+    if (predicted[next.index] < 0) {
+      predict_candidate(next.index, /*defer_race=*/true);
+      rated.probability = predictions.back().success;
+      rated.utility = first_bound(next.index);
+      line.push({rated.utility, next.form_code, next.index});
+      continue;
+    }
+    Prediction& p = predictions[predicted[next.index]];
     if (p.pending) {
       resolve(p, world);
       rated.probability = p.success;

@@ -17,7 +17,7 @@ constexpr std::array<const char*, kGoalCount> kNames{
 
 double clamp01(double x) { return std::clamp(x, 0.0, 1.0); }
 
-bool ours(const ResultingSituation& r) { return r.control == Control::kOurs || r.control == Control::kGoal; }
+bool ours(const BallOutcome& r) { return r.control == Control::kOurs || r.control == Control::kGoal; }
 
 double squared_distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
@@ -139,7 +139,7 @@ bool needs_players(GoalId goal) {
   }
 }
 
-double goal_bound(GoalId goal, const ResultingSituation& r, const WorldSituation& world, const TeamAction& action) {
+double goal_bound(GoalId goal, const BallOutcome& r, const WorldSituation& world, const TeamAction& action) {
   switch (goal) {
     case GoalId::kFreePassPartners: return ours(r) ? 1.0 : 0.0;
     case GoalId::kShotChance: {
@@ -154,7 +154,7 @@ double goal_bound(GoalId goal, const ResultingSituation& r, const WorldSituation
     case GoalId::kPlayersInAttackingArea:
     case GoalId::kDefensiveShape: return 1.0;
     case GoalId::kSpaceAroundBallHolder: return r.control == Control::kOurs ? 1.0 : 0.0;
-    default: return goal_value(goal, r, world, action);
+    default: return ball_goal_value(goal, r, world, action);
   }
 }
 

@@ -40,14 +40,14 @@ bool needs_players(GoalId goal);
 // goal_value of a goal that does not need the players (!needs_players), 0 for the others;
 // inline (below), since decide() rates every candidate's outcomes by these before it
 // settles any.
-inline double ball_goal_value(GoalId goal, const ResultingSituation& result, const WorldSituation& world,
+inline double ball_goal_value(GoalId goal, const BallOutcome& result, const WorldSituation& world,
                               const TeamAction& action);
 
 // An upper bound of goal_value(goal, result, ...) from the result's ball and control
 // alone, so before settling: exact for the goals that do not need the players, and for
 // the others 0 where the ball or control rules them out, the shot chance's distance
 // factor, else 1.
-double goal_bound(GoalId goal, const ResultingSituation& result, const WorldSituation& world, const TeamAction& action);
+double goal_bound(GoalId goal, const BallOutcome& result, const WorldSituation& world, const TeamAction& action);
 
 // The distances and counts the goal functions use, named so docs and tests can cite them.
 namespace goal_parameters {
@@ -68,7 +68,7 @@ inline constexpr double kSafeFraction = 1.0 / 3.0;
 inline constexpr double kCoverFull = 4.0;  // field players behind the ball that count as 1
 }  // namespace goal_parameters
 
-inline double ball_goal_value(GoalId goal, const ResultingSituation& r, const WorldSituation& world,
+inline double ball_goal_value(GoalId goal, const BallOutcome& r, const WorldSituation& world,
                               const TeamAction& action) {
   const FieldInfo& field = world.field;
   const auto clamp01 = [](double x) { return std::clamp(x, 0.0, 1.0); };

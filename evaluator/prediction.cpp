@@ -20,6 +20,7 @@ constexpr double kPassPace = 1.15;         // a pass comes to rest at 1.15 d + 2
 constexpr double kPassExtra = 2.0;         // m
 constexpr double kDribbleSpeed = 1.2;      // m/s the ball moves with a dribbling player
 constexpr double kShotSpread = 0.035;      // rad: kick noise (0.02) plus alignment error
+constexpr double kShotReach = 0.95 * model::kMaxKickRest;  // m: from further a shot stops short of the line
 constexpr double kClearSuccess = 0.9;      // a lofted clearance is rarely blocked
 constexpr double kClearFlight = 2.5;       // s
 constexpr double kPressScale = 0.5;        // s: logistic scale of pressing
@@ -176,6 +177,91 @@ void settle(ResultingSituation& r, const WorldSituation& world) {
   r.settled = true;
 }
 
+namespace {
+
+// Where the kick starts (where our first player meets the ball, else the ball) and goes.
+struct Aim {
+  Eigen::Vector2d start;
+  Eigen::Vector2d target;
+};
+
+Aim aim_of(const TeamAction& action, const WorldSituation& world, const BallAnalysis& ball) {
+  return {ball.our_first != 0 ? ball.meeting_point : world.ball, ball_target(action, world)};
+}
+
+// The ball outcomes of success and failure: predict() and outline() both take them from here.
+struct BallOutcomes {
+  BallOutcome success;
+  BallOutcome failure;
+};
+
+BallOutcomes ball_outcomes(const TeamAction& action, const WorldSituation& world, const BallAnalysis& ball,
+                           const Aim& aim) {
+  const Eigen::Vector2d& start = aim.start;
+  const Eigen::Vector2d& target = aim.target;
+  switch (action.kind) {
+    case TeamActionKind::kPass: return {{target, Control::kOurs}, {start + (target - start) * 0.5, Control::kTheirs}};
+    case TeamActionKind::kDribble:
+      return {{target, Control::kOurs}, {start + (target - start) * 0.3, Control::kTheirs}};
+    case TeamActionKind::kShoot: return {{target, Control::kGoal}, {target - Eigen::Vector2d(3.0, 0), Control::kTheirs}};
+    case TeamActionKind::kClear: return {{target, Control::kLoose}, {start, Control::kTheirs}};
+    case TeamActionKind::kPress:
+      return {{ball.meeting_point, Control::kOurs}, {world.ball + Eigen::Vector2d(-3.0, 0), Control::kTheirs}};
+    case TeamActionKind::kFormation: break;
+  }
+  const BallOutcome held{ball_after(world.ball, world.ball_velocity, kFormationHorizon),
+                         ball.possession == Possession::kOurs
+                             ? Control::kOurs
+                             : (ball.possession == Possession::kTheirs ? Control::kTheirs : Control::kLoose)};
+  return {held, held};
+}
+
+double pass_rest(double distance) { return std::min(kPassPace * distance + kPassExtra, model::kMaxKickRest); }
+
+// the probability that a shot from `start` at `target` stays inside the posts
+double shot_on_target(const Eigen::Vector2d& start, const Eigen::Vector2d& target, const FieldInfo& field) {
+  const double distance = (target - start).norm();
+  const double spread = kShotSpread * distance + 0.05;
+  const double open = field.goal_width / 2 - field.ball_radius;
+  return normal_cdf((open - target.y()) / spread) - normal_cdf((-open - target.y()) / spread);
+}
+
+double press_success(const BallAnalysis& ball) {
+  return logistic(ball.their_time + kPressAdvantage - ball.our_time, kPressScale);
+}
+
+}  // namespace
+
+double kick_first_max(TacticalSituation situation, const BallAnalysis& ball) {
+  return first_to_ball(situation, ball, kKickPreparation);
+}
+
+// Each factor of predict()'s p that is left out is at most 1, and the kick's preparation
+// is at least kKickPreparation, which first_to_ball falls with.
+Outline outline(const TeamAction& action, const WorldSituation& world, const BallAnalysis& ball, double kick_first) {
+  const Aim aim = aim_of(action, world, ball);
+  const BallOutcomes outcomes = ball_outcomes(action, world, ball, aim);
+  Outline o{outcomes.success, outcomes.failure, 0.0};
+  switch (action.kind) {
+    case TeamActionKind::kPass: {
+      const double distance = (aim.target - aim.start).norm();
+      o.success_max = distance >= pass_rest(distance) ? 0.0 : kick_first;
+      break;
+    }
+    case TeamActionKind::kDribble: o.success_max = kick_first; break;
+    case TeamActionKind::kShoot: {
+      const double distance = (aim.target - aim.start).norm();
+      o.success_max =
+          distance >= kShotReach ? 0.0 : kick_first * shot_on_target(aim.start, aim.target, world.field);
+      break;
+    }
+    case TeamActionKind::kClear: o.success_max = kick_first * kClearSuccess; break;
+    case TeamActionKind::kPress: o.success_max = press_success(ball); break;
+    case TeamActionKind::kFormation: o.success_max = 1.0; break;
+  }
+  return o;
+}
+
 Prediction predict(const TeamAction& action, TacticalSituation situation, const WorldSituation& world,
                    const BallAnalysis& ball, bool defer_race) {
   Prediction p;
@@ -187,17 +273,21 @@ void predict_into(Prediction& p, const TeamAction& action, TacticalSituation sit
                   const BallAnalysis& ball, bool defer_race) {
   const FieldInfo& field = world.field;
   const model::Rolling rolling = model::player_rolling(field.player_radius);
-  const Eigen::Vector2d start = ball.our_first != 0 ? ball.meeting_point : world.ball;
-  const Eigen::Vector2d target = ball_target(action, world);
+  const Aim aim = aim_of(action, world, ball);
+  const Eigen::Vector2d& start = aim.start;
+  const Eigen::Vector2d& target = aim.target;
   const double preparation = kick_preparation(world, ball, start, target);
   const double kick_time = ball.our_time + preparation;
   ResultingSituation& ok = p.result;
   ResultingSituation& lost = p.failure;
+  const BallOutcomes outcomes = ball_outcomes(action, world, ball, aim);
+  static_cast<BallOutcome&>(ok) = outcomes.success;
+  static_cast<BallOutcome&>(lost) = outcomes.failure;
 
   switch (action.kind) {
     case TeamActionKind::kPass: {
       const double distance = (target - start).norm();
-      const double rest = std::min(kPassPace * distance + kPassExtra, model::kMaxKickRest);
+      const double rest = pass_rest(distance);
       const double arrival = kick_time + ball_travel_time(distance, rest);
       // out of range, or a race against the interceptors (and of the receiver, into space)
       double receive = 1.0;
@@ -213,14 +303,10 @@ void predict_into(Prediction& p, const TeamAction& action, TacticalSituation sit
         p.kick = {start, target, kick_time, rest};
         race_for_success(p, world, first_to_ball(situation, ball, preparation), receive, defer_race);
       }
-      ok.ball = target;
       ok.duration = std::min(arrival, 10.0);
-      ok.control = Control::kOurs;
       ok.holder = action.receiver;
       to_settle(ok, attacking_situation_at(target, field), action.receiver);
-      lost.ball = start + (target - start) * 0.5;
       lost.duration = ok.duration * 0.6;
-      lost.control = Control::kTheirs;
       to_settle(lost, defending_situation_at(lost.ball, field), 0);
       break;
     }
@@ -233,75 +319,52 @@ void predict_into(Prediction& p, const TeamAction& action, TacticalSituation sit
         p.race.times[k] = kick_time + length * (k + 1) / kPathSamples / kDribbleSpeed;
       }
       race_for_success(p, world, first_to_ball(situation, ball, preparation), 1.0, defer_race);
-      ok.ball = target;
       ok.duration = kick_time + length / kDribbleSpeed;
-      ok.control = Control::kOurs;
       ok.holder = action.player;
       to_settle(ok, attacking_situation_at(target, field), action.player);
-      lost.ball = start + path * 0.3;
       lost.duration = ok.duration * 0.5;
-      lost.control = Control::kTheirs;
       to_settle(lost, defending_situation_at(lost.ball, field), 0);
       break;
     }
     case TeamActionKind::kShoot: {
       const double distance = (target - start).norm();
       const double rest = model::kMaxKickRest;
-      // on target: the kick's lateral error must keep the ball inside the posts
-      const double spread = kShotSpread * distance + 0.05;
-      const double open = field.goal_width / 2 - field.ball_radius;
-      const double on_target = normal_cdf((open - target.y()) / spread) - normal_cdf((-open - target.y()) / spread);
+      // on target: the kick's lateral error must keep the ball inside the posts;
       // a shot that would stop short of the line cannot score
-      if (distance >= 0.95 * rest) {
+      if (distance >= kShotReach) {
         p.success = 0.0;
       } else {
         p.kicked = true;
         p.kick = {start, target, kick_time, rest};
-        race_for_success(p, world, first_to_ball(situation, ball, preparation) * on_target, 1.0, defer_race);
+        race_for_success(p, world, first_to_ball(situation, ball, preparation) * shot_on_target(start, target, field),
+                         1.0, defer_race);
       }
-      ok.ball = target;
       ok.duration = kick_time + ball_travel_time(distance, rest);
-      ok.control = Control::kGoal;
       to_settle(ok, TacticalSituation::kOursAttack, 0);
-      lost.ball = target - Eigen::Vector2d(3.0, 0);
       lost.duration = ok.duration;
-      lost.control = Control::kTheirs;
       to_settle(lost, TacticalSituation::kTheirsDefence, 0);
       break;
     }
     case TeamActionKind::kClear: {
       p.success = first_to_ball(situation, ball, preparation) * kClearSuccess;
-      ok.ball = target;
       ok.duration = kick_time + kClearFlight;
-      ok.control = Control::kLoose;
       to_settle(ok, TacticalSituation::kLooseMidfield, 0);
-      lost.ball = start;
       lost.duration = kick_time;
-      lost.control = Control::kTheirs;
       to_settle(lost, defending_situation_at(start, field), 0);
       break;
     }
     case TeamActionKind::kPress: {
-      const double ours = ball.our_time;
-      p.success = logistic(ball.their_time + kPressAdvantage - ours, kPressScale);
-      ok.ball = ball.meeting_point;
-      ok.duration = ours;
-      ok.control = Control::kOurs;
+      p.success = press_success(ball);
+      ok.duration = ball.our_time;
       ok.holder = action.player;
       to_settle(ok, attacking_situation_at(ok.ball, field), action.player);
-      lost.ball = world.ball + Eigen::Vector2d(-3.0, 0);
-      lost.duration = ours;
-      lost.control = Control::kTheirs;
+      lost.duration = ball.our_time;
       to_settle(lost, defending_situation_at(lost.ball, field), 0);
       break;
     }
     case TeamActionKind::kFormation: {
       p.success = 1.0;
-      ok.ball = ball_after(world.ball, world.ball_velocity, kFormationHorizon);
       ok.duration = kFormationHorizon;
-      ok.control = ball.possession == Possession::kOurs
-                       ? Control::kOurs
-                       : (ball.possession == Possession::kTheirs ? Control::kTheirs : Control::kLoose);
       to_settle(ok, situation, 0);
       lost = ok;
       break;

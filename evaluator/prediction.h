@@ -15,11 +15,16 @@ namespace teamtune::evaluator {
 
 enum class Control : std::uint8_t { kOurs, kLoose, kTheirs, kGoal };
 
-struct ResultingSituation {
+// Where the ball ends up and who has it then: all of a resulting situation that the goals
+// looking only at the ball need.
+struct BallOutcome {
   Eigen::Vector2d ball = Eigen::Vector2d::Zero();  // m, where the ball ends up
-  double duration = 0;                             // s until then
   Control control = Control::kLoose;               // who has it then
-  int holder = 0;                                  // our uniform number when ours
+};
+
+struct ResultingSituation : BallOutcome {
+  double duration = 0;  // s until then
+  int holder = 0;       // our uniform number when ours
   std::array<Eigen::Vector2d, kMaxPlayers> ours{};    // where our players are then
   std::array<Eigen::Vector2d, kMaxPlayers> theirs{};  // and theirs
   std::array<bool, kMaxPlayers> ours_known{};
@@ -78,6 +83,21 @@ Prediction predict(const TeamAction& action, TacticalSituation situation, const 
 // candidate in place, since a Prediction (two resulting situations) is costly to move.
 void predict_into(Prediction& out, const TeamAction& action, TacticalSituation situation, const WorldSituation& world,
                   const BallAnalysis& ball, bool defer_race = false);
+
+// A candidate as far as decide()'s first bound needs it, without the costly parts of a
+// prediction (the kick's preparation, the ball's travel time, the receiver's race, the
+// race against their interceptors): the ball outcomes of success and failure, the same
+// as predict() gives, and an upper bound of p.
+struct Outline {
+  BallOutcome success;
+  BallOutcome failure;
+  double success_max = 0;  // >= predict(...).success
+};
+// `kick_first` is kick_first_max(situation, ball), the same for every candidate.
+Outline outline(const TeamAction& action, const WorldSituation& world, const BallAnalysis& ball, double kick_first);
+// An upper bound of the probability that our holder kicks the ball before they reach it,
+// whatever the kick (the quickest preparation).
+double kick_first_max(TacticalSituation situation, const BallAnalysis& ball);
 
 // Computes the exact p of a prediction whose race was deferred (nothing when none was).
 void resolve(Prediction& prediction, const WorldSituation& world);

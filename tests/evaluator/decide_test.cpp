@@ -77,6 +77,40 @@ TEST(Decide, ChoosesTheBestAndBranchAndBoundChoosesTheSame) {
   }
 }
 
+// decide() ranks candidates first by their outline: it must give the ball outcomes that
+// predict() gives (the goals looking only at the ball are then exact) and never less p.
+TEST(Decide, AnOutlineHasThePredictedBallOutcomesAndBoundsP) {
+  std::mt19937_64 random(13);
+  std::set<TeamActionKind> kinds;
+  int below = 0;  // candidates whose outline bound is above their p
+  for (int n = 0; n < 200; ++n) {
+    const WorldSituation w = test::random_scene(random);
+    const BallAnalysis ball = analyse_ball(w);
+    for (int s = 0; s < kSituationCount; ++s) {
+      const auto situation = static_cast<TacticalSituation>(s);
+      const double kick_first = kick_first_max(situation, ball);
+      for (const TeamAction& action : candidate_actions(situation, w, ball)) {
+        const Outline o = outline(action, w, ball, kick_first);
+        const Prediction p = predict(action, situation, w, ball);
+        const Prediction deferred = predict(action, situation, w, ball, /*defer_race=*/true);
+        ASSERT_EQ(o.success.ball, p.result.ball) << action.name();
+        ASSERT_EQ(o.success.control, p.result.control) << action.name();
+        ASSERT_EQ(o.failure.ball, p.failure.ball) << action.name();
+        ASSERT_EQ(o.failure.control, p.failure.control) << action.name();
+        ASSERT_GE(o.success_max, deferred.success) << action.name() << " " << situation_name(situation);
+        ASSERT_GE(deferred.success, p.success);
+        if (action.kind == TeamActionKind::kPress || action.kind == TeamActionKind::kFormation) {
+          EXPECT_EQ(o.success_max, p.success) << "exact without a kick";
+        }
+        if (o.success_max > p.success) ++below;
+        kinds.insert(action.kind);
+      }
+    }
+  }
+  EXPECT_EQ(kinds.size(), 6u) << "every kind of team action was outlined";
+  EXPECT_GT(below, 0);
+}
+
 TEST(Decide, TiesGoToTheEarlierInTheCatalogue) {
   // every weight zero: every candidate's utility is 0
   const WorldSituation w = midfield_scene();
