@@ -312,13 +312,22 @@ void WorldModel::track_players(const Vision& vision) {
       e.velocity.setZero();
       e.covariance << variance, 0, 0, 1.0;
     } else {
-      // predict (constant velocity, random acceleration), then correct with the sighting
-      Eigen::Matrix2d f;
-      f << 1, dt, 0, 1;
-      Eigen::Matrix2d q;
+      // predict (constant velocity, random acceleration), then correct with the sighting.
+      // P = F C F^T + Q with F = [1 dt; 0 1], written out: Eigen's 2x2 product of matrices
+      // filled by comma initialisers went through the stack and waited on store
+      // forwarding. Each entry is the same sum of the same products (1 x and 0 x kept
+      // where the product had them), so the same bits.
+      const Eigen::Matrix2d& c = e.covariance;
+      const double fc00 = c(0, 0) + dt * c(1, 0);
+      const double fc01 = c(0, 1) + dt * c(1, 1);
+      const double fc10 = 0.0 * c(0, 0) + c(1, 0);
+      const double fc11 = 0.0 * c(0, 1) + c(1, 1);
       const double a2 = kPlayerAcceleration * kPlayerAcceleration;
-      q << a2 * dt * dt * dt / 3, a2 * dt * dt / 2, a2 * dt * dt / 2, a2 * dt;
-      const Eigen::Matrix2d p = f * e.covariance * f.transpose() + q;
+      Eigen::Matrix2d p;
+      p(0, 0) = (fc00 + fc01 * dt) + a2 * dt * dt * dt / 3;
+      p(0, 1) = (0.0 * fc00 + fc01) + a2 * dt * dt / 2;
+      p(1, 0) = (fc10 + fc11 * dt) + a2 * dt * dt / 2;
+      p(1, 1) = (0.0 * fc10 + fc11) + a2 * dt;
       const Eigen::Vector2d predicted = e.position + e.velocity * dt;
       const double s = p(0, 0) + variance;
       const Eigen::Vector2d gain(p(0, 0) / s, p(1, 0) / s);

@@ -46,11 +46,12 @@ Eigen::Vector2d kick_off_position(int unum, const FieldInfo& field) {
 Eigen::Vector2d formation_position(int unum, const Eigen::Vector2d& ball, TacticalSituation situation,
                                    const FieldInfo& field) {
   const Eigen::Vector2d base = kick_off_position(unum, field);
-  Eigen::Vector2d spot(base.x() + kFollowX * (ball.x() + 0.3 * field.half_length()) + push(situation),
-                       base.y() + kFollowY * ball.y());
-  spot.x() = std::clamp(spot.x(), -field.half_length() + 3.0, field.half_length() - 3.0);
-  spot.y() = std::clamp(spot.y(), -field.half_width() + 1.0, field.half_width() - 1.0);
-  return spot;
+  const double x = base.x() + kFollowX * (ball.x() + 0.3 * field.half_length()) + push(situation);
+  const double y = base.y() + kFollowY * ball.y();
+  // built whole, not clamped in place: the caller loads the two halves as one, which two
+  // separate stores would make wait (store forwarding)
+  return {std::clamp(x, -field.half_length() + 3.0, field.half_length() - 3.0),
+          std::clamp(y, -field.half_width() + 1.0, field.half_width() - 1.0)};
 }
 
 }  // namespace teamtune::evaluator

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -68,15 +69,26 @@ inline constexpr double kSafeFraction = 1.0 / 3.0;
 inline constexpr double kCoverFull = 4.0;  // field players behind the ball that count as 1
 }  // namespace goal_parameters
 
+// |p - (goal_x, 0)|, the same bits as (p - goal).norm(), but without building the goal
+// vector: GCC stores its two halves apart and loads them back as one, which stalls store
+// forwarding; in ball_goal_value, rated for every candidate's outcomes, that was a third
+// of the time of decide() itself.
+inline double distance_to_goal(const Eigen::Vector2d& p, double goal_x) {
+  const double dx = p.x() - goal_x;
+  const double dy = p.y();
+  return std::sqrt(dx * dx + dy * dy);
+}
+
 inline double ball_goal_value(GoalId goal, const BallOutcome& r, const WorldSituation& world,
                               const TeamAction& action) {
   const FieldInfo& field = world.field;
   const auto clamp01 = [](double x) { return std::clamp(x, 0.0, 1.0); };
   switch (goal) {
     case GoalId::kBallNearOpponentGoal:
-      return r.control == Control::kGoal ? 1.0 : clamp01(1.0 - (r.ball - field.opponent_goal()).norm() / field.length);
+      return r.control == Control::kGoal ? 1.0
+                                         : clamp01(1.0 - distance_to_goal(r.ball, field.half_length()) / field.length);
     case GoalId::kBallFarFromOwnGoal:
-      return clamp01((r.ball - field.own_goal()).norm() / (goal_parameters::kSafeFraction * field.length));
+      return clamp01(distance_to_goal(r.ball, -field.half_length()) / (goal_parameters::kSafeFraction * field.length));
     case GoalId::kPossession:
       return r.control == Control::kOurs || r.control == Control::kGoal ? 1.0 : (r.control == Control::kLoose ? 0.5 : 0.0);
     case GoalId::kMaintain: return action.code() == world.previous_action ? 1.0 : 0.0;

@@ -45,20 +45,23 @@ struct Physics::Impl {
   std::vector<double> drag;
   std::vector<double> angular_drag;
   double max_player_speed = 10;
-  dSurfaceParameters surface{};
   bool ball_held = false;
   std::uint32_t ball_touches = 0;
 
+  // Every contact starts as a copy of `blank`: the surface (set in the constructor) and
+  // zeros elsewhere. GCC zeroes a `dContact contact{}` (248 bytes) with `rep stos`, whose
+  // start-up cost made it a quarter of the time of step() itself; a copy is plain moves.
+  dContact blank{};
+
   void add_contact(dGeomID a, dGeomID b, dBodyID body_a, dBodyID body_b) {
-    dContact contact{};
+    dContact contact = blank;
     if (dCollide(a, b, 1, &contact.geom, sizeof(dContact)) == 0) return;
-    contact.surface = surface;
     dJointAttach(dJointCreateContact(world, contacts, &contact), body_a, body_b);
   }
 
   static void near_callback(void* data, dGeomID a, dGeomID b) {
     auto* self = static_cast<Impl*>(data);
-    dContact contact{};
+    dContact contact = self->blank;
     if (dCollide(a, b, 1, &contact.geom, sizeof(dContact)) == 0) return;
     const dBodyID body_a = dGeomGetBody(a);
     const dBodyID body_b = dGeomGetBody(b);
@@ -67,7 +70,6 @@ struct Physics::Impl {
       const auto other = reinterpret_cast<std::uintptr_t>(dGeomGetData(body_a == ball ? b : a));
       self->ball_touches |= std::uint32_t{1} << (other - 1);
     }
-    contact.surface = self->surface;
     dJointAttach(dJointCreateContact(self->world, self->contacts, &contact), body_a, body_b);
   }
 
@@ -104,10 +106,10 @@ Physics::Physics(const MatchConfig& config, const Field& field, std::uint64_t en
   m.contacts = dJointGroupCreate(0);
   m.max_player_speed = config.player.max_speed;
 
-  m.surface.mode = dContactBounce;
-  m.surface.mu = dInfinity;
-  m.surface.bounce = config.contact.bounce;
-  m.surface.bounce_vel = config.contact.bounce_velocity;
+  m.blank.surface.mode = dContactBounce;
+  m.blank.surface.mu = dInfinity;
+  m.blank.surface.bounce = config.contact.bounce;
+  m.blank.surface.bounce_vel = config.contact.bounce_velocity;
 
   // ground and the walls `border` outside the lines (static geoms in no space: their
   // few candidate pairs are found by the cheap pre-checks in collide_with_statics)
