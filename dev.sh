@@ -12,7 +12,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")"
 # Everything teamtune builds and tests with, from Debian (DESIGN §2).
 PACKAGES=(
   cmake ninja-build g++ pkg-config
-  libode-dev libeigen3-dev nlohmann-json3-dev libcli11-dev libxxhash-dev
+  libode-dev libeigen3-dev libboost-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libxxhash-dev
   libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libsqlite3-dev libsqlitecpp-dev sqlite3 python3-pandas

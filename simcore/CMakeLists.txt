@@ -11,4 +11,4 @@ add_library(teamtune_simcore
 target_include_directories(teamtune_simcore PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_simcore
   PUBLIC teamtune_agent Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE teamtune_options PkgConfig::ODE PkgConfig::XXHASH)
+  PRIVATE teamtune_options PkgConfig::ODE PkgConfig::XXHASH Boost::headers)

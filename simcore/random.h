@@ -3,8 +3,9 @@
 // Every random number in a match comes from a Random owned by that match, seeded by
 // derive_seed(match seed, purpose) so that each purpose (referee, one agent's
 // effectors, one agent's vision, ...) has its own independent stream. The engine is
-// std::mt19937_64, whose output sequence the C++ standard fixes; the distributions are
-// written here because the standard library's are not the same everywhere.
+// std::mt19937_64, whose output sequence the C++ standard fixes. The standard library's
+// distributions are not the same everywhere, so uniform() is written here and normal()
+// is Boost's ziggurat, whose algorithm and tables are fixed by the Boost version.
 #pragma once
 
 #include <cstdint>
@@ -34,14 +35,15 @@ class Random {
   double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   bool bernoulli(double p) { return uniform() < p; }
-  // standard normal by Marsaglia's polar method; caches the second variate
+  // standard normal: boost::random::normal_distribution, the ziggurat of Marsaglia and
+  // Tsang with 128 layers, one engine draw per variate nearly always. It is several times
+  // cheaper than the polar method (a log, a square root and a division per pair), and a
+  // match draws millions of variates for the vision noise.
   double normal();
   double normal(double mean, double sigma) { return mean + sigma * normal(); }
 
  private:
   std::mt19937_64 engine_;
-  bool has_spare_ = false;
-  double spare_ = 0;
 };
 
 // The purposes of a match's streams; an agent's stream adds its player index.

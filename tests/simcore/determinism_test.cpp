@@ -1,6 +1,9 @@
 // The determinism contract (DESIGN §3, docs/DETERMINISM.md).
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "agent/team.h"
@@ -58,7 +61,7 @@ TEST(DeterminismTest, InterleavedMatchesInOneThreadDoNotDisturbEachOther) {
 // change of physics, referee, perception or the chaser, and the commit says why.
 TEST(DeterminismTest, ReferenceScenarioHash) {
   const MatchResult result = play(42, 20);
-  EXPECT_EQ(hash_hex(result.hash), "e6d7a33e9b349aef") << "score " << result.score[0] << "-" << result.score[1];
+  EXPECT_EQ(hash_hex(result.hash), "66677e8ea897a0d4") << "score " << result.score[0] << "-" << result.score[1];
 }
 
 TEST(RandomTest, StreamsAreReproducibleAndIndependent) {
@@ -91,6 +94,23 @@ TEST(RandomTest, DistributionsHaveTheirMoments) {
   EXPECT_NEAR(mean, 2.0, 4 * 3.0 / std::sqrt(n));
   EXPECT_NEAR(std::sqrt(sum_sq / n - mean * mean), 3.0, 0.02);
   EXPECT_NEAR(uniform_sum / n, 0.0, 4 * 0.577 / std::sqrt(n));
+}
+
+// The ziggurat's layers, wedges and tail: the shares beyond 1, 2, 3 and 4 sigma are those
+// of the normal law (two-sided tail probabilities), each within 4 binomial SE.
+TEST(RandomTest, NormalVariatesHaveNormalTails) {
+  Random random(derive_seed(5, 6));
+  const int n = 2000000;
+  std::array<int, 4> beyond{};
+  for (int i = 0; i < n; ++i) {
+    const double x = std::abs(random.normal());
+    for (int k = 0; k < 4; ++k) beyond[k] += x > k + 1 ? 1 : 0;
+  }
+  const std::array<double, 4> expected{0.31731050786, 0.04550026390, 0.00269979606, 0.00006334248};
+  for (int k = 0; k < 4; ++k) {
+    const double p = expected[k];
+    EXPECT_NEAR(static_cast<double>(beyond[k]) / n, p, 4 * std::sqrt(p * (1 - p) / n)) << "beyond " << k + 1 << " sigma";
+  }
 }
 
 }  // namespace
