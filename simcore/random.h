@@ -36,9 +36,9 @@ class Random {
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   bool bernoulli(double p) { return uniform() < p; }
   // standard normal: boost::random::normal_distribution, the ziggurat of Marsaglia and
-  // Tsang with 128 layers, one engine draw per variate nearly always. It is several times
-  // cheaper than the polar method (a log, a square root and a division per pair), and a
-  // match draws millions of variates for the vision noise.
+  // Tsang with 128 layers, one engine draw per variate nearly always. A match draws
+  // millions of variates for the vision noise; with the polar method (a log, a square
+  // root, a division and a rejection loop per pair) an mrb match took 3.8 % longer.
   double normal();
   double normal(double mean, double sigma) { return mean + sigma * normal(); }
 
