@@ -49,8 +49,7 @@ double shot_chance(const ResultingSituation& r, const WorldSituation& world) {
   if (r.control == Control::kGoal) return 1.0;
   if (!ours(r)) return 0.0;
   const FieldInfo& field = world.field;
-  const Eigen::Vector2d goal = field.opponent_goal();
-  const double distance = (goal - r.ball).norm();
+  const double distance = distance_to_goal(r.ball, field.half_length());
   if (distance >= kShotRange || r.ball.x() >= field.half_length()) return 0.0;
   const Eigen::Vector2d left(field.half_length(), field.goal_width / 2);
   const Eigen::Vector2d right(field.half_length(), -field.goal_width / 2);
@@ -146,7 +145,7 @@ double goal_bound(GoalId goal, const BallOutcome& r, const WorldSituation& world
       // shot_chance is a share <= 1 times this factor
       if (r.control == Control::kGoal) return 1.0;
       if (!ours(r)) return 0.0;
-      const double distance = (world.field.opponent_goal() - r.ball).norm();
+      const double distance = distance_to_goal(r.ball, world.field.half_length());
       if (distance >= kShotRange || r.ball.x() >= world.field.half_length()) return 0.0;
       return 1.0 - distance / kShotRange;
     }

@@ -218,9 +218,9 @@ BallOutcomes ball_outcomes(const TeamAction& action, const WorldSituation& world
 
 double pass_rest(double distance) { return std::min(kPassPace * distance + kPassExtra, model::kMaxKickRest); }
 
-// the probability that a shot from `start` at `target` stays inside the posts
-double shot_on_target(const Eigen::Vector2d& start, const Eigen::Vector2d& target, const FieldInfo& field) {
-  const double distance = (target - start).norm();
+// the probability that a shot `distance` metres from `target` stays inside the posts (the
+// kick's lateral error grows with the distance)
+double shot_on_target(double distance, const Eigen::Vector2d& target, const FieldInfo& field) {
   const double spread = kShotSpread * distance + 0.05;
   const double open = field.goal_width / 2 - field.ball_radius;
   return normal_cdf((open - target.y()) / spread) - normal_cdf((-open - target.y()) / spread);
@@ -252,7 +252,7 @@ Outline outline(const TeamAction& action, const WorldSituation& world, const Bal
     case TeamActionKind::kShoot: {
       const double distance = (aim.target - aim.start).norm();
       o.success_max =
-          distance >= kShotReach ? 0.0 : kick_first * shot_on_target(aim.start, aim.target, world.field);
+          distance >= kShotReach ? 0.0 : kick_first * shot_on_target(distance, aim.target, world.field);
       break;
     }
     case TeamActionKind::kClear: o.success_max = kick_first * kClearSuccess; break;
@@ -329,14 +329,14 @@ void predict_into(Prediction& p, const TeamAction& action, TacticalSituation sit
     case TeamActionKind::kShoot: {
       const double distance = (target - start).norm();
       const double rest = model::kMaxKickRest;
-      // on target: the kick's lateral error must keep the ball inside the posts;
-      // a shot that would stop short of the line cannot score
+      // a shot that would stop short of the line cannot score; one that reaches it, only
+      // if on target and kicked before they get to the ball
       if (distance >= kShotReach) {
         p.success = 0.0;
       } else {
         p.kicked = true;
         p.kick = {start, target, kick_time, rest};
-        race_for_success(p, world, first_to_ball(situation, ball, preparation) * shot_on_target(start, target, field),
+        race_for_success(p, world, first_to_ball(situation, ball, preparation) * shot_on_target(distance, target, field),
                          1.0, defer_race);
       }
       ok.duration = kick_time + ball_travel_time(distance, rest);
