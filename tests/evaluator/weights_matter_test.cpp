@@ -74,8 +74,8 @@ TEST(WeightsMatter, AttackingWeightsShootMoreAndKeepTheBallNearerTheirGoal) {
   EXPECT_GT(attacking.shots, defensive.shots);
   EXPECT_GT(attacking.near_goal, defensive.near_goal);
   // The mean x is reported, not asserted: the defensive file keeps the ball longer (safe
-  // passes, no shot that would end in a goal kick), and so on average further up against
-  // chaser. docs/DECISION.md.
+  // passes, no shot that would end in a goal kick), and which file holds it further up on
+  // average has gone either way with other noise draws. docs/DECISION.md.
 }
 
 }  // namespace
