@@ -9,7 +9,7 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 
-# Everything teamtune builds and tests with, from Debian (DESIGN §2).
+# Everything teamtune builds and tests with, from Debian.
 PACKAGES=(
   cmake ninja-build g++ pkg-config
   libode-dev libeigen3-dev libboost-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libxxhash-dev

@@ -1,4 +1,5 @@
-// What an agent sends back: the technical layer's output (DESIGN §4).
+// What an agent sends back: the technical layer's output (docs/SIMULATOR.md,
+// "Effectors").
 // Commands take effect 0.1 s (the action latency) after they are sent.
 #pragma once
 

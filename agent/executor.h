@@ -1,6 +1,7 @@
-// The executor (seed §2.1, §3): turns the current individual action into this cycle's
-// commands through the skills. It keeps no plan: every cycle it re-derives the skill
-// call from the action and the newest world model (least commitment).
+// The executor (Mainz Rolling Brains team description, RoboCup 2005, §2.1, §3): turns the
+// current individual action into this cycle's commands through the skills. It keeps no
+// plan: every cycle it re-derives the skill call from the action and the newest world
+// model (least commitment).
 #pragma once
 
 #include "agent/commands.h"

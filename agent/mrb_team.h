@@ -1,7 +1,8 @@
-// The `mrb` team: the complete agent with the decision layer of seed §2 — every player
-// classifies the situation, rates the candidate team actions by equation (1) with its
-// weights and plays its own part of the best one. No communication: the players agree
-// because they run the same procedure on similar world models.
+// The `mrb` team: the complete agent with the decision layer of the Mainz Rolling Brains
+// team description, RoboCup 2005, §2 — every player classifies the situation, rates the
+// candidate team actions by equation (1) with its weights and plays its own part of the
+// best one. No communication: the players agree because they run the same procedure on
+// similar world models.
 #pragma once
 
 #include "agent/player_agent.h"

@@ -1,4 +1,5 @@
-// What an agent perceives: the technical layer's input (DESIGN §4, §5).
+// What an agent perceives: the technical layer's input (docs/SIMULATOR.md,
+// "Perception"; docs/AGENT.md).
 //
 // Everything is in the team's own frame: +x towards the opponent goal, +y to the
 // left when facing it, z up. The simulator mirrors x and y for the right team, so

@@ -1,6 +1,6 @@
-// The complete agent (seed §3): technical layer (percept in, commands out), world
-// model, a decision layer, and the executor with its skills. All of a player's state
-// lives in its PlayerAgent.
+// The complete agent (Mainz Rolling Brains team description, RoboCup 2005, §3): technical
+// layer (percept in, commands out), world model, a decision layer, and the executor with
+// its skills. All of a player's state lives in its PlayerAgent.
 #pragma once
 
 #include <memory>

@@ -1,6 +1,7 @@
-// The agent's skills (seed §3): each turns a goal and the newest world model into this
-// cycle's commands. They keep no state: the executor calls one every cycle (least
-// commitment), so each plan is remade from the latest information.
+// The agent's skills (Mainz Rolling Brains team description, RoboCup 2005, §3): each
+// turns a goal and the newest world model into this cycle's commands. They keep no state:
+// the executor calls one every cycle (least commitment), so each plan is remade from the
+// latest information.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,6 +1,6 @@
-// The world model (seed §3, DESIGN §5): every object the agent has seen, with times,
-// and predictions to any time. It reads nothing but percepts and the agent's own
-// commands.
+// The world model (Mainz Rolling Brains team description, RoboCup 2005, §3;
+// docs/AGENT.md): every object the agent has seen, with times, and predictions to any
+// time. It reads nothing but percepts and the agent's own commands.
 //
 // - Self: a Kalman filter over position and velocity. Its motion model is the rolling
 //   sphere driven by the agent's own drive commands (known, with their effect times);

@@ -9,7 +9,7 @@
 
 namespace teamtune::app {
 
-// Exit codes (DESIGN §11).
+// Exit codes (README.md, "Usage").
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitCheckFailed = 1;
 inline constexpr int kExitBadInput = 2;

@@ -1,4 +1,5 @@
-// teamtune learn: the approach skill of seed §4 (docs/LEARNING.md).
+// teamtune learn: the approach skill of the Mainz Rolling Brains team description,
+// RoboCup 2005, §4 (docs/LEARNING.md).
 //   learn approach  trains ReinforceGng and writes a policy file
 //   learn evaluate  runs held-out episodes with a policy and the hand-coded controller
 #include <algorithm>
@@ -281,7 +282,7 @@ int run_evaluate(const EvaluateOptions& options) {
   }
 
   if (!options.plot_path.empty()) {
-    // the learned policy's four (seed Fig. 2b), above the hand-coded controller's
+    // the learned policy's four (team description Fig. 2b), above the hand-coded controller's
     std::vector<learning::TrajectoryPanel> panels;
     if (policy) panels = learning::figure_panels(task, policy->greedy(), "learned");
     for (learning::TrajectoryPanel& panel : learning::figure_panels(task, hand_coded, "hand-coded")) {
@@ -347,8 +348,8 @@ void setup_evaluate(CLI::App& sub, EvaluateOptions& options) {
   sub.add_option("--noise", options.noise, "Observation and wheel noise level: 0 exact, 1 a 2005 world model's")
       ->capture_default_str();
   sub.add_option("--plot", options.plot_path,
-                 "Draw four sample trajectories (the ball rolling up, right, down, left; seed Fig. 2b) of the "
-                 "policy and of the hand-coded controller to this PNG");
+                 "Draw four sample trajectories (the ball rolling up, right, down, left; Fig. 2b of the "
+                 "Mainz Rolling Brains 2005 team description) of the policy and of the hand-coded controller to this PNG");
   sub.add_option("--db", options.database, "Store the policy's evaluation episodes with its learning run in this database");
   sub.add_flag("--json", options.json, "Print the results as JSON");
 }

@@ -1,5 +1,5 @@
 // Tabular output of the listing commands (runs, trials): an aligned table for people,
-// CSV for spreadsheets, JSON for programs (DESIGN §11, --format table|csv|json).
+// CSV for spreadsheets, JSON for programs (--format table|csv|json; README.md, "Usage").
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -1,4 +1,4 @@
-# The trial database: schema and migrations, the one writer, the readers (DESIGN §7).
+# The trial database: schema and migrations, the one writer, the readers (docs/SCHEMA.md).
 # The only folder that includes SQLite; its public headers (records.h, writer.h,
 # reader.h) use std types only.
 add_library(teamtune_db

@@ -1,4 +1,5 @@
-// Opening a trial database: every check happens before anything is written (DESIGN §7).
+// Opening a trial database: every check happens before anything is written
+// (docs/SCHEMA.md, "What opening refuses").
 //
 // Internal to db/: it names SQLiteCpp types, which nothing outside db/ may see.
 #pragma once

@@ -39,7 +39,7 @@ TrialStatus parse_trial_status(std::string_view text, std::string_view field = "
 Side parse_side(std::string_view text, std::string_view field = "side");
 EpisodePhase parse_episode_phase(std::string_view text, std::string_view field = "phase");
 
-// One weight of a trial: w_{goal, situation} (DESIGN §6).
+// One weight of a trial: w_{goal, situation} (docs/DECISION.md, "Weights").
 struct TrialParam {
   std::string situation;
   std::string goal;
@@ -89,7 +89,7 @@ struct RunHandle {
   bool created = false;  // false: the run existed with the same config (a resume)
 };
 
-// A validation of one set of weights on held-out seeds (DESIGN §8).
+// A validation of one set of weights on held-out seeds (docs/TUNING.md).
 struct ValidationRecord {
   std::string label;                      // e.g. "best", "default"
   std::optional<std::int64_t> trial_id;   // the validated trial's weights, or
@@ -100,7 +100,8 @@ struct ValidationRecord {
   std::vector<MatchRow> matches;
 };
 
-// The learning task of seed §4 (DESIGN §10): a run and its episodes.
+// The learning task of the Mainz Rolling Brains team description, RoboCup 2005, §4
+// (docs/LEARNING.md): a run and its episodes.
 struct LearningRunSpec {
   std::string name;
   std::string algorithm;            // e.g. "reinforce-gng"

@@ -1,4 +1,5 @@
-// The one writer of a trial database: the tuner's coordinator (DESIGN §7, §8).
+// The one writer of a trial database: the tuner's coordinator (docs/SCHEMA.md,
+// docs/TUNING.md).
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,6 @@
-// Action selection (seed §2.4): classify the situation, generate the candidate team
-// actions, predict each, rate it by equation (1)
+// Action selection (Mainz Rolling Brains team description, RoboCup 2005, §2.4): classify
+// the situation, generate the candidate team actions, predict each, rate it by
+// equation (1)
 //   u(a^T) = p(a^T, s^W) * sum_i w_{i, s^T} g_i(s^R(a^T, s^W))
 // and choose the best (ties: the earlier in the catalogue). Then each player derives its
 // own individual action from the team action by its uniform number.

@@ -1,5 +1,6 @@
-// Goal functions g_i(s^R) in [0, 1] (seed §2.3): how far a resulting situation
-// realises one goal. Each is named; docs/DECISION.md gives its formula and meaning.
+// Goal functions g_i(s^R) in [0, 1] (Mainz Rolling Brains team description, RoboCup 2005,
+// §2.3): how far a resulting situation realises one goal. Each is named; docs/DECISION.md
+// gives its formula and meaning.
 #pragma once
 
 #include <algorithm>

@@ -1,5 +1,6 @@
-// An individual action: one player's part of a team action (seed §2.1), which the
-// agent's executor carries out with its skills.
+// An individual action: one player's part of a team action (Mainz Rolling Brains team
+// description, RoboCup 2005, §2.1), which the agent's executor carries out with its
+// skills.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 // What the agent assumes about the simulation: the 2005 server's documented figures
-// (REFERENCE.md), not values read from the simulator. If a match config changes them,
+// (docs/SIMULATOR.md), not values read from the simulator. If a match config changes them,
 // the agent's predictions are off, as a real team's would be.
 #pragma once
 

@@ -1,6 +1,7 @@
-// Effect prediction (seed §2.4): the resulting situation s^R of a team action and the
-// probability p that it succeeds. With the footnote's extension a failure outcome is
-// predicted too, so that utility can be an expectation over both.
+// Effect prediction (Mainz Rolling Brains team description, RoboCup 2005, §2.4): the
+// resulting situation s^R of a team action and the probability p that it succeeds. With
+// the footnote's extension a failure outcome is predicted too, so that utility can be an
+// expectation over both.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,5 +1,6 @@
-// Tactical situations s^T (seed §2.2) and the analysis they rest on: who reaches the
-// ball first. The decision tree is documented in docs/DECISION.md.
+// Tactical situations s^T (Mainz Rolling Brains team description, RoboCup 2005, §2.2) and
+// the analysis they rest on: who reaches the ball first. The decision tree is documented
+// in docs/DECISION.md.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,5 @@
-// Team actions a^T (seed §2.1): one plan for the whole team, from a small catalogue.
+// Team actions a^T (Mainz Rolling Brains team description, RoboCup 2005, §2.1): one plan
+// for the whole team, from a small catalogue.
 // Each names its main players; everyone else takes a formation position.
 #pragma once
 
@@ -29,11 +30,12 @@ enum Form : std::uint8_t {
   kRightPost = 0, kCentre = 1, kLeftPost = 2,  // shot targets
 };
 
-// A team action names who does what (seed §2.1): pass 5 -> 7, dribble 9, shoot 9. Its
-// form (to feet or into space; the dribble's direction; the shot's target) concerns only
-// the player with the ball, who plays the best-rated form; the rest of the team acts
-// the same whichever form it is. So two players hold the same team action when kind,
-// player and receiver agree (code()), and the catalogue rates every form.
+// A team action names who does what (the 2005 team description §2.1): pass 5 -> 7,
+// dribble 9, shoot 9. Its form (to feet or into space; the dribble's direction; the
+// shot's target) concerns only the player with the ball, who plays the best-rated form;
+// the rest of the team acts the same whichever form it is. So two players hold the same
+// team action when kind, player and receiver agree (code()), and the catalogue rates
+// every form.
 struct TeamAction {
   TeamActionKind kind = TeamActionKind::kFormation;
   int player = 0;    // uniform number of the main player (0 for formation)

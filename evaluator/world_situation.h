@@ -1,6 +1,7 @@
-// The world situation s^W (seed §2.2): everything the decision layer looks at, as
-// plain data. The agent fills it from its world model; the simulator can fill it from
-// the truth (the oracle of the coordination metric). Own frame: +x attacks.
+// The world situation s^W (Mainz Rolling Brains team description, RoboCup 2005, §2.2):
+// everything the decision layer looks at, as plain data. The agent fills it from its
+// world model; the simulator can fill it from the truth (the oracle of the coordination
+// metric). Own frame: +x attacks.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,6 +1,6 @@
 // Learning the approach task with ReinforceGng, and evaluating controllers on it.
 //
-// Random streams (DESIGN §3): a run seeded with S draws episode i's start from
+// Random streams (docs/DETERMINISM.md): a run seeded with S draws episode i's start from
 // derive_seed(derive_seed(S, purpose), i) and its noise likewise, so an episode does not
 // depend on what happened in the episodes before it; training and evaluation use
 // different purposes, so evaluation episodes are held out from training by construction,
@@ -44,8 +44,8 @@ struct FeatureScales {
 };
 
 // (d^B / (d^B + gap), alpha^B / pi, a^T / pi, w v_radial / speed, w v_tangential / speed):
-// the kick condition's distance and angles (seed Fig. 2a) and the ball's velocity along
-// and across the line robot -> ball.
+// the kick condition's distance and angles (the 2005 team description, Fig. 2a) and the
+// ball's velocity along and across the line robot -> ball.
 Features approach_features(const Observation& observation, const ApproachTaskConfig& task,
                            const FeatureScales& scales);
 

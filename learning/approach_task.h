@@ -1,9 +1,10 @@
-// The approach task of seed §4: a simulated two-wheeled robot intercepts a rolling ball
-// so that it can kick it towards a target (DESIGN §10, docs/LEARNING.md).
+// The approach task of the Mainz Rolling Brains team description, RoboCup 2005, §4: a
+// simulated two-wheeled robot intercepts a rolling ball so that it can kick it towards a
+// target (docs/LEARNING.md).
 //
 // Like Flentge's own simulation, the model is kinematic: the wheel speeds take effect at
 // once (no acceleration) and the robot and the ball pass through each other (no
-// collisions). The figures come from the 2004-2005 RoboCup 3D server (REFERENCE.md):
+// collisions). The figures come from the 2004-2005 RoboCup 3D server (docs/SIMULATOR.md):
 // the ball's radius and rolling drag, the kick margin and the kick rule "the ball is
 // kicked in the direction from the centre of the robot to the ball".
 #pragma once
@@ -82,7 +83,7 @@ struct Observation {
   Eigen::Vector2d target{0, 0};          // m
 };
 
-// The quantities of the kick condition (seed Fig. 2a).
+// The quantities of the kick condition (the 2005 team description, Fig. 2a).
 struct KickGeometry {
   double gap = 0;          // m, d^B: distance between the robot's and the ball's surfaces
   double ball_angle = 0;   // rad, alpha^B: signed angle from the heading to the ball (left > 0)

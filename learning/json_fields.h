@@ -1,5 +1,5 @@
 // Reading the members of one JSON object with errors that name the source, key and value
-// (STYLE: errors carry the file, field and value at fault). Internal to learning/.
+// at fault, so that a bad file can be fixed from the message alone. Internal to learning/.
 #pragma once
 
 #include <cstdint>

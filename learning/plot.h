@@ -1,5 +1,5 @@
-// PNG pictures of the approach task, drawn with cairo: sample trajectories like the
-// seed's Fig. 2b, and learning curves.
+// PNG pictures of the approach task, drawn with cairo: sample trajectories like Fig. 2b
+// of the Mainz Rolling Brains team description (RoboCup 2005), and learning curves.
 #pragma once
 
 #include <string>
@@ -16,10 +16,10 @@ struct TrajectoryPanel {
   Outcome outcome = Outcome::kRunning;
 };
 
-// The four starts of the seed's Fig. 2b: the robot at the origin heading along +x, the
-// target 4.5 m straight up (+y), the ball at (0.8, 1.5) m rolling up, right, down and
-// left at `ball_speed` m/s. Names: "up", "right", "down", "left". A panel's title is
-// "<first line>: <second line>".
+// The four starts of the team description's Fig. 2b: the robot at the origin heading
+// along +x, the target 4.5 m straight up (+y), the ball at (0.8, 1.5) m rolling up, right,
+// down and left at `ball_speed` m/s. Names: "up", "right", "down", "left". A panel's
+// title is "<first line>: <second line>".
 struct FigureStart {
   std::string name;
   ApproachState start;

@@ -1,5 +1,6 @@
 // ReinforceGng: a Gaussian REINFORCE actor and a TD(lambda) critic on one extended
-// Growing Neural Gas (seed §4; Williams 1992, Fritzke 1995, Sutton & Barto 2000 ch. 6-7).
+// Growing Neural Gas (Mainz Rolling Brains team description, RoboCup 2005, §4; Flentge
+// 2005; Williams 1992, Fritzke 1995, Sutton & Barto 2000 ch. 6-7).
 //
 // Every GNG node i carries three weights: m_i, s_i and v_i. With the normalised RBF
 // activations phi_i(x) of the GNG,

@@ -1,4 +1,4 @@
-// The match replay viewer (DESIGN §9, docs/REPORTS.md): one self-contained HTML page
+// The match replay viewer (docs/REPORTS.md): one self-contained HTML page
 // with a canvas that plays a match record (docs/FILE-FORMATS.md, version 1).
 #pragma once
 

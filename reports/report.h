@@ -1,4 +1,4 @@
-// The HTML report of a trial database (DESIGN §9, docs/REPORTS.md): one self-contained
+// The HTML report of a trial database (docs/REPORTS.md): one self-contained
 // file that opens offline and never fetches anything.
 #pragma once
 

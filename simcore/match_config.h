@@ -1,6 +1,6 @@
-// MatchConfig: every figure of a match, immutable once loaded (DESIGN §4).
+// MatchConfig: every figure of a match, immutable once loaded (docs/SIMULATOR.md).
 //
-// The defaults are those of the 2004-2005 RoboCup 3D server (REFERENCE.md). A JSON
+// The defaults are those of the 2004-2005 RoboCup 3D server (docs/SIMULATOR.md). A JSON
 // file may override any of them; keys mirror the member names below, nested by
 // section, e.g. {"ball": {"mass": 0.42}, "referee": {"half_seconds": 60}}.
 #pragma once

@@ -2,8 +2,8 @@
 // (physics_ode.cpp) is the only file of teamtune that includes <ode/ode.h>.
 //
 // Body 0 is the ball; body 1 + i is player i (left team 0..n-1, right team n..2n-1).
-// ODE keeps process-global state, so one match steps at a time per process (DESIGN §3):
-// parallel matches run in separate worker processes.
+// ODE keeps process-global state, so one match steps at a time per process
+// (docs/DETERMINISM.md): parallel matches run in separate worker processes.
 #pragma once
 
 #include <Eigen/Core>

@@ -120,7 +120,7 @@ Physics::Physics(const MatchConfig& config, const Field& field, std::uint64_t en
              dCreatePlane(nullptr, 0, -1, 0, -wall_y), dCreatePlane(nullptr, 0, 1, 0, -wall_y)};
   m.wall_limit = {wall_x - 0.01, wall_x - 0.01, wall_y - 0.01, wall_y - 0.01};
 
-  // goals: two side walls and a crossbar each (REFERENCE §1), and the goal-box sensor
+  // goals: two side walls and a crossbar each (docs/SIMULATOR.md), and the goal-box sensor
   const double depth = config.field.goal_depth;
   const double line = config.field.line_width;
   const double height = config.field.goal_height;

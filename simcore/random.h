@@ -1,4 +1,4 @@
-// Owned, seeded random streams (DESIGN §3).
+// Owned, seeded random streams (docs/DETERMINISM.md).
 //
 // Every random number in a match comes from a Random owned by that match, seeded by
 // derive_seed(match seed, purpose) so that each purpose (referee, one agent's

@@ -1,4 +1,4 @@
-// The referee (REFERENCE §6): play modes, restarts, clearing, the clock.
+// The referee (docs/SIMULATOR.md, "Referee"): play modes, restarts, clearing, the clock.
 #include <algorithm>
 #include <cmath>
 

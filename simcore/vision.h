@@ -1,4 +1,5 @@
-// The vision perceptor (REFERENCE §4): 360 degrees, no occlusion, polar, noisy.
+// The vision perceptor (docs/SIMULATOR.md, "Perception"): 360 degrees, no occlusion,
+// polar, noisy.
 #pragma once
 
 #include <Eigen/Core>

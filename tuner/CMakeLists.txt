@@ -1,4 +1,4 @@
-# The tuner (DESIGN §8): NLopt search over per-situation weights, the match objective,
+# The tuner (docs/TUNING.md): NLopt search over per-situation weights, the match objective,
 # match executors (worker processes), resume by replay, validation. The only folder
 # that includes <nlopt.hpp>.
 #

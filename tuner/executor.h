@@ -66,8 +66,8 @@ PlayedMatch played_match(const simcore::MatchResult& result);
 // The same from MatchResult::to_json() (what a worker sends); throws std::invalid_argument.
 PlayedMatch played_match(const nlohmann::json& result);
 
-// Plays the tasks one after another in this process (DESIGN §3: one match at a time per
-// process). No retries: a match that throws fails at once.
+// Plays the tasks one after another in this process (docs/DETERMINISM.md: one match at a
+// time per process). No retries: a match that throws fails at once.
 class InProcessExecutor final : public MatchExecutor {
  public:
   std::vector<MatchOutcome> play(const simcore::MatchConfig& config, std::span<const MatchTask> tasks) override;

@@ -1,4 +1,4 @@
-// The objective of a trial (docs/TUNER.md, "Objective"): K matches of the tuned team on
+// The objective of a trial (docs/TUNING.md, "Objective"): K matches of the tuned team on
 // the run's fixed seeds against the opponent pool on both sides (common random numbers),
 // scored as
 //

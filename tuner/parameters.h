@@ -1,5 +1,5 @@
 // The search space: the weights of the selected situations x goal functions as a point
-// x in a box, without the per-situation scale redundancy (docs/TUNER.md,
+// x in a box, without the per-situation scale redundancy (docs/TUNING.md,
 // "Parameterisation").
 //
 // Equation (1) chooses argmax_a p(a) * sum_i w_{i,s} g_i(s^R): multiplying every weight

@@ -1,7 +1,7 @@
 // Everything that decides a tuning run's trials: the search, the parameter space, the
 // objective (matches, seeds, opponents, match config), the validation and the stopping
 // rules. Stored as the run's config_json; the source of truth for resume, validate,
-// reproduce and best (docs/TUNER.md).
+// reproduce and best (docs/TUNING.md).
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,6 @@
 // SIGINT and SIGTERM for the coordinator: the first asks to stop after the trial in
-// flight, the second to stop at once (docs/TUNER.md, "Stopping").
+// flight, the second to stop at once (docs/TUNING.md,
+// "Stopping, signals and failures").
 #pragma once
 
 namespace teamtune::tuner {

@@ -1,4 +1,4 @@
-// The coordinator of a tuning run (DESIGN §8): NLopt asks for points, each point is a
+// The coordinator of a tuning run (docs/TUNING.md): NLopt asks for points, each point is a
 // trial of K matches on the executor, each trial is committed with all its matches in
 // one transaction (the coordinator is the database's only writer), and a run that was
 // stopped for any reason is resumed by replay: NLopt is re-created from the stored

@@ -1,4 +1,5 @@
-// Held-out validation and reproduction of stored trials (DESIGN §8).
+// Held-out validation and reproduction of stored trials (docs/TUNING.md,
+// "Validation, best, reproduce").
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // The worker side of the pool (`teamtune worker`, internal): reads match requests, one
-// JSON object per line, on stdin, plays each (one at a time: DESIGN §3) and writes one
-// JSON line per result on stdout.
+// JSON object per line, on stdin, plays each (one at a time: docs/DETERMINISM.md) and
+// writes one JSON line per result on stdout.
 //
 //   hello     worker -> {"ready": true, "pid": P}           once, at start
 //   request   coordinator -> {"id": N, "seed": S, "config": {...}, "left": TEAM, "right": TEAM}

@@ -1,5 +1,6 @@
 // The local MatchExecutor: N worker processes (`teamtune worker`, worker.h), each on one
-// Unix socket pair (its stdin and stdout), one match at a time each (DESIGN §3).
+// Unix socket pair (its stdin and stdout), one match at a time each
+// (docs/DETERMINISM.md).
 //
 // Matches go to the first free worker; results are put back in task order. A worker
 // that dies (EOF on its socket), reports an error or does not answer within the match

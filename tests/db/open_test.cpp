@@ -1,5 +1,5 @@
 // Opening a trial database: what is refused, with one line naming the file, and that a
-// refused file is left exactly as it was (DESIGN §7, issue 5 "Must show").
+// refused file is left exactly as it was (docs/SCHEMA.md, issue 5 "Must show").
 #include <SQLiteCpp/Database.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>

@@ -13,7 +13,8 @@
 
 namespace teamtune::db::sample {
 
-// SplitMix64: one small, fully specified generator (no std distributions, DESIGN §3).
+// SplitMix64: one small, fully specified generator (no std distributions,
+// docs/DETERMINISM.md).
 class SplitMix64 {
  public:
   explicit SplitMix64(std::uint64_t seed) : state_(seed) {}

@@ -30,8 +30,9 @@ Weights only(GoalId goal, double w = 1.0) {
   return weights;
 }
 
-// u = p * sum_i w_i g_i(s^R) (equation 1); with expected_utility (the seed's footnote,
-// on in the default file) also + (1 - p) * sum_i w_i g_i(s^R of the failure).
+// u = p * sum_i w_i g_i(s^R) (equation 1); with expected_utility (on in the default file;
+// the footnote to §2.4 of the Mainz Rolling Brains team description, RoboCup 2005) also
+// + (1 - p) * sum_i w_i g_i(s^R of the failure).
 TEST(Decide, UtilityIsEquationOneComputedByHand) {
   for (const bool expected : {false, true}) {
     std::mt19937_64 random(7);

@@ -1,5 +1,6 @@
 // The approach task: differential-drive kinematics and the rolling ball against closed
-// forms, the kick condition of seed Fig. 2a, episode ends, noise streams, the config file.
+// forms, the kick condition of Fig. 2a of the Mainz Rolling Brains team description
+// (RoboCup 2005), episode ends, noise streams, the config file.
 #include "learning/approach_task.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The determinism contract (DESIGN §3, docs/DETERMINISM.md).
+// The determinism contract (docs/DETERMINISM.md).
 #include <gtest/gtest.h>
 
 #include <array>

@@ -1,4 +1,4 @@
-// Physics against analytic expectations (REFERENCE §2-3).
+// Physics against analytic expectations (docs/SIMULATOR.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // The referee from constructed scenes: every restart, the right team to play,
-// opponents cleared, goals, halves and the end (REFERENCE §6).
+// opponents cleared, goals, halves and the end (docs/SIMULATOR.md, "Referee").
 #include <gtest/gtest.h>
 
 #include <set>
