@@ -10,6 +10,7 @@ add_library(teamtune_agent
   kick_model.cpp
   mrb_team.cpp
   player_agent.cpp
+  situation_input.cpp
   simple_team.cpp
   skills.cpp
   team.cpp

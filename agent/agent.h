@@ -3,10 +3,10 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 
 #include "agent/commands.h"
 #include "agent/percept.h"
-#include "evaluator/weights.h"
 
 namespace teamtune::agent {
 
@@ -27,9 +27,9 @@ class Agent {
   // Called once per delivered percept (every 0.2 s per agent, staggered).
   virtual Commands think(const Percept& percept) = 0;
   virtual DecisionReport decision_report() const { return {}; }
-  // The weights it decides with, so that the simulator can decide again on the true
-  // state (the oracle of the coordination metric); nullptr without a decision layer.
-  virtual const evaluator::Weights* decision_weights() const { return nullptr; }
+  // An agent in the same state, which thinks from here on exactly as this one would: the
+  // agent's part of a saved match (simcore/match.h, MatchSnapshot).
+  virtual std::unique_ptr<Agent> clone() const = 0;
 };
 
 }  // namespace teamtune::agent

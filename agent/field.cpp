@@ -6,10 +6,10 @@
 
 namespace teamtune::agent {
 
-Eigen::Vector2d flag_position(Flag flag, const GameState& game) {
-  const double x = game.field_length / 2;
-  const double y = game.field_width / 2;
-  const double post = game.goal_width / 2;
+Eigen::Vector2d flag_position(Flag flag, const base::FieldGeometry& field) {
+  const double x = field.length / 2;
+  const double y = field.width / 2;
+  const double post = field.goal_width / 2;
   switch (flag) {
     case Flag::kOwnCornerRight: return {-x, -y};
     case Flag::kOwnCornerLeft: return {-x, y};
@@ -40,8 +40,8 @@ Eigen::Vector2d kick_off_position(int unum, const GameState& game) {
       {-0.03, -0.06}, {-0.10, 0.12},                // forwards near the centre spot
   }};
   const int index = (unum >= 1 && unum <= kMaxPlayersPerTeam) ? unum - 1 : kMaxPlayersPerTeam - 1;
-  const double half_length = game.field_length / 2;
-  const double half_width = game.field_width / 2;
+  const double half_length = game.field.length / 2;
+  const double half_width = game.field.width / 2;
   double x = kFormation[index][0] * half_length;
   if (index == 0) x = -half_length + 0.5;
   return {x, kFormation[index][1] * half_width};

@@ -8,17 +8,17 @@
 namespace teamtune::agent {
 
 // The landmark's position in the own frame (z = 0, all flags lie on the ground).
-Eigen::Vector2d flag_position(Flag flag, const GameState& game);
+Eigen::Vector2d flag_position(Flag flag, const base::FieldGeometry& field);
 
 // Relative position (own frame, m) of a polar sighting.
 Eigen::Vector3d to_cartesian(const Polar& polar);
 
 // Centre of the opponent goal mouth on its goal line.
 inline Eigen::Vector2d opponent_goal_centre(const GameState& game) {
-  return {game.field_length / 2, 0};
+  return {game.field.length / 2, 0};
 }
 inline Eigen::Vector2d own_goal_centre(const GameState& game) {
-  return {-game.field_length / 2, 0};
+  return {-game.field.length / 2, 0};
 }
 
 // The position a player of uniform number `unum` takes before kick-off: a 4-4-2

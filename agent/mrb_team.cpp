@@ -2,24 +2,9 @@
 
 #include <cmath>
 
+#include "agent/situation_input.h"
+
 namespace teamtune::agent {
-namespace {
-
-evaluator::Restart restart_of(PlayMode mode) {
-  switch (mode) {
-    case PlayMode::kKickOffOurs:
-    case PlayMode::kKickInOurs:
-    case PlayMode::kCornerKickOurs:
-    case PlayMode::kGoalKickOurs: return evaluator::Restart::kOurs;
-    case PlayMode::kKickOffTheirs:
-    case PlayMode::kKickInTheirs:
-    case PlayMode::kCornerKickTheirs:
-    case PlayMode::kGoalKickTheirs: return evaluator::Restart::kTheirs;
-    default: return evaluator::Restart::kNone;
-  }
-}
-
-}  // namespace
 
 double decision_instant(double action_time) {
   // the tolerance keeps an action time that is a multiple of the period on its own instant
@@ -28,20 +13,7 @@ double decision_instant(double action_time) {
 
 evaluator::WorldSituation world_situation(const WorldModel& world, std::int32_t previous_action, double t) {
   const GameState& game = world.game();
-  evaluator::WorldSituation s;
-  s.time = t;
-  s.field.length = game.field_length;
-  s.field.width = game.field_width;
-  s.field.goal_width = game.goal_width;
-  s.field.penalty_area_depth = game.penalty_area_depth;
-  s.field.penalty_area_width = game.penalty_area_width;
-  s.field.free_kick_distance = game.free_kick_distance;
-  s.field.player_radius = game.player_radius;
-  s.field.ball_radius = game.ball_radius;
-  s.restart = restart_of(game.play_mode);
-  s.kick_off = game.play_mode == PlayMode::kKickOffOurs || game.play_mode == PlayMode::kKickOffTheirs;
-  s.players_per_team = game.players_per_team;
-  s.self = game.unum;
+  evaluator::WorldSituation s = situation_from_game(game, previous_action, t);
   const Eigen::Vector3d ball = world.ball_position_at(t);
   s.ball = ball.head<2>();
   s.ball_height = ball.z();
@@ -55,7 +27,6 @@ evaluator::WorldSituation world_situation(const WorldModel& world, std::int32_t 
     }
     if (const PlayerEstimate& e = world.opponent(unum); e.known) s.theirs[unum - 1] = {true, e.position_at(t)};
   }
-  s.previous_action = previous_action;
   return s;
 }
 

@@ -28,8 +28,9 @@ class MrbDecider final : public Decider {
 
   evaluator::IndividualAction decide(const WorldModel& world) override;
   DecisionReport report() const override { return report_; }
+  std::unique_ptr<Decider> clone() const override { return std::make_unique<MrbDecider>(*this); }
   const evaluator::Decision& last_decision() const { return decision_; }
-  const evaluator::Weights* weights() const override { return &weights_; }
+  const evaluator::Weights& weights() const { return weights_; }
 
  private:
   evaluator::Weights weights_;

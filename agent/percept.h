@@ -9,6 +9,8 @@
 #include <array>
 #include <cstdint>
 
+#include "base/field_geometry.h"
+
 namespace teamtune::agent {
 
 // The referee's play mode as the perceiving team sees it ("ours" = its own team).
@@ -78,15 +80,7 @@ struct GameState {
   bool left_side = true;     // informational only: the frame is already our own
   int unum = 1;              // our uniform number; 1 is the goalie
   int players_per_team = 11;
-  double field_length = 105; // m
-  double field_width = 68;   // m
-  double goal_width = 7.32;  // m
-  double goal_height = 0.5;  // m
-  double penalty_area_depth = 16.5;  // m
-  double penalty_area_width = 40.32; // m
-  double free_kick_distance = 9.15;  // m
-  double player_radius = 0.22;       // m
-  double ball_radius = 0.111;        // m
+  base::FieldGeometry field;         // the pitch as drawn for this match
   double kick_margin = 0.07;         // m, kickable if centre distance <= radii + margin
   double step = 0.01;                // s, simulator step
   double action_latency = 0.1;       // s from sending a command to its effect

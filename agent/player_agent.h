@@ -17,16 +17,20 @@ class Decider {
   virtual ~Decider() = default;
   virtual evaluator::IndividualAction decide(const WorldModel& world) = 0;
   virtual DecisionReport report() const { return {}; }
-  virtual const evaluator::Weights* weights() const { return nullptr; }
+  // A decider in the same state (PlayerAgent::clone).
+  virtual std::unique_ptr<Decider> clone() const = 0;
 };
 
 class PlayerAgent final : public Agent {
  public:
   explicit PlayerAgent(std::unique_ptr<Decider> decider) : decider_(std::move(decider)) {}
+  PlayerAgent(const PlayerAgent& other)
+      : world_(other.world_), decider_(other.decider_->clone()), action_(other.action_) {}
+  PlayerAgent& operator=(const PlayerAgent&) = delete;
 
   Commands think(const Percept& percept) override;
   DecisionReport decision_report() const override { return decider_->report(); }
-  const evaluator::Weights* decision_weights() const override { return decider_->weights(); }
+  std::unique_ptr<Agent> clone() const override { return std::make_unique<PlayerAgent>(*this); }
 
   const WorldModel& world_model() const { return world_; }
   const evaluator::IndividualAction& last_action() const { return action_; }

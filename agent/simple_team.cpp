@@ -32,8 +32,8 @@ bool their_restart(PlayMode mode) {
 
 Eigen::Vector2d shifted_formation(int unum, const Eigen::Vector2d& ball, const GameState& game) {
   const Eigen::Vector2d base = kick_off_position(unum, game);
-  const double half_length = game.field_length / 2;
-  const double half_width = game.field_width / 2;
+  const double half_length = game.field.length / 2;
+  const double half_width = game.field.width / 2;
   Eigen::Vector2d spot(base.x() + kFollowX * (ball.x() + 0.3 * half_length), base.y() + kFollowY * ball.y());
   spot.x() = std::clamp(spot.x(), -half_length + 3.0, half_length - 3.0);
   spot.y() = std::clamp(spot.y(), -half_width + 1.0, half_width - 1.0);
@@ -66,7 +66,7 @@ IndividualAction SimpleDecider::decide(const WorldModel& world) {
   const Eigen::Vector2d goal = opponent_goal_centre(game);
   Eigen::Vector2d aim = goal;
   const PlayerEstimate& keeper = world.opponent(1);
-  if (keeper.known) aim.y() += (keeper.position.y() > 0 ? -1.0 : 1.0) * (game.goal_width / 2 - kPostClearance);
+  if (keeper.known) aim.y() += (keeper.position.y() > 0 ? -1.0 : 1.0) * (game.field.goal_width / 2 - kPostClearance);
   if ((aim - ball).norm() < kShotRange) return IndividualAction::kick(aim, KickStyle::kShot);
   const Eigen::Vector2d forward = ball + (aim - ball).normalized() * kKickAhead;
   return IndividualAction::kick(forward, KickStyle::kPass);

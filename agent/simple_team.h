@@ -10,6 +10,7 @@ namespace teamtune::agent {
 class SimpleDecider final : public Decider {
  public:
   evaluator::IndividualAction decide(const WorldModel& world) override;
+  std::unique_ptr<Decider> clone() const override { return std::make_unique<SimpleDecider>(*this); }
 };
 
 // The formation spot of `unum` when the ball is at `ball` (own frame): the kick-off

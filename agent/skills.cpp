@@ -66,11 +66,11 @@ double Skills::time_to_reach(const Eigen::Vector2d& point) const {
 InterceptPlan Skills::plan_intercept() const {
   InterceptPlan plan;
   const double start = world_.action_time();
-  const double reach = world_.game().player_radius + world_.game().ball_radius;
+  const double reach = world_.game().field.player_radius + world_.game().field.ball_radius;
   for (double dt = 0; dt <= kInterceptHorizon; dt += kInterceptStep) {
     const Eigen::Vector3d ball = world_.ball_position_at(start + dt);
     // a ball in the air is met where it comes down; meanwhile it cannot be played
-    if (ball.z() > world_.game().ball_radius + 0.3) continue;
+    if (ball.z() > world_.game().field.ball_radius + 0.3) continue;
     const Eigen::Vector2d point = ball.head<2>();
     const double needed = std::max(0.0, time_to_reach(point) - reach / world_.rolling().terminal_speed());
     if (needed <= dt) {
@@ -112,8 +112,8 @@ Commands Skills::kick_to(const Eigen::Vector2d& target, KickStyle style) const {
   const double beside = cross(direction, from_ball);
 
   // kick when the ball is in reach and player->ball points at the target closely enough
-  const double centre_distance = std::hypot(from_ball.norm(), ball3.z() - game.player_radius);
-  const double reach = game.player_radius + game.ball_radius + game.kick_margin;
+  const double centre_distance = std::hypot(from_ball.norm(), ball3.z() - game.field.player_radius);
+  const double reach = game.field.player_radius + game.field.ball_radius + game.kick_margin;
   const double tolerance = std::clamp(std::atan2(0.8, distance), 1.5 * std::numbers::pi / 180, 12 * std::numbers::pi / 180);
   const double misalignment = std::abs(std::atan2(beside, -along));
   Commands commands;
@@ -184,7 +184,7 @@ Commands Skills::goalie() const {
   const Eigen::Vector2d ball = world_.ball_position_at(t).head<2>();
   const Eigen::Vector2d self = world_.self_position_at(t);
   // near ball in our area: get it away, towards the side it is on and upfield
-  const bool in_area = ball.x() < goal.x() + game.penalty_area_depth && std::abs(ball.y()) < game.penalty_area_width / 2;
+  const bool in_area = ball.x() < goal.x() + game.field.penalty_area_depth && std::abs(ball.y()) < game.field.penalty_area_width / 2;
   if (in_area && (ball - self).norm() < kGoalieReach) {
     const Eigen::Vector2d away(ball.x() + 30.0, ball.y() + (ball.y() >= 0 ? 12.0 : -12.0));
     return kick_to(away, KickStyle::kClear);
@@ -192,9 +192,9 @@ Commands Skills::goalie() const {
   // between ball and goal centre, on an arc just in front of the line, within the posts
   const Eigen::Vector2d towards = unit_or(ball - goal, Eigen::Vector2d::UnitX());
   Eigen::Vector2d spot = goal + towards * kGoalieArc;
-  const double post = game.goal_width / 2 - game.player_radius;
+  const double post = game.field.goal_width / 2 - game.field.player_radius;
   spot.y() = std::clamp(spot.y(), -post, post);
-  spot.x() = std::max(spot.x(), goal.x() + game.player_radius + 0.05);
+  spot.x() = std::max(spot.x(), goal.x() + game.field.player_radius + 0.05);
   return go_to(spot);
 }
 

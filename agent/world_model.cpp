@@ -96,7 +96,7 @@ void WorldModel::update(const Percept& percept) {
     localised_ = false;  // we may beam; start afresh
   }
   game_ = percept.game;
-  rolling_ = evaluator::model::player_rolling(game_.player_radius);
+  rolling_ = evaluator::model::player_rolling(game_.field.player_radius);
   localise(percept.vision);
   track_ball(percept.vision);
   track_players(percept.vision);
@@ -136,7 +136,7 @@ void WorldModel::localise(const Vision& vision) {
     const Eigen::Vector2d across(-along.y(), along.x());
     const Eigen::Matrix2d info =
         along * along.transpose() / (radial * radial) + across * across.transpose() / (tangential * tangential);
-    estimates[seen] = flag_position(static_cast<Flag>(i), game_) - horizontal;
+    estimates[seen] = flag_position(static_cast<Flag>(i), game_.field) - horizontal;
     infos[seen] = info;
     information += info;
     weighted += info * estimates[seen];
@@ -187,7 +187,7 @@ Eigen::Vector3d WorldModel::segment_position(const BallTrack& track, double t) c
   const double dt = std::max(0.0, t - track.t0);
   const double g = track.tau * (1.0 - std::exp(-dt / track.tau));
   const Eigen::Vector2d xy = track.a + track.b * g;
-  if (!track.flight) return {xy.x(), xy.y(), game_.ball_radius};
+  if (!track.flight) return {xy.x(), xy.y(), game_.field.ball_radius};
   const double h = track.tau * (1.0 - std::exp(-dt / track.tau));
   const double k = track.tau * (dt - h);
   return {xy.x(), xy.y(), track.c + track.d * h - evaluator::model::kGravity * k};
@@ -246,11 +246,11 @@ void WorldModel::track_ball(const Vision& vision) {
   const double t = vision.taken_at;
   const Eigen::Vector3d relative = to_cartesian(vision.ball);
   const Eigen::Vector3d seen(self_state_.x() + relative.x(), self_state_.y() + relative.y(),
-                             game_.player_radius + relative.z());
+                             game_.field.player_radius + relative.z());
   const double variance = noise_variance_ * sighting_variance(relative.norm()) + position_sigma() * position_sigma() +
                           kCalibrationSigma * kCalibrationSigma;
   const double weight = 1.0 / std::max(variance, 1e-8);
-  const bool flight = seen.z() > game_.ball_radius + kFlightMargin + 3.0 * std::sqrt(variance);
+  const bool flight = seen.z() > game_.field.ball_radius + kFlightMargin + 3.0 * std::sqrt(variance);
 
   if (ball_.points == 0) {
     start_ball_segment(t, seen, weight, Eigen::Vector2d::Zero(), 0.0, kKickGuessSigma, flight);
@@ -285,7 +285,7 @@ void WorldModel::track_ball(const Vision& vision) {
 
 Eigen::Vector3d WorldModel::ball_position_at(double t) const {
   Eigen::Vector3d p = segment_position(ball_, t);
-  if (ball_.flight && p.z() < game_.ball_radius) p.z() = game_.ball_radius;
+  if (ball_.flight && p.z() < game_.field.ball_radius) p.z() = game_.field.ball_radius;
   return p;
 }
 

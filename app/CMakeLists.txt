@@ -8,7 +8,6 @@ add_library(teamtune_app_commands STATIC
   report_command.cpp
   runs_command.cpp
   skills_command.cpp
-  skills_lab.cpp
   tabular.cpp
   trials_command.cpp
   best_command.cpp
@@ -19,7 +18,7 @@ add_library(teamtune_app_commands STATIC
   worker_command.cpp)
 target_include_directories(teamtune_app_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_app_commands
-  PUBLIC teamtune_simcore teamtune_agent teamtune_learning teamtune_db teamtune_tuner teamtune_reports CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC teamtune_simcore teamtune_measure teamtune_agent teamtune_learning teamtune_db teamtune_tuner teamtune_reports CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE teamtune_options)
 
 add_executable(teamtune main.cpp)

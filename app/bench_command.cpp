@@ -10,9 +10,10 @@
 #include "agent/team.h"
 #include "app/command.h"
 #include "app/options.h"
+#include "measure/play_match.h"
 #include "simcore/match.h"
 #include "simcore/physics.h"
-#include "simcore/random.h"
+#include "simcore/streams.h"
 
 namespace teamtune::app {
 namespace {
@@ -36,7 +37,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 // The same bodies and static geometry as a match, every player driven by a random
 // force each step, no agents, referee or vision: the physics floor of a match.
 double physics_only(const simcore::MatchConfig& config, double seconds, std::uint64_t seed) {
-  simcore::Random random(seed);
+  base::Random random(seed);
   const simcore::Field field = simcore::Field::draw(config, random);
   simcore::Physics physics(config, field, seed);
   const int players = 2 * config.player.per_team;
@@ -76,8 +77,7 @@ int run_bench(const BenchOptions& options) {
     const auto seed = static_cast<std::uint64_t>(run + 1);
     for (std::size_t t = 0; t < teams.size(); ++t) {
       const agent::TeamSpec spec = agent::parse_team_spec(teams[t]);
-      simcore::Match match(config, seed, spec, spec);
-      const simcore::MatchResult result = match.run();
+      const simcore::MatchResult result = measure::play_match(config, seed, spec, spec).result;
       simulated = result.simulated_seconds;
       figures[t].wall.push_back(result.wall_seconds);
     }

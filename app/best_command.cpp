@@ -4,6 +4,7 @@
 
 #include "app/command.h"
 #include "app/tuner_support.h"
+#include "base/files.h"
 #include "db/reader.h"
 #include "tuner/progress.h"
 
@@ -32,7 +33,7 @@ int run_best(const BestOptions& options) {
     std::cout << text;
     return kExitOk;
   }
-  write_file_atomically(options.output, text);
+  base::write_file_atomically(options.output, text);
   std::cout << "wrote " << options.output << ": trial " << trial->summary.number << " (id " << trial->summary.id
             << ") of run '" << run->name << "', objective "
             << tuner::objective_text(trial->summary.objective, trial->summary.standard_error) << '\n';

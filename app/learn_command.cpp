@@ -13,6 +13,8 @@
 #include <sstream>
 
 #include "app/command.h"
+#include "base/files.h"
+#include "base/json_fields.h"
 #include "db/reader.h"
 #include "db/writer.h"
 #include "learning/approach_learning.h"
@@ -71,24 +73,13 @@ std::string fixed(double value, int digits) {
 // --config: {"task": {...}, "learner": {...}}, both optional, over the defaults
 void load_config(const std::string& path, learning::ApproachTaskConfig& task, learning::ApproachLearnerConfig& learner) {
   if (path.empty()) return;
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open the learning config file");
-  nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(path + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
-  }
-  if (!document.is_object()) throw std::invalid_argument(path + ": must be a JSON object with \"task\" and/or \"learner\"");
-  for (const auto& [key, value] : document.items()) {
-    if (key == "task") {
-      task = learning::ApproachTaskConfig::from_json(value, path + " (task)");
-    } else if (key == "learner") {
-      learner = learning::ApproachLearnerConfig::from_json(value, path + " (learner)");
-    } else {
-      throw std::invalid_argument(path + ": " + key + " = " + value.dump() + ": unknown key (task, learner)");
-    }
-  }
+  const nlohmann::json document = base::read_json_file(path, "the learning config file");
+  base::JsonReader reader(document, path);
+  reader.section("task", [&] { learning::bind_fields(reader, task); });
+  reader.section("learner", [&] { learning::bind_fields(reader, learner); });
+  reader.finish("unknown key (task, learner)");
+  task.check(path, "task.");
+  learner.check(path, "learner.");
 }
 
 // fails before a long training rather than after it
@@ -131,7 +122,7 @@ int run_approach(const ApproachOptions& options) {
   learning::ApproachLearnerConfig learner;
   load_config(options.config_path, task, learner);
   task.noise.level = options.noise;
-  task.validate("--noise");
+  task.check("--noise");
   check_writable(options.output, "policy file");
   if (!options.curve_path.empty()) check_writable(options.curve_path, "learning curve");
 
@@ -245,7 +236,7 @@ int run_evaluate(const EvaluateOptions& options) {
   if (!options.policy_path.empty()) policy.emplace(learning::read_policy_file(options.policy_path));
   learning::ApproachTaskConfig task = policy ? policy->task : learning::ApproachTaskConfig{};
   task.noise.level = options.noise;
-  task.validate("--noise");
+  task.check("--noise");
   if (!options.database.empty()) {
     if (!policy) throw std::invalid_argument("--db: needs --policy (the episodes are stored with its learning run)");
     if (policy->database_run.empty()) {

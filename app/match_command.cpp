@@ -5,8 +5,9 @@
 #include "agent/team.h"
 #include "app/command.h"
 #include "app/options.h"
+#include "base/files.h"
 #include "reports/replay.h"
-#include "simcore/match.h"
+#include "measure/play_match.h"
 
 namespace teamtune::app {
 namespace {
@@ -33,29 +34,13 @@ int run_match(const MatchOptions& options) {
   const simcore::MatchConfig config = options.config.load();
   const agent::TeamSpec left = parse_team_option("--left", options.left);
   const agent::TeamSpec right = parse_team_option("--right", options.right);
-  simcore::MatchOptions match_options;
-  match_options.record = !options.record_path.empty() || !options.replay_path.empty();
-  simcore::Match match(config, options.seed, left, right, match_options);
-  const simcore::MatchResult result = match.run();
-  if (match.recorder() != nullptr) {
-    const nlohmann::json header{{"seed", options.seed},
-                                {"teams", {{"left", left.name}, {"right", right.name}}},
-                                {"field", {{"length", result.field_length},
-                                           {"width", result.field_width},
-                                           {"goal_width", config.field.goal_width},
-                                           {"goal_depth", config.field.goal_depth},
-                                           {"penalty_area_depth", config.field.penalty_area_depth},
-                                           {"penalty_area_width", config.field.penalty_area_width},
-                                           {"player_radius", config.player.radius},
-                                           {"ball_radius", config.ball.radius}}},
-                                {"players_per_team", config.player.per_team},
-                                {"step", config.physics.step},
-                                {"config", config.to_json()}};
-    const nlohmann::json record = match.recorder()->to_json(header, result);
-    if (!options.record_path.empty()) simcore::write_json_file(options.record_path, record);
-    if (!options.replay_path.empty()) {
-      reports::write_replay(record, "teamtune match", options.replay_path);
-    }
+  simcore::RecordOptions record;
+  record.record = !options.record_path.empty() || !options.replay_path.empty();
+  const measure::MatchOutput played = measure::play_match(config, options.seed, left, right, record);
+  const simcore::MatchResult& result = played.result;
+  if (played.record) {
+    if (!options.record_path.empty()) base::write_file_atomically(options.record_path, played.record->dump() + '\n');
+    if (!options.replay_path.empty()) reports::write_replay(*played.record, "teamtune match", options.replay_path);
   }
   if (options.json) {
     std::cout << result.to_json().dump(2) << '\n';

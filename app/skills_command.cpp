@@ -4,7 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command.h"
-#include "app/skills_lab.h"
+#include "measure/skills_lab.h"
+#include "base/files.h"
 #include "simcore/match_record.h"
 
 namespace teamtune::app {
@@ -24,18 +25,18 @@ struct SkillsOptions {
 int run_skills(const SkillsOptions& options) {
   if (!options.calibrate_path.empty()) {
     std::cerr << "skills: measuring the kick table (" << options.calibration_seeds << " kicks per entry)\n";
-    simcore::write_json_file(options.calibrate_path, calibrate_kicks(options.calibration_seeds));
+    base::write_file_atomically(options.calibrate_path, measure::calibrate_kicks(options.calibration_seeds).dump() + '\n');
     std::cerr << "skills: wrote " << options.calibrate_path << "\n";
     return kExitOk;
   }
   std::cerr << "skills: localisation and ball tracking over " << options.matches << " matches per noise level\n";
-  const LocalisationReport clean = measure_localisation(1.0, options.matches, options.half_seconds);
-  const LocalisationReport harsh = measure_localisation(10.0, options.matches, options.half_seconds);
-  const BallTrackingReport ball = measure_ball_tracking(1.0, options.matches, options.half_seconds);
+  const measure::LocalisationReport clean = measure::localisation(1.0, options.matches, options.half_seconds);
+  const measure::LocalisationReport harsh = measure::localisation(10.0, options.matches, options.half_seconds);
+  const measure::BallTrackingReport ball = measure::ball_tracking(1.0, options.matches, options.half_seconds);
   std::cerr << "skills: kick_to and intercept scenes\n";
-  const KickToReport still = measure_kick_to(options.trials, false, options.seed);
-  const KickToReport rolling = measure_kick_to(options.trials, true, options.seed + 1);
-  const InterceptReport intercept = measure_intercept(options.intercept_trials, options.seed + 2);
+  const measure::KickToReport still = measure::kick_to(options.trials, false, options.seed);
+  const measure::KickToReport rolling = measure::kick_to(options.trials, true, options.seed + 1);
+  const measure::InterceptReport intercept = measure::intercept(options.intercept_trials, options.seed + 2);
   auto share = [](int part, int whole) { return whole > 0 ? static_cast<double>(part) / whole : 0.0; };
   if (options.json) {
     std::cout << nlohmann::json{

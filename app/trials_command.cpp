@@ -7,6 +7,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "base/text.h"
 #include "app/command.h"
 #include "app/tabular.h"
 #include "db/reader.h"
@@ -47,7 +48,7 @@ Tabular trial_list(const std::vector<db::TrialSummary>& trials) {
     table.rows.push_back({trial.id, trial.number, cell(trial.objective), cell(trial.standard_error),
                           std::string(db::to_string(trial.status)), trial.match_count, trial.wins, trial.draws,
                           trial.losses, trial.goals_for, trial.goals_against, trial.wall_seconds, trial.finished_at,
-                          db::hash_hex(trial.params_hash),
+                          base::hash_hex(trial.params_hash),
                           trial.failure_reason.empty() ? nlohmann::ordered_json(nullptr)
                                                        : nlohmann::ordered_json(trial.failure_reason)});
   }
@@ -98,7 +99,7 @@ Tabular match_rows(const db::TrialDetail& trial, bool with_stats) {
                                               : nlohmann::ordered_json(match.stats_json);
     table.rows.push_back({++position, match.seed, match.opponent, std::string(db::to_string(match.side)),
                           match.goals_for, match.goals_against, match.goals_for - match.goals_against,
-                          db::hash_hex(match.state_hash), match.wall_seconds, std::move(stats)});
+                          base::hash_hex(match.state_hash), match.wall_seconds, std::move(stats)});
   }
   return table;
 }
@@ -117,7 +118,7 @@ std::string headline(const db::TrialDetail& trial) {
                      std::to_string(s.number) + ", " + objective + ", " + std::string(db::to_string(s.status)) +
                      ", " + std::to_string(s.match_count) + " matches (" + std::to_string(s.wins) + " won, " +
                      std::to_string(s.draws) + " drawn, " + std::to_string(s.losses) + " lost), params_hash " +
-                     db::hash_hex(s.params_hash) + ", finished " + s.finished_at.substr(0, kSeconds);
+                     base::hash_hex(s.params_hash) + ", finished " + s.finished_at.substr(0, kSeconds);
   if (!s.failure_reason.empty()) line += ", failed: " + s.failure_reason;
   return line;
 }

@@ -85,7 +85,7 @@ tuner::RunConfig run_config(const TuneOptions& options) {
   config.stopping.ftol_abs = options.ftol_abs;
   config.stopping.xtol_rel = options.xtol_rel;
   config.stopping.xtol_abs = options.xtol_abs;
-  config.validate();
+  config.check();
   return config;
 }
 

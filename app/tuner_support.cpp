@@ -47,21 +47,4 @@ tuner::RunConfig stored_run_config(const db::Reader& reader, std::int64_t run_id
   return tuner::RunConfig::from_json(document, source);
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::invalid_argument(path + ": cannot write (" + temporary + " cannot be created)");
-    out << text;
-    out.flush();
-    if (!out) throw std::invalid_argument(path + ": cannot write");
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::filesystem::remove(temporary, error);
-    throw std::invalid_argument(path + ": cannot write (" + error.message() + ")");
-  }
-}
-
 }  // namespace teamtune::app

@@ -26,7 +26,4 @@ struct ExecutorOptions {
 // The run's stored config; throws std::invalid_argument naming the file and run.
 tuner::RunConfig stored_run_config(const db::Reader& reader, std::int64_t run_id);
 
-// Writes `text` to `path` through path.tmp and a rename, so no reader sees half a file.
-void write_file_atomically(const std::string& path, const std::string& text);
-
 }  // namespace teamtune::app

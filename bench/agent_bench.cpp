@@ -16,6 +16,7 @@ using namespace teamtune;
 
 class Recorder final : public agent::Agent {
  public:
+  std::unique_ptr<agent::Agent> clone() const override { return std::make_unique<Recorder>(*this); }
   explicit Recorder(std::vector<agent::Percept>& out) : out_(out) {}
   agent::Commands think(const agent::Percept& p) override {
     out_.push_back(p);

@@ -21,6 +21,7 @@ using namespace teamtune;
 // An mrb player that also keeps every world situation it decided on.
 class Recorder final : public agent::Agent {
  public:
+  std::unique_ptr<agent::Agent> clone() const override { return std::make_unique<Recorder>(*this); }
   explicit Recorder(std::vector<evaluator::WorldSituation>& out)
       : out_(out), inner_(std::make_unique<agent::MrbDecider>(evaluator::Weights::defaults())) {}
   agent::Commands think(const agent::Percept& p) override {

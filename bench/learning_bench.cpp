@@ -40,10 +40,10 @@ void BM_ReinforceGngLearningStep(benchmark::State& state) {
   ApproachTaskConfig task;
   const TrainingRun run = train_approach(task, ApproachLearnerConfig{}, 1, 500);  // a grown network
   ReinforceGng network = run.policy.network;
-  simcore::Random random(1);
+  base::Random random(1);
   std::vector<Features> states;
   for (int i = 0; i < 64; ++i) {
-    simcore::Random starts(static_cast<std::uint64_t>(i));
+    base::Random starts(static_cast<std::uint64_t>(i));
     states.push_back(approach_features(observe_exactly(draw_start(task, starts)), task, ApproachLearnerConfig{}.features));
   }
   std::size_t i = 0;

@@ -9,4 +9,5 @@ add_library(teamtune_db
   writer.cpp)
 target_include_directories(teamtune_db PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_db
+  PUBLIC teamtune_base
   PRIVATE teamtune_options SQLiteCpp SQLite::SQLite3 nlohmann_json::nlohmann_json PkgConfig::XXHASH)

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/text.h"
 #include "db/connection.h"
 
 namespace teamtune::db {
@@ -109,7 +110,7 @@ TrialSummary trial_summary(SQLite::Statement& row) {
   trial.id = row.getColumn(0).getInt64();
   trial.run_id = row.getColumn(1).getInt64();
   trial.number = row.getColumn(2).getInt();
-  trial.params_hash = parse_hash_hex(row.getColumn(3).getString(), "trials.params_hash");
+  trial.params_hash = base::parse_hash_hex(row.getColumn(3).getString(), "trials.params_hash");
   trial.objective = optional_double(row.getColumn(4));
   trial.standard_error = optional_double(row.getColumn(5));
   trial.status = parse_trial_status(row.getColumn(6).getString(), "trials.status");
@@ -127,7 +128,7 @@ MatchRow match_row(SQLite::Statement& row) {
   match.side = parse_side(row.getColumn(2).getString(), "matches.side");
   match.goals_for = row.getColumn(3).getInt();
   match.goals_against = row.getColumn(4).getInt();
-  match.state_hash = parse_hash_hex(row.getColumn(5).getString(), "matches.state_hash");
+  match.state_hash = base::parse_hash_hex(row.getColumn(5).getString(), "matches.state_hash");
   match.stats_json = row.getColumn(6).getString();
   match.wall_seconds = row.getColumn(7).getDouble();
   return match;

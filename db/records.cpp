@@ -64,25 +64,4 @@ std::uint64_t params_hash(std::span<const TrialParam> params) {
   return XXH3_64bits(bytes.data(), bytes.size());
 }
 
-std::string hash_hex(std::uint64_t hash) {
-  std::array<char, 17> text{};
-  std::snprintf(text.data(), text.size(), "%016llx", static_cast<unsigned long long>(hash));
-  return text.data();
-}
-
-std::uint64_t parse_hash_hex(std::string_view text, std::string_view field) {
-  std::uint64_t hash = 0;
-  bool valid = text.size() == 16;
-  for (char c : text) {
-    const bool digit = c >= '0' && c <= '9';
-    const bool letter = c >= 'a' && c <= 'f';
-    valid = valid && (digit || letter);
-    hash = (hash << 4) | static_cast<std::uint64_t>(digit ? c - '0' : letter ? c - 'a' + 10 : 0);
-  }
-  if (!valid) {
-    throw std::invalid_argument(std::string(field) + " = \"" + std::string(text) + "\": not 16 lower-case hex digits");
-  }
-  return hash;
-}
-
 }  // namespace teamtune::db

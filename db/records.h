@@ -246,9 +246,5 @@ struct CheckReport {
 // check a re-asked point cheaply.
 std::uint64_t params_hash(std::span<const TrialParam> params);
 
-// 16 lower-case hex digits, as hashes are stored and printed; parse_hash_hex is the
-// inverse and throws std::invalid_argument naming `field`.
-std::string hash_hex(std::uint64_t hash);
-std::uint64_t parse_hash_hex(std::string_view text, std::string_view field);
 
 }  // namespace teamtune::db

@@ -11,6 +11,7 @@
 #include <string>
 #include <utility>
 
+#include "base/text.h"
 #include "db/connection.h"
 
 namespace teamtune::db {
@@ -253,7 +254,7 @@ struct Writer::Impl {
       insert->bindNoCopy(6, to_string(match.side).data());
       insert->bind(7, match.goals_for);
       insert->bind(8, match.goals_against);
-      insert->bind(9, hash_hex(match.state_hash));
+      insert->bind(9, base::hash_hex(match.state_hash));
       insert->bindNoCopy(10, match.stats_json);
       insert->bind(11, match.wall_seconds);
       insert->exec();
@@ -391,7 +392,7 @@ std::int64_t Writer::record_trial(std::int64_t run_id, const TrialRecord& trial)
       Use insert(w.insert_trial);
       insert->bind(1, run_id);
       insert->bind(2, trial.number);
-      insert->bind(3, hash_hex(params_hash(trial.params)));
+      insert->bind(3, base::hash_hex(params_hash(trial.params)));
       bind_optional(*insert, 4, trial.objective);
       bind_optional(*insert, 5, trial.standard_error);
       insert->bind(6, std::string(to_string(trial.status)));

@@ -37,14 +37,14 @@ double push(TacticalSituation situation) {
 
 }  // namespace
 
-Eigen::Vector2d kick_off_position(int unum, const FieldInfo& field) {
+Eigen::Vector2d kick_off_position(int unum, const base::FieldGeometry& field) {
   const int index = std::clamp(unum, 1, kMaxPlayers) - 1;
   if (index == 0) return {-field.half_length() + 0.5, 0};
   return {kKickOff[index][0] * field.half_length(), kKickOff[index][1] * field.half_width()};
 }
 
 Eigen::Vector2d formation_position(int unum, const Eigen::Vector2d& ball, TacticalSituation situation,
-                                   const FieldInfo& field) {
+                                   const base::FieldGeometry& field) {
   const Eigen::Vector2d base = kick_off_position(unum, field);
   const double x = base.x() + kFollowX * (ball.x() + 0.3 * field.half_length()) + push(situation);
   const double y = base.y() + kFollowY * ball.y();

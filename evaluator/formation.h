@@ -10,10 +10,10 @@
 namespace teamtune::evaluator {
 
 // The kick-off position of `unum` (own half; 1 is the goalie on its line).
-Eigen::Vector2d kick_off_position(int unum, const FieldInfo& field);
+Eigen::Vector2d kick_off_position(int unum, const base::FieldGeometry& field);
 
 // The position of `unum` when the ball is at `ball` in `situation`.
 Eigen::Vector2d formation_position(int unum, const Eigen::Vector2d& ball, TacticalSituation situation,
-                                   const FieldInfo& field);
+                                   const base::FieldGeometry& field);
 
 }  // namespace teamtune::evaluator

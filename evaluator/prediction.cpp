@@ -34,13 +34,13 @@ void to_settle(ResultingSituation& r, TacticalSituation as, int with_ball) {
   r.with_ball = with_ball;
 }
 
-TacticalSituation attacking_situation_at(const Eigen::Vector2d& ball, const FieldInfo& field) {
+TacticalSituation attacking_situation_at(const Eigen::Vector2d& ball, const base::FieldGeometry& field) {
   const double third = field.length / 6;
   if (ball.x() < -third) return TacticalSituation::kOursDefence;
   return ball.x() > third ? TacticalSituation::kOursAttack : TacticalSituation::kOursMidfield;
 }
 
-TacticalSituation defending_situation_at(const Eigen::Vector2d& ball, const FieldInfo& field) {
+TacticalSituation defending_situation_at(const Eigen::Vector2d& ball, const base::FieldGeometry& field) {
   const double third = field.length / 6;
   if (ball.x() < -third) return TacticalSituation::kTheirsDefence;
   return ball.x() > third ? TacticalSituation::kTheirsAttack : TacticalSituation::kTheirsMidfield;
@@ -220,7 +220,7 @@ double pass_rest(double distance) { return std::min(kPassPace * distance + kPass
 
 // the probability that a shot `distance` metres from `target` stays inside the posts (the
 // kick's lateral error grows with the distance)
-double shot_on_target(double distance, const Eigen::Vector2d& target, const FieldInfo& field) {
+double shot_on_target(double distance, const Eigen::Vector2d& target, const base::FieldGeometry& field) {
   const double spread = kShotSpread * distance + 0.05;
   const double open = field.goal_width / 2 - field.ball_radius;
   return normal_cdf((open - target.y()) / spread) - normal_cdf((-open - target.y()) / spread);
@@ -271,7 +271,7 @@ Prediction predict(const TeamAction& action, TacticalSituation situation, const 
 
 void predict_into(Prediction& p, const TeamAction& action, TacticalSituation situation, const WorldSituation& world,
                   const BallAnalysis& ball, bool defer_race) {
-  const FieldInfo& field = world.field;
+  const base::FieldGeometry& field = world.field;
   const model::Rolling rolling = model::player_rolling(field.player_radius);
   const Aim aim = aim_of(action, world, ball);
   const Eigen::Vector2d& start = aim.start;

@@ -27,7 +27,7 @@ const char* kind_name(TeamActionKind kind) {
   return "?";
 }
 
-Eigen::Vector2d inside(const Eigen::Vector2d& p, const FieldInfo& field) {
+Eigen::Vector2d inside(const Eigen::Vector2d& p, const base::FieldGeometry& field) {
   return {std::clamp(p.x(), -field.half_length() + kFieldInset, field.half_length() - kFieldInset),
           std::clamp(p.y(), -field.half_width() + kFieldInset, field.half_width() - kFieldInset)};
 }
@@ -106,7 +106,7 @@ std::vector<TeamAction> candidate_actions(TacticalSituation situation, const Wor
 }
 
 Eigen::Vector2d ball_target(const TeamAction& action, const WorldSituation& world) {
-  const FieldInfo& field = world.field;
+  const base::FieldGeometry& field = world.field;
   const Eigen::Vector2d ball = world.ball;
   switch (action.kind) {
     case TeamActionKind::kPass:

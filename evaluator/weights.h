@@ -9,8 +9,14 @@
 #include "evaluator/goal_functions.h"
 #include "evaluator/situation.h"
 
+namespace teamtune::base {
+class JsonReader;
+class JsonWriter;
+}  // namespace teamtune::base
+
 namespace teamtune::evaluator {
 
+inline constexpr const char* kWeightsFormat = "teamtune-weights";
 inline constexpr int kWeightsVersion = 1;
 
 struct Settings {
@@ -39,8 +45,16 @@ class Weights {
   bool operator==(const Weights& other) const = default;
 
  private:
+  friend void bind_fields(base::JsonReader& fields, Weights& weights);
+  friend void bind_fields(base::JsonWriter& fields, const Weights& weights);
+
   Matrix values_{};
   Settings settings_;
 };
+
+// The weights file's members for base/json_fields.h: one list reads and writes it, also
+// where weights are part of another document (a run config, a team).
+void bind_fields(base::JsonReader& fields, Weights& weights);
+void bind_fields(base::JsonWriter& fields, const Weights& weights);
 
 }  // namespace teamtune::evaluator

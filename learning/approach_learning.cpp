@@ -5,13 +5,15 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "learning/json_fields.h"
+#include "base/field_error.h"
+#include "base/json_fields.h"
+#include "base/text.h"
 
 namespace teamtune::learning {
 
 std::uint64_t episode_seed(std::uint64_t run_seed, StreamPurpose purpose, int episode) {
   // 63 bits, so that a database (signed 64-bit integers) stores it exactly
-  return simcore::derive_seed(simcore::derive_seed(run_seed, static_cast<std::uint64_t>(purpose)),
+  return base::derive_seed(base::derive_seed(run_seed, static_cast<std::uint64_t>(purpose)),
                               static_cast<std::uint64_t>(episode)) >>
          1;
 }
@@ -45,45 +47,53 @@ ReinforceGngConfig approach_reinforce_defaults() {
   return config;
 }
 
+namespace {
+
+template <class Fields, class Config>
+void bind(Fields& f, Config& c) {
+  f.section("features", [&] {
+    f.field("gap", c.features.gap);
+    f.field("speed", c.features.speed);
+    f.field("speed_weight", c.features.speed_weight);
+    f.field("predict", c.features.predict);
+  });
+  f.field("shaping", c.shaping);
+  f.section("reinforce", [&] { bind_fields(f, c.reinforce); });
+}
+
+}  // namespace
+
+void bind_fields(base::JsonReader& fields, ApproachLearnerConfig& config) { bind(fields, config); }
+void bind_fields(base::JsonWriter& fields, const ApproachLearnerConfig& config) { bind(fields, config); }
+
 ApproachLearnerConfig ApproachLearnerConfig::from_json(const nlohmann::json& document, const std::string& source) {
   ApproachLearnerConfig config;
-  JsonFields fields(document, source, "");
-  if (const nlohmann::json* features = fields.object("features")) {
-    JsonFields f(*features, source, "features.");
-    f.read("gap", config.features.gap);
-    f.read("speed", config.features.speed);
-    f.read("speed_weight", config.features.speed_weight);
-    f.read("predict", config.features.predict);
-    f.reject_unknown();
-  }
-  fields.read("shaping", config.shaping);
-  if (const nlohmann::json* reinforce = fields.object("reinforce")) {
-    config.reinforce = ReinforceGngConfig::from_json(*reinforce, source + " (reinforce)", config.reinforce);
-  }
-  fields.reject_unknown();
-  if (!(config.shaping >= 0)) throw_field_error(source, "shaping", config.shaping, "must be >= 0");
-  if (!(config.features.gap > 0)) throw_field_error(source, "features.gap", config.features.gap, "must be positive");
-  if (!(config.features.speed_weight >= 0)) {
-    throw_field_error(source, "features.speed_weight", config.features.speed_weight, "must be >= 0");
-  }
-  if (!(config.features.speed > 0)) {
-    throw_field_error(source, "features.speed", config.features.speed, "must be positive");
-  }
-  if (config.reinforce.gng.dimension != kFeatureCount) {
-    throw_field_error(source, "reinforce.gng.dimension", config.reinforce.gng.dimension,
-                      "must be " + std::to_string(kFeatureCount) + " (the approach features)");
-  }
+  base::JsonReader reader(document, source);
+  bind(reader, config);
+  reader.finish();
+  config.check(source);
   return config;
 }
 
 nlohmann::json ApproachLearnerConfig::to_json() const {
-  return {{"features",
-           {{"gap", features.gap},
-            {"speed", features.speed},
-            {"speed_weight", features.speed_weight},
-            {"predict", features.predict}}},
-          {"shaping", shaping},
-          {"reinforce", reinforce.to_json()}};
+  base::JsonWriter writer;
+  bind(writer, *this);
+  return std::move(writer).document();
+}
+
+void ApproachLearnerConfig::check(const std::string& source, std::string_view prefix) const {
+  const auto fail = [&](std::string_view key, double value, std::string_view reason) {
+    return base::field_error(source, std::string(prefix) + std::string(key), base::exact_text(value), reason);
+  };
+  if (!(shaping >= 0)) throw fail("shaping", shaping, "must be >= 0");
+  if (!(features.gap > 0)) throw fail("features.gap", features.gap, "must be positive");
+  if (!(features.speed_weight >= 0)) throw fail("features.speed_weight", features.speed_weight, "must be >= 0");
+  if (!(features.speed > 0)) throw fail("features.speed", features.speed, "must be positive");
+  reinforce.check(source, std::string(prefix) + "reinforce.");
+  if (reinforce.gng.dimension != kFeatureCount) {
+    throw fail("reinforce.gng.dimension", reinforce.gng.dimension,
+               "must be " + std::to_string(kFeatureCount) + " (the approach features)");
+  }
 }
 
 Controller ApproachPolicy::greedy() const {
@@ -114,24 +124,24 @@ EpisodeRecord run_episode(const ApproachTaskConfig& task, const Controller& cont
 
 TrainingRun train_approach(const ApproachTaskConfig& task, const ApproachLearnerConfig& learner, std::uint64_t seed,
                            int episodes, const std::function<void(const EpisodeRecord&)>& progress) {
-  task.validate("approach task");
+  task.check("approach task");
   if (learner.reinforce.gng.dimension != kFeatureCount) {
     throw std::invalid_argument("approach learner: reinforce.gng.dimension must be " + std::to_string(kFeatureCount));
   }
   TrainingRun run{ApproachPolicy{task, learner,
-                                 ReinforceGng(learner.reinforce, simcore::derive_seed(seed, static_cast<std::uint64_t>(
+                                 ReinforceGng(learner.reinforce, base::derive_seed(seed, static_cast<std::uint64_t>(
                                                                                                 StreamPurpose::kNetwork))),
                                  seed, episodes, ""},
                   {}};
   run.episodes.reserve(static_cast<std::size_t>(std::max(episodes, 0)));
   ReinforceGng& network = run.policy.network;
   const ApproachTaskConfig& run_task = run.policy.task;
-  simcore::Random exploration(simcore::derive_seed(seed, static_cast<std::uint64_t>(StreamPurpose::kExploration)));
+  base::Random exploration(base::derive_seed(seed, static_cast<std::uint64_t>(StreamPurpose::kExploration)));
   for (int i = 0; i < episodes; ++i) {
     EpisodeRecord record;
     record.episode = i;
     record.seed = episode_seed(seed, StreamPurpose::kTrainingStarts, i);
-    simcore::Random starts(record.seed);
+    base::Random starts(record.seed);
     ApproachEpisode episode(run_task, draw_start(run_task, starts), episode_seed(seed, StreamPurpose::kTrainingNoise, i));
     Observation observation = episode.observe();
     double potential = learner.shaping * shaping_potential(observation, run_task);
@@ -166,12 +176,12 @@ TrainingRun train_approach(const ApproachTaskConfig& task, const ApproachLearner
 
 std::vector<EpisodeRecord> evaluate_controller(const ApproachTaskConfig& task, const Controller& controller,
                                                std::uint64_t seed, int episodes) {
-  task.validate("approach task");
+  task.check("approach task");
   std::vector<EpisodeRecord> records;
   records.reserve(static_cast<std::size_t>(std::max(episodes, 0)));
   for (int i = 0; i < episodes; ++i) {
     const std::uint64_t start_seed = episode_seed(seed, StreamPurpose::kEvaluationStarts, i);
-    simcore::Random starts(start_seed);
+    base::Random starts(start_seed);
     EpisodeRecord record = run_episode(task, controller, draw_start(task, starts),
                                        episode_seed(seed, StreamPurpose::kEvaluationNoise, i));
     record.episode = i;

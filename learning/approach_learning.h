@@ -13,6 +13,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "learning/approach_task.h"
@@ -69,7 +70,13 @@ struct ApproachLearnerConfig {
 
   static ApproachLearnerConfig from_json(const nlohmann::json& document, const std::string& source);
   nlohmann::json to_json() const;
+  // `prefix` goes before the keys in messages (e.g. "learner." inside a policy file).
+  void check(const std::string& source, std::string_view prefix = "") const;
 };
+
+// The config's members for base/json_fields.h: one list reads and writes it.
+void bind_fields(base::JsonReader& fields, ApproachLearnerConfig& config);
+void bind_fields(base::JsonWriter& fields, const ApproachLearnerConfig& config);
 
 struct EpisodeRecord {
   int episode = 0;

@@ -6,7 +6,9 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "learning/json_fields.h"
+#include "base/field_error.h"
+#include "base/json_fields.h"
+#include "base/text.h"
 
 namespace teamtune::learning {
 namespace {
@@ -34,74 +36,66 @@ double wrap_angle(double radians) {
   return wrapped;
 }
 
+namespace {
+
+template <class Fields, class Config>
+void bind(Fields& f, Config& c) {
+  f.field("robot_radius", c.robot_radius);
+  f.field("wheel_base", c.wheel_base);
+  f.field("max_wheel_speed", c.max_wheel_speed);
+  f.field("ball_radius", c.ball_radius);
+  f.field("ball_time_constant", c.ball_time_constant);
+  f.field("kick_margin", c.kick_margin);
+  f.field("kick_angle", c.kick_angle);
+  f.field("target_tolerance", c.target_tolerance);
+  f.field("physics_step", c.physics_step);
+  f.field("decision_interval", c.decision_interval);
+  f.field("time_limit", c.time_limit);
+  f.field("failure_penalty", c.failure_penalty);
+  f.field("ball_distance_min", c.ball_distance_min);
+  f.field("ball_distance_max", c.ball_distance_max);
+  f.field("ball_speed_max", c.ball_speed_max);
+  f.field("target_distance", c.target_distance);
+  f.field("region_radius", c.region_radius);
+  f.section("noise", [&] {
+    f.field("level", c.noise.level);
+    f.field("position_sigma", c.noise.position_sigma);
+    f.field("position_sigma_per_metre", c.noise.position_sigma_per_metre);
+    f.field("velocity_sigma", c.noise.velocity_sigma);
+    f.field("heading_sigma", c.noise.heading_sigma);
+    f.field("wheel_sigma", c.noise.wheel_sigma);
+  });
+}
+
+}  // namespace
+
+void bind_fields(base::JsonReader& fields, ApproachTaskConfig& config) { bind(fields, config); }
+void bind_fields(base::JsonWriter& fields, const ApproachTaskConfig& config) { bind(fields, config); }
+
 ApproachTaskConfig ApproachTaskConfig::from_json(const nlohmann::json& document, const std::string& source) {
   ApproachTaskConfig config;
-  JsonFields fields(document, source, "");
-  fields.read("robot_radius", config.robot_radius);
-  fields.read("wheel_base", config.wheel_base);
-  fields.read("max_wheel_speed", config.max_wheel_speed);
-  fields.read("ball_radius", config.ball_radius);
-  fields.read("ball_time_constant", config.ball_time_constant);
-  fields.read("kick_margin", config.kick_margin);
-  fields.read("kick_angle", config.kick_angle);
-  fields.read("target_tolerance", config.target_tolerance);
-  fields.read("physics_step", config.physics_step);
-  fields.read("decision_interval", config.decision_interval);
-  fields.read("time_limit", config.time_limit);
-  fields.read("failure_penalty", config.failure_penalty);
-  fields.read("ball_distance_min", config.ball_distance_min);
-  fields.read("ball_distance_max", config.ball_distance_max);
-  fields.read("ball_speed_max", config.ball_speed_max);
-  fields.read("target_distance", config.target_distance);
-  fields.read("region_radius", config.region_radius);
-  if (const nlohmann::json* noise = fields.object("noise")) {
-    JsonFields noise_fields(*noise, source, "noise.");
-    noise_fields.read("level", config.noise.level);
-    noise_fields.read("position_sigma", config.noise.position_sigma);
-    noise_fields.read("position_sigma_per_metre", config.noise.position_sigma_per_metre);
-    noise_fields.read("velocity_sigma", config.noise.velocity_sigma);
-    noise_fields.read("heading_sigma", config.noise.heading_sigma);
-    noise_fields.read("wheel_sigma", config.noise.wheel_sigma);
-    noise_fields.reject_unknown();
-  }
-  fields.reject_unknown();
-  config.validate(source);
+  base::JsonReader reader(document, source);
+  bind(reader, config);
+  reader.finish();
+  config.check(source);
   return config;
 }
 
 nlohmann::json ApproachTaskConfig::to_json() const {
-  return {{"robot_radius", robot_radius},
-          {"wheel_base", wheel_base},
-          {"max_wheel_speed", max_wheel_speed},
-          {"ball_radius", ball_radius},
-          {"ball_time_constant", ball_time_constant},
-          {"kick_margin", kick_margin},
-          {"kick_angle", kick_angle},
-          {"target_tolerance", target_tolerance},
-          {"physics_step", physics_step},
-          {"decision_interval", decision_interval},
-          {"time_limit", time_limit},
-          {"failure_penalty", failure_penalty},
-          {"ball_distance_min", ball_distance_min},
-          {"ball_distance_max", ball_distance_max},
-          {"ball_speed_max", ball_speed_max},
-          {"target_distance", target_distance},
-          {"region_radius", region_radius},
-          {"noise",
-           {{"level", noise.level},
-            {"position_sigma", noise.position_sigma},
-            {"position_sigma_per_metre", noise.position_sigma_per_metre},
-            {"velocity_sigma", noise.velocity_sigma},
-            {"heading_sigma", noise.heading_sigma},
-            {"wheel_sigma", noise.wheel_sigma}}}};
+  base::JsonWriter writer;
+  bind(writer, *this);
+  return std::move(writer).document();
 }
 
-void ApproachTaskConfig::validate(const std::string& source) const {
-  auto positive = [&source](const char* key, double value) {
-    if (!(value > 0) || !std::isfinite(value)) throw_field_error(source, key, value, "must be positive");
+void ApproachTaskConfig::check(const std::string& source, std::string_view prefix) const {
+  const auto fail = [&](std::string_view key, double value, std::string_view reason) {
+    return base::field_error(source, std::string(prefix) + std::string(key), base::exact_text(value), reason);
   };
-  auto non_negative = [&source](const char* key, double value) {
-    if (!(value >= 0) || !std::isfinite(value)) throw_field_error(source, key, value, "must be >= 0");
+  auto positive = [&](const char* key, double value) {
+    if (!(value > 0) || !std::isfinite(value)) throw fail(key, value, "must be positive");
+  };
+  auto non_negative = [&](const char* key, double value) {
+    if (!(value >= 0) || !std::isfinite(value)) throw fail(key, value, "must be >= 0");
   };
   positive("robot_radius", robot_radius);
   positive("wheel_base", wheel_base);
@@ -111,9 +105,9 @@ void ApproachTaskConfig::validate(const std::string& source) const {
   non_negative("kick_margin", kick_margin);
   positive("kick_angle", kick_angle);
   positive("target_tolerance", target_tolerance);
-  if (kick_angle > 180) throw_field_error(source, "kick_angle", kick_angle, "must be <= 180 degrees");
+  if (kick_angle > 180) throw fail("kick_angle", kick_angle, "must be <= 180 degrees");
   if (target_tolerance > 180) {
-    throw_field_error(source, "target_tolerance", target_tolerance, "must be <= 180 degrees");
+    throw fail("target_tolerance", target_tolerance, "must be <= 180 degrees");
   }
   positive("physics_step", physics_step);
   positive("decision_interval", decision_interval);
@@ -121,24 +115,24 @@ void ApproachTaskConfig::validate(const std::string& source) const {
   non_negative("failure_penalty", failure_penalty);
   const double steps = decision_interval / physics_step;
   if (std::abs(steps - std::round(steps)) > 1e-9 * steps) {
-    throw_field_error(source, "decision_interval", decision_interval, "must be a whole number of physics steps");
+    throw fail("decision_interval", decision_interval, "must be a whole number of physics steps");
   }
   const double limit_steps = time_limit / physics_step;
   if (std::abs(limit_steps - std::round(limit_steps)) > 1e-9 * limit_steps) {
-    throw_field_error(source, "time_limit", time_limit, "must be a whole number of physics steps");
+    throw fail("time_limit", time_limit, "must be a whole number of physics steps");
   }
   const double kick_distance = robot_radius + ball_radius + kick_margin;
   if (!(ball_distance_min > kick_distance)) {
-    throw_field_error(source, "ball_distance_min", ball_distance_min,
+    throw fail("ball_distance_min", ball_distance_min,
                       "must exceed robot_radius + ball_radius + kick_margin");
   }
   if (!(ball_distance_max >= ball_distance_min)) {
-    throw_field_error(source, "ball_distance_max", ball_distance_max, "must be >= ball_distance_min");
+    throw fail("ball_distance_max", ball_distance_max, "must be >= ball_distance_min");
   }
   non_negative("ball_speed_max", ball_speed_max);
   positive("target_distance", target_distance);
   if (!(region_radius > ball_distance_max)) {
-    throw_field_error(source, "region_radius", region_radius, "must exceed ball_distance_max");
+    throw fail("region_radius", region_radius, "must exceed ball_distance_max");
   }
   non_negative("noise.level", noise.level);
   non_negative("noise.position_sigma", noise.position_sigma);
@@ -208,7 +202,7 @@ WheelSpeeds wheel_speeds(double action, double max_wheel_speed) {
   return {max_wheel_speed, max_wheel_speed + difference};
 }
 
-ApproachState draw_start(const ApproachTaskConfig& config, simcore::Random& random) {
+ApproachState draw_start(const ApproachTaskConfig& config, base::Random& random) {
   ApproachState state;
   state.robot_heading = random.uniform(-std::numbers::pi, std::numbers::pi);
   const double distance = random.uniform(config.ball_distance_min, config.ball_distance_max);

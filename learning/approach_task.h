@@ -13,9 +13,16 @@
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include "simcore/random.h"
+#include "base/field_geometry.h"
+#include "base/random.h"
+
+namespace teamtune::base {
+class JsonReader;
+class JsonWriter;
+}  // namespace teamtune::base
 
 namespace teamtune::learning {
 
@@ -33,11 +40,11 @@ struct NoiseConfig {
 
 struct ApproachTaskConfig {
   // robot: a two-wheeled robot of the sphere agent's size and speed
-  double robot_radius = 0.22;           // m, the 2005 agent's radius
+  double robot_radius = base::kStandardField.player_radius;  // m, the 2005 agent's radius
   double wheel_base = 0.44;             // m, distance between the wheels (on the rim)
   double max_wheel_speed = 1.6;         // m/s, ~ the sphere agent's top speed (1.616 m/s)
   // ball
-  double ball_radius = 0.111;           // m
+  double ball_radius = base::kStandardField.ball_radius;  // m
   double ball_time_constant = 2.0;      // s, rolling speed decays as exp(-t / this)
   // kick condition
   double kick_margin = 0.07;            // m, largest gap between robot and ball surfaces
@@ -61,10 +68,15 @@ struct ApproachTaskConfig {
   // "<source>: <key> = <value>: <reason>".
   static ApproachTaskConfig from_json(const nlohmann::json& document, const std::string& source);
   nlohmann::json to_json() const;
-  void validate(const std::string& source) const;
+  // `prefix` goes before the keys in messages (e.g. "task." inside a policy file).
+  void check(const std::string& source, std::string_view prefix = "") const;
   int steps_per_decision() const;
   int time_limit_steps() const;
 };
+
+// The config's members for base/json_fields.h: one list reads and writes it.
+void bind_fields(base::JsonReader& fields, ApproachTaskConfig& config);
+void bind_fields(base::JsonWriter& fields, const ApproachTaskConfig& config);
 
 // The whole state of an episode, world frame.
 struct ApproachState {
@@ -113,7 +125,7 @@ WheelSpeeds wheel_speeds(double action, double max_wheel_speed);
 
 // A random start: robot at the origin with a uniform heading; ball, its velocity and the
 // target as the config describes.
-ApproachState draw_start(const ApproachTaskConfig& config, simcore::Random& random);
+ApproachState draw_start(const ApproachTaskConfig& config, base::Random& random);
 
 struct StepResult {
   double reward = 0;       // -(seconds elapsed), minus the failure penalty on a failure
@@ -147,7 +159,7 @@ class ApproachEpisode {
 
   const ApproachTaskConfig& config_;
   ApproachState state_;
-  simcore::Random noise_;
+  base::Random noise_;
   Outcome outcome_ = Outcome::kRunning;
   std::vector<ApproachState>* trajectory_ = nullptr;
   double ball_decay_per_step_;    // exp(-h / tau)

@@ -1,157 +1,129 @@
 #include "learning/policy_file.h"
 
-#include <cstdio>
-#include <fstream>
+#include <array>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "learning/json_fields.h"
+#include "base/field_error.h"
+#include "base/files.h"
+#include "base/json_fields.h"
 
 namespace teamtune::learning {
 namespace {
 
-std::vector<double> read_numbers(const nlohmann::json& array, std::size_t count, const std::string& source,
-                                 const std::string& key) {
-  if (!array.is_array() || array.size() != count) {
-    throw_field_error(source, key, describe_json(array), "must be an array of " + std::to_string(count) + " numbers");
-  }
-  std::vector<double> numbers;
-  for (const nlohmann::json& value : array) {
-    if (!value.is_number()) throw_field_error(source, key, describe_json(value), "must be a number");
-    numbers.push_back(value.get<double>());
-  }
-  return numbers;
+// The file's members as plain data: the network is rebuilt from them once they are read.
+struct PolicyNode {
+  std::vector<double> position;
+  double error = 0;
+  double mean = 0;
+  double log_sigma = 0;
+  double value = 0;
+};
+
+struct PolicyFields {
+  std::uint64_t seed = 0;
+  int episodes = 0;
+  std::string database_run;
+  ApproachTaskConfig task;
+  ApproachLearnerConfig learner;
+  std::int64_t signals = 0;
+  std::vector<PolicyNode> nodes;
+  std::vector<std::array<int, 3>> edges;  // node a, node b, age
+};
+
+template <class Fields, class Document>
+void bind(Fields& f, Document& d) {
+  f.constant("format", std::string(kPolicyFormat), std::string("must be \"") + kPolicyFormat + "\"");
+  f.constant("version", kPolicyVersion, "this teamtune reads version " + std::to_string(kPolicyVersion));
+  f.section(
+      "training",
+      [&] {
+        f.field("seed", d.seed);
+        f.field("episodes", d.episodes);
+        if (Fields::kReading || !d.database_run.empty()) f.field("database_run", d.database_run);
+      },
+      base::kRequired);
+  f.section("task", [&] { bind_fields(f, d.task); }, base::kRequired);
+  f.section("learner", [&] { bind_fields(f, d.learner); }, base::kRequired);
+  f.section(
+      "network",
+      [&] {
+        f.field("signals", d.signals);
+        f.items(
+            "nodes", d.nodes,
+            [&](auto& node) {
+              f.field("position", node.position, base::kRequired);
+              f.field("error", node.error);
+              f.field("mean", node.mean);
+              f.field("log_sigma", node.log_sigma);
+              f.field("value", node.value);
+            },
+            base::kRequired);
+        f.field("edges", d.edges, base::kRequired);
+      },
+      base::kRequired);
 }
 
 }  // namespace
 
 nlohmann::json policy_to_json(const ApproachPolicy& policy) {
   const GrowingNeuralGas& network = policy.network.network();
-  nlohmann::json nodes = nlohmann::json::array();
+  PolicyFields d{policy.seed, policy.episodes, policy.database_run, policy.task, policy.learner, network.signals(), {}, {}};
   for (int i = 0; i < network.size(); ++i) {
     const std::span<const double> position = network.position(i);
     const std::span<const double> outputs = network.outputs(i);
-    nodes.push_back({{"position", std::vector<double>(position.begin(), position.end())},
-                     {"error", network.error(i)},
-                     {"mean", outputs[ReinforceGng::kMean]},
-                     {"log_sigma", outputs[ReinforceGng::kLogSigma]},
-                     {"value", outputs[ReinforceGng::kValue]}});
+    d.nodes.push_back({std::vector<double>(position.begin(), position.end()), network.error(i),
+                       outputs[ReinforceGng::kMean], outputs[ReinforceGng::kLogSigma], outputs[ReinforceGng::kValue]});
   }
-  nlohmann::json edges = nlohmann::json::array();
-  for (const GrowingNeuralGas::Edge& edge : network.edges()) edges.push_back({edge.a, edge.b, edge.age});
-  nlohmann::json training{{"seed", policy.seed}, {"episodes", policy.episodes}};
-  if (!policy.database_run.empty()) training["database_run"] = policy.database_run;
-  return {{"format", kPolicyFormat},
-          {"version", kPolicyVersion},
-          {"training", training},
-          {"task", policy.task.to_json()},
-          {"learner", policy.learner.to_json()},
-          {"network", {{"signals", network.signals()}, {"nodes", nodes}, {"edges", edges}}}};
+  for (const GrowingNeuralGas::Edge& edge : network.edges()) d.edges.push_back({edge.a, edge.b, edge.age});
+  base::JsonWriter writer;
+  bind(writer, d);
+  return std::move(writer).document();
 }
 
 ApproachPolicy policy_from_json(const nlohmann::json& document, const std::string& source) {
-  JsonFields fields(document, source, "");
-  std::string format;
-  fields.read("format", format);
-  if (format != kPolicyFormat) {
-    throw_field_error(source, "format", describe_json(fields.required("format")),
-                      std::string("must be \"") + kPolicyFormat + "\"");
-  }
-  int version = 0;
-  fields.read("version", version);
-  if (version < 1 || version > kPolicyVersion) {
-    throw_field_error(source, "version", describe_json(fields.required("version")),
-                      "this teamtune reads version " + std::to_string(kPolicyVersion));
-  }
-  std::uint64_t seed = 0;
-  int episodes = 0;
-  std::string database_run;
-  {
-    JsonFields training(fields.required("training"), source, "training.");
-    training.read("seed", seed);
-    training.read("episodes", episodes);
-    training.read("database_run", database_run);
-    training.reject_unknown();
-  }
-  const ApproachTaskConfig task = ApproachTaskConfig::from_json(fields.required("task"), source + " (task)");
-  const ApproachLearnerConfig learner =
-      ApproachLearnerConfig::from_json(fields.required("learner"), source + " (learner)");
+  PolicyFields d;
+  base::JsonReader reader(document, source);
+  bind(reader, d);
+  reader.finish();
+  d.task.check(source, "task.");
+  d.learner.check(source, "learner.");
 
-  JsonFields network(fields.required("network"), source, "network.");
-  std::int64_t signals = 0;
-  network.read("signals", signals);
-  const nlohmann::json& nodes = network.required("nodes");
-  const nlohmann::json& edges = network.required("edges");
-  network.reject_unknown();
-  fields.reject_unknown();
-
-  const auto dimension = static_cast<std::size_t>(learner.reinforce.gng.dimension);
-  if (!nodes.is_array()) throw_field_error(source, "network.nodes", describe_json(nodes), "must be an array");
+  const auto dimension = static_cast<std::size_t>(d.learner.reinforce.gng.dimension);
   std::vector<double> positions;
   std::vector<double> errors;
   std::vector<double> outputs;
-  for (std::size_t i = 0; i < nodes.size(); ++i) {
-    const std::string prefix = "network.nodes[" + std::to_string(i) + "].";
-    JsonFields node(nodes[i], source, prefix);
-    const std::vector<double> position = read_numbers(node.required("position"), dimension, source, prefix + "position");
-    positions.insert(positions.end(), position.begin(), position.end());
-    double error = 0;
-    double output[ReinforceGng::kOutputs] = {};
-    node.read("error", error);
-    node.read("mean", output[ReinforceGng::kMean]);
-    node.read("log_sigma", output[ReinforceGng::kLogSigma]);
-    node.read("value", output[ReinforceGng::kValue]);
-    node.reject_unknown();
-    errors.push_back(error);
-    outputs.insert(outputs.end(), std::begin(output), std::end(output));
-  }
-  if (!edges.is_array()) throw_field_error(source, "network.edges", describe_json(edges), "must be an array");
-  std::vector<GrowingNeuralGas::Edge> edge_list;
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    const std::string key = "network.edges[" + std::to_string(e) + "]";
-    const nlohmann::json& edge = edges[e];
-    if (!edge.is_array() || edge.size() != 3 || !edge[0].is_number_integer() || !edge[1].is_number_integer() ||
-        !edge[2].is_number_integer()) {
-      throw_field_error(source, key, describe_json(edge), "must be [node a, node b, age] (integers)");
+  for (std::size_t i = 0; i < d.nodes.size(); ++i) {
+    const PolicyNode& node = d.nodes[i];
+    if (node.position.size() != dimension) {
+      throw base::field_error(source, "network.nodes[" + std::to_string(i) + "].position",
+                              base::shown_json(nlohmann::json(node.position)),
+                              "must be an array of " + std::to_string(dimension) + " numbers");
     }
-    edge_list.push_back({edge[0].get<int>(), edge[1].get<int>(), edge[2].get<int>()});
+    positions.insert(positions.end(), node.position.begin(), node.position.end());
+    errors.push_back(node.error);
+    outputs.insert(outputs.end(), {node.mean, node.log_sigma, node.value});
   }
-  GrowingNeuralGasConfig gng = learner.reinforce.gng;
+  std::vector<GrowingNeuralGas::Edge> edge_list;
+  for (const auto& [a, b, age] : d.edges) edge_list.push_back({a, b, age});
+  GrowingNeuralGasConfig gng = d.learner.reinforce.gng;
   gng.outputs = ReinforceGng::kOutputs;
   try {
-    GrowingNeuralGas restored(gng, std::move(positions), std::move(errors), std::move(outputs),
-                              std::move(edge_list), signals);
-    return ApproachPolicy{task,   learner, ReinforceGng(learner.reinforce, std::move(restored)), seed, episodes,
-                          database_run};
+    GrowingNeuralGas restored(gng, std::move(positions), std::move(errors), std::move(outputs), std::move(edge_list),
+                              d.signals);
+    return ApproachPolicy{d.task, d.learner, ReinforceGng(d.learner.reinforce, std::move(restored)), d.seed,
+                          d.episodes, d.database_run};
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(source + ": network: " + e.what());
   }
 }
 
 void write_policy_file(const std::string& path, const ApproachPolicy& policy) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    if (!out) throw std::invalid_argument(path + ": cannot write the policy file (is the directory there and writable?)");
-    out << policy_to_json(policy).dump() << '\n';
-    if (!out.flush()) throw std::invalid_argument(path + ": writing the policy file failed");
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw std::invalid_argument(path + ": cannot move the finished policy file into place");
-  }
+  base::write_file_atomically(path, policy_to_json(policy).dump() + '\n');
 }
 
 ApproachPolicy read_policy_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open the policy file");
-  nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(path + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
-  }
-  return policy_from_json(document, path);
+  return policy_from_json(base::read_json_file(path, "the policy file"), path);
 }
 
 }  // namespace teamtune::learning

@@ -6,7 +6,9 @@
 #include <stdexcept>
 
 #include "learning/gaussian_policy.h"
-#include "learning/json_fields.h"
+#include "base/field_error.h"
+#include "base/json_fields.h"
+#include "base/text.h"
 
 namespace teamtune::learning {
 namespace {
@@ -17,8 +19,8 @@ GrowingNeuralGasConfig with_outputs(GrowingNeuralGasConfig gng) {
 }
 
 GrowingNeuralGas new_network(const ReinforceGngConfig& config, std::uint64_t seed) {
-  config.validate("reinforce_gng config");
-  simcore::Random random(seed);
+  config.check("reinforce_gng config");
+  base::Random random(seed);
   const int d = config.gng.dimension;
   std::vector<double> first(d);
   std::vector<double> second(d);
@@ -30,71 +32,61 @@ GrowingNeuralGas new_network(const ReinforceGngConfig& config, std::uint64_t see
 
 }  // namespace
 
+namespace {
+
+template <class Fields, class Config>
+void bind(Fields& f, Config& c) {
+  f.section("gng", [&] {
+    f.field("dimension", c.gng.dimension);
+    f.field("winner_rate", c.gng.winner_rate);
+    f.field("neighbour_rate", c.gng.neighbour_rate);
+    f.field("insertion_interval", c.gng.insertion_interval);
+    f.field("max_edge_age", c.gng.max_edge_age);
+    f.field("insertion_error_factor", c.gng.insertion_error_factor);
+    f.field("error_decay", c.gng.error_decay);
+    f.field("max_nodes", c.gng.max_nodes);
+    f.field("width_factor", c.gng.width_factor);
+  });
+  f.field("discount", c.discount);
+  f.field("trace_decay", c.trace_decay);
+  f.field("critic_rate", c.critic_rate);
+  f.field("mean_rate", c.mean_rate);
+  f.field("sigma_rate", c.sigma_rate);
+  f.field("initial_sigma", c.initial_sigma);
+  f.field("min_sigma", c.min_sigma);
+  f.field("max_sigma", c.max_sigma);
+  f.field("mean_limit", c.mean_limit);
+  f.field("action_bound", c.action_bound);
+  f.field("initial_value", c.initial_value);
+  f.field("adapt_network", c.adapt_network);
+}
+
+}  // namespace
+
+void bind_fields(base::JsonReader& fields, ReinforceGngConfig& config) { bind(fields, config); }
+void bind_fields(base::JsonWriter& fields, const ReinforceGngConfig& config) { bind(fields, config); }
+
 ReinforceGngConfig ReinforceGngConfig::from_json(const nlohmann::json& document, const std::string& source,
-                                                 const ReinforceGngConfig& base) {
-  ReinforceGngConfig config = base;
-  JsonFields fields(document, source, "");
-  if (const nlohmann::json* gng = fields.object("gng")) {
-    JsonFields g(*gng, source, "gng.");
-    g.read("dimension", config.gng.dimension);
-    g.read("winner_rate", config.gng.winner_rate);
-    g.read("neighbour_rate", config.gng.neighbour_rate);
-    g.read("insertion_interval", config.gng.insertion_interval);
-    g.read("max_edge_age", config.gng.max_edge_age);
-    g.read("insertion_error_factor", config.gng.insertion_error_factor);
-    g.read("error_decay", config.gng.error_decay);
-    g.read("max_nodes", config.gng.max_nodes);
-    g.read("width_factor", config.gng.width_factor);
-    g.reject_unknown();
-  }
-  fields.read("discount", config.discount);
-  fields.read("trace_decay", config.trace_decay);
-  fields.read("critic_rate", config.critic_rate);
-  fields.read("mean_rate", config.mean_rate);
-  fields.read("sigma_rate", config.sigma_rate);
-  fields.read("initial_sigma", config.initial_sigma);
-  fields.read("min_sigma", config.min_sigma);
-  fields.read("max_sigma", config.max_sigma);
-  fields.read("mean_limit", config.mean_limit);
-  fields.read("action_bound", config.action_bound);
-  fields.read("initial_value", config.initial_value);
-  fields.read("adapt_network", config.adapt_network);
-  fields.reject_unknown();
-  config.validate(source);
+                                                 const ReinforceGngConfig& defaults) {
+  ReinforceGngConfig config = defaults;
+  base::JsonReader reader(document, source);
+  bind(reader, config);
+  reader.finish();
+  config.check(source);
   return config;
 }
 
 nlohmann::json ReinforceGngConfig::to_json() const {
-  return {{"gng",
-           {{"dimension", gng.dimension},
-            {"winner_rate", gng.winner_rate},
-            {"neighbour_rate", gng.neighbour_rate},
-            {"insertion_interval", gng.insertion_interval},
-            {"max_edge_age", gng.max_edge_age},
-            {"insertion_error_factor", gng.insertion_error_factor},
-            {"error_decay", gng.error_decay},
-            {"max_nodes", gng.max_nodes},
-            {"width_factor", gng.width_factor}}},
-          {"discount", discount},
-          {"trace_decay", trace_decay},
-          {"critic_rate", critic_rate},
-          {"mean_rate", mean_rate},
-          {"sigma_rate", sigma_rate},
-          {"initial_sigma", initial_sigma},
-          {"min_sigma", min_sigma},
-          {"max_sigma", max_sigma},
-          {"mean_limit", mean_limit},
-          {"action_bound", action_bound},
-          {"initial_value", initial_value},
-          {"adapt_network", adapt_network}};
+  base::JsonWriter writer;
+  bind(writer, *this);
+  return std::move(writer).document();
 }
 
-void ReinforceGngConfig::validate(const std::string& source) const {
-  auto in_range = [&source](const char* key, double value, double lo, double hi) {
+void ReinforceGngConfig::check(const std::string& source, std::string_view prefix) const {
+  auto in_range = [&](const char* key, double value, double lo, double hi) {
     if (!(value >= lo && value <= hi)) {
-      std::ostringstream range;
-      range << "must be in [" << lo << ", " << hi << "]";
-      throw_field_error(source, key, value, range.str());
+      throw base::field_error(source, std::string(prefix) + key, base::exact_text(value),
+                              base::bounds_rule(base::Bounds{lo, hi}));
     }
   };
   in_range("gng.dimension", gng.dimension, 1, 64);
@@ -127,7 +119,7 @@ ReinforceGng::ReinforceGng(const ReinforceGngConfig& config, std::uint64_t seed)
 ReinforceGng::ReinforceGng(const ReinforceGngConfig& config, GrowingNeuralGas network)
     : config_(config), network_(std::move(network)) {
   config_.gng.outputs = kOutputs;
-  config_.validate("reinforce_gng config");
+  config_.check("reinforce_gng config");
   if (network_.config().outputs != kOutputs || network_.config().dimension != config_.gng.dimension) {
     throw std::invalid_argument("reinforce_gng: the network must have " + std::to_string(kOutputs) +
                                 " outputs per node and dimension " + std::to_string(config_.gng.dimension));
@@ -177,7 +169,7 @@ void ReinforceGng::begin_episode(std::span<const double> x) {
   in_episode_ = true;
 }
 
-double ReinforceGng::sample_action(simcore::Random& exploration) {
+double ReinforceGng::sample_action(base::Random& exploration) {
   const double sample = current_.mean + current_.sigma * exploration.normal();
   action_ = std::clamp(sample, -config_.action_bound, config_.action_bound);
   return action_;

@@ -22,10 +22,16 @@
 #include <nlohmann/json_fwd.hpp>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "base/random.h"
 #include "learning/growing_neural_gas.h"
-#include "simcore/random.h"
+
+namespace teamtune::base {
+class JsonReader;
+class JsonWriter;
+}  // namespace teamtune::base
 
 namespace teamtune::learning {
 
@@ -44,12 +50,17 @@ struct ReinforceGngConfig {
   double initial_value = 0;          // V of every new network
   bool adapt_network = true;         // present each episode's states to the GNG
 
-  // Keys mirror the members (gng nested); a missing key keeps its value in `base`.
+  // Keys mirror the members (gng nested); a missing key keeps its value in `defaults`.
   static ReinforceGngConfig from_json(const nlohmann::json& document, const std::string& source,
-                                      const ReinforceGngConfig& base);
+                                      const ReinforceGngConfig& defaults);
   nlohmann::json to_json() const;
-  void validate(const std::string& source) const;
+  // `prefix` goes before the keys in messages (e.g. "learner.reinforce.").
+  void check(const std::string& source, std::string_view prefix = "") const;
 };
+
+// The config's members for base/json_fields.h: one list reads and writes it.
+void bind_fields(base::JsonReader& fields, ReinforceGngConfig& config);
+void bind_fields(base::JsonWriter& fields, const ReinforceGngConfig& config);
 
 class ReinforceGng {
  public:
@@ -74,7 +85,7 @@ class ReinforceGng {
   // learn from the reward and the next state (empty at the end of the episode).
   void begin_episode(std::span<const double> x);
   // A sample of N(mu(x), sigma(x)), clipped to +-action_bound.
-  double sample_action(simcore::Random& exploration);
+  double sample_action(base::Random& exploration);
   void learn(double reward, std::span<const double> next);
   void end_episode();
 

@@ -66,25 +66,4 @@ std::string inline_script(std::string_view code) {
   return out;
 }
 
-void write_file_atomically(const std::filesystem::path& file, std::string_view text) {
-  std::filesystem::path temporary = file;
-  temporary += ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::invalid_argument(file.string() + ": cannot write the file (is the directory there and writable?)");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    if (!out.flush()) {
-      out.close();
-      std::filesystem::remove(temporary);
-      throw std::invalid_argument(file.string() + ": writing failed (disk full?)");
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, file, error);
-  if (error) {
-    std::filesystem::remove(temporary);
-    throw std::invalid_argument(file.string() + ": cannot move the finished file into place (" + error.message() + ")");
-  }
-}
-
 }  // namespace teamtune::reports

@@ -22,8 +22,4 @@ std::string script_json(const nlohmann::json& value);
 // inside the string, template and regular-expression literals such text can occur in.
 std::string inline_script(std::string_view code);
 
-// Writes `text` to `file` through a temporary file renamed into place, so a reader (or
-// a browser) never sees half a page. @throws std::invalid_argument naming the file.
-void write_file_atomically(const std::filesystem::path& file, std::string_view text);
-
 }  // namespace teamtune::reports

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "base/files.h"
 #include "reports/assets.h"
 #include "reports/html.h"
 
@@ -120,24 +121,13 @@ std::string render_replay(const json& record, const std::string& source) {
 }
 
 json read_match_record(const std::filesystem::path& file) {
-  if (std::filesystem::is_directory(file)) throw std::invalid_argument(file.string() + ": a directory, not a match record file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    throw std::invalid_argument(file.string() + ": " +
-                                (std::filesystem::exists(file) ? "cannot read the file" : "no such match record file"));
-  }
-  json record;
-  try {
-    record = json::parse(in);
-  } catch (const json::parse_error& error) {
-    throw std::invalid_argument(file.string() + ": not valid JSON (byte " + std::to_string(error.byte) + ")");
-  }
+  const json record = base::read_json_file(file, "the match record");
   check_match_record(record, file.string());
   return record;
 }
 
 void write_replay(const json& record, const std::string& source, const std::filesystem::path& file) {
-  write_file_atomically(file, render_replay(record, source));
+  base::write_file_atomically(file, render_replay(record, source));
 }
 
 }  // namespace teamtune::reports

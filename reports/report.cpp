@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "base/files.h"
 #include "reports/assets.h"
 #include "reports/html.h"
 
@@ -470,7 +471,7 @@ std::string render_report(const json& data) {
 WrittenReport write_report(const db::Reader& reader, const ReportOptions& options, const std::filesystem::path& file) {
   const json data = report_data(reader, options);
   const std::string html = render_report(data);
-  write_file_atomically(file, html);
+  base::write_file_atomically(file, html);
   WrittenReport written;
   written.runs = static_cast<int>(data["runs"].size());
   for (const json& run : data["runs"]) written.trials += run["summary"]["trials"].get<int>();

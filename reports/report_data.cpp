@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "base/text.h"
 #include "reports/importance.h"
 #include "reports/report.h"
 
@@ -211,7 +212,7 @@ json trial_row(const db::TrialSummary& trial) {
           {"goals_against", trial.goals_against},
           {"wall_seconds", trial.wall_seconds},
           {"finished_at", trial.finished_at},
-          {"params_hash", db::hash_hex(trial.params_hash)}};
+          {"params_hash", base::hash_hex(trial.params_hash)}};
 }
 
 // higher objective first, ties to the earlier trial (the database's best_trial_per_run)

@@ -5,10 +5,10 @@ add_library(teamtune_simcore
   match_record.cpp
   match_result.cpp
   physics_ode.cpp
-  random.cpp
   referee.cpp
+  state_hash.cpp
   vision.cpp)
 target_include_directories(teamtune_simcore PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_simcore
-  PUBLIC teamtune_agent Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE teamtune_options PkgConfig::ODE PkgConfig::XXHASH Boost::headers)
+  PUBLIC teamtune_base teamtune_agent Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE teamtune_options PkgConfig::ODE PkgConfig::XXHASH)

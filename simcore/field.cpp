@@ -18,4 +18,17 @@ Field Field::draw(const MatchConfig& config, Random& random) {
   return field;
 }
 
+base::FieldGeometry field_geometry(const MatchConfig& config, const Field& field) {
+  base::FieldGeometry geometry;
+  geometry.length = field.length;
+  geometry.width = field.width;
+  geometry.goal_width = config.field.goal_width;
+  geometry.penalty_area_depth = config.field.penalty_area_depth;
+  geometry.penalty_area_width = config.field.penalty_area_width;
+  geometry.free_kick_distance = config.referee.free_kick_distance;
+  geometry.player_radius = config.player.radius;
+  geometry.ball_radius = config.ball.radius;
+  return geometry;
+}
+
 }  // namespace teamtune::simcore

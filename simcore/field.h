@@ -3,8 +3,9 @@
 
 #include <Eigen/Core>
 
+#include "base/field_geometry.h"
 #include "simcore/match_config.h"
-#include "simcore/random.h"
+#include "simcore/streams.h"
 
 namespace teamtune::simcore {
 
@@ -26,6 +27,9 @@ struct Field {
   // Resolves the random field size and ball mass (if enabled) from the match seed.
   static Field draw(const MatchConfig& config, Random& random);
 };
+
+// The pitch of a match as the agents are told it: the config's sizes, the drawn field.
+base::FieldGeometry field_geometry(const MatchConfig& config, const Field& field);
 
 // A world-frame point or vector seen in a team's own frame (x and y negated for the right team).
 inline Eigen::Vector3d to_team_frame(const Eigen::Vector3d& world, Side side) {

@@ -7,25 +7,33 @@
 
 #include <nlohmann/json_fwd.hpp>
 #include <string>
+#include <string_view>
+
+#include "base/field_geometry.h"
+
+namespace teamtune::base {
+class JsonReader;
+class JsonWriter;
+}  // namespace teamtune::base
 
 namespace teamtune::simcore {
 
 struct FieldConfig {
-  double length = 105;          // m, goal line to goal line
-  double width = 68;            // m, side line to side line
+  double length = base::kStandardField.length;  // m, goal line to goal line
+  double width = base::kStandardField.width;    // m, side line to side line
   bool random_size = false;     // draw length floor(U(100,110.9)) and width floor(U(64,75.9)) per seed
   double border = 5;            // m, walls this far outside the lines
-  double goal_width = 7.32;     // m
+  double goal_width = base::kStandardField.goal_width;  // m
   double goal_depth = 2.0;      // m
   double goal_height = 0.5;     // m (2004-2005; FIFA is 2.44)
   double line_width = 0.08;     // m, thickness of goal side walls and crossbar
-  double penalty_area_depth = 16.5;  // m from the goal line
-  double penalty_area_width = 40.32; // m, 2 * 16.5 + goal width
+  double penalty_area_depth = base::kStandardField.penalty_area_depth;  // m from the goal line
+  double penalty_area_width = base::kStandardField.penalty_area_width;  // m
   double height = 40;           // m, the field box that decides whether the ball is in play
 };
 
 struct BallConfig {
-  double radius = 0.111;        // m
+  double radius = base::kStandardField.ball_radius;  // m
   double mass = 0.43;           // kg
   bool random_mass = false;     // draw U(0.41, 0.45) kg per seed, as the server did per run
   double drag = 0.3;            // N per m/s, linear drag force -drag * v
@@ -34,7 +42,7 @@ struct BallConfig {
 
 struct PlayerConfig {
   int per_team = 11;            // 1..11; uniform number 1 is the goalie
-  double radius = 0.22;         // m
+  double radius = base::kStandardField.player_radius;  // m
   double mass = 75;             // kg
   double drag = 12;             // N per m/s
   double angular_drag = 12;     // N m per rad/s
@@ -90,7 +98,7 @@ struct RefereeConfig {
   double goal_pause = 3;            // s after a goal before the kick-off
   double restart_pause = 1;         // s a kick-in, corner or goal kick waits before play
   double drop_ball_time = 30;       // s a restart may stay untouched before a drop ball
-  double free_kick_distance = 9.15; // m, opponents are cleared from this radius
+  double free_kick_distance = base::kStandardField.free_kick_distance;  // m, opponents are cleared from this radius
   double clear_margin = 0.5;        // m beyond the radius where cleared players are put
 };
 
@@ -116,9 +124,15 @@ struct MatchConfig {
   static MatchConfig from_json(const nlohmann::json& overrides, const std::string& source);
   static MatchConfig from_file(const std::string& path);
   nlohmann::json to_json() const;
-  // Checks the invariants between fields (e.g. timing is a whole number of steps).
-  void validate(const std::string& source) const;
+  // Checks the invariants between fields (e.g. timing is a whole number of steps);
+  // `prefix` goes before the keys in messages (e.g. "match_config." in a run config).
+  void check(const std::string& source, std::string_view prefix = "") const;
 };
+
+// The config's members for base/json_fields.h: one list reads and writes it, also where
+// the config is part of another document (a run config, a worker request).
+void bind_fields(base::JsonReader& fields, MatchConfig& config);
+void bind_fields(base::JsonWriter& fields, const MatchConfig& config);
 
 // A duration in whole simulation steps; the config guarantees exactness.
 int steps_of(double seconds, const PhysicsConfig& physics);

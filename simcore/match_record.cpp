@@ -5,8 +5,6 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "evaluator/situation.h"
-#include "evaluator/team_action.h"
 
 namespace teamtune::simcore {
 namespace {
@@ -55,13 +53,6 @@ nlohmann::json MatchRecorder::to_json(const nlohmann::json& header, const MatchR
   record["frame_columns"] = {"time_ms",   "game_time_ms", "mode",      "mode_side", "score_left",
                              "score_right", "ball_x_mm",  "ball_y_mm", "ball_z_mm", "players_xy_mm...",
                              "players_situation_and_team_action..."};
-  record["situations"] = nlohmann::json::array();
-  for (int s = 0; s < evaluator::kSituationCount; ++s) {
-    record["situations"].push_back(evaluator::situation_name(static_cast<evaluator::TacticalSituation>(s)));
-  }
-  nlohmann::json names = nlohmann::json::object();
-  for (const std::int32_t code : team_actions_) names[std::to_string(code)] = evaluator::TeamAction::from_code(code).name();
-  record["team_actions"] = names;
   record["modes"] = nlohmann::json::array();
   for (int m = 0; m <= static_cast<int>(GameMode::kGameOver); ++m) {
     record["modes"].push_back(game_mode_name(static_cast<GameMode>(m)));
@@ -76,20 +67,6 @@ nlohmann::json MatchRecorder::to_json(const nlohmann::json& header, const MatchR
   record["events"] = events_;
   record["result"] = result.to_json();
   return record;
-}
-
-void write_json_file(const std::string& path, const nlohmann::json& document) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    if (!out) throw std::invalid_argument(path + ": cannot write the file (is the directory there and writable?)");
-    out << document.dump() << '\n';
-    if (!out.flush()) throw std::invalid_argument(path + ": writing failed");
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw std::invalid_argument(path + ": cannot move the finished file into place");
-  }
 }
 
 }  // namespace teamtune::simcore

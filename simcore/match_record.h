@@ -27,7 +27,11 @@ class MatchRecorder {
   void event(double time, double game_time, GameMode mode, Side side, const std::array<int, 2>& score);
 
   std::size_t frame_count() const { return frames_.size() / frame_width(); }
-  // The whole record as JSON; `header` carries seed, teams and config.
+  // The team-action codes the frames hold (the goalie's -1 aside).
+  const std::set<std::int32_t>& team_actions() const { return team_actions_; }
+  // The whole record as JSON; `header` carries seed, teams, config and the names of the
+  // situations and team actions the decision layer gives the codes
+  // (measure/match_record.h writes it).
   nlohmann::json to_json(const nlohmann::json& header, const MatchResult& result) const;
 
  private:
@@ -41,8 +45,5 @@ class MatchRecorder {
   std::set<std::int32_t> team_actions_;  // codes seen, named in the record's header
   nlohmann::json events_ = nlohmann::json::array();
 };
-
-// Writes JSON to `path` atomically (a temporary file renamed into place).
-void write_json_file(const std::string& path, const nlohmann::json& document);
 
 }  // namespace teamtune::simcore

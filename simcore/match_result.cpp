@@ -1,16 +1,12 @@
 #include "simcore/match_result.h"
 
+#include "base/text.h"
+
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 namespace teamtune::simcore {
-
-std::string hash_hex(std::uint64_t hash) {
-  char text[17];
-  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(hash));
-  return text;
-}
 
 namespace {
 
@@ -46,7 +42,7 @@ nlohmann::json MatchResult::to_json() const {
   return {{"seed", seed},
           {"teams", {{"left", left_team}, {"right", right_team}}},
           {"score", {{"left", score[0]}, {"right", score[1]}}},
-          {"hash", hash_hex(hash)},
+          {"hash", base::hash_hex(hash)},
           {"events", goals_json},
           {"stats",
            {{"left", team_json(tally.teams[0], possession_total)},
@@ -66,7 +62,7 @@ std::string MatchResult::summary() const {
   line.setf(std::ios::fixed);
   line.precision(2);
   line << left_team << " " << score[0] << " - " << score[1] << " " << right_team << "  (seed " << seed
-       << ", " << game_seconds << " s of play in " << wall_seconds << " s, hash " << hash_hex(hash) << ")";
+       << ", " << game_seconds << " s of play in " << wall_seconds << " s, hash " << base::hash_hex(hash) << ")";
   return line.str();
 }
 

@@ -34,7 +34,4 @@ struct MatchResult {
   std::string summary() const;  // one line for a terminal
 };
 
-// The state hash as the command line prints it: 16 lower-case hex digits.
-std::string hash_hex(std::uint64_t hash);
-
 }  // namespace teamtune::simcore

@@ -1,14 +1,21 @@
-// The mutable state of one match (MatchConfig is the immutable part).
+// The mutable state of one match (MatchConfig is the immutable part). Everything that
+// changes during a match lives here, in the physics (Physics::save) and in the agents'
+// own objects (agent::Agent::clone), so that a match can be saved and restored bit for
+// bit (Match::snapshot).
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "agent/agent.h"
+#include "agent/commands.h"
 #include "agent/percept.h"
 #include "simcore/field.h"
+#include "simcore/state_hash.h"
+#include "simcore/streams.h"
 
 namespace teamtune::simcore {
 
@@ -46,6 +53,47 @@ struct GoalEvent {
   bool own_goal = false;  // the last toucher played for the other team
 };
 
+// Items in flight, each due at a step: a ring whose due steps only grow (percepts are
+// taken, and commands sent, in step order), sized once so that stepping never allocates.
+template <class T>
+class DueQueue {
+ public:
+  void reserve(int capacity) {
+    items_.resize(static_cast<std::size_t>(capacity));
+    due_.resize(static_cast<std::size_t>(capacity));
+  }
+  T& push(std::int64_t when) {
+    if (size_ == static_cast<int>(items_.size())) throw std::logic_error("agent queue overflow");
+    const int slot = (head_ + size_) % static_cast<int>(items_.size());
+    due_[static_cast<std::size_t>(slot)] = when;
+    ++size_;
+    return items_[static_cast<std::size_t>(slot)];
+  }
+  bool front_due(std::int64_t now) const { return size_ > 0 && due_[static_cast<std::size_t>(head_)] <= now; }
+  T& front() { return items_[static_cast<std::size_t>(head_)]; }
+  void pop() {
+    head_ = (head_ + 1) % static_cast<int>(items_.size());
+    --size_;
+  }
+
+ private:
+  std::vector<T> items_;
+  std::vector<std::int64_t> due_;
+  int head_ = 0;
+  int size_ = 0;
+};
+
+// Between the simulator and one agent: the agent's own streams (effector noise, vision
+// noise), its fixed vision calibration error, and the percepts and commands in flight.
+struct AgentLink {
+  Random effectors;
+  Random vision;
+  Eigen::Vector3d calibration = Eigen::Vector3d::Zero();  // in [-1, 1]^3
+  int percepts_taken = 0;
+  DueQueue<agent::Percept> percepts;   // taken, delivered sense_latency later
+  DueQueue<agent::Commands> commands;  // sent, in effect action_latency later
+};
+
 struct TeamTally {
   int kicks = 0;
   int passes_attempted = 0;
@@ -57,6 +105,7 @@ struct TeamTally {
   int decisions = 0;               // team decisions taken by its players
   int agreement_samples = 0;       // decision instants for which all field players decided in play
   int agreement_hits = 0;          // ... at which all of them held the same team action
+  // filled by the oracle observer (measure/oracle.h), which the match itself does not run
   int oracle_samples = 0;          // decisions also taken on the true state
   int oracle_hits = 0;             // ... that the true state would have chosen too
 };
@@ -97,6 +146,12 @@ struct MatchState {
   std::vector<agent::DecisionReport> decisions;  // each player's latest decision
   std::array<InstantVotes, 2> votes{};           // per team, the decision instant being voted
   Tally tally;
+  std::vector<AgentLink> links;                  // by player index
+  Random referee_random;                         // the coin toss
+  std::uint32_t kick_touches = 0;                // players whose kick took effect this step
+  StateHash hash;                                // the running state hash
+  std::vector<std::uint64_t> hash_checkpoints;   // its digest after each simulated second
+  std::uint64_t final_hash = 0;                  // the digest at the end
 };
 
 }  // namespace teamtune::simcore

@@ -7,8 +7,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "simcore/field.h"
 #include "simcore/match_config.h"
@@ -17,6 +19,23 @@ namespace teamtune::simcore {
 
 inline constexpr int kBallBody = 0;
 inline constexpr int player_body(int player_index) { return 1 + player_index; }
+
+// Everything of the physics that changes during a match, exactly as the engine holds it
+// (raw doubles: orientation too, which the spheres' inertia tensors are computed from).
+struct PhysicsState {
+  struct Body {
+    std::array<double, 3> position{};
+    std::array<double, 4> quaternion{};
+    std::array<double, 12> rotation{};  // the engine's 3 x 4 matrix, derived from the quaternion
+    std::array<double, 3> velocity{};
+    std::array<double, 3> angular_velocity{};
+  };
+  std::vector<Body> bodies;
+  bool ball_held = false;
+  // the bodies in the order the engine's collision space lists them: it decides the order
+  // of the contacts, and so the bits of the solution
+  std::vector<int> collision_order;
+};
 
 class Physics {
  public:
@@ -49,6 +68,11 @@ class Physics {
 
   // Whether the ball touches the goal-box sensor behind the goal line of `side`'s goal.
   bool ball_in_goal(Side goal_of) const;
+
+  // The state between two steps, and its restoration: stepping on from a restored state
+  // gives bit for bit what stepping on from the saved one gave.
+  PhysicsState save() const;
+  void restore(const PhysicsState& state);
 
  private:
   struct Impl;

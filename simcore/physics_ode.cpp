@@ -1,6 +1,7 @@
 // The ODE implementation of the physics interface (the only file including ODE).
 #include <ode/ode.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <mutex>
@@ -247,6 +248,60 @@ std::uint32_t Physics::step(double dt) {
     }
   }
   return m.ball_touches;
+}
+
+PhysicsState Physics::save() const {
+  const Impl& m = *impl_;
+  PhysicsState state;
+  state.ball_held = m.ball_held;
+  for (const dBodyID body : m.bodies) {
+    PhysicsState::Body& saved = state.bodies.emplace_back();
+    std::copy_n(dBodyGetPosition(body), 3, saved.position.begin());
+    std::copy_n(dBodyGetQuaternion(body), 4, saved.quaternion.begin());
+    std::copy_n(dBodyGetRotation(body), 12, saved.rotation.begin());
+    std::copy_n(dBodyGetLinearVel(body), 3, saved.velocity.begin());
+    std::copy_n(dBodyGetAngularVel(body), 3, saved.angular_velocity.begin());
+  }
+  const int count = dSpaceGetNumGeoms(m.dynamic_space);
+  for (int i = 0; i < count; ++i) {
+    state.collision_order.push_back(
+        static_cast<int>(reinterpret_cast<std::uintptr_t>(dGeomGetData(dSpaceGetGeom(m.dynamic_space, i)))));
+  }
+  return state;
+}
+
+void Physics::restore(const PhysicsState& state) {
+  Impl& m = *impl_;
+  if (state.bodies.size() != m.bodies.size() || state.collision_order.size() != m.geoms.size()) {
+    throw std::invalid_argument("physics: the saved state is of another world");
+  }
+  set_ball_held(state.ball_held);
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+    const dBodyID body = m.bodies[i];
+    const PhysicsState::Body& saved = state.bodies[i];
+    dBodySetPosition(body, saved.position[0], saved.position[1], saved.position[2]);
+    dBodySetQuaternion(body, saved.quaternion.data());
+    // dBodySetQuaternion normalises, which moves the last bits of an already normal
+    // quaternion in about 40 % of the cases; the getters return the body's own arrays
+    // (ODE documents them as pointers to its internal data), so the exact values are
+    // written back through them
+    std::copy(saved.quaternion.begin(), saved.quaternion.end(), const_cast<dReal*>(dBodyGetQuaternion(body)));
+    std::copy(saved.rotation.begin(), saved.rotation.end(), const_cast<dReal*>(dBodyGetRotation(body)));
+    dBodySetLinearVel(body, saved.velocity[0], saved.velocity[1], saved.velocity[2]);
+    dBodySetAngularVel(body, saved.angular_velocity[0], saved.angular_velocity[1], saved.angular_velocity[2]);
+  }
+  // the space puts a geom it takes in first: adding them in reverse rebuilds the order
+  for (auto it = state.collision_order.rbegin(); it != state.collision_order.rend(); ++it) {
+    const dGeomID geom = m.geoms.at(static_cast<std::size_t>(*it));
+    dSpaceRemove(m.dynamic_space, geom);
+    dSpaceAdd(m.dynamic_space, geom);
+  }
+  for (std::size_t i = 0; i < state.collision_order.size(); ++i) {
+    const auto listed = reinterpret_cast<std::uintptr_t>(dGeomGetData(dSpaceGetGeom(m.dynamic_space, static_cast<int>(i))));
+    if (static_cast<int>(listed) != state.collision_order[i]) {
+      throw std::logic_error("physics: the collision space did not take the saved order");
+    }
+  }
 }
 
 bool Physics::ball_in_goal(Side goal_of) const {

@@ -1,11 +1,28 @@
-// The referee (docs/SIMULATOR.md, "Referee"): play modes, restarts, clearing, the clock.
+#include "simcore/referee.h"
+
 #include <algorithm>
 #include <cmath>
 
-#include "simcore/match.h"
-
 namespace teamtune::simcore {
-bool Match::restart_playable_by(Side side) const {
+
+Referee::Referee(const MatchConfig& config, const Field& field, Physics& physics, MatchState& state,
+                 MatchRecorder* recorder)
+    : config_(config),
+      field_(field),
+      physics_(physics),
+      state_(state),
+      recorder_(recorder),
+      half_steps_(steps_of(config.referee.half_seconds, config.physics)) {}
+
+double Referee::time() const { return static_cast<double>(state_.step) * config_.physics.step; }
+double Referee::game_time() const { return static_cast<double>(state_.game_steps) * config_.physics.step; }
+
+void Referee::start() {
+  state_.first_kick_off = state_.referee_random.bernoulli(0.5) ? Side::kLeft : Side::kRight;
+  enter_mode(GameMode::kBeforeKickOff, state_.first_kick_off);
+}
+
+bool Referee::restart_playable_by(Side side) const {
   switch (state_.mode) {
     case GameMode::kPlayOn:
     case GameMode::kGoal: return true;
@@ -21,7 +38,7 @@ bool Match::restart_playable_by(Side side) const {
   return false;
 }
 
-void Match::referee_step(std::uint32_t touches, std::uint32_t kicks) {
+void Referee::step(std::uint32_t touches, std::uint32_t kicks) {
   const RefereeConfig& rules = config_.referee;
   const std::int64_t in_mode = state_.step - state_.mode_start_step;
   // the clock runs for the step just simulated if it was simulated in a running mode
@@ -30,13 +47,13 @@ void Match::referee_step(std::uint32_t touches, std::uint32_t kicks) {
   // touches that count: while a ball is held only the team to play may touch it
   std::uint32_t valid = 0;
   for (int i = 0; i < player_count(); ++i) {
-    if ((touches >> i & 1U) != 0 && (!physics_->ball_held() || restart_playable_by(state_.players[i].side))) {
+    if ((touches >> i & 1U) != 0 && (!physics_.ball_held() || restart_playable_by(state_.players[i].side))) {
       valid |= std::uint32_t{1} << i;
     }
   }
-  if (physics_->ball_held()) {
-    physics_->set_position(kBallBody, state_.restart_spot);
-    physics_->set_velocity(kBallBody, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  if (physics_.ball_held()) {
+    physics_.set_position(kBallBody, state_.restart_spot);
+    physics_.set_velocity(kBallBody, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   }
   if (state_.mode != GameMode::kBeforeKickOff && state_.mode != GameMode::kGameOver) {
     record_touches(valid, kicks & valid);
@@ -65,7 +82,7 @@ void Match::referee_step(std::uint32_t touches, std::uint32_t kicks) {
       if (state_.restart_taken) {
         // a goal kick is in play once the ball has left the penalty area
         keep_out_of_penalty_area(other(state_.mode_side), state_.mode_side);
-        const Eigen::Vector3d ball = physics_->position(kBallBody);
+        const Eigen::Vector3d ball = physics_.position(kBallBody);
         const double area_line = field_.half_length() - config_.field.penalty_area_depth;
         const bool in_area = frame_sign(state_.mode_side) * ball.x() < -area_line &&
                              std::abs(ball.y()) < config_.field.penalty_area_width / 2;
@@ -77,7 +94,7 @@ void Match::referee_step(std::uint32_t touches, std::uint32_t kicks) {
           check_goal_and_out();
         }
       } else if (valid != 0) {
-        physics_->set_ball_held(false);
+        physics_.set_ball_held(false);
         if (state_.mode == GameMode::kGoalKick) {
           state_.restart_taken = true;
         } else {
@@ -107,7 +124,7 @@ void Match::referee_step(std::uint32_t touches, std::uint32_t kicks) {
   if (clock_ran) advance_clock();
 }
 
-void Match::advance_clock() {
+void Referee::advance_clock() {
   ++state_.game_steps;
   if (state_.half == 1 && state_.game_steps >= half_steps_) {
     state_.half = 2;
@@ -117,7 +134,7 @@ void Match::advance_clock() {
   }
 }
 
-void Match::record_touches(std::uint32_t touches, std::uint32_t kicks) {
+void Referee::record_touches(std::uint32_t touches, std::uint32_t kicks) {
   if (touches == 0) return;
   // several touches in one step: the lowest player index is the one recorded
   int toucher = -1;
@@ -133,7 +150,7 @@ void Match::record_touches(std::uint32_t touches, std::uint32_t kicks) {
   if ((kicks >> toucher & 1U) != 0) state_.open_kick = toucher;
 }
 
-void Match::resolve_open_kick(int toucher) {
+void Referee::resolve_open_kick(int toucher) {
   const int kicker = state_.open_kick;
   if (kicker < 0 || toucher == kicker) return;
   const PlayerState& from = state_.players[kicker];
@@ -144,7 +161,7 @@ void Match::resolve_open_kick(int toucher) {
     ++team.passes_completed;
   } else {
     // the opponents' goalie stopping the ball inside his penalty area was a shot
-    const Eigen::Vector3d where = physics_->position(player_body(toucher));
+    const Eigen::Vector3d where = physics_.position(player_body(toucher));
     const double area_line = field_.half_length() - config_.field.penalty_area_depth;
     const bool goalie_save = to.unum == 1 && frame_sign(from.side) * where.x() > area_line &&
                              std::abs(where.y()) < config_.field.penalty_area_width / 2;
@@ -157,7 +174,7 @@ void Match::resolve_open_kick(int toucher) {
   state_.open_kick = -1;
 }
 
-void Match::check_goal_and_out() {
+void Referee::check_goal_and_out() {
   const int toucher = state_.last_toucher;
   const bool touched = toucher >= 0;
   const Side toucher_side = touched ? state_.players[toucher].side : state_.mode_side;
@@ -165,7 +182,7 @@ void Match::check_goal_and_out() {
   state_.open_kick = -1;
 
   for (const Side goal_of : {Side::kLeft, Side::kRight}) {
-    if (!physics_->ball_in_goal(goal_of)) continue;
+    if (!physics_.ball_in_goal(goal_of)) continue;
     const Side scorer = other(goal_of);
     ++state_.score[index_of(scorer)];
     GoalEvent goal;
@@ -180,7 +197,7 @@ void Match::check_goal_and_out() {
     return;
   }
 
-  const Eigen::Vector3d ball = physics_->position(kBallBody);
+  const Eigen::Vector3d ball = physics_.position(kBallBody);
   const double r = config_.ball.radius;
   const double beyond_goal_line = std::abs(ball.x()) - (field_.half_length() + r);
   const double beyond_side_line = std::abs(ball.y()) - (field_.half_width() + r);
@@ -216,7 +233,7 @@ void Match::check_goal_and_out() {
   }
 }
 
-void Match::enter_mode(GameMode mode, Side side) {
+void Referee::enter_mode(GameMode mode, Side side) {
   state_.mode = mode;
   state_.mode_side = side;
   state_.mode_start_step = state_.step;
@@ -236,37 +253,37 @@ void Match::enter_mode(GameMode mode, Side side) {
       clear_opponents(side, {state_.restart_spot.x(), state_.restart_spot.y()});
       if (mode == GameMode::kGoalKick) keep_out_of_penalty_area(other(side), side);
       break;
-    case GameMode::kPlayOn: physics_->set_ball_held(false); break;
+    case GameMode::kPlayOn: physics_.set_ball_held(false); break;
     case GameMode::kGoal:
     case GameMode::kGameOver: break;
   }
-  if (recorder_) recorder_->event(time(), game_time(), mode, side, state_.score);
+  if (recorder_ != nullptr) recorder_->event(time(), game_time(), mode, side, state_.score);
 }
 
-void Match::place_ball_for_restart(const Eigen::Vector3d& spot) {
+void Referee::place_ball_for_restart(const Eigen::Vector3d& spot) {
   state_.restart_spot = spot;
-  physics_->set_ball_held(true);
-  physics_->set_position(kBallBody, spot);
-  physics_->set_velocity(kBallBody, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  physics_.set_ball_held(true);
+  physics_.set_position(kBallBody, spot);
+  physics_.set_velocity(kBallBody, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   for (PlayerState& player : state_.players) player.kick_steps_left = 0;
 }
 
-void Match::move_player(int player, const Eigen::Vector2d& position) {
+void Referee::move_player(int player, const Eigen::Vector2d& position) {
   const double r = config_.player.radius;
   const double x_limit = field_.half_length() + config_.field.border - r;
   const double y_limit = field_.half_width() + config_.field.border - r;
   const int body = player_body(player);
-  physics_->set_position(body, {std::clamp(position.x(), -x_limit, x_limit), std::clamp(position.y(), -y_limit, y_limit), r});
-  physics_->set_velocity(body, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  physics_.set_position(body, {std::clamp(position.x(), -x_limit, x_limit), std::clamp(position.y(), -y_limit, y_limit), r});
+  physics_.set_velocity(body, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
 }
 
-void Match::clear_opponents(Side team_to_play, const Eigen::Vector2d& centre) {
+void Referee::clear_opponents(Side team_to_play, const Eigen::Vector2d& centre) {
   const double radius = config_.referee.free_kick_distance;
   const double target = radius + config_.referee.clear_margin;
   for (int i = 0; i < player_count(); ++i) {
     const Side side = state_.players[i].side;
     if (side == team_to_play) continue;
-    const Eigen::Vector3d p = physics_->position(player_body(i));
+    const Eigen::Vector3d p = physics_.position(player_body(i));
     Eigen::Vector2d away(p.x() - centre.x(), p.y() - centre.y());
     const double distance = away.norm();
     if (distance >= radius) continue;
@@ -276,32 +293,32 @@ void Match::clear_opponents(Side team_to_play, const Eigen::Vector2d& centre) {
   }
 }
 
-void Match::clear_all_near(const Eigen::Vector2d& centre) {
+void Referee::clear_all_near(const Eigen::Vector2d& centre) {
   for (const Side side : {Side::kLeft, Side::kRight}) clear_opponents(other(side), centre);
 }
 
-void Match::keep_in_own_halves() {
+void Referee::keep_in_own_halves() {
   const double r = config_.player.radius;
   for (int i = 0; i < player_count(); ++i) {
     const double sign = frame_sign(state_.players[i].side);
-    const Eigen::Vector3d p = physics_->position(player_body(i));
+    const Eigen::Vector3d p = physics_.position(player_body(i));
     if (sign * p.x() > 0) move_player(i, {-sign * (r + 0.05), p.y()});
   }
 }
 
-void Match::keep_out_of_penalty_area(Side intruders, Side area_of) {
+void Referee::keep_out_of_penalty_area(Side intruders, Side area_of) {
   const double sign = frame_sign(area_of);  // the area lies at world x = -sign * (L/2 ...)
   const double area_line = field_.half_length() - config_.field.penalty_area_depth;
   const double half_width = config_.field.penalty_area_width / 2;
   const double out_to = area_line - config_.player.radius - config_.referee.clear_margin;
   for (int i = 0; i < player_count(); ++i) {
     if (state_.players[i].side != intruders) continue;
-    const Eigen::Vector3d p = physics_->position(player_body(i));
+    const Eigen::Vector3d p = physics_.position(player_body(i));
     if (-sign * p.x() > area_line && std::abs(p.y()) < half_width) move_player(i, {-sign * out_to, p.y()});
   }
 }
 
-void Match::drop_ball() {
+void Referee::drop_ball() {
   Eigen::Vector3d spot = state_.restart_spot;
   const double area_line = field_.half_length() - config_.field.penalty_area_depth;
   // a dropped ball is never placed inside a penalty area

@@ -12,11 +12,7 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 }  // namespace
 
-FlagTable flag_table(const MatchConfig& config, const Field& field, Side side) {
-  agent::GameState geometry;
-  geometry.field_length = field.length;
-  geometry.field_width = field.width;
-  geometry.goal_width = config.field.goal_width;
+FlagTable flag_table(const base::FieldGeometry& geometry, Side side) {
   FlagTable table;
   for (int i = 0; i < agent::kFlagCount; ++i) {
     const Eigen::Vector2d own = agent::flag_position(static_cast<agent::Flag>(i), geometry);

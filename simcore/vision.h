@@ -9,13 +9,13 @@
 #include "simcore/field.h"
 #include "simcore/match_config.h"
 #include "simcore/physics.h"
-#include "simcore/random.h"
+#include "simcore/streams.h"
 
 namespace teamtune::simcore {
 
 // World positions of the 8 flags, indexed by agent::Flag, as `side` names them.
 using FlagTable = std::array<Eigen::Vector3d, agent::kFlagCount>;
-FlagTable flag_table(const MatchConfig& config, const Field& field, Side side);
+FlagTable flag_table(const base::FieldGeometry& geometry, Side side);
 
 // One percept for player `viewer` (index into the match's players) of team `side`.
 // `calibration` is the agent's fixed error draw in [-1, 1]^3 (scaled by

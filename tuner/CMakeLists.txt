@@ -23,7 +23,6 @@ add_library(teamtune_tuner
   run_config.cpp
   search.cpp
   signals.cpp
-  text.cpp
   tuner.cpp
   validation.cpp
   worker.cpp
@@ -32,5 +31,5 @@ add_library(teamtune_tuner
 add_dependencies(teamtune_tuner teamtune_git_commit)
 target_include_directories(teamtune_tuner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_tuner
-  PUBLIC teamtune_simcore teamtune_db nlohmann_json::nlohmann_json
+  PUBLIC teamtune_simcore teamtune_measure teamtune_db nlohmann_json::nlohmann_json
   PRIVATE teamtune_options PkgConfig::NLOPT_CXX)

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "measure/play_match.h"
 #include "simcore/match.h"
 
 namespace teamtune::tuner {
@@ -32,8 +33,7 @@ std::vector<MatchOutcome> InProcessExecutor::play(const simcore::MatchConfig& co
   std::vector<MatchOutcome> outcomes(tasks.size());
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     try {
-      simcore::Match match(config, tasks[i].seed, tasks[i].left, tasks[i].right);
-      outcomes[i].played = played_match(match.run());
+      outcomes[i].played = played_match(measure::play_match(config, tasks[i].seed, tasks[i].left, tasks[i].right).result);
     } catch (const std::exception& e) {
       outcomes[i].failures.push_back(tasks[i].label + ": " + e.what());
       break;

@@ -5,7 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "tuner/text.h"
+#include "base/text.h"
 
 namespace teamtune::tuner {
 
@@ -53,11 +53,11 @@ ParameterSpace::ParameterSpace(const evaluator::Weights& start, std::vector<Tact
                                std::vector<GoalId> goals, double lower, double upper)
     : base_(start), lower_(lower), upper_(upper) {
   if (!std::isfinite(lower) || !std::isfinite(upper)) {
-    throw std::invalid_argument("bounds [" + exact_text(lower) + ", " + exact_text(upper) + "]: must be finite");
+    throw std::invalid_argument("bounds [" + base::exact_text(lower) + ", " + base::exact_text(upper) + "]: must be finite");
   }
-  if (lower < 0) throw std::invalid_argument("--lower = " + exact_text(lower) + ": weights are >= 0, so the lower bound must be >= 0");
+  if (lower < 0) throw std::invalid_argument("--lower = " + base::exact_text(lower) + ": weights are >= 0, so the lower bound must be >= 0");
   if (!(lower < upper)) {
-    throw std::invalid_argument("inverted bounds: --lower " + exact_text(lower) + " must be below --upper " + exact_text(upper));
+    throw std::invalid_argument("inverted bounds: --lower " + base::exact_text(lower) + " must be below --upper " + base::exact_text(upper));
   }
   std::sort(situations.begin(), situations.end());
   situations.erase(std::unique(situations.begin(), situations.end()), situations.end());

@@ -7,7 +7,9 @@
 #include <set>
 #include <stdexcept>
 
-#include "tuner/text.h"
+#include "base/field_error.h"
+#include "base/json_fields.h"
+#include "base/text.h"
 
 namespace teamtune::tuner {
 
@@ -17,72 +19,97 @@ namespace {
 
 constexpr std::uint64_t kSeedLimit = std::uint64_t{1} << 63;
 
-json optional_json(const std::optional<double>& value) { return value ? json(*value) : json(nullptr); }
-json optional_json(const std::optional<int>& value) { return value ? json(*value) : json(nullptr); }
-
-// A strict reader of one object: every key must be known, and is read at most once.
-class ObjectReader {
- public:
-  ObjectReader(const json& object, std::string source, std::string prefix)
-      : object_(object), source_(std::move(source)), prefix_(std::move(prefix)) {
-    if (!object_.is_object()) fail("", "must be a JSON object");
-  }
-  [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
-    throw std::invalid_argument(source_ + ": " + (prefix_.empty() ? key : key.empty() ? prefix_ : prefix_ + "." + key) +
-                                ": " + reason);
-  }
-  const json& get(const std::string& key) {
-    seen_.insert(key);
-    if (!object_.contains(key)) fail(key, "missing");
-    return object_[key];
-  }
-  bool has(const std::string& key) const { return object_.contains(key) && !object_[key].is_null(); }
-  template <typename T>
-  T number(const std::string& key) {
-    const json& value = get(key);
-    if (!value.is_number()) fail(key, "must be a number");
-    if constexpr (std::is_integral_v<T>) {
-      if (!value.is_number_integer()) fail(key, "must be an integer");
-      if constexpr (std::is_unsigned_v<T>) {
-        if (value.is_number_integer() && !value.is_number_unsigned() && value.get<std::int64_t>() < 0) {
-          fail(key, "must be >= 0");
-        }
+// A team: {"name": ...} for a built-in one, {"name": ..., "weights": {...}} for a
+// decision-layer team (the weights in full).
+template <class Fields, class Team>
+void bind_team(Fields& f, Team& team) {
+  f.field("name", team.name, base::kRequired);
+  if constexpr (Fields::kReading) {
+    team.decision_layer = f.has("weights");
+    if (team.decision_layer) {
+      f.section("weights", [&] { evaluator::bind_fields(f, team.weights); });
+    } else {
+      f.raw("weights");
+      const auto& builtin = agent::builtin_team_names();
+      if (std::find(builtin.begin(), builtin.end(), team.name) == builtin.end() || team.name == "mrb") {
+        f.fail("name", "'" + team.name + "' is not a built-in team without weights");
       }
+      team.weights = evaluator::Weights::defaults();
     }
-    return value.get<T>();
+  } else if (team.decision_layer) {
+    f.section("weights", [&] { evaluator::bind_fields(f, team.weights); });
   }
-  template <typename T>
-  std::optional<T> optional_number(const std::string& key) {
-    seen_.insert(key);
-    if (!has(key)) return std::nullopt;
-    return number<T>(key);
-  }
-  std::string text(const std::string& key) {
-    const json& value = get(key);
-    if (!value.is_string()) fail(key, "must be a string");
-    return value.get<std::string>();
-  }
-  void finish() const {
-    for (auto it = object_.begin(); it != object_.end(); ++it) {
-      if (!seen_.contains(it.key())) fail(it.key(), "unknown key");
-    }
-  }
+}
 
- private:
-  const json& object_;
-  std::string source_;
-  std::string prefix_;
-  std::set<std::string> seen_;
-};
-
-std::vector<std::string> names_of(const json& array, ObjectReader& reader, const std::string& key) {
-  if (!array.is_array()) reader.fail(key, "must be an array of names");
+// Names of catalogue entries (situations, goals) as a JSON array of strings.
+template <class Fields, class Items, class Name, class Parse>
+void bind_names(Fields& f, std::string_view key, Items& items, Name name, Parse parse) {
   std::vector<std::string> names;
-  for (const json& name : array) {
-    if (!name.is_string()) reader.fail(key, "must be an array of names");
-    names.push_back(name.get<std::string>());
+  if constexpr (!Fields::kReading) {
+    for (const auto item : items) names.emplace_back(name(item));
   }
-  return names;
+  f.field(key, names, base::kRequired);
+  if constexpr (Fields::kReading) items = parse(names, f.source() + ": " + f.path(key));
+}
+
+template <class Fields, class Config>
+void bind(Fields& f, Config& c) {
+  f.constant("format", std::string(kRunConfigFormat), "must be \"" + std::string(kRunConfigFormat) + "\"");
+  f.constant("version", kRunConfigVersion, "this teamtune reads run config version " + std::to_string(kRunConfigVersion));
+  f.field("algorithm", c.algorithm, base::kRequired);
+  // stored as null when the algorithm needs none
+  std::optional<std::string> local_algorithm;
+  if (!c.local_algorithm.empty()) local_algorithm = c.local_algorithm;
+  f.field("local_algorithm", local_algorithm, base::kRequired);
+  if constexpr (Fields::kReading) c.local_algorithm = local_algorithm.value_or("");
+  f.field("seed", c.seed, base::kRequired);
+  f.section(
+      "parameters",
+      [&] {
+        bind_names(f, "situations", c.situations, evaluator::situation_name, parse_situations);
+        bind_names(f, "goals", c.goals, evaluator::goal_name, parse_goals);
+        f.field("lower", c.lower, base::kRequired);
+        f.field("upper", c.upper, base::kRequired);
+        f.field("initial_step", c.initial_step, base::kRequired);
+        f.section("start", [&] { evaluator::bind_fields(f, c.start); }, base::kRequired);
+      },
+      base::kRequired);
+  f.section(
+      "objective",
+      [&] {
+        f.constant("definition", std::string(kObjectiveDefinition),
+                   "another objective than this teamtune's (" + std::string(kObjectiveDefinition) + ")");
+        f.field("matches", c.matches, base::kRequired);
+        f.items("opponents", c.opponents, [&](auto& team) { bind_team(f, team); }, base::kRequired);
+        f.field("first_seed", c.first_seed, base::kRequired);
+        // derived from the three above; RunConfig::from_json checks it
+        if constexpr (Fields::kReading) {
+          f.raw("seeds", base::kRequired);
+        } else {
+          f.put("seeds", c.training_seeds());
+        }
+      },
+      base::kRequired);
+  f.section(
+      "validation",
+      [&] {
+        f.field("matches", c.validation_matches, base::kRequired);
+        f.field("first_seed", c.validation_first_seed, base::kRequired);
+      },
+      base::kRequired);
+  f.section("match_config", [&] { simcore::bind_fields(f, c.match_config); }, base::kRequired);
+  f.section(
+      "stopping",
+      [&] {
+        f.field("max_evals", c.stopping.max_evals);
+        f.field("max_time_seconds", c.stopping.max_time_seconds);
+        f.field("stopval", c.stopping.stopval);
+        f.field("ftol_rel", c.stopping.ftol_rel);
+        f.field("ftol_abs", c.stopping.ftol_abs);
+        f.field("xtol_rel", c.stopping.xtol_rel);
+        f.field("xtol_abs", c.stopping.xtol_abs);
+      },
+      base::kRequired);
 }
 
 void flatten(const json& value, const std::string& path, std::map<std::string, json>& out) {
@@ -95,11 +122,10 @@ void flatten(const json& value, const std::string& path, std::map<std::string, j
   }
 }
 
+// A setting as a difference names it: strings unquoted, null as "none".
 std::string shown(const json& value) {
   if (value.is_null()) return "none";
-  std::string text = value.is_string() ? value.get<std::string>() : value.dump();
-  if (text.size() > 60) text = text.substr(0, 57) + "...";
-  return text;
+  return value.is_string() ? base::shortened(value.get<std::string>()) : base::shown_json(value);
 }
 
 }  // namespace
@@ -133,7 +159,7 @@ std::vector<std::uint64_t> RunConfig::validation_seeds(int count) const {
   return seeds;
 }
 
-void RunConfig::validate() const {
+void RunConfig::check() const {
   if (matches < 1) throw std::invalid_argument("--matches = " + std::to_string(matches) + ": K must be >= 1");
   if (validation_matches < 0) {
     throw std::invalid_argument("--validation-matches = " + std::to_string(validation_matches) + ": must be >= 0");
@@ -144,14 +170,14 @@ void RunConfig::validate() const {
     throw std::invalid_argument("--first-seed = " + std::to_string(first_seed) + ": training seeds must be below 2^63");
   }
   if (!(std::isfinite(initial_step) && initial_step > 0)) {
-    throw std::invalid_argument("--initial-step = " + exact_text(initial_step) + ": must be > 0");
+    throw std::invalid_argument("--initial-step = " + base::exact_text(initial_step) + ": must be > 0");
   }
   if (stopping.max_evals && *stopping.max_evals < 1) {
     throw std::invalid_argument("--max-evals = " + std::to_string(*stopping.max_evals) + ": must be >= 1");
   }
   auto positive = [](const std::optional<double>& value, const char* flag) {
     if (value && !(std::isfinite(*value) && *value > 0)) {
-      throw std::invalid_argument(std::string(flag) + " = " + exact_text(*value) + ": must be > 0");
+      throw std::invalid_argument(std::string(flag) + " = " + base::exact_text(*value) + ": must be > 0");
     }
   };
   positive(stopping.max_time_seconds, "--max-time");
@@ -165,121 +191,34 @@ void RunConfig::validate() const {
 }
 
 json RunConfig::to_json() const {
-  json situation_names = json::array();
-  for (const auto s : situations) situation_names.push_back(evaluator::situation_name(s));
-  json goal_names = json::array();
-  for (const auto g : goals) goal_names.push_back(evaluator::goal_name(g));
-  json pool = json::array();
-  for (const agent::TeamSpec& team : opponents) pool.push_back(team_to_json(team));
-  return {{"format", "teamtune-run-config"},
-          {"version", kRunConfigVersion},
-          {"algorithm", algorithm},
-          {"local_algorithm", local_algorithm.empty() ? json(nullptr) : json(local_algorithm)},
-          {"seed", seed},
-          {"parameters",
-           {{"situations", situation_names},
-            {"goals", goal_names},
-            {"lower", lower},
-            {"upper", upper},
-            {"initial_step", initial_step},
-            {"start", start.to_json()}}},
-          {"objective",
-           {{"definition", kObjectiveDefinition},
-            {"matches", matches},
-            {"opponents", pool},
-            {"first_seed", first_seed},
-            {"seeds", training_seeds()}}},
-          {"validation", {{"matches", validation_matches}, {"first_seed", validation_first_seed}}},
-          {"match_config", match_config.to_json()},
-          {"stopping",
-           {{"max_evals", optional_json(stopping.max_evals)},
-            {"max_time_seconds", optional_json(stopping.max_time_seconds)},
-            {"stopval", optional_json(stopping.stopval)},
-            {"ftol_rel", optional_json(stopping.ftol_rel)},
-            {"ftol_abs", optional_json(stopping.ftol_abs)},
-            {"xtol_rel", optional_json(stopping.xtol_rel)},
-            {"xtol_abs", optional_json(stopping.xtol_abs)}}}};
+  base::JsonWriter writer;
+  bind(writer, *this);
+  return std::move(writer).document();
 }
 
 RunConfig RunConfig::from_json(const json& document, const std::string& source) {
   RunConfig config;
-  ObjectReader top(document, source, "");
-  if (top.text("format") != "teamtune-run-config") top.fail("format", "must be \"teamtune-run-config\"");
-  if (top.number<int>("version") != kRunConfigVersion) {
-    top.fail("version", "this teamtune reads run config version " + std::to_string(kRunConfigVersion));
-  }
-  config.algorithm = top.text("algorithm");
-  top.get("local_algorithm");
-  config.local_algorithm = top.has("local_algorithm") ? top.text("local_algorithm") : "";
-  config.seed = top.number<std::uint64_t>("seed");
-
-  ObjectReader parameters(top.get("parameters"), source, "parameters");
-  config.situations = parse_situations(names_of(parameters.get("situations"), parameters, "situations"),
-                                       source + ": parameters.situations");
-  config.goals = parse_goals(names_of(parameters.get("goals"), parameters, "goals"), source + ": parameters.goals");
-  config.lower = parameters.number<double>("lower");
-  config.upper = parameters.number<double>("upper");
-  config.initial_step = parameters.number<double>("initial_step");
-  config.start = evaluator::Weights::from_json(parameters.get("start"), source + ": parameters.start");
-  parameters.finish();
-
-  ObjectReader objective(top.get("objective"), source, "objective");
-  if (objective.text("definition") != kObjectiveDefinition) {
-    objective.fail("definition", "another objective than this teamtune's (" + std::string(kObjectiveDefinition) + ")");
-  }
-  config.matches = objective.number<int>("matches");
-  const json& pool = objective.get("opponents");
-  if (!pool.is_array()) objective.fail("opponents", "must be an array of teams");
-  config.opponents.clear();
-  for (std::size_t i = 0; i < pool.size(); ++i) {
-    config.opponents.push_back(team_from_json(pool[i], source + ": objective.opponents[" + std::to_string(i) + "]"));
-  }
-  config.first_seed = objective.number<std::uint64_t>("first_seed");
-  objective.get("seeds");
-  objective.finish();
-
-  ObjectReader validation(top.get("validation"), source, "validation");
-  config.validation_matches = validation.number<int>("matches");
-  config.validation_first_seed = validation.number<std::uint64_t>("first_seed");
-  validation.finish();
-
-  config.match_config = simcore::MatchConfig::from_json(top.get("match_config"), source + ": match_config");
-
-  ObjectReader stopping(top.get("stopping"), source, "stopping");
-  config.stopping.max_evals = stopping.optional_number<int>("max_evals");
-  config.stopping.max_time_seconds = stopping.optional_number<double>("max_time_seconds");
-  config.stopping.stopval = stopping.optional_number<double>("stopval");
-  config.stopping.ftol_rel = stopping.optional_number<double>("ftol_rel");
-  config.stopping.ftol_abs = stopping.optional_number<double>("ftol_abs");
-  config.stopping.xtol_rel = stopping.optional_number<double>("xtol_rel");
-  config.stopping.xtol_abs = stopping.optional_number<double>("xtol_abs");
-  stopping.finish();
-  top.finish();
+  base::JsonReader reader(document, source);
+  bind(reader, config);
+  reader.finish();
+  config.match_config.check(source, "match_config.");
   if (document["objective"]["seeds"] != json(config.training_seeds())) {
-    throw std::invalid_argument(source + ": objective.seeds: do not follow from first_seed, matches and opponents");
+    throw base::field_error(source, "objective.seeds", base::shown_json(document["objective"]["seeds"]),
+                            "do not follow from first_seed, matches and opponents");
   }
   return config;
 }
 
 json team_to_json(const agent::TeamSpec& team) {
-  if (!team.decision_layer) return {{"name", team.name}};
-  return {{"name", team.name}, {"weights", team.weights.to_json()}};
+  base::JsonWriter writer;
+  bind_team(writer, team);
+  return std::move(writer).document();
 }
 
 agent::TeamSpec team_from_json(const json& document, const std::string& source) {
-  ObjectReader reader(document, source, "");
   agent::TeamSpec team;
-  team.name = reader.text("name");
-  if (reader.has("weights")) {
-    team.decision_layer = true;
-    team.weights = evaluator::Weights::from_json(reader.get("weights"), source + ": weights");
-  } else {
-    const auto& builtin = agent::builtin_team_names();
-    if (std::find(builtin.begin(), builtin.end(), team.name) == builtin.end() || team.name == "mrb") {
-      reader.fail("name", "'" + team.name + "' is not a built-in team without weights");
-    }
-    team.weights = evaluator::Weights::defaults();
-  }
+  base::JsonReader reader(document, source);
+  bind_team(reader, team);
   reader.finish();
   return team;
 }

@@ -18,6 +18,7 @@
 
 namespace teamtune::tuner {
 
+inline constexpr const char* kRunConfigFormat = "teamtune-run-config";
 inline constexpr int kRunConfigVersion = 1;
 // The objective as stored; a run made with another definition is not resumed.
 inline constexpr const char* kObjectiveDefinition =
@@ -64,7 +65,7 @@ struct RunConfig {
   // The held-out seeds for `count` matches; they never meet the training seeds (checked).
   std::vector<std::uint64_t> validation_seeds(int count) const;
   // Checks every setting; throws std::invalid_argument naming the flag.
-  void validate() const;
+  void check() const;
 
   nlohmann::json to_json() const;
   // @throws std::invalid_argument naming `source` and the key.

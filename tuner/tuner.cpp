@@ -12,7 +12,7 @@
 #include "tuner/git_commit.h"
 #include "tuner/objective.h"
 #include "tuner/search.h"
-#include "tuner/text.h"
+#include "base/text.h"
 
 namespace teamtune::tuner {
 namespace {
@@ -49,7 +49,7 @@ std::optional<std::string> first_difference(const std::vector<db::TrialParam>& s
       if (have.situation != want.situation || have.goal != want.goal) continue;
       ++matched;
       if (std::memcmp(&have.value, &want.value, sizeof(double)) != 0) {
-        return want.situation + "." + want.goal + ": stored " + exact_text(have.value) + ", asked " + exact_text(want.value);
+        return want.situation + "." + want.goal + ": stored " + base::exact_text(have.value) + ", asked " + base::exact_text(want.value);
       }
     }
   }
@@ -68,310 +68,443 @@ double failed_trial_value(const std::optional<double>& lowest_objective) {
   return lowest_objective ? *lowest_objective - 1 : -1;
 }
 
-TuneOutcome tune(const TuneRequest& request, MatchExecutor& executor, Progress& progress, const StopRequests* stops) {
+namespace {
+
+// One session of a tuning run: open (or resume) it, answer the search's points — from the
+// stored trials first (replay), then by playing new trials — validate, and finish. Every
+// way out (the stopping rules, a signal, a second signal, a failure) leaves the run marked
+// so that the same command resumes it.
+class TuneSession {
+ public:
+  TuneSession(const TuneRequest& request, MatchExecutor& executor, Progress& progress, const StopRequests* stops);
+
+  TuneOutcome run();
+
+ private:
+  // open or resume
+  void refuse_other_settings() const;
+  void load_stored_trials();
+  TuneOutcome already_finished() const;
+  void announce();
+  // the search's points
+  std::optional<double> evaluate(int number, std::span<const double> x);
+  double replay(int number, const evaluator::Weights& weights);
+  bool budget_used(int number);
+  double play_trial(int number, const evaluator::Weights& weights);
+  // record
+  db::TrialRecord trial_record(int number, const evaluator::Weights& weights, const std::vector<MatchOutcome>& outcomes,
+                               double wall, std::string& failure);
+  void record_worker_failures(int number, const std::vector<MatchOutcome>& outcomes);
+  void report_trial(int number, const db::TrialRecord& record, const std::string& failure, int matches, double wall);
+  // validate and finish
+  bool validate_at_end();
+  std::vector<ValidationRequest> wanted_validations() const;
+  SearchSpec search_spec() const;
+  bool stop_requested() const { return stops_ != nullptr && stops_->count() > 0; }
+  void fill_outcome();
+  void mark(db::RunStatus status, const std::string& kind, const nlohmann::json& detail);
+  TuneOutcome interrupted();
+  TuneOutcome aborted();
+  TuneOutcome finished();
+  void mark_failed(const std::exception& error);
+
+  const TuneRequest& request_;
+  const RunConfig& config_;
+  MatchExecutor& executor_;
+  Progress& progress_;
+  const StopRequests* stops_;
+  const ParameterSpace space_;
+  const nlohmann::json config_json_;
+  const std::string file_;
+  // the lock outlives the connections (declared first, destroyed last)
+  std::optional<DatabaseLock> lock_;
+  db::Writer writer_;
+  db::Reader reader_;
+  db::RunHandle run_;
+  TuneOutcome outcome_;
+  Best best_;
+  std::vector<MatchSlot> plan_;
+  double time_used_ = 0;  // s of trial wall time in all sessions, for --max-time
+  Clock::time_point session_start_ = Clock::now();
+  double session_trial_seconds_ = 0;
+  int session_trials_ = 0;
+  int session_matches_ = 0;
+  int in_flight_ = 0;  // the trial being played, 0 between trials
+  std::string stop_reason_;
+};
+
+// Takes the database's tuning lock (after the writer has opened, and so checked, the
+// file) and passes the path on to the reader.
+const std::filesystem::path& locked(std::optional<DatabaseLock>& lock, const std::filesystem::path& database) {
+  lock.emplace(database);
+  return database;
+}
+
+const RunConfig& checked(const TuneRequest& request) {
   const RunConfig& config = request.config;
-  config.validate();
+  config.check();
   check_algorithm(config.algorithm, "--algorithm");
   if (needs_local_algorithm(config.algorithm)) check_algorithm(config.local_algorithm, "--local-algorithm");
   if (request.run_name.empty()) throw std::invalid_argument("--run: the run needs a name");
-  const ParameterSpace space = config.space();
-  const nlohmann::json config_json = config.to_json();
-  const std::string file = request.database.string();
+  return config;
+}
 
-  // the lock outlives the connections (declared first, destroyed last)
-  std::optional<DatabaseLock> lock;
-  db::Writer writer(request.database);
-  lock.emplace(request.database);
-  db::Reader reader(request.database);
-
-  // the same name with other settings: say which
-  if (const auto existing = reader.find_run(request.run_name); existing && existing->name == request.run_name) {
-    const auto detail = reader.run_detail(existing->id);
-    const std::vector<std::string> differences =
-        config_differences(nlohmann::json::parse(detail->config_json), config_json);
-    if (!differences.empty()) {
-      std::string list;
-      for (const std::string& difference : differences) list += (list.empty() ? "" : "; ") + difference;
-      throw std::invalid_argument(file + ": run '" + request.run_name + "' was started with other settings (" + list +
-                                  "); give the same settings to resume it, or another --run name");
-    }
-  }
+TuneSession::TuneSession(const TuneRequest& request, MatchExecutor& executor, Progress& progress,
+                         const StopRequests* stops)
+    : request_(request),
+      config_(checked(request)),
+      executor_(executor),
+      progress_(progress),
+      stops_(stops),
+      space_(config_.space()),
+      config_json_(config_.to_json()),
+      file_(request.database.string()),
+      writer_(request.database),
+      reader_(locked(lock_, request.database)) {
+  refuse_other_settings();
   db::RunSpec spec;
-  spec.name = request.run_name;
-  spec.algorithm = config.algorithm;
-  spec.seed = config.seed;
-  spec.seeds = config.training_seeds();
-  spec.config_json = config_json.dump();
+  spec.name = request_.run_name;
+  spec.algorithm = config_.algorithm;
+  spec.seed = config_.seed;
+  spec.seeds = config_.training_seeds();
+  spec.config_json = config_json_.dump();
   spec.git_commit = git_commit();
-  const db::RunHandle run = writer.create_or_find_run(spec);
+  run_ = writer_.create_or_find_run(spec);
+  outcome_.run_id = run_.id;
+  load_stored_trials();
+  plan_ = match_plan(config_.training_seeds(), static_cast<int>(config_.opponents.size()), config_.matches);
+}
 
-  TuneOutcome outcome;
-  outcome.run_id = run.id;
-  const int stored = run.trial_count;
-  Best best;
-  double time_used = 0;  // s of trial wall time in all sessions, for --max-time
-  for (const db::TrialSummary& trial : reader.trials(run.id, db::TrialOrder::kNumber)) {
-    time_used += trial.wall_seconds;
-    if (trial.status == db::TrialStatus::kFailed) ++outcome.failed;
+// the same name with other settings: say which
+void TuneSession::refuse_other_settings() const {
+  const auto existing = reader_.find_run(request_.run_name);
+  if (!existing || existing->name != request_.run_name) return;
+  const auto detail = reader_.run_detail(existing->id);
+  const std::vector<std::string> differences =
+      config_differences(nlohmann::json::parse(detail->config_json), config_json_);
+  if (differences.empty()) return;
+  std::string list;
+  for (const std::string& difference : differences) list += (list.empty() ? "" : "; ") + difference;
+  throw std::invalid_argument(file_ + ": run '" + request_.run_name + "' was started with other settings (" + list +
+                              "); give the same settings to resume it, or another --run name");
+}
+
+void TuneSession::load_stored_trials() {
+  for (const db::TrialSummary& trial : reader_.trials(run_.id, db::TrialOrder::kNumber)) {
+    time_used_ += trial.wall_seconds;
+    if (trial.status == db::TrialStatus::kFailed) ++outcome_.failed;
   }
-  if (!run.created && run.status == db::RunStatus::kFinished) {
-    const auto summary = reader.find_run(std::to_string(run.id));
-    outcome.end = TuneEnd::kAlreadyFinished;
-    outcome.trials = stored;
-    if (summary) {
-      outcome.best_trial_id = summary->best_trial_id;
-      outcome.best_number = summary->best_number;
-      outcome.best_objective = summary->best_objective;
-      outcome.best_standard_error = summary->best_standard_error;
+}
+
+TuneOutcome TuneSession::already_finished() const {
+  TuneOutcome outcome = outcome_;
+  outcome.end = TuneEnd::kAlreadyFinished;
+  outcome.trials = run_.trial_count;
+  if (const auto summary = reader_.find_run(std::to_string(run_.id))) {
+    outcome.best_trial_id = summary->best_trial_id;
+    outcome.best_number = summary->best_number;
+    outcome.best_objective = summary->best_objective;
+    outcome.best_standard_error = summary->best_standard_error;
+  }
+  return outcome;
+}
+
+void TuneSession::announce() {
+  if (run_.created) {
+    writer_.record_event(run_.id, "started",
+                         nlohmann::json{{"dimension", space_.dimension()}, {"workers", executor_.parallelism()}}.dump());
+    progress_.message("run '" + request_.run_name + "' started in " + file_ + ": " + config_.algorithm + " over " +
+                      std::to_string(space_.dimension()) + " weights, " + std::to_string(config_.matches) +
+                      " matches per trial");
+    return;
+  }
+  writer_.set_run_status(run_.id, db::RunStatus::kRunning);
+  writer_.record_event(run_.id, "resumed",
+                       nlohmann::json{{"stored_trials", run_.trial_count},
+                                      {"previous_status", db::to_string(run_.status)},
+                                      {"workers", executor_.parallelism()}}
+                           .dump());
+  progress_.message("run '" + request_.run_name + "' resumed in " + file_ + ": replaying " +
+                    std::to_string(run_.trial_count) + " stored trials");
+}
+
+std::optional<double> TuneSession::evaluate(int number, std::span<const double> x) {
+  const evaluator::Weights weights = space_.weights(x);
+  if (number <= run_.trial_count) return replay(number, weights);
+  if (stop_requested() || budget_used(number)) return std::nullopt;
+  return play_trial(number, weights);
+}
+
+// the stored trial answers, provided the search asks for exactly its point
+double TuneSession::replay(int number, const evaluator::Weights& weights) {
+  const auto trial = reader_.trial_by_number(run_.id, number);
+  if (!trial) throw ReplayMismatch("trial " + std::to_string(number) + " is not stored");
+  if (const auto difference = first_difference(trial->params, weights)) {
+    throw ReplayMismatch("replay of run '" + request_.run_name + "' trial " + std::to_string(number) +
+                         ": NLopt asks for another point than the stored one (" + *difference +
+                         "); this build does not reproduce the run (it was started by git commit " +
+                         existing_commit(reader_, run_.id) + ")");
+  }
+  best_.add(number, trial->summary.id, trial->summary.objective, trial->summary.standard_error);
+  ++outcome_.replayed;
+  progress_.replayed(outcome_.replayed, run_.trial_count);
+  return trial->summary.objective ? *trial->summary.objective : failed_trial_value(best_.lowest);
+}
+
+bool TuneSession::budget_used(int number) {
+  if (config_.stopping.max_evals && number > *config_.stopping.max_evals) {
+    stop_reason_ = "max_evals";
+    return true;
+  }
+  if (config_.stopping.max_time_seconds && time_used_ >= *config_.stopping.max_time_seconds) {
+    stop_reason_ = "max_time";
+    return true;
+  }
+  return false;
+}
+
+double TuneSession::play_trial(int number, const evaluator::Weights& weights) {
+  in_flight_ = number;
+  const std::vector<MatchTask> tasks = plan_tasks(plan_, config_.opponents, weights, "trial " + std::to_string(number));
+  const auto start = Clock::now();
+  const std::vector<MatchOutcome> outcomes = executor_.play(config_.match_config, tasks);
+  const double wall = seconds_since(start);
+
+  std::string failure;
+  const db::TrialRecord record = trial_record(number, weights, outcomes, wall, failure);
+  record_worker_failures(number, outcomes);
+  const std::int64_t id = writer_.record_trial(run_.id, record);
+  in_flight_ = 0;
+  if (!failure.empty()) {
+    ++outcome_.failed;
+    writer_.record_event(run_.id, "trial_failed", nlohmann::json{{"trial", number}, {"reason", failure}}.dump());
+  }
+  best_.add(number, id, record.objective, record.standard_error);
+  time_used_ += wall;
+  session_trial_seconds_ += wall;
+  ++session_trials_;
+  session_matches_ += static_cast<int>(record.matches.size());
+  report_trial(number, record, failure, static_cast<int>(tasks.size()), wall);
+  return record.objective ? *record.objective : failed_trial_value(best_.lowest);
+}
+
+// The trial as it is stored: its weights, its matches in plan order and its objective —
+// or, when a match failed twice, the reason and no matches (which ones finished
+// depends on timing).
+db::TrialRecord TuneSession::trial_record(int number, const evaluator::Weights& weights,
+                                          const std::vector<MatchOutcome>& outcomes, double wall,
+                                          std::string& failure) {
+  db::TrialRecord record;
+  record.number = number;
+  record.params = trial_params(weights);
+  record.wall_seconds = wall;
+  std::vector<double> possession;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    if (outcomes[i].played) {
+      const std::string& opponent = config_.opponents[static_cast<std::size_t>(plan_[i].opponent)].name;
+      record.matches.push_back(match_row(plan_[i], opponent, *outcomes[i].played));
+      possession.push_back(possession_difference(plan_[i], *outcomes[i].played));
+    } else if (failure.empty() && !outcomes[i].failures.empty()) {
+      failure = outcomes[i].failures.back() + " (after " + std::to_string(outcomes[i].failures.size()) + " attempts)";
     }
-    return outcome;
   }
-
-  const auto mark = [&](db::RunStatus status, const std::string& kind, const nlohmann::json& detail) {
-    writer.record_event(run.id, kind, detail.dump());
-    writer.set_run_status(run.id, status);
-  };
-  if (run.created) {
-    writer.record_event(run.id, "started",
-                        nlohmann::json{{"dimension", space.dimension()}, {"workers", executor.parallelism()}}.dump());
-    progress.message("run '" + request.run_name + "' started in " + file + ": " + config.algorithm + " over " +
-                     std::to_string(space.dimension()) + " weights, " + std::to_string(config.matches) +
-                     " matches per trial");
+  if (failure.empty() && record.matches.size() != outcomes.size()) failure = "not every match was played";
+  if (failure.empty()) {
+    const Score score = trial_score(record.matches, possession);
+    record.objective = score.objective;
+    record.standard_error = score.standard_error;
   } else {
-    writer.set_run_status(run.id, db::RunStatus::kRunning);
-    writer.record_event(run.id, "resumed",
-                        nlohmann::json{{"stored_trials", stored},
-                                       {"previous_status", db::to_string(run.status)},
-                                       {"workers", executor.parallelism()}}
-                            .dump());
-    progress.message("run '" + request.run_name + "' resumed in " + file + ": replaying " + std::to_string(stored) +
-                     " stored trials");
+    record.status = db::TrialStatus::kFailed;
+    record.failure_reason = failure;
+    record.matches.clear();
   }
+  return record;
+}
 
-  const std::vector<MatchSlot> plan =
-      match_plan(config.training_seeds(), static_cast<int>(config.opponents.size()), config.matches);
-  const auto session_start = Clock::now();
-  double session_trial_seconds = 0;
-  int session_trials = 0;
-  int session_matches = 0;
-  int in_flight = 0;
-  std::string stop_reason;
+void TuneSession::record_worker_failures(int number, const std::vector<MatchOutcome>& outcomes) {
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    for (std::size_t attempt = 0; attempt < outcomes[i].failures.size(); ++attempt) {
+      const bool retried = attempt + 1 < outcomes[i].failures.size() || outcomes[i].played.has_value();
+      writer_.record_event(run_.id, "worker_failed",
+                           nlohmann::json{{"trial", number},
+                                          {"match", i + 1},
+                                          {"seed", plan_[i].seed},
+                                          {"attempt", attempt + 1},
+                                          {"reason", outcomes[i].failures[attempt]},
+                                          {"retried", retried}}
+                               .dump());
+    }
+  }
+}
 
-  const PointFunction evaluate = [&](int number, std::span<const double> x) -> std::optional<double> {
-    const evaluator::Weights weights = space.weights(x);
-    if (number <= stored) {
-      // replay: the stored trial answers, provided NLopt asks for exactly its point
-      const auto trial = reader.trial_by_number(run.id, number);
-      if (!trial) throw ReplayMismatch("trial " + std::to_string(number) + " is not stored");
-      if (const auto difference = first_difference(trial->params, weights)) {
-        throw ReplayMismatch("replay of run '" + request.run_name + "' trial " + std::to_string(number) +
-                             ": NLopt asks for another point than the stored one (" + *difference +
-                             "); this build does not reproduce the run (it was started by git commit " +
-                             existing_commit(reader, run.id) + ")");
-      }
-      best.add(number, trial->summary.id, trial->summary.objective, trial->summary.standard_error);
-      ++outcome.replayed;
-      progress.replayed(outcome.replayed, stored);
-      return trial->summary.objective ? *trial->summary.objective : failed_trial_value(best.lowest);
-    }
-    if (stops != nullptr && stops->count() > 0) return std::nullopt;
-    if (config.stopping.max_evals && number > *config.stopping.max_evals) {
-      stop_reason = "max_evals";
-      return std::nullopt;
-    }
-    if (config.stopping.max_time_seconds && time_used >= *config.stopping.max_time_seconds) {
-      stop_reason = "max_time";
-      return std::nullopt;
-    }
+void TuneSession::report_trial(int number, const db::TrialRecord& record, const std::string& failure, int matches,
+                               double wall) {
+  TrialProgress report;
+  report.number = number;
+  report.budget = config_.stopping.max_evals;
+  report.objective = record.objective;
+  report.standard_error = record.standard_error;
+  report.failure = failure;
+  report.best = best_.objective;
+  report.best_number = best_.number;
+  report.matches = matches;
+  report.wall_seconds = wall;
+  const double elapsed = seconds_since(session_start_);
+  report.matches_per_second = elapsed > 0 ? session_matches_ / elapsed : 0;
+  const double per_trial = session_trial_seconds_ / session_trials_;
+  std::optional<double> eta;
+  if (config_.stopping.max_evals) eta = per_trial * std::max(0, *config_.stopping.max_evals - number);
+  if (config_.stopping.max_time_seconds) {
+    const double left = std::max(0.0, *config_.stopping.max_time_seconds - time_used_);
+    eta = eta ? std::min(*eta, left) : left;
+  }
+  report.eta_seconds = eta;
+  progress_.trial(report);
+}
 
-    // a new trial
-    in_flight = number;
-    const std::vector<MatchTask> tasks = plan_tasks(plan, config.opponents, weights, "trial " + std::to_string(number));
-    const auto start = Clock::now();
-    const std::vector<MatchOutcome> outcomes = executor.play(config.match_config, tasks);
-    const double wall = seconds_since(start);
+// The best trial's weights, the default weights and the start (when it is not the
+// default), each on the held-out seeds.
+std::vector<ValidationRequest> TuneSession::wanted_validations() const {
+  std::vector<ValidationRequest> wanted;
+  if (best_.trial_id) {
+    const auto trial = reader_.trial(*best_.trial_id);
+    wanted.push_back({"best", weights_of(trial->params, config_, "trial " + std::to_string(*best_.trial_id)),
+                      best_.trial_id, config_.validation_matches});
+  }
+  const evaluator::Weights& defaults = evaluator::Weights::defaults();
+  wanted.push_back({"default", defaults, std::nullopt, config_.validation_matches});
+  if (config_.start.values() != defaults.values() ||
+      config_.start.settings().expected_utility != defaults.settings().expected_utility) {
+    wanted.push_back({"start", config_.start, std::nullopt, config_.validation_matches});
+  }
+  return wanted;
+}
 
-    db::TrialRecord record;
-    record.number = number;
-    record.params = trial_params(weights);
-    record.wall_seconds = wall;
-    std::vector<double> possession;
-    std::string failure;
-    for (std::size_t i = 0; i < outcomes.size(); ++i) {
-      for (std::size_t attempt = 0; attempt < outcomes[i].failures.size(); ++attempt) {
-        const bool retried = attempt + 1 < outcomes[i].failures.size() || outcomes[i].played.has_value();
-        writer.record_event(run.id, "worker_failed",
-                            nlohmann::json{{"trial", number},
-                                           {"match", i + 1},
-                                           {"seed", plan[i].seed},
-                                           {"attempt", attempt + 1},
-                                           {"reason", outcomes[i].failures[attempt]},
-                                           {"retried", retried}}
-                                .dump());
-      }
-      if (outcomes[i].played) {
-        record.matches.push_back(match_row(plan[i], config.opponents[static_cast<std::size_t>(plan[i].opponent)].name,
-                                           *outcomes[i].played));
-        possession.push_back(possession_difference(plan[i], *outcomes[i].played));
-      } else if (failure.empty() && !outcomes[i].failures.empty()) {
-        failure = outcomes[i].failures.back() + " (after " + std::to_string(outcomes[i].failures.size()) + " attempts)";
-      }
+// false when a signal came first
+bool TuneSession::validate_at_end() {
+  if (config_.validation_matches <= 0) return true;
+  const std::vector<db::StoredValidation> done = reader_.validations(run_.id);
+  for (const ValidationRequest& validation : wanted_validations()) {
+    const bool stored_already = std::any_of(done.begin(), done.end(), [&](const db::StoredValidation& old) {
+      return old.label == validation.label && old.trial_id == validation.trial_id &&
+             static_cast<int>(old.matches.size()) == validation.matches;
+    });
+    if (stored_already) continue;
+    if (stop_requested()) return false;
+    progress_.message("validating '" + validation.label + "' on " + std::to_string(validation.matches) +
+                      " held-out matches");
+    try {
+      outcome_.validations.push_back(validate(writer_, run_.id, config_, validation, executor_));
+    } catch (const Aborted&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      writer_.record_event(run_.id, "validation_failed",
+                           nlohmann::json{{"label", validation.label}, {"reason", e.what()}}.dump());
+      progress_.message(e.what());
     }
-    if (failure.empty() && record.matches.size() != tasks.size()) failure = "not every match was played";
-    std::optional<double> value;
-    if (failure.empty()) {
-      const Score score = trial_score(record.matches, possession);
-      record.objective = score.objective;
-      record.standard_error = score.standard_error;
-      value = score.objective;
-    } else {
-      // a failed trial keeps no matches: which ones finished depends on timing
-      record.status = db::TrialStatus::kFailed;
-      record.failure_reason = failure;
-      record.matches.clear();
-      ++outcome.failed;
-    }
-    const std::int64_t id = writer.record_trial(run.id, record);
-    in_flight = 0;
-    if (!value) writer.record_event(run.id, "trial_failed", nlohmann::json{{"trial", number}, {"reason", failure}}.dump());
-    best.add(number, id, record.objective, record.standard_error);
-    time_used += wall;
-    session_trial_seconds += wall;
-    ++session_trials;
-    session_matches += static_cast<int>(record.matches.size());
+  }
+  return true;
+}
 
-    TrialProgress report;
-    report.number = number;
-    report.budget = config.stopping.max_evals;
-    report.objective = record.objective;
-    report.standard_error = record.standard_error;
-    report.failure = failure;
-    report.best = best.objective;
-    report.best_number = best.number;
-    report.matches = static_cast<int>(tasks.size());
-    report.wall_seconds = wall;
-    const double elapsed = seconds_since(session_start);
-    report.matches_per_second = elapsed > 0 ? session_matches / elapsed : 0;
-    const double per_trial = session_trial_seconds / session_trials;
-    std::optional<double> eta;
-    if (config.stopping.max_evals) eta = per_trial * std::max(0, *config.stopping.max_evals - number);
-    if (config.stopping.max_time_seconds) {
-      const double left = std::max(0.0, *config.stopping.max_time_seconds - time_used);
-      eta = eta ? std::min(*eta, left) : left;
-    }
-    report.eta_seconds = eta;
-    progress.trial(report);
-    return value ? *value : failed_trial_value(best.lowest);
-  };
-
+SearchSpec TuneSession::search_spec() const {
   SearchSpec search;
-  search.algorithm = config.algorithm;
-  search.local_algorithm = config.local_algorithm;
-  search.seed = config.seed;
-  search.lower.assign(static_cast<std::size_t>(space.dimension()), config.lower);
-  search.upper.assign(static_cast<std::size_t>(space.dimension()), config.upper);
-  search.start = space.start_point();
-  search.initial_step = config.initial_step;
-  search.stopping = config.stopping;
+  search.algorithm = config_.algorithm;
+  search.local_algorithm = config_.local_algorithm;
+  search.seed = config_.seed;
+  search.lower.assign(static_cast<std::size_t>(space_.dimension()), config_.lower);
+  search.upper.assign(static_cast<std::size_t>(space_.dimension()), config_.upper);
+  search.start = space_.start_point();
+  search.initial_step = config_.initial_step;
+  search.stopping = config_.stopping;
+  return search;
+}
 
-  const auto finish_outcome = [&] {
-    outcome.trials = stored + session_trials;
-    outcome.best_trial_id = best.trial_id;
-    outcome.best_objective = best.objective;
-    outcome.best_standard_error = best.standard_error;
-    if (best.trial_id) outcome.best_number = best.number;
-  };
-  const auto interrupted = [&] {
-    outcome.end = TuneEnd::kInterrupted;
-    outcome.signal = stops->signal();
-    finish_outcome();
-    progress.finish();
-    mark(db::RunStatus::kInterrupted, "interrupted",
-         {{"signal", signal_name(outcome.signal)}, {"trials", outcome.trials}, {"in_flight_trial_stored", true}});
-  };
+void TuneSession::fill_outcome() {
+  outcome_.trials = run_.trial_count + session_trials_;
+  outcome_.best_trial_id = best_.trial_id;
+  outcome_.best_objective = best_.objective;
+  outcome_.best_standard_error = best_.standard_error;
+  if (best_.trial_id) outcome_.best_number = best_.number;
+}
+
+void TuneSession::mark(db::RunStatus status, const std::string& kind, const nlohmann::json& detail) {
+  writer_.record_event(run_.id, kind, detail.dump());
+  writer_.set_run_status(run_.id, status);
+}
+
+// a first signal: the trial in flight was finished and stored
+TuneOutcome TuneSession::interrupted() {
+  outcome_.end = TuneEnd::kInterrupted;
+  outcome_.signal = stops_->signal();
+  fill_outcome();
+  progress_.finish();
+  mark(db::RunStatus::kInterrupted, "interrupted",
+       {{"signal", signal_name(outcome_.signal)}, {"trials", outcome_.trials}, {"in_flight_trial_stored", true}});
+  return outcome_;
+}
+
+// a second signal: the trial in flight was dropped
+TuneOutcome TuneSession::aborted() {
+  outcome_.end = TuneEnd::kAborted;
+  outcome_.signal = stops_ != nullptr ? stops_->signal() : 0;
+  fill_outcome();
+  progress_.finish();
+  mark(db::RunStatus::kInterrupted, "interrupted",
+       {{"signal", signal_name(outcome_.signal)},
+        {"trials", outcome_.trials},
+        {"in_flight_trial_stored", false},
+        {"dropped_trial", in_flight_}});
+  return outcome_;
+}
+
+TuneOutcome TuneSession::finished() {
+  mark(db::RunStatus::kFinished, "finished",
+       {{"reason", outcome_.stop_reason},
+        {"trials", outcome_.trials},
+        {"best_trial", best_.trial_id ? nlohmann::json(*best_.trial_id) : nlohmann::json(nullptr)}});
+  outcome_.end = TuneEnd::kFinished;
+  return outcome_;
+}
+
+void TuneSession::mark_failed(const std::exception& error) {
+  progress_.finish();
   try {
-    const SearchEnd end = run_search(search, evaluate);
-    if (outcome.replayed < stored) {
-      throw ReplayMismatch("replay of run '" + request.run_name + "': NLopt ended (" + end.nlopt_result + ") after " +
-                           std::to_string(outcome.replayed) + " of the " + std::to_string(stored) +
+    mark(db::RunStatus::kFailed, dynamic_cast<const ReplayMismatch*>(&error) != nullptr ? "replay_mismatch" : "failed",
+         {{"error", error.what()}});
+  } catch (const std::exception&) {
+    // the database itself failed; the first error is the one to report
+  }
+}
+
+TuneOutcome TuneSession::run() {
+  if (!run_.created && run_.status == db::RunStatus::kFinished) return already_finished();
+  announce();
+  try {
+    const SearchEnd end =
+        run_search(search_spec(), [this](int number, std::span<const double> x) { return evaluate(number, x); });
+    if (outcome_.replayed < run_.trial_count) {
+      throw ReplayMismatch("replay of run '" + request_.run_name + "': NLopt ended (" + end.nlopt_result + ") after " +
+                           std::to_string(outcome_.replayed) + " of the " + std::to_string(run_.trial_count) +
                            " stored trials; this build does not reproduce the run");
     }
-    if (stops != nullptr && stops->count() > 0) {
-      interrupted();
-      return outcome;
-    }
-    outcome.stop_reason = stop_reason.empty() ? end.nlopt_result : stop_reason;
-    finish_outcome();
-    progress.finish();
-
-    // held-out validation of the best trial and the default weights
-    if (config.validation_matches > 0) {
-      std::vector<ValidationRequest> wanted;
-      if (best.trial_id) {
-        const auto trial = reader.trial(*best.trial_id);
-        wanted.push_back({"best", weights_of(trial->params, config, "trial " + std::to_string(*best.trial_id)),
-                          best.trial_id, config.validation_matches});
-      }
-      wanted.push_back({"default", evaluator::Weights::defaults(), std::nullopt, config.validation_matches});
-      if (config.start.values() != evaluator::Weights::defaults().values() ||
-          config.start.settings().expected_utility != evaluator::Weights::defaults().settings().expected_utility) {
-        wanted.push_back({"start", config.start, std::nullopt, config.validation_matches});
-      }
-      const std::vector<db::StoredValidation> done = reader.validations(run.id);
-      for (const ValidationRequest& validation : wanted) {
-        bool stored_already = false;
-        for (const db::StoredValidation& old : done) {
-          stored_already = stored_already || (old.label == validation.label && old.trial_id == validation.trial_id &&
-                                              static_cast<int>(old.matches.size()) == validation.matches);
-        }
-        if (stored_already) continue;
-        if (stops != nullptr && stops->count() > 0) {
-          interrupted();
-          return outcome;
-        }
-        progress.message("validating '" + validation.label + "' on " + std::to_string(validation.matches) +
-                         " held-out matches");
-        try {
-          outcome.validations.push_back(validate(writer, run.id, config, validation, executor));
-        } catch (const Aborted&) {
-          throw;
-        } catch (const std::runtime_error& e) {
-          writer.record_event(run.id, "validation_failed", nlohmann::json{{"label", validation.label}, {"reason", e.what()}}.dump());
-          progress.message(e.what());
-        }
-      }
-    }
-    if (stops != nullptr && stops->count() > 0) {
-      interrupted();
-      return outcome;
-    }
-    mark(db::RunStatus::kFinished, "finished",
-         {{"reason", outcome.stop_reason},
-          {"trials", outcome.trials},
-          {"best_trial", best.trial_id ? nlohmann::json(*best.trial_id) : nlohmann::json(nullptr)}});
-    outcome.end = TuneEnd::kFinished;
-    return outcome;
+    if (stop_requested()) return interrupted();
+    outcome_.stop_reason = stop_reason_.empty() ? end.nlopt_result : stop_reason_;
+    fill_outcome();
+    progress_.finish();
+    if (!validate_at_end() || stop_requested()) return interrupted();
+    return finished();
   } catch (const Aborted&) {
-    outcome.end = TuneEnd::kAborted;
-    outcome.signal = stops != nullptr ? stops->signal() : 0;
-    finish_outcome();
-    progress.finish();
-    mark(db::RunStatus::kInterrupted, "interrupted",
-         {{"signal", signal_name(outcome.signal)},
-          {"trials", outcome.trials},
-          {"in_flight_trial_stored", false},
-          {"dropped_trial", in_flight}});
-    return outcome;
+    return aborted();
   } catch (const std::exception& e) {
-    progress.finish();
-    try {
-      mark(db::RunStatus::kFailed, dynamic_cast<const ReplayMismatch*>(&e) != nullptr ? "replay_mismatch" : "failed",
-           {{"error", e.what()}});
-    } catch (const std::exception&) {
-      // the database itself failed; the first error is the one to report
-    }
+    mark_failed(e);
     throw;
   }
+}
+
+}  // namespace
+
+TuneOutcome tune(const TuneRequest& request, MatchExecutor& executor, Progress& progress, const StopRequests* stops) {
+  return TuneSession(request, executor, progress, stops).run();
 }
 
 }  // namespace teamtune::tuner

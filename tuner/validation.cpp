@@ -3,6 +3,8 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "base/text.h"
+
 namespace teamtune::tuner {
 
 ValidationResult validate(db::Writer& writer, std::int64_t run_id, const RunConfig& config,
@@ -76,9 +78,9 @@ ReproduceReport reproduce(const db::TrialDetail& trial, const RunConfig& config,
     ++report.matches;
     if (now.goals_for != stored.goals_for || now.goals_against != stored.goals_against || now.state_hash != stored.state_hash) {
       report.difference = tasks[i].label + ": stored " + std::to_string(stored.goals_for) + "-" +
-                          std::to_string(stored.goals_against) + " hash " + db::hash_hex(stored.state_hash) + ", now " +
+                          std::to_string(stored.goals_against) + " hash " + base::hash_hex(stored.state_hash) + ", now " +
                           std::to_string(now.goals_for) + "-" + std::to_string(now.goals_against) + " hash " +
-                          db::hash_hex(now.state_hash);
+                          base::hash_hex(now.state_hash);
       return report;
     }
   }

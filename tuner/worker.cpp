@@ -6,6 +6,7 @@
 
 #include <iostream>
 
+#include "measure/play_match.h"
 #include "simcore/match.h"
 #include "tuner/run_config.h"
 
@@ -35,8 +36,7 @@ std::string answer_request(const std::string& request_line) {
     const simcore::MatchConfig config = simcore::MatchConfig::from_json(request.at("config"), "request config");
     const agent::TeamSpec left = team_from_json(request.at("left"), "request left");
     const agent::TeamSpec right = team_from_json(request.at("right"), "request right");
-    simcore::Match match(config, request.at("seed").get<std::uint64_t>(), left, right);
-    response["result"] = match.run().to_json();
+    response["result"] = measure::play_match(config, request.at("seed").get<std::uint64_t>(), left, right).result.to_json();
   } catch (const std::exception& e) {
     response["error"] = e.what();
   }

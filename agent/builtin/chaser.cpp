@@ -39,7 +39,7 @@ bool ChaserAgent::observe(const Percept& percept, View& view) {
   int flags = 0;
   for (int i = 0; i < kFlagCount; ++i) {
     if (!vision.flag_seen[i]) continue;
-    self_sum += flag_position(static_cast<Flag>(i), percept.game) - to_cartesian(vision.flags[i]).head<2>();
+    self_sum += flag_position(static_cast<Flag>(i), percept.game.field) - to_cartesian(vision.flags[i]).head<2>();
     ++flags;
   }
   if (flags == 0) return false;
@@ -132,12 +132,12 @@ Commands ChaserAgent::field_player(const GameState& game, const View& view, cons
   Eigen::Vector2d aim = view.opponent_goal;
   if (view.opponent_goalie_seen) {
     const double away = view.opponent_goalie.y() > view.opponent_goal.y() ? -1.0 : 1.0;
-    aim.y() += away * (game.goal_width / 2 - kPostClearance);
+    aim.y() += away * (game.field.goal_width / 2 - kPostClearance);
   }
   const Eigen::Vector2d to_goal = aim - ball;
   const Eigen::Vector2d direction = to_goal.norm() > 1e-9 ? Eigen::Vector2d(to_goal.normalized()) : Eigen::Vector2d::UnitX();
   // kickable is a 3-D centre distance, and the ball's centre lies lower than ours
-  const double reach = game.player_radius + game.ball_radius + game.kick_margin;
+  const double reach = game.field.player_radius + game.field.ball_radius + game.kick_margin;
   const double distance = ball.norm();
   const double centre_distance = std::hypot(distance, view.ball_height);
 
@@ -154,7 +154,7 @@ Commands ChaserAgent::field_player(const GameState& game, const View& view, cons
   const double along = from_ball.dot(direction);
   const double beside = cross(direction, from_ball);
   const double stand_off = std::sqrt(std::max(
-      0.0, std::pow(game.player_radius + game.ball_radius + 0.5 * game.kick_margin, 2) - view.ball_height * view.ball_height));
+      0.0, std::pow(game.field.player_radius + game.field.ball_radius + 0.5 * game.kick_margin, 2) - view.ball_height * view.ball_height));
   Eigen::Vector2d target;
   if (along < -0.2 && std::abs(beside) < 0.2) {
     target = ball - direction * stand_off;
@@ -172,10 +172,10 @@ Commands ChaserAgent::field_player(const GameState& game, const View& view, cons
 
 Commands ChaserAgent::goalie(const GameState& game, const View& view, const Eigen::Vector2d& ball) const {
   Commands commands;
-  const double post = game.goal_width / 2 - game.player_radius;
-  const Eigen::Vector2d on_line(game.player_radius + 0.1, std::clamp(ball.y() - view.own_goal.y(), -post, post));
+  const double post = game.field.goal_width / 2 - game.field.player_radius;
+  const Eigen::Vector2d on_line(game.field.player_radius + 0.1, std::clamp(ball.y() - view.own_goal.y(), -post, post));
   const Eigen::Vector2d target = view.own_goal + on_line;
-  const double reach = game.player_radius + game.ball_radius + game.kick_margin;
+  const double reach = game.field.player_radius + game.field.ball_radius + game.kick_margin;
   if (std::hypot(ball.norm(), view.ball_height) < reach + kKickSlack && ball.x() > 0) commands.set_kick(20, 100);
   commands.set_drive(drive_towards(target, Eigen::Vector2d::Zero()));
   return commands;

@@ -19,6 +19,7 @@ namespace teamtune::agent {
 class ChaserAgent final : public Agent {
  public:
   Commands think(const Percept& percept) override;
+  std::unique_ptr<Agent> clone() const override { return std::make_unique<ChaserAgent>(*this); }
 
  private:
   // What one percept shows, relative to the agent (own frame, m).

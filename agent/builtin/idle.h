@@ -8,6 +8,7 @@ namespace teamtune::agent {
 class IdleAgent final : public Agent {
  public:
   Commands think(const Percept& percept) override;
+  std::unique_ptr<Agent> clone() const override { return std::make_unique<IdleAgent>(*this); }
 };
 
 }  // namespace teamtune::agent

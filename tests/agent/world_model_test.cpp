@@ -26,9 +26,9 @@ Percept exact_percept(double taken_at, const Eigen::Vector2d& self, const Eigen:
   p.game.unum = 5;
   p.game.time = taken_at + 0.1;
   p.vision.taken_at = taken_at;
-  const Eigen::Vector3d eye(self.x(), self.y(), p.game.player_radius);
+  const Eigen::Vector3d eye(self.x(), self.y(), p.game.field.player_radius);
   for (int i = 0; i < kFlagCount; ++i) {
-    const Eigen::Vector2d flag = flag_position(static_cast<Flag>(i), p.game);
+    const Eigen::Vector2d flag = flag_position(static_cast<Flag>(i), p.game.field);
     p.vision.flag_seen[i] = true;
     p.vision.flags[i] = polar_of(Eigen::Vector3d(flag.x(), flag.y(), 0) - eye);
   }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "base/text.h"
 #include "db/reader.h"
 #include "db/writer.h"
 #include "tests/app/cli.h"
@@ -101,7 +102,7 @@ TEST_F(DbCommandsTest, TrialsAreBestFirstOrByNumber) {
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(trials[i]["number"], best[i].number);
     EXPECT_EQ(trials[i]["objective"].get<double>(), *best[i].objective);  // full precision
-    EXPECT_EQ(trials[i]["params_hash"], db::hash_hex(best[i].params_hash));
+    EXPECT_EQ(trials[i]["params_hash"], base::hash_hex(best[i].params_hash));
   }
   const auto by_number = teamtune("trials" + db() + " --run 1 --order number --format csv");
   ASSERT_EQ(by_number.exit_code, 0) << by_number.err;
@@ -128,7 +129,7 @@ TEST_F(DbCommandsTest, OneTrialShowsItsWeightsAndMatches) {
   ASSERT_EQ(table.exit_code, 0) << table.err;
   EXPECT_EQ(table.out.rfind("trial " + id + ": run 'overnight' number 2, objective ", 0), 0U) << table.out;
   EXPECT_NE(table.out.find("situation       ball_near_goal"), std::string::npos) << table.out;
-  EXPECT_NE(table.out.find(db::hash_hex(trial->matches[5].state_hash)), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find(base::hash_hex(trial->matches[5].state_hash)), std::string::npos) << table.out;
 
   const auto csv = teamtune("trials" + db() + " --trial " + id + " --matches --format csv");
   ASSERT_EQ(csv.exit_code, 0) << csv.err;
@@ -142,7 +143,7 @@ TEST_F(DbCommandsTest, OneTrialShowsItsWeightsAndMatches) {
   EXPECT_EQ(document["run"], "overnight");
   EXPECT_EQ(document["match_count"], 6);
   ASSERT_EQ(document["matches"].size(), 6U);
-  EXPECT_EQ(document["matches"][0]["state_hash"], db::hash_hex(trial->matches[0].state_hash));
+  EXPECT_EQ(document["matches"][0]["state_hash"], base::hash_hex(trial->matches[0].state_hash));
   EXPECT_TRUE(document["matches"][0]["stats"]["left"]["possession"].is_number());
   EXPECT_EQ(document["weights"].size(), 12U);
 

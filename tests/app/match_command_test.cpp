@@ -65,10 +65,10 @@ TEST(CliTest, BadWeightsFileIsExitTwoNamingTheKey) {
   };
   nlohmann::json j = defaults;
   j["weights"]["ours_midfield"]["shot"] = 1.0;
-  expect_error(j, "weights.ours_midfield.shot: unknown goal function");
+  expect_error(j, "weights.ours_midfield.shot = 1.0: unknown goal function (expected one of: ball_near_opponent_goal");
   j = defaults;
   j["weights"]["midfield"] = j["weights"]["ours_midfield"];
-  expect_error(j, "weights.midfield: unknown situation");
+  expect_error(j, "weights.midfield = {\"ball_far_from_own_goal\":0.3,");
   j = defaults;
   j["weights"]["theirs_defence"]["possession"] = -1;
   expect_error(j, "weights.theirs_defence.possession = -1: must be a finite number >= 0");
@@ -77,7 +77,7 @@ TEST(CliTest, BadWeightsFileIsExitTwoNamingTheKey) {
   expect_error(j, "weights.theirs_defence.possession: missing");
   j = defaults;
   j["version"] = 9;
-  expect_error(j, "version = 9");
+  expect_error(j, "version = 9: this teamtune reads weights version 1");
   // NaN cannot be written as JSON; a file that has it is refused by the key it stands at
   std::string text = defaults.dump(1);
   const std::size_t at = text.find("\"possession\": ", text.find("\"ours_attack\""));

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "base/text.h"
 #include "db/reader.h"
 #include "tests/app/tuning.h"
 
@@ -33,7 +34,7 @@ TEST(TunerCommands, BestValidateAndReproduceWorkOnTheStoredRun) {
   ASSERT_EQ(match.exit_code, 0) << match.err;
   const db::MatchRow first = reader.trial(*run->best_trial_id)->matches.at(2);  // seed 1, chaser, tuned left
   ASSERT_EQ(first.opponent, "chaser");
-  EXPECT_EQ(nlohmann::json::parse(match.out)["hash"], db::hash_hex(first.state_hash));
+  EXPECT_EQ(nlohmann::json::parse(match.out)["hash"], base::hash_hex(first.state_hash));
 
   // validate on demand: stored with its matches
   const std::string trial = std::to_string(*run->best_trial_id);

@@ -10,6 +10,7 @@
 #include <regex>
 #include <stdexcept>
 
+#include "base/text.h"
 #include "db/reader.h"
 #include "db/writer.h"
 #include "tests/db/sample_records.h"
@@ -388,15 +389,7 @@ TEST(ParamsHashTest, IsOrderFreeAndBitExact) {
   // the names are separated: ("ab", "c") is not ("a", "bc")
   EXPECT_NE(params_hash(std::vector<TrialParam>{{"ab", "c", 1}}), params_hash(std::vector<TrialParam>{{"a", "bc", 1}}));
   // the derivation is part of the stored format (docs/SCHEMA.md): pinned
-  EXPECT_EQ(hash_hex(params_hash(std::vector<TrialParam>{{"attack_ours", "possession", 0.5}})), "7f0ad155f7c51381");
-}
-
-TEST(HashHexTest, RoundTrips) {
-  EXPECT_EQ(hash_hex(0), "0000000000000000");
-  EXPECT_EQ(hash_hex(0x5f8030a1412950d5ULL), "5f8030a1412950d5");
-  EXPECT_EQ(parse_hash_hex("5f8030a1412950d5", "f"), 0x5f8030a1412950d5ULL);
-  EXPECT_THROW(parse_hash_hex("5F8030A1412950D5", "f"), std::invalid_argument);
-  EXPECT_THROW(parse_hash_hex("5f80", "f"), std::invalid_argument);
+  EXPECT_EQ(base::hash_hex(params_hash(std::vector<TrialParam>{{"attack_ours", "possession", 0.5}})), "7f0ad155f7c51381");
 }
 
 }  // namespace

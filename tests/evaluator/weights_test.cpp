@@ -33,11 +33,14 @@ TEST(Weights, RoundTripAndDefaults) {
 TEST(Weights, ErrorsNameTheKey) {
   nlohmann::json j = defaults_json();
   j["weights"]["ours_defence"]["possesion"] = 1.0;
-  EXPECT_NE(error_of(j).find("w.json: weights.ours_defence.possesion: unknown goal function"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("w.json: weights.ours_defence.possesion = 1.0: unknown goal function (expected one of: "),
+            std::string::npos)
+      << error_of(j);
 
   j = defaults_json();
   j["weights"]["ours_penalty"] = j["weights"]["ours_defence"];
-  EXPECT_NE(error_of(j).find("weights.ours_penalty: unknown situation"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("weights.ours_penalty = {"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("...: unknown situation (expected one of: "), std::string::npos) << error_of(j);
 
   j = defaults_json();
   j["weights"]["loose_attack"]["shot_chance"] = -0.5;
@@ -57,11 +60,15 @@ TEST(Weights, ErrorsNameTheKey) {
 
   j = defaults_json();
   j["version"] = 2;
-  EXPECT_NE(error_of(j).find("version = 2"), std::string::npos);
+  EXPECT_NE(error_of(j).find("version = 2: this teamtune reads weights version 1"), std::string::npos) << error_of(j);
+
+  j = defaults_json();
+  j["version"] = "1";
+  EXPECT_NE(error_of(j).find("version = \"1\": must be an integer"), std::string::npos) << error_of(j);
 
   j = defaults_json();
   j["format"] = "other";
-  EXPECT_NE(error_of(j).find("format"), std::string::npos);
+  EXPECT_NE(error_of(j).find("format = \"other\": must be \"teamtune-weights\""), std::string::npos) << error_of(j);
 }
 
 TEST(Weights, ANaNInTheFileIsReportedByItsKey) {

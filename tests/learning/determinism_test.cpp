@@ -95,7 +95,7 @@ TEST(LearningDeterminismTest, PolicyFileErrorsNameTheFieldAtFault) {
   EXPECT_NE(error_of(bad_edge).find("p.json: network: growing neural gas: invalid edge 0-100000"), std::string::npos);
   nlohmann::json bad_task = good;
   bad_task["task"]["kick_angle"] = -5;
-  EXPECT_EQ(error_of(bad_task), "p.json (task): kick_angle = -5: must be positive");
+  EXPECT_EQ(error_of(bad_task), "p.json: task.kick_angle = -5: must be positive");
   std::ofstream(temp_path("broken.json")) << "{\"format\": ";
   EXPECT_THROW(read_policy_file(temp_path("broken.json")), std::invalid_argument);
   EXPECT_THROW(read_policy_file(temp_path("missing.json")), std::invalid_argument);

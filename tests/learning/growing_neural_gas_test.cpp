@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "simcore/random.h"
+#include "base/random.h"
 
 namespace teamtune::learning {
 namespace {
@@ -148,7 +148,7 @@ TEST(GrowingNeuralGasTest, LearnsTheTopologyOfTwoSquaresWithinTheNodeBound) {
   config.insertion_error_factor = 0.5;
   config.error_decay = 0.995;
   config.max_nodes = 40;
-  simcore::Random random(20050713);
+  base::Random random(20050713);
   const std::vector<double> first{random.uniform(), random.uniform()};
   const std::vector<double> second{random.uniform(), random.uniform()};
   GrowingNeuralGas gng(config, first, second, std::vector<double>{});
@@ -211,7 +211,7 @@ TEST(GrowingNeuralGasTest, SameSignalsGiveTheSameNetwork) {
   config.insertion_interval = 50;
   config.max_nodes = 20;
   auto grow = [&config] {
-    simcore::Random random(3);
+    base::Random random(3);
     GrowingNeuralGas gng(config, std::vector<double>{0, 0}, std::vector<double>{1, 1}, std::vector<double>{0});
     for (int i = 0; i < 5000; ++i) gng.adapt(std::vector<double>{random.uniform(), random.normal()});
     return gng;

@@ -12,7 +12,7 @@
 #include "learning/gaussian_policy.h"
 #include "learning/growing_neural_gas.h"
 #include "learning/reinforce_gng.h"
-#include "simcore/random.h"
+#include "base/random.h"
 
 namespace teamtune::learning {
 namespace {
@@ -92,7 +92,7 @@ TEST(ReinforceTest, CensoredEligibilitiesAreTheDerivativesOfTheLogTailProbabilit
 TEST(ReinforceTest, ExpectedRewardTimesEligibilityIsTheGradientOfTheExpectedReward) {
   const double mean = 0.2;
   const double sigma = 0.3;
-  simcore::Random random(1992);
+  base::Random random(1992);
   std::vector<double> along_mean;
   std::vector<double> along_log_sigma;
   const double baseline = expected_reward(mean, sigma);  // any baseline independent of a
@@ -123,7 +123,7 @@ ReinforceGng bandit_learner(const ReinforceGngConfig& base, double mean, double 
   return ReinforceGng(config, std::move(network));
 }
 
-double one_step_episode(ReinforceGng& learner, simcore::Random& random, const std::function<double(double)>& r) {
+double one_step_episode(ReinforceGng& learner, base::Random& random, const std::function<double(double)>& r) {
   const std::vector<double> x{0.0};
   learner.begin_episode(x);
   const double action = learner.sample_action(random);
@@ -144,7 +144,7 @@ TEST(ReinforceTest, ReinforceGngMakesWilliamsUpdateWithTheTdErrorAsReinforcement
   ReinforceGng learner = bandit_learner(config, mean, sigma, value);
   const std::vector<double> x{0.0};
   ASSERT_NEAR(learner.evaluate(x).mean, mean, 1e-15);
-  simcore::Random random(5);
+  base::Random random(5);
   const double action = one_step_episode(learner, random, reward);
   const double td_error = reward(action) - value;
   EXPECT_DOUBLE_EQ(learner.last_td_error(), td_error);
@@ -167,7 +167,7 @@ TEST(ReinforceTest, ReinforceGngsExpectedUpdateIsTheRewardGradient) {
   const double mean = 0.2;
   const double sigma = 0.3;
   ReinforceGng learner = bandit_learner(config, mean, sigma, expected_reward(mean, sigma));
-  simcore::Random random(7);
+  base::Random random(7);
   std::vector<double> mean_steps;
   std::vector<double> log_sigma_steps;
   for (int i = 0; i < 200000; ++i) {
@@ -213,7 +213,7 @@ TEST(ReinforceTest, ClippedActionsFollowTheGradientOfTheClippedPolicysExpectedRe
   const double d_mean = (expected(mean + h, sigma) - expected(mean - h, sigma)) / (2 * h);
   const double d_log_sigma = (expected(mean, sigma * std::exp(h)) - expected(mean, sigma * std::exp(-h))) / (2 * h);
 
-  simcore::Random random(11);
+  base::Random random(11);
   std::vector<double> along_mean;
   std::vector<double> along_log_sigma;
   const double baseline = expected(mean, sigma);
@@ -235,7 +235,7 @@ TEST(ReinforceTest, ReinforceGngSolvesTheBandit) {
   config.sigma_rate = 0.2;
   config.critic_rate = 0.1;
   ReinforceGng learner = bandit_learner(config, -0.5, 0.5, 0.0);
-  simcore::Random random(13);
+  base::Random random(13);
   for (int i = 0; i < 5000; ++i) one_step_episode(learner, random, reward);
   const ReinforceGng::Output out = learner.evaluate(std::vector<double>{0.0});
   EXPECT_NEAR(out.mean, kBest, 0.05);

@@ -119,12 +119,12 @@ TEST_F(ReplayCommandTest, BadRecordsExitWith2InOneLineNamingFileAndKey) {
     std::string message;
   };
   const Case cases[] = {
-      {path("missing.json"), path("missing.json") + ": no such match record file"},
+      {path("missing.json"), path("missing.json") + ": cannot open the match record"},
       {path("truncated.json"), path("truncated.json") + ": not valid JSON (byte "},
       {path("other.json"), path("other.json") + ": format = \"teamtune-weights\": must be \"teamtune-match-record\""},
       {path("newer.json"), path("newer.json") + ": version = 2: this teamtune plays match records up to version 1"},
       {path("headless.json"), path("headless.json") + ": players_per_team: missing (not a teamtune match record?)"},
-      {directory_.path().string(), directory_.path().string() + ": a directory, not a match record file"},
+      {directory_.path().string(), directory_.path().string() + ": cannot read the match record from it: it is a directory"},
   };
   for (const Case& c : cases) {
     const auto result = teamtune("replay --record " + c.file + " -o " + path("out.html"));

@@ -424,7 +424,7 @@ TEST(Replay, ReadsFilesAndNamesTheirProblems) {
     read_match_record(file);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("record.json: not valid JSON"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("record.json: format: not valid JSON (byte "), std::string::npos) << e.what();
   }
   EXPECT_THROW(read_match_record(directory / "missing.json"), std::invalid_argument);
   EXPECT_THROW(read_match_record(directory.path()), std::invalid_argument);

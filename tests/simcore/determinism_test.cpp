@@ -6,9 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/text.h"
 #include "agent/team.h"
 #include "simcore/match.h"
-#include "simcore/random.h"
+#include "simcore/streams.h"
 
 namespace teamtune::simcore {
 namespace {
@@ -57,60 +58,60 @@ TEST(DeterminismTest, InterleavedMatchesInOneThreadDoNotDisturbEachOther) {
   EXPECT_EQ(first.result().hash, alone.hash);
 }
 
-// A reference scenario whose hash is a constant: it changes only with a deliberate
-// change of physics, referee, perception or the chaser, and the commit says why.
+// Reference scenarios whose hashes are constants: chaser vs chaser changes only with a
+// deliberate change of physics, referee, perception or the chaser; mrb vs chaser also
+// with one of the complete agent (world model, skills) or the decision layer (its
+// situations, candidates, predictions, goal functions, default weights). The commit
+// that changes one says why.
 TEST(DeterminismTest, ReferenceScenarioHash) {
   const MatchResult result = play(42, 20);
-  EXPECT_EQ(hash_hex(result.hash), "66677e8ea897a0d4") << "score " << result.score[0] << "-" << result.score[1];
+  EXPECT_EQ(base::hash_hex(result.hash), "66677e8ea897a0d4") << "score " << result.score[0] << "-" << result.score[1];
 }
 
-TEST(RandomTest, StreamsAreReproducibleAndIndependent) {
-  Random a(derive_seed(1, 2));
-  Random b(derive_seed(1, 2));
-  Random c(derive_seed(1, 3));
-  for (int i = 0; i < 100; ++i) {
-    const std::uint64_t x = a.next();
-    EXPECT_EQ(x, b.next());
-    EXPECT_NE(x, c.next());
+TEST(DeterminismTest, DecisionLayerReferenceScenarioHash) {
+  const MatchResult result = play(42, 20, "mrb", "chaser");
+  EXPECT_EQ(base::hash_hex(result.hash), "3697aa7c6a21f3b4") << "score " << result.score[0] << "-" << result.score[1];
+}
+
+// A match saved mid-play and restored goes on bit for bit as it went on from there, as
+// often as it is restored, and saving does not disturb it: the whole mutable state is
+// in MatchState, the physics and the agents (docs/DETERMINISM.md, "Saving a match").
+void expect_restores_bit_for_bit(const std::string& left, const std::string& right, std::uint64_t seed) {
+  MatchConfig config;
+  config.referee.half_seconds = 15;
+  const MatchResult uninterrupted = play(seed, 15, left, right);
+  // moments across the match: kick-off, play, restarts and the second half
+  for (const double at : {0.0, 2.01, 3.37, 7.5, 14.99, 16.2, 23.13}) {
+    Match match(config, seed, agent::parse_team_spec(left), agent::parse_team_spec(right), {true, 4});
+    while (match.time() < at) match.step();
+    const MatchSnapshot saved = match.snapshot();
+    const MatchResult first = match.run();
+    EXPECT_EQ(first.hash, uninterrupted.hash) << "saving at " << at << " s changed the match";
+    const std::size_t frames = match.recorder()->frame_count();
+    for (int again = 0; again < 2; ++again) {
+      match.restore(saved);
+      EXPECT_FALSE(match.finished());
+      const MatchResult restored = match.run();
+      EXPECT_EQ(restored.hash_checkpoints, first.hash_checkpoints) << "restored at " << at << " s";
+      EXPECT_EQ(without_wall_time(restored), without_wall_time(first)) << "restored at " << at << " s";
+      EXPECT_EQ(match.recorder()->frame_count(), frames);
+    }
   }
 }
 
-TEST(RandomTest, DistributionsHaveTheirMoments) {
-  Random random(99);
-  const int n = 200000;
-  double sum = 0;
-  double sum_sq = 0;
-  double uniform_sum = 0;
-  for (int i = 0; i < n; ++i) {
-    const double x = random.normal(2.0, 3.0);
-    sum += x;
-    sum_sq += x * x;
-    const double u = random.uniform(-1, 1);
-    ASSERT_GE(u, -1.0);
-    ASSERT_LT(u, 1.0);
-    uniform_sum += u;
-  }
-  const double mean = sum / n;
-  EXPECT_NEAR(mean, 2.0, 4 * 3.0 / std::sqrt(n));
-  EXPECT_NEAR(std::sqrt(sum_sq / n - mean * mean), 3.0, 0.02);
-  EXPECT_NEAR(uniform_sum / n, 0.0, 4 * 0.577 / std::sqrt(n));
+TEST(DeterminismTest, SavedMatchRestoresBitForBit) {
+  expect_restores_bit_for_bit("chaser", "chaser", 11);
+  expect_restores_bit_for_bit("mrb", "chaser", 12);
+  expect_restores_bit_for_bit("simple", "mrb", 13);
 }
 
-// The ziggurat's layers, wedges and tail: the shares beyond 1, 2, 3 and 4 sigma are those
-// of the normal law (two-sided tail probabilities), each within 4 binomial SE.
-TEST(RandomTest, NormalVariatesHaveNormalTails) {
-  Random random(derive_seed(5, 6));
-  const int n = 2000000;
-  std::array<int, 4> beyond{};
-  for (int i = 0; i < n; ++i) {
-    const double x = std::abs(random.normal());
-    for (int k = 0; k < 4; ++k) beyond[k] += x > k + 1 ? 1 : 0;
-  }
-  const std::array<double, 4> expected{0.31731050786, 0.04550026390, 0.00269979606, 0.00006334248};
-  for (int k = 0; k < 4; ++k) {
-    const double p = expected[k];
-    EXPECT_NEAR(static_cast<double>(beyond[k]) / n, p, 4 * std::sqrt(p * (1 - p) / n)) << "beyond " << k + 1 << " sigma";
-  }
+TEST(DeterminismTest, SnapshotOfAnotherMatchIsRefused) {
+  MatchConfig config;
+  config.referee.half_seconds = 2;
+  const agent::TeamSpec chaser = agent::parse_team_spec("chaser");
+  Match recorded(config, 1, chaser, chaser, {true, 4});
+  Match plain(config, 1, chaser, chaser);
+  EXPECT_THROW(plain.restore(recorded.snapshot()), std::invalid_argument);
 }
 
 }  // namespace

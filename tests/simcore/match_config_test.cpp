@@ -49,7 +49,7 @@ TEST(MatchConfigTest, ErrorsNameTheSourceTheKeyAndTheValue) {
   EXPECT_EQ(error_of({{"player", {{"per_team", 12}}}}), "match.json: player.per_team = 12: must be in [1, 11]");
   EXPECT_EQ(error_of({{"player", {{"per_team", 2.5}}}}), "match.json: player.per_team = 2.5: must be an integer");
   EXPECT_EQ(error_of({{"field", {{"random_size", 1}}}}), "match.json: field.random_size = 1: must be true or false");
-  EXPECT_EQ(error_of({{"ball", 3}}), "match.json: ball = 3: must be an object (a section)");
+  EXPECT_EQ(error_of({{"ball", 3}}), "match.json: ball = 3: must be a JSON object");
   EXPECT_EQ(error_of({{"vision", {{"interval", 0.205}}}}),
             "match.json: vision.interval = 0.205: must be a whole number of physics.step");
   EXPECT_EQ(error_of(json::array()), "match.json: (document) = []: must be a JSON object");
@@ -62,7 +62,8 @@ TEST(MatchConfigTest, MalformedFileNamesTheFile) {
     MatchConfig::from_file(path);
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ": not valid JSON"), std::string::npos) << e.what();
+    // the file, the object the syntax error is in, the byte
+    EXPECT_EQ(std::string(e.what()).rfind(path + ": ball: not valid JSON (byte 23)", 0), 0U) << e.what();
   }
   EXPECT_THROW(MatchConfig::from_file(::testing::TempDir() + "/absent.json"), std::invalid_argument);
 }

@@ -15,6 +15,7 @@ namespace teamtune::simcore::testing {
 // An agent whose think() is a lambda (a real agent, driven by the test).
 class ScriptedAgent final : public agent::Agent {
  public:
+  std::unique_ptr<agent::Agent> clone() const override { return std::make_unique<ScriptedAgent>(*this); }
   using Script = std::function<agent::Commands(const agent::Percept&)>;
   explicit ScriptedAgent(Script script) : script_(std::move(script)) {}
   agent::Commands think(const agent::Percept& percept) override { return script_(percept); }

@@ -64,7 +64,7 @@ TEST_P(VisionNoiseTest, NoiseStatisticsMatchTheConfiguredSigmas) {
   const auto& seen = rec.percepts[rec.index(Side::kLeft, 1)];
   ASSERT_GT(seen.size(), 700U);
   const auto flag = static_cast<int>(agent::Flag::kOppCornerLeft);
-  const double distance = exact_polar(flag_table(config, rec.match->field(), Side::kLeft)[flag],
+  const double distance = exact_polar(flag_table(rec.match->geometry(), Side::kLeft)[flag],
                                       rec.eye(Side::kLeft, 1), Side::kLeft)
                               .distance;
   std::vector<double> d;

@@ -74,14 +74,14 @@ TEST(RunConfig, DifferencesNameTheSettings) {
 TEST(RunConfig, ChecksItsSettings) {
   RunConfig config = sample();
   config.matches = 0;
-  EXPECT_THROW(config.validate(), std::invalid_argument);
+  EXPECT_THROW(config.check(), std::invalid_argument);
   config = sample();
   config.validation_first_seed = 2;  // meets the training seeds 1..2
-  EXPECT_THROW(config.validate(), std::invalid_argument);
+  EXPECT_THROW(config.check(), std::invalid_argument);
   config = sample();
   config.opponents.clear();
-  EXPECT_THROW(config.validate(), std::invalid_argument);
-  EXPECT_NO_THROW(sample().validate());
+  EXPECT_THROW(config.check(), std::invalid_argument);
+  EXPECT_NO_THROW(sample().check());
 }
 
 TEST(MatchPlan, EverySeedMeetsEveryOpponentOnBothSides) {

@@ -9,7 +9,7 @@
 
 #include "simcore/match_config.h"
 
-namespace teamtune::app {
+namespace teamtune::measure {
 
 struct LocalisationReport {
   double noise = 1;            // vision noise multiplier
@@ -42,16 +42,16 @@ struct InterceptReport {
 // Full chaser-vs-chaser matches with vision noise x `noise`: every left field player
 // also runs the complete agent's world model on its percepts and commands, which is
 // compared with the truth at every percept (the matches do not depend on it).
-LocalisationReport measure_localisation(double noise, int matches, double half_seconds);
+LocalisationReport localisation(double noise, int matches, double half_seconds);
 // The same matches: the world model's ball velocity and 1 s prediction.
-BallTrackingReport measure_ball_tracking(double noise, int matches, double half_seconds);
+BallTrackingReport ball_tracking(double noise, int matches, double half_seconds);
 // `trials` random scenes: a player 1-5 m from the ball kicks it to a target 5-25 m away.
-KickToReport measure_kick_to(int trials, bool rolling, std::uint64_t seed);
+KickToReport kick_to(int trials, bool rolling, std::uint64_t seed);
 // `trials` random scenes: a ball rolling at 2-5 m/s passes within 2.5 m of a player.
-InterceptReport measure_intercept(int trials, std::uint64_t seed);
+InterceptReport intercept(int trials, std::uint64_t seed);
 
 // Measures the kick table: rest distance for each vertical angle and power, mean over
 // `seeds` kicks each (the document agent/data/kick_calibration.json holds).
 nlohmann::json calibrate_kicks(int seeds);
 
-}  // namespace teamtune::app
+}  // namespace teamtune::measure

@@ -1,17 +1,18 @@
 // Owned, seeded random streams (docs/DETERMINISM.md).
 //
-// Every random number in a match comes from a Random owned by that match, seeded by
-// derive_seed(match seed, purpose) so that each purpose (referee, one agent's
-// effectors, one agent's vision, ...) has its own independent stream. The engine is
-// std::mt19937_64, whose output sequence the C++ standard fixes. The standard library's
-// distributions are not the same everywhere, so uniform() is written here and normal()
-// is Boost's ziggurat, whose algorithm and tables are fixed by the Boost version.
+// Every random number teamtune draws comes from a Random owned by a match, a learning
+// run or a tuning run, seeded by derive_seed(seed, purpose) so that each purpose (the
+// referee, one agent's effectors, one agent's vision, a learner's exploration, ...) has
+// its own independent stream. The engine is std::mt19937_64, whose output sequence the
+// C++ standard fixes. The standard library's distributions are not the same everywhere,
+// so uniform() is written here and normal() is Boost's ziggurat, whose algorithm and
+// tables are fixed by the Boost version.
 #pragma once
 
 #include <cstdint>
 #include <random>
 
-namespace teamtune::simcore {
+namespace teamtune::base {
 
 // SplitMix64 finaliser (Steele, Lea & Flood 2014): a bijective 64-bit mixer.
 constexpr std::uint64_t mix64(std::uint64_t z) {
@@ -42,21 +43,12 @@ class Random {
   double normal();
   double normal(double mean, double sigma) { return mean + sigma * normal(); }
 
+  // The whole state is the engine's (Boost's normal_distribution keeps none between
+  // variates), so equal streams draw equal numbers from here on.
+  bool operator==(const Random& other) const = default;
+
  private:
   std::mt19937_64 engine_;
 };
 
-// The purposes of a match's streams; an agent's stream adds its player index.
-enum class StreamPurpose : std::uint64_t {
-  kReferee = 1,
-  kFieldAndBall = 2,
-  kEffectors = 0x100,  // + player index
-  kVision = 0x200,     // + player index
-  kPhysicsEngine = 0x300,
-};
-
-inline std::uint64_t stream_seed(std::uint64_t match_seed, StreamPurpose purpose, int index = 0) {
-  return derive_seed(match_seed, static_cast<std::uint64_t>(purpose) + static_cast<std::uint64_t>(index));
-}
-
-}  // namespace teamtune::simcore
+}  // namespace teamtune::base

@@ -1,4 +1,4 @@
-#include "app/skills_lab.h"
+#include "measure/skills_lab.h"
 
 #include <algorithm>
 #include <array>
@@ -12,9 +12,9 @@
 #include "agent/player_agent.h"
 #include "agent/team.h"
 #include "simcore/match.h"
-#include "simcore/random.h"
+#include "simcore/streams.h"
 
-namespace teamtune::app {
+namespace teamtune::measure {
 namespace {
 
 using simcore::GameMode;
@@ -24,6 +24,7 @@ using simcore::Side;
 // A complete agent whose every cycle the lab may look at, after it has thought.
 class ObservedAgent final : public agent::Agent {
  public:
+  std::unique_ptr<agent::Agent> clone() const override { return std::make_unique<ObservedAgent>(*this); }
   using Observer = std::function<void(const agent::PlayerAgent&, const agent::Percept&)>;
   ObservedAgent(std::unique_ptr<agent::Decider> decider, Observer observer)
       : agent_(std::move(decider)), observer_(std::move(observer)) {}
@@ -41,6 +42,7 @@ class ObservedAgent final : public agent::Agent {
 // Decides one fixed individual action, for skill scenes.
 class FixedDecider final : public agent::Decider {
  public:
+  std::unique_ptr<agent::Decider> clone() const override { return std::make_unique<FixedDecider>(*this); }
   explicit FixedDecider(evaluator::IndividualAction action) : action_(action) {}
   evaluator::IndividualAction decide(const agent::WorldModel&) override { return action_; }
 
@@ -50,11 +52,13 @@ class FixedDecider final : public agent::Decider {
 
 class Passive final : public agent::Agent {
  public:
+  std::unique_ptr<agent::Agent> clone() const override { return std::make_unique<Passive>(*this); }
   agent::Commands think(const agent::Percept&) override { return {}; }
 };
 
 class KickOnce final : public agent::Agent {
  public:
+  std::unique_ptr<agent::Agent> clone() const override { return std::make_unique<KickOnce>(*this); }
   KickOnce(double angle, double power) : angle_(angle), power_(power) {}
   agent::Commands think(const agent::Percept&) override {
     agent::Commands commands;
@@ -98,6 +102,7 @@ std::int64_t step_of(double t, const simcore::MatchConfig& config) { return std:
 // and with them the samples, do not change when the world model does.
 class ShadowedChaser final : public agent::Agent {
  public:
+  std::unique_ptr<agent::Agent> clone() const override { return std::make_unique<ShadowedChaser>(*this); }
   using Observer = std::function<void(const agent::WorldModel&, const agent::Percept&)>;
   explicit ShadowedChaser(Observer observer) : observer_(std::move(observer)) {}
   agent::Commands think(const agent::Percept& percept) override {
@@ -170,14 +175,14 @@ simcore::MatchConfig scene_config() {
   return config;
 }
 
-Eigen::Vector2d random_direction(simcore::Random& random) {
+Eigen::Vector2d random_direction(base::Random& random) {
   const double a = random.uniform(-std::numbers::pi, std::numbers::pi);
   return {std::cos(a), std::sin(a)};
 }
 
 }  // namespace
 
-LocalisationReport measure_localisation(double noise, int matches, double half_seconds) {
+LocalisationReport localisation(double noise, int matches, double half_seconds) {
   LocalisationReport report;
   report.noise = noise;
   double sum_sq = 0;
@@ -201,7 +206,7 @@ LocalisationReport measure_localisation(double noise, int matches, double half_s
   return report;
 }
 
-BallTrackingReport measure_ball_tracking(double noise, int matches, double half_seconds) {
+BallTrackingReport ball_tracking(double noise, int matches, double half_seconds) {
   BallTrackingReport report;
   double sum_sq = 0;
   std::vector<double> prediction_errors;
@@ -249,11 +254,11 @@ BallTrackingReport measure_ball_tracking(double noise, int matches, double half_
   return report;
 }
 
-KickToReport measure_kick_to(int trials, bool rolling, std::uint64_t seed) {
+KickToReport kick_to(int trials, bool rolling, std::uint64_t seed) {
   KickToReport report;
   report.rolling = rolling;
   report.trials = trials;
-  simcore::Random random(seed);
+  base::Random random(seed);
   const simcore::MatchConfig config = scene_config();
   double time_sum = 0;
   for (int trial = 0; trial < trials; ++trial) {
@@ -300,10 +305,10 @@ KickToReport measure_kick_to(int trials, bool rolling, std::uint64_t seed) {
   return report;
 }
 
-InterceptReport measure_intercept(int trials, std::uint64_t seed) {
+InterceptReport intercept(int trials, std::uint64_t seed) {
   InterceptReport report;
   report.trials = trials;
-  simcore::Random random(seed);
+  base::Random random(seed);
   const simcore::MatchConfig config = scene_config();
   const double reach = config.player.radius + config.ball.radius + config.kick.margin;
   const double tau = 1.4 * config.ball.mass / config.ball.drag;
@@ -389,4 +394,4 @@ nlohmann::json calibrate_kicks(int seeds) {
           {"rest_distance", rest}};
 }
 
-}  // namespace teamtune::app
+}  // namespace teamtune::measure

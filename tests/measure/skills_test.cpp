@@ -2,14 +2,14 @@
 // the figures of docs/AGENT.md. Slow: full matches and many scenes.
 #include <gtest/gtest.h>
 
-#include "app/skills_lab.h"
+#include "measure/skills_lab.h"
 
-namespace teamtune::app {
+namespace teamtune::measure {
 namespace {
 
 TEST(AgentAgainstTruthTest, LocalisationOverFullMatchesAndItDependsOnlyOnPercepts) {
-  const LocalisationReport clean = measure_localisation(1.0, 1, 300);
-  const LocalisationReport harsh = measure_localisation(10.0, 1, 300);
+  const LocalisationReport clean = localisation(1.0, 1, 300);
+  const LocalisationReport harsh = localisation(10.0, 1, 300);
   ASSERT_GT(clean.samples, 10000);
   EXPECT_LE(clean.rms_error, 0.05);
   EXPECT_LE(harsh.rms_error, 0.5);
@@ -20,7 +20,7 @@ TEST(AgentAgainstTruthTest, LocalisationOverFullMatchesAndItDependsOnlyOnPercept
 }
 
 TEST(AgentAgainstTruthTest, BallVelocityAndPrediction) {
-  const BallTrackingReport ball = measure_ball_tracking(1.0, 1, 300);
+  const BallTrackingReport ball = ball_tracking(1.0, 1, 300);
   ASSERT_GT(ball.velocity_samples, 1000);
   ASSERT_GT(ball.prediction_samples, 1000);
   EXPECT_LE(ball.velocity_rms_error, 0.3);
@@ -28,17 +28,17 @@ TEST(AgentAgainstTruthTest, BallVelocityAndPrediction) {
 }
 
 TEST(AgentAgainstTruthTest, KickToStillAndRollingBalls) {
-  const KickToReport still = measure_kick_to(30, false, 1);
+  const KickToReport still = kick_to(30, false, 1);
   EXPECT_GE(still.on_target, 24) << "80 % of 30";
-  const KickToReport rolling = measure_kick_to(30, true, 2);
+  const KickToReport rolling = kick_to(30, true, 2);
   EXPECT_GE(rolling.on_target, 18) << "60 % of 30";
   EXPECT_GT(still.mean_time_to_kick, 0);
 }
 
 TEST(AgentAgainstTruthTest, InterceptAPassingBall) {
-  const InterceptReport intercept = measure_intercept(50, 3);
-  EXPECT_GE(intercept.intercepted, 45) << "90 % of 50";
+  const InterceptReport caught = intercept(50, 3);
+  EXPECT_GE(caught.intercepted, 45) << "90 % of 50";
 }
 
 }  // namespace
-}  // namespace teamtune::app
+}  // namespace teamtune::measure

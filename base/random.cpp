@@ -1,9 +1,9 @@
-#include "simcore/random.h"
+#include "base/random.h"
 
 #include <boost/random/normal_distribution.hpp>
 
-namespace teamtune::simcore {
+namespace teamtune::base {
 
 double Random::normal() { return boost::random::normal_distribution<double>()(engine_); }
 
-}  // namespace teamtune::simcore
+}  // namespace teamtune::base

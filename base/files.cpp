@@ -1,0 +1,124 @@
+#include "base/files.h"
+
+#include <algorithm>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <vector>
+
+namespace teamtune::base {
+namespace {
+
+// The key path (e.g. weights.ours_defence.possession) at `end` in JSON text: so that a
+// syntax error, like a NaN where a number should be, is named by its key as well as by
+// its byte offset.
+std::string key_path_at(std::string_view text, std::size_t end) {
+  std::vector<std::string> objects;  // keys of the enclosing objects
+  std::string key;                   // the last key seen in the innermost object
+  std::string string;
+  bool in_string = false;
+  bool escaped = false;
+  for (std::size_t i = 0; i < std::min(end, text.size()); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      } else {
+        string += c;
+      }
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+      string.clear();
+    } else if (c == ':') {
+      key = string;
+    } else if (c == '{') {
+      objects.push_back(key);
+      key.clear();
+    } else if (c == '}') {
+      if (!objects.empty()) objects.pop_back();
+      key.clear();
+    } else if (c == ',') {
+      key.clear();
+    }
+  }
+  std::string path;
+  for (const std::string& k : objects) {
+    if (!k.empty()) path += (path.empty() ? "" : ".") + k;
+  }
+  if (!key.empty()) path += (path.empty() ? "" : ".") + key;
+  return path;
+}
+
+// Whether the text around byte `at` (where the parser gave up) spells a number JSON
+// cannot hold: NaN, nan, Infinity, -inf, ...
+bool non_finite_number_at(std::string_view text, std::size_t at) {
+  const std::size_t from = at > 4 ? at - 4 : 0;
+  if (from >= text.size()) return false;
+  std::string near(text.substr(from, 12));
+  std::transform(near.begin(), near.end(), near.begin(), [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; });
+  return near.find("nan") != std::string::npos || near.find("inf") != std::string::npos;
+}
+
+}  // namespace
+
+std::string read_text_file(const std::filesystem::path& path, std::string_view what) {
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw std::invalid_argument(path.string() + ": cannot read " + std::string(what) + " from it: " +
+                                (std::filesystem::is_directory(status) ? "it is a directory" : "it is not a regular file"));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path.string() + ": cannot open " + std::string(what));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw std::invalid_argument(path.string() + ": cannot read " + std::string(what));
+  return text;
+}
+
+nlohmann::json parse_json_text(std::string_view text, std::string_view source) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    const std::string key = key_path_at(text, e.byte);
+    std::string message = std::string(source) + ": " + (key.empty() ? "" : key + ": ") + "not valid JSON (byte " +
+                          std::to_string(e.byte);
+    if (non_finite_number_at(text, e.byte)) message += "; numbers must be finite, JSON has no NaN or Infinity";
+    throw std::invalid_argument(message + ")");
+  }
+}
+
+nlohmann::json read_json_file(const std::filesystem::path& path, std::string_view what) {
+  return parse_json_text(read_text_file(path, what), path.string());
+}
+
+void write_file_atomically(const std::filesystem::path& path, std::string_view text) {
+  std::filesystem::path temporary = path;
+  temporary += ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::invalid_argument(path.string() + ": cannot write the file (is the directory there and writable?)");
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    if (!out.flush()) {
+      out.close();
+      std::error_code ignored;
+      std::filesystem::remove(temporary, ignored);
+      throw std::invalid_argument(path.string() + ": writing failed (disk full?)");
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw std::invalid_argument(path.string() + ": cannot move the finished file into place (" + error.message() + ")");
+  }
+}
+
+}  // namespace teamtune::base

@@ -1,0 +1,26 @@
+// Reading input files and writing output files, the same way for every format: errors
+// name the file, and an output file is replaced atomically (written beside it, then
+// renamed), so a reader never sees half a file and a failed write leaves the old one.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <string_view>
+
+namespace teamtune::base {
+
+// The whole of `path`; `what` names the kind of file in errors ("the weights file").
+// A missing, unreadable or non-regular file throws std::invalid_argument naming it.
+std::string read_text_file(const std::filesystem::path& path, std::string_view what);
+
+// `path` parsed as JSON. A syntax error names the byte and the key it was found under;
+// where the text there is NaN or Infinity, it says that JSON has no such numbers.
+nlohmann::json read_json_file(const std::filesystem::path& path, std::string_view what);
+// The same for text that came from elsewhere (`source` names it).
+nlohmann::json parse_json_text(std::string_view text, std::string_view source);
+
+// Writes `text` to `path`.tmp and renames it onto `path`.
+void write_file_atomically(const std::filesystem::path& path, std::string_view text);
+
+}  // namespace teamtune::base

@@ -1,0 +1,19 @@
+#include "measure/play_match.h"
+
+#include "measure/match_record.h"
+#include "measure/oracle.h"
+
+namespace teamtune::measure {
+
+MatchOutput play_match(const simcore::MatchConfig& config, std::uint64_t seed, const agent::TeamSpec& left,
+                       const agent::TeamSpec& right, const simcore::RecordOptions& options) {
+  simcore::Match match(config, seed, left, right, options);
+  Oracle oracle(left, right);
+  match.set_decision_observer(&oracle);
+  MatchOutput played{match.run(), std::nullopt};
+  oracle.add_to(played.result);
+  if (options.record) played.record = match_record(match, played.result);
+  return played;
+}
+
+}  // namespace teamtune::measure
