@@ -15,6 +15,7 @@ add_custom_target(teamtune_git_commit
 
 add_library(teamtune_tuner
   database_lock.cpp
+  dispatch.cpp
   duration.cpp
   executor.cpp
   objective.cpp

@@ -13,11 +13,11 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <deque>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 
+#include "tuner/dispatch.h"
 #include "tuner/worker.h"
 
 extern char** environ;
@@ -62,11 +62,7 @@ WorkerPool::WorkerPool(WorkerPoolOptions options) : options_(std::move(options))
   for (std::size_t slot = 0; slot < workers_.size(); ++slot) start(slot);
 }
 
-WorkerPool::~WorkerPool() {
-  for (std::size_t slot = 0; slot < workers_.size(); ++slot) {
-    if (workers_[slot].pid > 0) stop(slot, true);
-  }
-}
+WorkerPool::~WorkerPool() { stop_all(); }
 
 std::vector<pid_t> WorkerPool::pids() const {
   std::vector<pid_t> pids;
@@ -177,133 +173,188 @@ std::string WorkerPool::stop(std::size_t slot, bool kill) {
   return how;
 }
 
-std::vector<MatchOutcome> WorkerPool::play(const simcore::MatchConfig& config, std::span<const MatchTask> tasks) {
-  const nlohmann::json config_json = config.to_json();
-  std::vector<MatchOutcome> outcomes(tasks.size());
-  std::deque<std::size_t> pending;
-  for (std::size_t i = 0; i < tasks.size(); ++i) pending.push_back(i);
+void WorkerPool::stop_all() {
+  for (std::size_t slot = 0; slot < workers_.size(); ++slot) {
+    if (workers_[slot].pid > 0) stop(slot, true);
+  }
+}
 
-  struct Assignment {
-    bool active = false;
-    std::size_t task = 0;
+// The socket side of a batch; which task goes where, and what a failure means for the
+// batch, is the Dispatch's. A failure replaces the worker in fail(); the retry is sent by
+// the caller, so that sending (which can fail) and failing never call each other.
+class WorkerPool::Batch {
+ public:
+  Batch(WorkerPool& pool, const simcore::MatchConfig& config, std::span<const MatchTask> tasks)
+      : pool_(pool),
+        config_json_(config.to_json()),
+        tasks_(tasks),
+        timeout_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(pool.options_.match_timeout_seconds))),
+        dispatch_(tasks, pool.workers_.size()),
+        requests_(pool.workers_.size()) {}
+
+  std::vector<MatchOutcome> run();
+
+ private:
+  struct Request {
     long id = 0;
     Clock::time_point deadline;
   };
-  std::vector<Assignment> busy(workers_.size());
-  bool failed = false;
-  const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.match_timeout_seconds));
 
+  void assign_idle();
+  void send(std::size_t slot, std::size_t task);
+  std::optional<std::size_t> fail(std::size_t slot, const std::string& reason, pid_t pid = 0);
+  void fail_and_retry(std::size_t slot, const std::string& reason, pid_t pid = 0);
+  void wait();
+  void on_signal();
+  void receive(std::size_t slot);
+  void answer(std::size_t slot, const std::string& line);
+  void check_deadlines();
+
+  WorkerPool& pool_;
+  const nlohmann::json config_json_;
+  std::span<const MatchTask> tasks_;
+  const Clock::duration timeout_;
+  Dispatch dispatch_;
+  std::vector<Request> requests_;  // by slot; meaningful while dispatch_.busy(slot)
+};
+
+std::vector<MatchOutcome> WorkerPool::Batch::run() {
+  for (;;) {
+    assign_idle();
+    if (!dispatch_.any_busy()) break;
+    wait();
+    check_deadlines();
+  }
+  return dispatch_.take_outcomes();
+}
+
+void WorkerPool::Batch::assign_idle() {
+  for (std::size_t slot = 0; slot < pool_.workers_.size(); ++slot) {
+    if (dispatch_.busy(slot)) continue;
+    if (const std::optional<std::size_t> task = dispatch_.next_task()) send(slot, *task);
+  }
+}
+
+// A worker that died while idle is only noticed here, when the request cannot be sent:
+// that attempt fails too, and the retry goes to the worker's replacement.
+void WorkerPool::Batch::send(std::size_t slot, std::size_t task) {
+  for (std::optional<std::size_t> next = task; next;) {
+    dispatch_.assign(slot, *next);
+    requests_[slot] = {pool_.next_id_++, Clock::now() + timeout_};
+    try {
+      send_all(pool_.workers_[slot].fd, encode_request(requests_[slot].id, config_json_, tasks_[*next]));
+      return;
+    } catch (const std::runtime_error& e) {
+      const pid_t pid = pool_.workers_[slot].pid;
+      const std::string how = pool_.stop(slot, false);
+      next = fail(slot, how + " before it got the match (" + e.what() + ")", pid);
+    }
+  }
+}
+
+// A failed attempt: recorded (naming the worker by `pid`, 0: the slot's current one),
+// and a fresh worker takes the slot. Returns the task to retry on it, if any.
+std::optional<std::size_t> WorkerPool::Batch::fail(std::size_t slot, const std::string& reason, pid_t pid) {
+  if (pid == 0) pid = pool_.workers_[slot].pid;
+  const std::optional<std::size_t> retry =
+      dispatch_.fail(slot, "worker " + std::to_string(slot + 1) + " (pid " + std::to_string(pid) + ") " + reason);
+  if (pool_.workers_[slot].pid > 0) pool_.stop(slot, true);
+  pool_.start(slot);
+  return retry;
+}
+
+void WorkerPool::Batch::fail_and_retry(std::size_t slot, const std::string& reason, pid_t pid) {
+  if (const std::optional<std::size_t> retry = fail(slot, reason, pid)) send(slot, *retry);
+}
+
+// Waits until a busy worker sends something, a deadline passes or a signal arrives, and
+// reads what came.
+void WorkerPool::Batch::wait() {
+  std::vector<pollfd> fds;
+  std::vector<std::size_t> slots;
+  Clock::time_point next_deadline = Clock::time_point::max();
+  for (std::size_t slot = 0; slot < pool_.workers_.size(); ++slot) {
+    if (!dispatch_.busy(slot)) continue;
+    fds.push_back({pool_.workers_[slot].fd, POLLIN, 0});
+    slots.push_back(slot);
+    next_deadline = std::min(next_deadline, requests_[slot].deadline);
+  }
+  const int cancel_fd = pool_.options_.cancel_fd;
+  if (cancel_fd >= 0) fds.push_back({cancel_fd, POLLIN, 0});
+  const int n = ::poll(fds.data(), fds.size(), milliseconds_until(next_deadline));
+  if (n < 0 && errno != EINTR) throw std::runtime_error(system_error("poll"));
+  if (cancel_fd >= 0 && (fds.back().revents & POLLIN) != 0) on_signal();
+  for (std::size_t i = 0; n > 0 && i < slots.size(); ++i) {
+    if (fds[i].revents != 0 && dispatch_.busy(slots[i])) receive(slots[i]);
+  }
+}
+
+// @throws Aborted when abort_now says so, after killing the workers.
+void WorkerPool::Batch::on_signal() {
+  // one read: poll said it will not block, and the descriptor need not be non-blocking
+  char drained[64];
+  [[maybe_unused]] const ssize_t ignored = ::read(pool_.options_.cancel_fd, drained, sizeof drained);
+  if (pool_.options_.abort_now && pool_.options_.abort_now()) {
+    pool_.stop_all();
+    throw Aborted();
+  }
+}
+
+void WorkerPool::Batch::receive(std::size_t slot) {
+  Worker& worker = pool_.workers_[slot];
+  char chunk[65536];
+  const ssize_t got = ::read(worker.fd, chunk, sizeof chunk);
+  if (got < 0 && errno == EINTR) return;
+  if (got <= 0) {
+    const pid_t pid = worker.pid;
+    const std::string how = pool_.stop(slot, false);
+    return fail_and_retry(slot, how + " while playing it", pid);
+  }
+  worker.buffer.append(chunk, static_cast<std::size_t>(got));
+  const std::size_t end = worker.buffer.find('\n');
+  if (end != std::string::npos) {
+    const std::string line = worker.buffer.substr(0, end);
+    worker.buffer.erase(0, end + 1);
+    answer(slot, line);
+  }
+}
+
+void WorkerPool::Batch::answer(std::size_t slot, const std::string& line) {
+  nlohmann::json response;
+  try {
+    response = nlohmann::json::parse(line);
+  } catch (const nlohmann::json::exception&) {
+    return fail_and_retry(slot, "sent a line that is not JSON");
+  }
+  if (!response.contains("id") || response["id"] != requests_[slot].id) return fail_and_retry(slot, "answered another request");
+  if (response.contains("error")) return fail_and_retry(slot, "reported: " + response["error"].get<std::string>());
+  PlayedMatch played;
+  try {
+    played = played_match(response.at("result"));
+  } catch (const std::exception& e) {
+    return fail_and_retry(slot, std::string("sent a bad result (") + e.what() + ")");
+  }
+  dispatch_.record(slot, std::move(played));
+}
+
+void WorkerPool::Batch::check_deadlines() {
+  const auto now = Clock::now();
+  for (std::size_t slot = 0; slot < pool_.workers_.size(); ++slot) {
+    if (dispatch_.busy(slot) && now >= requests_[slot].deadline) {
+      char seconds[32];
+      std::snprintf(seconds, sizeof seconds, "%g", pool_.options_.match_timeout_seconds);
+      fail_and_retry(slot, std::string("did not finish it within the match timeout of ") + seconds + " s (killed)");
+    }
+  }
+}
+
+std::vector<MatchOutcome> WorkerPool::play(const simcore::MatchConfig& config, std::span<const MatchTask> tasks) {
+  Batch batch(*this, config, tasks);
+  // workers killed by an abort, or not restarted after a failure, in an earlier batch
   for (std::size_t slot = 0; slot < workers_.size(); ++slot) {
     if (workers_[slot].pid <= 0) start(slot);
   }
-
-  std::function<void(std::size_t, std::size_t)> send;
-  // a failed attempt: a fresh worker takes the slot and retries the match once
-  auto fail = [&](std::size_t slot, const std::string& reason, pid_t pid = 0) {
-    const std::size_t task = busy[slot].task;
-    busy[slot].active = false;
-    if (pid == 0) pid = workers_[slot].pid;
-    outcomes[task].failures.push_back(tasks[task].label + ": worker " + std::to_string(slot + 1) + " (pid " +
-                                      std::to_string(pid) + ") " + reason);
-    if (workers_[slot].pid > 0) stop(slot, true);
-    start(slot);
-    if (outcomes[task].failures.size() < 2) {
-      send(slot, task);
-    } else {
-      failed = true;
-    }
-  };
-  send = [&](std::size_t slot, std::size_t task) {
-    busy[slot] = {true, task, next_id_++, Clock::now() + timeout};
-    try {
-      send_all(workers_[slot].fd, encode_request(busy[slot].id, config_json, tasks[task]));
-    } catch (const std::runtime_error& e) {
-      // it died while idle: say how
-      const pid_t pid = workers_[slot].pid;
-      const std::string how = stop(slot, false);
-      fail(slot, how + " before it got the match (" + e.what() + ")", pid);
-    }
-  };
-  auto answer = [&](std::size_t slot, const std::string& line) {
-    nlohmann::json response;
-    try {
-      response = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception&) {
-      return fail(slot, "sent a line that is not JSON");
-    }
-    if (!response.contains("id") || response["id"] != busy[slot].id) return fail(slot, "answered another request");
-    if (response.contains("error")) return fail(slot, "reported: " + response["error"].get<std::string>());
-    try {
-      outcomes[busy[slot].task].played = played_match(response.at("result"));
-      busy[slot].active = false;
-    } catch (const std::exception& e) {
-      fail(slot, std::string("sent a bad result (") + e.what() + ")");
-    }
-  };
-
-  for (;;) {
-    for (std::size_t slot = 0; slot < workers_.size(); ++slot) {
-      if (!busy[slot].active && !failed && !pending.empty()) {
-        const std::size_t task = pending.front();
-        pending.pop_front();
-        send(slot, task);
-      }
-    }
-    std::vector<pollfd> fds;
-    std::vector<std::size_t> slots;
-    Clock::time_point next_deadline = Clock::time_point::max();
-    for (std::size_t slot = 0; slot < workers_.size(); ++slot) {
-      if (!busy[slot].active) continue;
-      fds.push_back({workers_[slot].fd, POLLIN, 0});
-      slots.push_back(slot);
-      next_deadline = std::min(next_deadline, busy[slot].deadline);
-    }
-    if (fds.empty()) break;
-    if (options_.cancel_fd >= 0) fds.push_back({options_.cancel_fd, POLLIN, 0});
-    const int n = ::poll(fds.data(), fds.size(), milliseconds_until(next_deadline));
-    if (n < 0 && errno != EINTR) throw std::runtime_error(system_error("poll"));
-    if (options_.cancel_fd >= 0 && (fds.back().revents & POLLIN) != 0) {
-      // one read: poll said it will not block, and the descriptor need not be non-blocking
-      char drained[64];
-      [[maybe_unused]] const ssize_t ignored = ::read(options_.cancel_fd, drained, sizeof drained);
-      if (options_.abort_now && options_.abort_now()) {
-        for (std::size_t slot = 0; slot < workers_.size(); ++slot) {
-          if (workers_[slot].pid > 0) stop(slot, true);
-        }
-        throw Aborted();
-      }
-    }
-    for (std::size_t i = 0; n > 0 && i < slots.size(); ++i) {
-      const std::size_t slot = slots[i];
-      if (fds[i].revents == 0 || !busy[slot].active) continue;
-      char chunk[65536];
-      const ssize_t got = ::read(workers_[slot].fd, chunk, sizeof chunk);
-      if (got < 0 && errno == EINTR) continue;
-      if (got <= 0) {
-        const pid_t pid = workers_[slot].pid;
-        const std::string how = stop(slot, false);
-        fail(slot, how + " while playing it", pid);
-        continue;
-      }
-      Worker& worker = workers_[slot];
-      worker.buffer.append(chunk, static_cast<std::size_t>(got));
-      const std::size_t end = worker.buffer.find('\n');
-      if (end != std::string::npos) {
-        const std::string line = worker.buffer.substr(0, end);
-        worker.buffer.erase(0, end + 1);
-        answer(slot, line);
-      }
-    }
-    const auto now = Clock::now();
-    for (std::size_t slot = 0; slot < workers_.size(); ++slot) {
-      if (busy[slot].active && now >= busy[slot].deadline) {
-        char seconds[32];
-        std::snprintf(seconds, sizeof seconds, "%g", options_.match_timeout_seconds);
-        fail(slot, std::string("did not finish it within the match timeout of ") + seconds + " s (killed)");
-      }
-    }
-  }
-  return outcomes;
+  return batch.run();
 }
 
 }  // namespace teamtune::tuner

@@ -55,10 +55,15 @@ class WorkerPool final : public MatchExecutor {
     std::string buffer;  // bytes read after the last complete line
   };
 
+  // One call of play(): its tasks' dispatch over the workers and the requests in flight.
+  class Batch;
+
   void start(std::size_t slot);
   // Kills (when `kill`) and reaps the worker; returns how it ended, e.g. "was killed by
   // signal 9 (Killed)".
   std::string stop(std::size_t slot, bool kill);
+  // Kills and reaps every worker: at the end, and when a signal aborts a batch.
+  void stop_all();
   bool read_line(std::size_t slot, std::string& line, double timeout_seconds);
 
   WorkerPoolOptions options_;
