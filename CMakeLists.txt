@@ -9,6 +9,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(TEAMTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TEAMTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TEAMTUNE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# reports/ inlines the Vega packages pinned in package-lock.json, so configuring it needs
+# node_modules (npm ci, hence node, npm and the registry once). OFF builds everything else
+# from Debian's C++ packages alone, e.g. on cluster compute nodes that only run workers and
+# tunes; `teamtune report`, `replay` and `match --replay` then say so and exit 2.
+option(TEAMTUNE_REPORTS "Build the HTML report and replay viewer (reports/: needs node, npm and node_modules)" ON)
 
 include(cmake/teamtune_options.cmake)
 include(cmake/teamtune_dependencies.cmake)
@@ -17,10 +22,12 @@ add_subdirectory(base)
 add_subdirectory(evaluator)
 add_subdirectory(agent)
 add_subdirectory(db)
-add_subdirectory(reports)
 add_subdirectory(simcore)
 add_subdirectory(measure)
 add_subdirectory(tuner)
+if(TEAMTUNE_REPORTS)
+  add_subdirectory(reports)
+endif()
 add_subdirectory(learning)
 add_subdirectory(app)
 

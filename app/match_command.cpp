@@ -6,8 +6,11 @@
 #include "app/command.h"
 #include "app/options.h"
 #include "base/files.h"
-#include "reports/replay.h"
 #include "measure/play_match.h"
+#include "reports/support.h"
+#if TEAMTUNE_REPORTS
+#include "reports/replay.h"
+#endif
 
 namespace teamtune::app {
 namespace {
@@ -31,6 +34,9 @@ agent::TeamSpec parse_team_option(const std::string& flag, const std::string& va
 }
 
 int run_match(const MatchOptions& options) {
+  // refused before the match is played: the record is simcore's and would be written, the
+  // viewer is reports/'s and cannot
+  if (!TEAMTUNE_REPORTS && !options.replay_path.empty()) throw reports::no_report_support("match --replay");
   const simcore::MatchConfig config = options.config.load();
   const agent::TeamSpec left = parse_team_option("--left", options.left);
   const agent::TeamSpec right = parse_team_option("--right", options.right);
@@ -40,7 +46,9 @@ int run_match(const MatchOptions& options) {
   const simcore::MatchResult& result = played.result;
   if (played.record) {
     if (!options.record_path.empty()) base::write_file_atomically(options.record_path, played.record->dump() + '\n');
+#if TEAMTUNE_REPORTS
     if (!options.replay_path.empty()) reports::write_replay(*played.record, "teamtune match", options.replay_path);
+#endif
   }
   if (options.json) {
     std::cout << result.to_json().dump(2) << '\n';
@@ -62,7 +70,9 @@ Command match_command() {
             sub.add_option("--right", options->right, "Right team, as --left")->capture_default_str();
             options->config.add_to(sub);
             sub.add_option("--record", options->record_path, "Write the match record (JSON) to this file");
-            sub.add_option("--replay", options->replay_path, "Write the replay viewer (self-contained HTML) to this file");
+            sub.add_option("--replay", options->replay_path,
+                           TEAMTUNE_REPORTS ? "Write the replay viewer (self-contained HTML) to this file"
+                                            : "Write the replay viewer [not in this build: TEAMTUNE_REPORTS=OFF]");
             sub.add_flag("--json", options->json, "Print the MatchResult as JSON");
             return [options] { return run_match(*options); };
           }};

@@ -1,10 +1,22 @@
 // teamtune replay: the replay viewer (HTML, canvas) of a match record (docs/REPORTS.md).
+#include "app/command.h"
+#include "reports/support.h"
+
+#if TEAMTUNE_REPORTS
 #include <iostream>
 
-#include "app/command.h"
 #include "reports/replay.h"
+#endif
 
 namespace teamtune::app {
+namespace {
+
+constexpr const char* kSummary = "Write the replay viewer (self-contained HTML) of a match record";
+
+}  // namespace
+
+#if TEAMTUNE_REPORTS
+
 namespace {
 
 struct ReplayOptions {
@@ -25,7 +37,7 @@ int run_replay(const ReplayOptions& options) {
 }  // namespace
 
 Command replay_command() {
-  return {"replay", "Write the replay viewer (self-contained HTML) of a match record",
+  return {"replay", kSummary,
           [](CLI::App& sub) -> std::function<int()> {
             auto options = std::make_shared<ReplayOptions>();
             sub.add_option("--record", options->record_path, "A match record (teamtune match --record FILE)")->required();
@@ -33,5 +45,18 @@ Command replay_command() {
             return [options] { return run_replay(*options); };
           }};
 }
+
+#else
+
+// a build without reports/: whatever the command line, the one line that says so (exit 2)
+Command replay_command() {
+  return {"replay", std::string(kSummary) + " [not in this build: TEAMTUNE_REPORTS=OFF]",
+          [](CLI::App& sub) -> std::function<int()> {
+            sub.allow_extras();
+            return []() -> int { throw reports::no_report_support("replay"); };
+          }};
+}
+
+#endif  // TEAMTUNE_REPORTS
 
 }  // namespace teamtune::app

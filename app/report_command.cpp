@@ -1,16 +1,28 @@
 // teamtune report: one self-contained HTML report of a trial database (docs/REPORTS.md).
+#include "app/command.h"
+#include "reports/support.h"
+
+#if TEAMTUNE_REPORTS
 #include <ctime>
 #include <iostream>
 #include <limits>
 
-#include "app/command.h"
 #include "db/reader.h"
 #include "evaluator/goal_functions.h"
 #include "evaluator/situation.h"
 #include "evaluator/weights.h"
 #include "reports/report.h"
+#endif
 
 namespace teamtune::app {
+namespace {
+
+constexpr const char* kSummary = "Write one self-contained HTML report of a trial database (opens offline)";
+
+}  // namespace
+
+#if TEAMTUNE_REPORTS
+
 namespace {
 
 struct ReportCommandOptions {
@@ -62,7 +74,7 @@ int run_report(const ReportCommandOptions& options) {
 }  // namespace
 
 Command report_command() {
-  return {"report", "Write one self-contained HTML report of a trial database (opens offline)",
+  return {"report", kSummary,
           [](CLI::App& sub) -> std::function<int()> {
             auto options = std::make_shared<ReportCommandOptions>();
             sub.add_option("--db", options->db_path, "The trial database (never created or changed by this command)")
@@ -76,5 +88,18 @@ Command report_command() {
             return [options] { return run_report(*options); };
           }};
 }
+
+#else
+
+// a build without reports/: whatever the command line, the one line that says so (exit 2)
+Command report_command() {
+  return {"report", std::string(kSummary) + " [not in this build: TEAMTUNE_REPORTS=OFF]",
+          [](CLI::App& sub) -> std::function<int()> {
+            sub.allow_extras();
+            return []() -> int { throw reports::no_report_support("report"); };
+          }};
+}
+
+#endif  // TEAMTUNE_REPORTS
 
 }  // namespace teamtune::app

@@ -2,7 +2,8 @@
 # (docs/REPORTS.md). Depends on db/ only. The pages inline Vega, Vega-Lite and vega-embed
 # from node_modules at the versions pinned in package-lock.json, and our own web/ code;
 # all of it is compiled into the library (assets.cpp), so `teamtune report` needs no files
-# at run time.
+# at run time. Only added with TEAMTUNE_REPORTS=ON (the top CMakeLists.txt): configuring
+# it needs npm.
 set(lock_file ${PROJECT_SOURCE_DIR}/package-lock.json)
 set(node_modules ${PROJECT_SOURCE_DIR}/node_modules)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${lock_file} ${PROJECT_SOURCE_DIR}/package.json)

@@ -1,5 +1,16 @@
 # reports/: unit tests, and browser tests of the report and the replay viewer in headless
 # Chromium (Debian's chromium, driven by playwright-core from node_modules).
+
+# A build without reports/ (TEAMTUNE_REPORTS=OFF) registers none of them: each needs the
+# library or the page. It checks instead that the binary says so and that the match record,
+# which simcore writes, works without it.
+if(NOT TEAMTUNE_REPORTS)
+  teamtune_test(reports_unavailable_test SOURCES unavailable_test.cpp LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(reports_unavailable_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
+  add_dependencies(reports_unavailable_test teamtune)
+  return()
+endif()
+
 set(reports_test_libs teamtune_reports teamtune_db teamtune_evaluator nlohmann_json::nlohmann_json)
 
 # the fixture databases of the browser tests and of bench/report_bench.mjs
