@@ -221,170 +221,203 @@ bool better(const db::TrialSummary& a, const db::TrialSummary& b) {
   return a.number < b.number;
 }
 
-json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions& options) {
-  const std::optional<db::RunDetail> detail = reader.run_detail(run_id);
-  if (!detail) throw std::invalid_argument(reader.file().string() + ": run " + std::to_string(run_id) + " vanished");
-  const db::RunSummary& run = detail->summary;
-  // trials are never changed once stored, so everything up to the last trial read now
-  // is one consistent picture even while the tuner goes on
-  const std::vector<db::TrialSummary> trials = reader.trials(run_id, db::TrialOrder::kNumber);
-  const int last_number = trials.empty() ? 0 : trials.back().number;
-  std::vector<db::BestSoFarPoint> curve = reader.best_so_far(run_id);
-  std::erase_if(curve, [last_number](const db::BestSoFarPoint& point) { return point.number > last_number; });
+// A run's trials as read once, up to the last trial stored when the report reads the run:
+// trials are never changed once stored, so this is one consistent picture even while the
+// tuner goes on. Every section is derived from it.
+struct RunTrials {
+  std::vector<db::TrialSummary> all;            // in number order
+  std::vector<const db::TrialSummary*> ok;      // the successful ones (with an objective), in number order
+  std::vector<const db::TrialSummary*> ranked;  // `ok`, best first
+  WeightTable weights;                          // of the `ok` trials
 
-  std::vector<const db::TrialSummary*> ok;
-  int failed = 0;
-  long long matches = 0;
-  double trial_seconds = 0;
-  for (const db::TrialSummary& trial : trials) {
-    if (trial.status == db::TrialStatus::kOk && trial.objective) {
-      ok.push_back(&trial);
-    } else {
-      ++failed;
-    }
-    matches += trial.match_count;
-    trial_seconds += trial.wall_seconds;
+  RunTrials() = default;
+  // `ok` and `ranked` point into `all`: a move keeps its buffer, a copy would not
+  RunTrials(RunTrials&&) = default;
+  RunTrials(const RunTrials&) = delete;
+  const db::TrialSummary* best() const { return ranked.empty() ? nullptr : ranked.front(); }
+};
+
+RunTrials read_trials(const db::Reader& reader, std::int64_t run_id) {
+  RunTrials trials;
+  trials.all = reader.trials(run_id, db::TrialOrder::kNumber);
+  for (const db::TrialSummary& trial : trials.all) {
+    if (trial.status == db::TrialStatus::kOk && trial.objective) trials.ok.push_back(&trial);
   }
-  std::vector<const db::TrialSummary*> ranked = ok;
-  std::sort(ranked.begin(), ranked.end(), [](const db::TrialSummary* a, const db::TrialSummary* b) { return better(*a, *b); });
-  const db::TrialSummary* best = ranked.empty() ? nullptr : ranked.front();
+  trials.ranked = trials.ok;
+  std::sort(trials.ranked.begin(), trials.ranked.end(),
+            [](const db::TrialSummary* a, const db::TrialSummary* b) { return better(*a, *b); });
+  for (const db::TrialSummary* trial : trials.ok) trials.weights.add(trial->id, reader.weights(trial->id));
+  return trials;
+}
 
-  // convergence: each trial, the best so far and the standard error of the trial holding it
-  json number = json::array();
-  json objective = json::array();
-  json standard_error = json::array();
-  json best_objective = json::array();
-  json best_standard_error = json::array();
-  json best_number = json::array();
-  json status = json::array();
-  {
-    const db::TrialSummary* leader = nullptr;
-    std::size_t point = 0;
-    for (const db::TrialSummary& trial : trials) {
-      if (trial.objective && (leader == nullptr || *trial.objective > *leader->objective)) leader = &trial;
-      number.push_back(trial.number);
-      objective.push_back(optional_number(trial.objective));
-      standard_error.push_back(optional_number(trial.standard_error));
-      // the database's best so far (the best_so_far view); the running maximum where it has no row
-      while (point < curve.size() && curve[point].number < trial.number) ++point;
-      const bool stored = point < curve.size() && curve[point].number == trial.number;
-      if (stored) {
-        best_objective.push_back(optional_number(curve[point].best_objective));
-      } else {
-        best_objective.push_back(leader != nullptr ? json(*leader->objective) : json(nullptr));
-      }
-      best_standard_error.push_back(leader != nullptr ? optional_number(leader->standard_error) : json(nullptr));
-      best_number.push_back(leader != nullptr ? json(leader->number) : json(nullptr));
-      status.push_back(std::string(db::to_string(trial.status)));
-    }
-  }
+// The heatmap's rows and columns, which the importance and the top trials share.
+struct WeightAxes {
+  std::vector<std::string> situations;
+  std::vector<std::string> goals;
+};
 
-  // the weights of every ok trial: importance, the best trial, the top trials
-  WeightTable weights;
-  for (const db::TrialSummary* trial : ok) weights.add(trial->id, reader.weights(trial->id));
-
-  const std::vector<db::StoredValidation> validations = reader.validations(run_id);
-  std::optional<std::vector<db::TrialParam>> default_values;
-  std::string default_source;
+// the weights the best trial is shown beside: the run's 'default' validation's, else the caller's
+std::optional<ReferenceWeights> default_weights(const db::Reader& reader,
+                                                const std::vector<db::StoredValidation>& validations,
+                                                const ReportOptions& options) {
+  std::optional<ReferenceWeights> found;
   for (const db::StoredValidation& validation : validations) {
     if (validation.label != "default") continue;
     if (!validation.weights_json.empty()) {
       std::vector<db::TrialParam> values = weights_from_json(validation.weights_json);
-      if (!values.empty()) {
-        default_values = std::move(values);
-        default_source = "the weights of the run's 'default' validation";
-      }
+      if (!values.empty()) found = ReferenceWeights{std::move(values), "the weights of the run's 'default' validation"};
     } else if (validation.trial_id) {
-      default_values = reader.weights(*validation.trial_id);
-      default_source = "the weights of trial " + std::to_string(*validation.trial_id) + " (the 'default' validation)";
+      const std::string trial = std::to_string(*validation.trial_id);
+      found = ReferenceWeights{reader.weights(*validation.trial_id), "the weights of trial " + trial + " (the 'default' validation)"};
     }
   }
-  if (!default_values && options.default_weights) {
-    default_values = options.default_weights->values;
-    default_source = options.default_weights->source;
-  }
+  return found ? found : options.default_weights;
+}
 
-  std::set<std::string> situation_names;
-  std::set<std::string> goal_names;
+// every situation and goal the trials or the default have, in catalogue order
+WeightAxes weight_axes(const WeightTable& weights, const std::optional<ReferenceWeights>& defaults,
+                       const ReportOptions& options) {
+  std::set<std::string> situations;
+  std::set<std::string> goals;
   for (const auto& [situation, goal] : weights.names) {
-    situation_names.insert(situation);
-    goal_names.insert(goal);
+    situations.insert(situation);
+    goals.insert(goal);
   }
-  if (default_values) {
-    for (const db::TrialParam& param : *default_values) {
-      situation_names.insert(param.situation);
-      goal_names.insert(param.goal);
+  if (defaults) {
+    for (const db::TrialParam& param : defaults->values) {
+      situations.insert(param.situation);
+      goals.insert(param.goal);
     }
   }
-  const std::vector<std::string> situations = ordered_names(options.situation_order, situation_names);
-  const std::vector<std::string> goals = ordered_names(options.goal_order, goal_names);
+  return {ordered_names(options.situation_order, situations), ordered_names(options.goal_order, goals)};
+}
 
-  json heatmap{{"situations", situations}, {"goals", goals}, {"best", nullptr}, {"default", nullptr}};
-  if (best != nullptr) {
+// wall time from the run's start to its end, or to its last trial while it runs
+std::optional<double> elapsed_seconds(const db::RunSummary& run, const RunTrials& trials) {
+  const std::optional<std::string> end = run.ended_at       ? run.ended_at
+                                         : trials.all.empty() ? std::nullopt
+                                                              : std::optional<std::string>(trials.all.back().finished_at);
+  if (!end) return std::nullopt;
+  const auto from = parse_time(run.started_at);
+  const auto to = parse_time(*end);
+  if (!from || !to) return std::nullopt;
+  return std::max(0.0, *to - *from);
+}
+
+// the run's figures and the settings of its config
+json summary_section(const db::RunDetail& detail, const RunTrials& trials, const json& config) {
+  long long matches = 0;
+  double trial_seconds = 0;
+  for (const db::TrialSummary& trial : trials.all) {
+    matches += trial.match_count;
+    trial_seconds += trial.wall_seconds;
+  }
+  const db::TrialSummary* best = trials.best();
+  return {{"trials", trials.all.size()},
+          {"ok_trials", trials.ok.size()},
+          {"failed_trials", trials.all.size() - trials.ok.size()},
+          {"matches", matches},
+          {"matches_per_trial", trials.all.empty() ? json(nullptr) : json(trials.all.front().match_count)},
+          {"training_seeds", detail.seeds.size()},
+          {"elapsed_seconds", optional_number(elapsed_seconds(detail.summary, trials))},
+          {"trial_seconds", trial_seconds},
+          {"budget", budget_of(config)},
+          {"opponents", opponent_names(config)},
+          {"bounds", first_of(config, {{"bounds"}})},
+          {"lower", first_of(config, {{"parameters", "lower"}, {"lower"}})},
+          {"upper", first_of(config, {{"parameters", "upper"}, {"upper"}})},
+          {"tuned_situations", first_of(config, {{"parameters", "situations"}})},
+          {"tuned_goals", first_of(config, {{"parameters", "goals"}})},
+          {"validation_matches", first_of(config, {{"validation", "matches"}})},
+          {"best", best == nullptr ? json(nullptr) : trial_row(*best)}};
+}
+
+// each trial, the best so far (the database's best_so_far view) and the standard error of
+// the trial holding it, as columns
+json convergence_section(const db::Reader& reader, std::int64_t run_id, const RunTrials& trials) {
+  const int last_number = trials.all.empty() ? 0 : trials.all.back().number;
+  std::vector<db::BestSoFarPoint> curve = reader.best_so_far(run_id);
+  std::erase_if(curve, [last_number](const db::BestSoFarPoint& point) { return point.number > last_number; });
+  json columns{{"number", json::array()},         {"objective", json::array()},   {"standard_error", json::array()},
+               {"best_objective", json::array()}, {"best_standard_error", json::array()},
+               {"best_number", json::array()},    {"status", json::array()}};
+  const db::TrialSummary* leader = nullptr;
+  std::size_t point = 0;
+  for (const db::TrialSummary& trial : trials.all) {
+    if (trial.objective && (leader == nullptr || *trial.objective > *leader->objective)) leader = &trial;
+    columns["number"].push_back(trial.number);
+    columns["objective"].push_back(optional_number(trial.objective));
+    columns["standard_error"].push_back(optional_number(trial.standard_error));
+    // the running maximum where the view has no row
+    while (point < curve.size() && curve[point].number < trial.number) ++point;
+    const bool stored = point < curve.size() && curve[point].number == trial.number;
+    columns["best_objective"].push_back(stored             ? optional_number(curve[point].best_objective)
+                                        : leader != nullptr ? json(*leader->objective)
+                                                            : json(nullptr));
+    columns["best_standard_error"].push_back(leader != nullptr ? optional_number(leader->standard_error) : json(nullptr));
+    columns["best_number"].push_back(leader != nullptr ? json(leader->number) : json(nullptr));
+    columns["status"].push_back(std::string(db::to_string(trial.status)));
+  }
+  return columns;
+}
+
+json heatmap_section(const RunTrials& trials, const WeightAxes& axes, const std::optional<ReferenceWeights>& defaults) {
+  json heatmap{{"situations", axes.situations}, {"goals", axes.goals}, {"best", nullptr}, {"default", nullptr}};
+  if (const db::TrialSummary* best = trials.best()) {
     heatmap["best"] = {{"trial_id", best->id},
                        {"number", best->number},
-                       {"values", weight_matrix(situations, goals, trial_values(weights, best->id))}};
+                       {"values", weight_matrix(axes.situations, axes.goals, trial_values(trials.weights, best->id))}};
   }
-  if (default_values) {
-    heatmap["default"] = {{"source", default_source},
-                          {"values", weight_matrix(situations, goals, param_values(*default_values))}};
+  if (defaults) {
+    heatmap["default"] = {{"source", defaults->source},
+                          {"values", weight_matrix(axes.situations, axes.goals, param_values(defaults->values))}};
   }
+  return heatmap;
+}
 
-  // parameter importance over the ok trials, in heatmap order
-  json importance = nullptr;
-  if (!ok.empty()) {
-    std::vector<std::pair<std::string, std::string>> names;
-    for (const std::string& situation : situations) {
-      for (const std::string& goal : goals) {
-        if (weights.column.contains({situation, goal})) names.emplace_back(situation, goal);
-      }
+// Spearman's rho of each weight with the objective over the ok trials, in heatmap order
+ImportanceResult importance_of(const RunTrials& trials, const WeightAxes& axes) {
+  std::vector<std::pair<std::string, std::string>> names;
+  for (const std::string& situation : axes.situations) {
+    for (const std::string& goal : axes.goals) {
+      if (trials.weights.column.contains({situation, goal})) names.emplace_back(situation, goal);
     }
-    std::vector<std::vector<double>> columns(names.size());
-    std::vector<double> objectives;
-    for (const db::TrialSummary* trial : ok) objectives.push_back(*trial->objective);
-    for (std::size_t p = 0; p < names.size(); ++p) {
-      const std::size_t c = weights.column.at(names[p]);
-      for (const db::TrialSummary* trial : ok) {
-        const std::vector<double>& row = weights.rows.at(trial->id);
-        columns[p].push_back(c < row.size() ? row[c] : std::numeric_limits<double>::quiet_NaN());
-      }
-    }
-    const ImportanceResult result = parameter_importance(names, columns, objectives);
-    json parameters = json::array();
-    for (const ParameterImportance& parameter : result.parameters) {
-      parameters.push_back({{"situation", parameter.situation},
-                            {"goal", parameter.goal},
-                            {"rho", optional_number(parameter.rho)},
-                            {"min", parameter.min},
-                            {"max", parameter.max}});
-    }
-    importance = {{"method", "spearman"},
-                  {"trials", result.trials},
-                  {"threshold", result.threshold},
-                  {"parameters", std::move(parameters)}};
   }
-
-  // the top trials with their weights
-  json top = json::array();
-  for (std::size_t k = 0; k < ranked.size() && k < static_cast<std::size_t>(options.top_trials); ++k) {
-    json row = trial_row(*ranked[k]);
-    row["rank"] = k + 1;
-    row["weights"] = weight_matrix(situations, goals, trial_values(weights, ranked[k]->id));
-    top.push_back(std::move(row));
+  std::vector<std::vector<double>> columns(names.size());
+  std::vector<double> objectives;
+  for (const db::TrialSummary* trial : trials.ok) objectives.push_back(*trial->objective);
+  for (std::size_t p = 0; p < names.size(); ++p) {
+    const std::size_t c = trials.weights.column.at(names[p]);
+    for (const db::TrialSummary* trial : trials.ok) {
+      const std::vector<double>& row = trials.weights.rows.at(trial->id);
+      columns[p].push_back(c < row.size() ? row[c] : std::numeric_limits<double>::quiet_NaN());
+    }
   }
+  return parameter_importance(names, columns, objectives);
+}
 
-  // training against held-out, and the matches behind both
+json importance_section(const RunTrials& trials, const WeightAxes& axes) {
+  if (trials.ok.empty()) return nullptr;
+  const ImportanceResult result = importance_of(trials, axes);
+  json parameters = json::array();
+  for (const ParameterImportance& parameter : result.parameters) {
+    parameters.push_back({{"situation", parameter.situation},
+                          {"goal", parameter.goal},
+                          {"rho", optional_number(parameter.rho)},
+                          {"min", parameter.min},
+                          {"max", parameter.max}});
+  }
+  return {{"method", "spearman"},
+          {"trials", result.trials},
+          {"threshold", result.threshold},
+          {"parameters", std::move(parameters)}};
+}
+
+// each validation on held-out seeds beside the validated trial's objective on the training seeds
+json validations_section(const RunTrials& trials, const std::vector<db::StoredValidation>& validations) {
   std::map<std::int64_t, const db::TrialSummary*> by_id;
-  for (const db::TrialSummary& trial : trials) by_id[trial.id] = &trial;
-  json validation_rows = json::array();
-  json match_groups = json::array();
-  if (best != nullptr) {
-    const std::optional<db::TrialDetail> best_detail = reader.trial(best->id);
-    if (best_detail) {
-      match_groups.push_back(match_group("best trial #" + std::to_string(best->number) + " · training", "training",
-                                         best_detail->matches));
-    }
-  }
+  for (const db::TrialSummary& trial : trials.all) by_id[trial.id] = &trial;
+  json rows = json::array();
   for (const db::StoredValidation& validation : validations) {
     json row{{"validation_id", validation.id},
              {"label", validation.label},
@@ -397,52 +430,61 @@ json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions
              {"finished_at", validation.finished_at},
              {"training_objective", nullptr},
              {"training_standard_error", nullptr}};
-    if (validation.trial_id) {
-      const auto trial = by_id.find(*validation.trial_id);
-      if (trial != by_id.end()) {
-        row["trial_number"] = trial->second->number;
-        row["training_objective"] = optional_number(trial->second->objective);
-        row["training_standard_error"] = optional_number(trial->second->standard_error);
-      }
+    const auto trial = validation.trial_id ? by_id.find(*validation.trial_id) : by_id.end();
+    if (trial != by_id.end()) {
+      row["trial_number"] = trial->second->number;
+      row["training_objective"] = optional_number(trial->second->objective);
+      row["training_standard_error"] = optional_number(trial->second->standard_error);
     }
-    validation_rows.push_back(std::move(row));
-    match_groups.push_back(match_group(validation.label + " · held-out", "held-out", validation.matches));
+    rows.push_back(std::move(row));
   }
+  return rows;
+}
 
+// the matches behind the best trial's objective and behind each validation
+json match_stats_section(const db::Reader& reader, const RunTrials& trials,
+                         const std::vector<db::StoredValidation>& validations) {
+  json groups = json::array();
+  if (const db::TrialSummary* best = trials.best()) {
+    const std::optional<db::TrialDetail> detail = reader.trial(best->id);
+    if (detail) {
+      groups.push_back(match_group("best trial #" + std::to_string(best->number) + " · training", "training", detail->matches));
+    }
+  }
+  for (const db::StoredValidation& validation : validations) {
+    groups.push_back(match_group(validation.label + " · held-out", "held-out", validation.matches));
+  }
+  return groups;
+}
+
+json top_trials_section(const RunTrials& trials, const WeightAxes& axes, int top) {
+  json rows = json::array();
+  for (std::size_t k = 0; k < trials.ranked.size() && k < static_cast<std::size_t>(top); ++k) {
+    json row = trial_row(*trials.ranked[k]);
+    row["rank"] = k + 1;
+    row["weights"] = weight_matrix(axes.situations, axes.goals, trial_values(trials.weights, trials.ranked[k]->id));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+json events_section(const db::Reader& reader, std::int64_t run_id) {
   json events = json::array();
   for (const db::StoredEvent& event : reader.events(run_id)) {
     events.push_back({{"kind", event.kind}, {"at", event.at}, {"detail", event.detail_json}});
   }
+  return events;
+}
 
+json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions& options) {
+  const std::optional<db::RunDetail> detail = reader.run_detail(run_id);
+  if (!detail) throw std::invalid_argument(reader.file().string() + ": run " + std::to_string(run_id) + " vanished");
+  const db::RunSummary& run = detail->summary;
+  const RunTrials trials = read_trials(reader, run_id);
+  const std::vector<db::StoredValidation> validations = reader.validations(run_id);
+  const std::optional<ReferenceWeights> defaults = default_weights(reader, validations, options);
+  const WeightAxes axes = weight_axes(trials.weights, defaults, options);
   const json config = json::parse(detail->config_json, nullptr, false);
-  std::optional<double> elapsed;
-  const std::optional<std::string> end = run.ended_at ? run.ended_at
-                                         : trials.empty() ? std::nullopt
-                                                          : std::optional<std::string>(trials.back().finished_at);
-  if (end) {
-    const auto from = parse_time(run.started_at);
-    const auto to = parse_time(*end);
-    if (from && to) elapsed = std::max(0.0, *to - *from);
-  }
-
-  json summary{{"trials", trials.size()},
-               {"ok_trials", ok.size()},
-               {"failed_trials", failed},
-               {"matches", matches},
-               {"matches_per_trial", trials.empty() ? json(nullptr) : json(trials.front().match_count)},
-               {"training_seeds", detail->seeds.size()},
-               {"elapsed_seconds", optional_number(elapsed)},
-               {"trial_seconds", trial_seconds},
-               {"budget", budget_of(config)},
-               {"opponents", opponent_names(config)},
-               {"bounds", first_of(config, {{"bounds"}})},
-               {"lower", first_of(config, {{"parameters", "lower"}, {"lower"}})},
-               {"upper", first_of(config, {{"parameters", "upper"}, {"upper"}})},
-               {"tuned_situations", first_of(config, {{"parameters", "situations"}})},
-               {"tuned_goals", first_of(config, {{"parameters", "goals"}})},
-               {"validation_matches", first_of(config, {{"validation", "matches"}})},
-               {"best", best == nullptr ? json(nullptr) : trial_row(*best)}};
-
   return {{"id", run.id},
           {"name", run.name},
           {"algorithm", run.algorithm},
@@ -451,23 +493,16 @@ json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions
           {"git_commit", run.git_commit},
           {"started_at", run.started_at},
           {"ended_at", run.ended_at ? json(*run.ended_at) : json(nullptr)},
-          {"last_trial_at", trials.empty() ? json(nullptr) : json(trials.back().finished_at)},
+          {"last_trial_at", trials.all.empty() ? json(nullptr) : json(trials.all.back().finished_at)},
           {"config", config.is_discarded() ? json(detail->config_json) : config},
-          {"summary", std::move(summary)},
-          {"convergence",
-           {{"number", std::move(number)},
-            {"objective", std::move(objective)},
-            {"standard_error", std::move(standard_error)},
-            {"best_objective", std::move(best_objective)},
-            {"best_standard_error", std::move(best_standard_error)},
-            {"best_number", std::move(best_number)},
-            {"status", std::move(status)}}},
-          {"heatmap", std::move(heatmap)},
-          {"importance", std::move(importance)},
-          {"validations", std::move(validation_rows)},
-          {"match_stats", std::move(match_groups)},
-          {"top_trials", std::move(top)},
-          {"events", std::move(events)}};
+          {"summary", summary_section(*detail, trials, config)},
+          {"convergence", convergence_section(reader, run_id, trials)},
+          {"heatmap", heatmap_section(trials, axes, defaults)},
+          {"importance", importance_section(trials, axes)},
+          {"validations", validations_section(trials, validations)},
+          {"match_stats", match_stats_section(reader, trials, validations)},
+          {"top_trials", top_trials_section(trials, axes, options.top_trials)},
+          {"events", events_section(reader, run_id)}};
 }
 
 }  // namespace
