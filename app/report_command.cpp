@@ -41,7 +41,7 @@ std::string utc_now() {
   return text;
 }
 
-// the evaluator's catalogue order and default weights, which reports/ does not link
+// the evaluator's catalogue order and default weights, which the report takes as options
 reports::ReportOptions report_options(const ReportCommandOptions& options) {
   reports::ReportOptions report;
   report.runs = options.runs;

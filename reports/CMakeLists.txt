@@ -1,9 +1,10 @@
 # reports/: the HTML report of a trial database and the match replay viewer
-# (docs/REPORTS.md). Depends on db/ only. The pages inline Vega, Vega-Lite and vega-embed
-# from node_modules at the versions pinned in package-lock.json, and our own web/ code;
-# all of it is compiled into the library (assets.cpp), so `teamtune report` needs no files
-# at run time. Only added with TEAMTUNE_REPORTS=ON (the top CMakeLists.txt): configuring
-# it needs npm.
+# (docs/REPORTS.md). Depends on db/, and on tuner/ for its parser of the stored run configs
+# (so a field the tuner renames cannot silently empty a report column). The pages inline
+# Vega, Vega-Lite and vega-embed from node_modules at the versions pinned in
+# package-lock.json, and our own web/ code; all of it is compiled into the library
+# (assets.cpp), so `teamtune report` needs no files at run time. Only added with
+# TEAMTUNE_REPORTS=ON (the top CMakeLists.txt): configuring it needs npm.
 set(lock_file ${PROJECT_SOURCE_DIR}/package-lock.json)
 set(node_modules ${PROJECT_SOURCE_DIR}/node_modules)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${lock_file} ${PROJECT_SOURCE_DIR}/package.json)
@@ -89,7 +90,7 @@ add_library(teamtune_reports
 target_include_directories(teamtune_reports PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_reports
   PUBLIC teamtune_db nlohmann_json::nlohmann_json
-  PRIVATE teamtune_options)
+  PRIVATE teamtune_tuner teamtune_options)
 set_source_files_properties(assets.cpp PROPERTIES
   COMPILE_DEFINITIONS "${embedded_definitions}"
   OBJECT_DEPENDS "${embedded_files}")

@@ -55,6 +55,14 @@ std::string text(const json& value) {
 
 std::string count(const json& value) { return value.is_number() ? value.dump() : "–"; }
 
+// object[key], null when absent: a run whose config could not be read has no settings
+// from it in its summary (report_data.cpp)
+const json& member(const json& object, const char* key) {
+  static const json kAbsent;
+  const auto found = object.find(key);
+  return found == object.end() ? kAbsent : *found;
+}
+
 // every byte but the unreserved ones as %XX, for a data: URL
 std::string percent_encode(const std::string& bytes) {
   static constexpr char kHex[] = "0123456789ABCDEF";
@@ -113,16 +121,16 @@ std::string names_text(const json& value) {
 }
 
 std::string bounds_text(const json& summary) {
-  if (summary["lower"].is_number() && summary["upper"].is_number()) {
-    return "[" + text(summary["lower"]) + ", " + text(summary["upper"]) + "] for every tuned weight, its row scaled by a power of two (docs/TUNING.md)";
-  }
-  return text(summary["bounds"]);
+  const json& lower = member(summary, "lower");
+  const json& upper = member(summary, "upper");
+  if (!lower.is_number() || !upper.is_number()) return "–";
+  return "[" + text(lower) + ", " + text(upper) + "] for every tuned weight, its row scaled by a power of two (docs/TUNING.md)";
 }
 
 // whether the run tunes every weight the heatmap shows (or does not say which it tunes)
 bool tunes_all(const json& summary, const json& heatmap) {
-  const json& situations = summary["tuned_situations"];
-  const json& goals = summary["tuned_goals"];
+  const json& situations = member(summary, "tuned_situations");
+  const json& goals = member(summary, "tuned_goals");
   if (!situations.is_array() || !goals.is_array()) return true;
   const auto covers = [](const json& tuned, const json& shown) {
     for (const json& name : shown) {
@@ -135,8 +143,8 @@ bool tunes_all(const json& summary, const json& heatmap) {
 
 // the weights the run tunes, named when they are not all of them
 std::string tuned_text(const json& summary, const json& heatmap) {
-  const json& situations = summary["tuned_situations"];
-  const json& goals = summary["tuned_goals"];
+  const json& situations = member(summary, "tuned_situations");
+  const json& goals = member(summary, "tuned_goals");
   if (!situations.is_array() || !goals.is_array()) return "–";
   const std::string size = std::to_string(situations.size()) + (situations.size() == 1 ? " situation × " : " situations × ") +
                            std::to_string(goals.size()) + (goals.size() == 1 ? " goal function" : " goal functions");
@@ -155,7 +163,7 @@ const json* validation(const json& run, const std::string& label) {
 std::string summary_section(const json& run) {
   const json& s = run["summary"];
   const json& best = s["best"];
-  const json& budget = s["budget"];
+  const json& budget = member(s, "budget");
   std::string html = "<div class=\"block\" id=\"" + run_anchor(run) + "-summary\">\n<h3>Run summary</h3>\n<div class=\"cards\">\n";
   html += "<div class=\"card card-best\"><div class=\"label\">best objective</div><div class=\"value\">" +
           (best.is_null() ? std::string("–") : with_error(best["objective"], best["standard_error"])) +
@@ -166,7 +174,7 @@ std::string summary_section(const json& run) {
                                 best["losses"].dump() + " lost") +
           "</div></div>\n";
   std::string trials = count(s["trials"]);
-  if (budget.contains("max_evals") && budget["max_evals"].is_number()) {
+  if (budget.is_object() && budget.contains("max_evals") && budget["max_evals"].is_number()) {
     trials += " <span class=\"of\">/ " + budget["max_evals"].dump() + "</span>";
   }
   html += "<div class=\"card\"><div class=\"label\">trials</div><div class=\"value\">" + trials +
@@ -186,16 +194,32 @@ std::string summary_section(const json& run) {
   html += "<dl class=\"facts\">";
   html += fact("started", text(run["started_at"]));
   html += fact("ended", run["ended_at"].is_null() ? "– (last trial " + text(run["last_trial_at"]) + ")" : text(run["ended_at"]));
-  html += fact("budget", budget_text(budget));
-  html += fact("opponents", names_text(s["opponents"]));
+  const bool config_read = !run.contains("config_error");
+  if (config_read) {
+    html += fact("budget", budget_text(budget));
+    html += fact("opponents", names_text(s["opponents"]));
+  }
   html += fact("training seeds", count(s["training_seeds"]));
-  html += fact("tuned weights", tuned_text(s, run["heatmap"]));
-  html += fact("bounds", bounds_text(s));
-  html += fact("held-out matches", count(s["validation_matches"]));
+  if (config_read) {
+    html += fact("tuned weights", tuned_text(s, run["heatmap"]));
+    html += fact("bounds", bounds_text(s));
+    html += fact("held-out matches", count(s["validation_matches"]));
+  }
   html += fact("git commit", run["git_commit"].get<std::string>().empty() ? "–" : "<code>" + text(run["git_commit"]) + "</code>");
   html += "</dl>\n";
-  html += "<details><summary>run config (JSON)</summary><pre class=\"config\">" +
-          escape_html(run["config"].dump(2, ' ', false, json::error_handler_t::replace)) + "</pre></details>\n";
+  // a config this teamtune cannot read: its settings are not guessed at, the reason and the
+  // stored text are shown instead
+  if (!config_read) {
+    html += "<p class=\"warning config-error\">The run config could not be read, so its budget, opponents, tuned "
+            "weights, bounds and held-out matches are not shown: " +
+            text(run["config_error"]) + "</p>\n";
+  }
+  const json& config = run["config"];
+  html += std::string(config_read ? "<details>" : "<details open>") + "<summary>run config (JSON" +
+          (config_read ? "" : ", as stored") + ")</summary><pre class=\"config\">" +
+          escape_html(config.is_string() ? config.get<std::string>()
+                                         : config.dump(2, ' ', false, json::error_handler_t::replace)) +
+          "</pre></details>\n";
   const json& events = run["events"];
   html += "<details><summary>events (" + std::to_string(events.size()) + ")</summary>";
   if (!events.empty()) {
@@ -356,6 +380,7 @@ std::string run_section(const json& run, std::size_t index) {
       note += " Below, the change best − default.";
     }
     if (!tunes_all(summary, heatmap)) note += " Outlined cells: the weights this run tunes; the others stay fixed.";
+    if (run.contains("config_error")) note += " Which weights the run tunes is not known: its config could not be read.";
     html += "<p class=\"note\">" + note + "</p>\n";
     html += chart("heatmap", index, anchor + "-chart-heatmap", "weight heatmaps");
   }

@@ -28,8 +28,8 @@ inline constexpr int kManyTrials = 1500;
 struct ReportOptions {
   std::vector<std::string> runs;  // by name, or id when no run has that name; empty: every run
   int top_trials = 10;            // rows of the top-trials table (>= 1)
-  // The heatmap's rows and columns in catalogue order (the evaluator's name tables, which
-  // the caller knows and reports/ does not link); names the data has beyond them follow
+  // The heatmap's rows and columns in catalogue order (the caller passes the evaluator's
+  // name tables: app/report_command.cpp); names the data has beyond them follow
   // alphabetically, names it lacks are left out.
   std::vector<std::string> situation_order;
   std::vector<std::string> goal_order;

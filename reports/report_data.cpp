@@ -4,14 +4,16 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <initializer_list>
 #include <map>
 #include <set>
 #include <stdexcept>
 
 #include "base/text.h"
+#include "evaluator/goal_functions.h"
+#include "evaluator/situation.h"
 #include "reports/importance.h"
 #include "reports/report.h"
+#include "tuner/run_config.h"
 
 namespace teamtune::reports {
 namespace {
@@ -36,53 +38,69 @@ std::optional<double> parse_time(const std::string& text) {
   return static_cast<double>(date.time_since_epoch().count()) * 86400.0 + hour * 3600.0 + minute * 60.0 + second;
 }
 
-// the value at `path` in the run config, absent (null) when any step is missing
-json at_path(const json& config, std::initializer_list<const char*> path) {
-  const json* place = &config;
-  for (const char* key : path) {
-    if (!place->is_object()) return nullptr;
-    const auto found = place->find(key);
-    if (found == place->end()) return nullptr;
-    place = &*found;
-  }
-  return *place;
-}
+// The stored run config, read by the tuner's own parser (tuner::RunConfig::from_json), so a
+// field renamed in tuner/run_config.cpp fails here by name instead of silently emptying a
+// column. A config it cannot read (an older or a foreign run) leaves the report to say so.
+struct StoredConfig {
+  json document;                          // as stored; its text when it is not JSON
+  std::optional<tuner::RunConfig> typed;  // empty when it could not be read,
+  std::string error;                      // ... and why, in one line
+};
 
-// the first of several places the run config may hold a value (the tuner's config,
-// tuner/run_config.cpp, nests them; flat configs are read too)
-json first_of(const json& config, std::initializer_list<std::initializer_list<const char*>> paths) {
-  for (const auto& path : paths) {
-    json value = at_path(config, path);
-    if (!value.is_null()) return value;
+StoredConfig read_config(const db::RunDetail& detail) {
+  const std::string source = "run " + std::to_string(detail.summary.id) + ": runs.config_json";
+  StoredConfig config;
+  // the schema's CHECK (json_valid(config_json)) keeps this from failing in a teamtune database
+  try {
+    config.document = json::parse(detail.config_json);
+  } catch (const json::parse_error& e) {
+    config.document = detail.config_json;
+    config.error = source + ": not valid JSON (" + e.what() + ")";
+    return config;
   }
-  return nullptr;
+  try {
+    config.typed = tuner::RunConfig::from_json(config.document, source);
+  } catch (const std::exception& e) {
+    // std::invalid_argument naming the key, or a json::exception the strict reader let
+    // through: either way the report goes on with the reason instead of the settings
+    config.error = e.what();
+  }
+  return config;
 }
 
 // what bounds the run's length: the stopping rules that are set
-json budget_of(const json& config) {
-  static constexpr const char* kKeys[] = {"max_evals", "max_time_seconds", "max_time", "stopval",
-                                          "ftol_rel",  "ftol_abs",         "xtol_rel", "xtol_abs"};
+json budget_of(const tuner::StoppingRules& stopping) {
   json budget = json::object();
-  for (const char* key : kKeys) {
-    json value = first_of(config, {{"stopping", key}, {key}});
-    if (!value.is_null()) budget[key] = std::move(value);
-  }
+  const auto add = [&budget](const char* key, const auto& value) {
+    if (value) budget[key] = *value;
+  };
+  add("max_evals", stopping.max_evals);
+  add("max_time_seconds", stopping.max_time_seconds);
+  add("stopval", stopping.stopval);
+  add("ftol_rel", stopping.ftol_rel);
+  add("ftol_abs", stopping.ftol_abs);
+  add("xtol_rel", stopping.xtol_rel);
+  add("xtol_abs", stopping.xtol_abs);
   return budget;
 }
 
-// the opponents' names: the pool holds names or team objects with a name
-json opponent_names(const json& config) {
-  const json pool = first_of(config, {{"objective", "opponents"}, {"opponents"}});
-  if (!pool.is_array()) return pool;
-  json names = json::array();
-  for (const json& team : pool) {
-    if (team.is_object() && team.contains("name")) {
-      names.push_back(team["name"]);
-    } else {
-      names.push_back(team);
-    }
+// the summary's settings from the run config
+json config_settings(const tuner::RunConfig& config) {
+  json opponents = json::array();
+  for (const agent::TeamSpec& team : config.opponents) opponents.push_back(team.name);
+  json situations = json::array();
+  for (const evaluator::TacticalSituation situation : config.situations) {
+    situations.push_back(evaluator::situation_name(situation));
   }
-  return names;
+  json goals = json::array();
+  for (const evaluator::GoalId goal : config.goals) goals.push_back(evaluator::goal_name(goal));
+  return {{"budget", budget_of(config.stopping)},
+          {"opponents", std::move(opponents)},
+          {"lower", config.lower},
+          {"upper", config.upper},
+          {"tuned_situations", std::move(situations)},
+          {"tuned_goals", std::move(goals)},
+          {"validation_matches", config.validation_matches}};
 }
 
 // catalogue names present in the data first, then the others alphabetically
@@ -304,8 +322,8 @@ std::optional<double> elapsed_seconds(const db::RunSummary& run, const RunTrials
   return std::max(0.0, *to - *from);
 }
 
-// the run's figures and the settings of its config
-json summary_section(const db::RunDetail& detail, const RunTrials& trials, const json& config) {
+// the run's figures, and the settings of its config when that could be read
+json summary_section(const db::RunDetail& detail, const RunTrials& trials, const StoredConfig& config) {
   long long matches = 0;
   double trial_seconds = 0;
   for (const db::TrialSummary& trial : trials.all) {
@@ -313,23 +331,17 @@ json summary_section(const db::RunDetail& detail, const RunTrials& trials, const
     trial_seconds += trial.wall_seconds;
   }
   const db::TrialSummary* best = trials.best();
-  return {{"trials", trials.all.size()},
-          {"ok_trials", trials.ok.size()},
-          {"failed_trials", trials.all.size() - trials.ok.size()},
-          {"matches", matches},
-          {"matches_per_trial", trials.all.empty() ? json(nullptr) : json(trials.all.front().match_count)},
-          {"training_seeds", detail.seeds.size()},
-          {"elapsed_seconds", optional_number(elapsed_seconds(detail.summary, trials))},
-          {"trial_seconds", trial_seconds},
-          {"budget", budget_of(config)},
-          {"opponents", opponent_names(config)},
-          {"bounds", first_of(config, {{"bounds"}})},
-          {"lower", first_of(config, {{"parameters", "lower"}, {"lower"}})},
-          {"upper", first_of(config, {{"parameters", "upper"}, {"upper"}})},
-          {"tuned_situations", first_of(config, {{"parameters", "situations"}})},
-          {"tuned_goals", first_of(config, {{"parameters", "goals"}})},
-          {"validation_matches", first_of(config, {{"validation", "matches"}})},
-          {"best", best == nullptr ? json(nullptr) : trial_row(*best)}};
+  json summary{{"trials", trials.all.size()},
+             {"ok_trials", trials.ok.size()},
+             {"failed_trials", trials.all.size() - trials.ok.size()},
+             {"matches", matches},
+             {"matches_per_trial", trials.all.empty() ? json(nullptr) : json(trials.all.front().match_count)},
+             {"training_seeds", detail.seeds.size()},
+             {"elapsed_seconds", optional_number(elapsed_seconds(detail.summary, trials))},
+             {"trial_seconds", trial_seconds},
+             {"best", best == nullptr ? json(nullptr) : trial_row(*best)}};
+  if (config.typed) summary.update(config_settings(*config.typed));
+  return summary;
 }
 
 // each trial, the best so far (the database's best_so_far view) and the standard error of
@@ -484,8 +496,8 @@ json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions
   const std::vector<db::StoredValidation> validations = reader.validations(run_id);
   const std::optional<ReferenceWeights> defaults = default_weights(reader, validations, options);
   const WeightAxes axes = weight_axes(trials.weights, defaults, options);
-  const json config = json::parse(detail->config_json, nullptr, false);
-  return {{"id", run.id},
+  const StoredConfig config = read_config(*detail);
+  json data{{"id", run.id},
           {"name", run.name},
           {"algorithm", run.algorithm},
           {"seed", run.seed},
@@ -494,7 +506,7 @@ json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions
           {"started_at", run.started_at},
           {"ended_at", run.ended_at ? json(*run.ended_at) : json(nullptr)},
           {"last_trial_at", trials.all.empty() ? json(nullptr) : json(trials.all.back().finished_at)},
-          {"config", config.is_discarded() ? json(detail->config_json) : config},
+          {"config", config.document},
           {"summary", summary_section(*detail, trials, config)},
           {"convergence", convergence_section(reader, run_id, trials)},
           {"heatmap", heatmap_section(trials, axes, defaults)},
@@ -503,6 +515,9 @@ json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions
           {"match_stats", match_stats_section(reader, trials, validations)},
           {"top_trials", top_trials_section(trials, axes, options.top_trials)},
           {"events", events_section(reader, run_id)}};
+  // only a config that could not be read has one: the page says so and shows the stored text
+  if (!config.typed) data["config_error"] = config.error;
+  return data;
 }
 
 }  // namespace

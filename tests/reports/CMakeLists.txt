@@ -11,7 +11,8 @@ if(NOT TEAMTUNE_REPORTS)
   return()
 endif()
 
-set(reports_test_libs teamtune_reports teamtune_db teamtune_evaluator nlohmann_json::nlohmann_json)
+# the fixture databases store real run configs (tuner::RunConfig::to_json)
+set(reports_test_libs teamtune_reports teamtune_tuner teamtune_db teamtune_evaluator nlohmann_json::nlohmann_json)
 
 # the fixture databases of the browser tests and of bench/report_bench.mjs
 add_executable(report_fixture report_fixture.cpp)

@@ -1,8 +1,9 @@
 // Fixture trial databases for the report tests and the report benchmark, written through
-// db::Writer like the tuner writes them: a finished run that climbs towards a hidden
-// optimum of a few weights (so convergence, importance and held-out validation have
-// something to show), and an interrupted run whose name is an XSS attempt. Everything
-// is a pure function of the options (SplitMix64, no std distributions).
+// db::Writer like the tuner writes them, with the run configs tuner::RunConfig writes (so
+// the report reads them through the tuner's parser, as it reads real runs): a finished run
+// that climbs towards a hidden optimum of a few weights (so convergence, importance and
+// held-out validation have something to show), and an interrupted run whose name is an XSS
+// attempt. Everything is a pure function of the options (SplitMix64, no std distributions).
 #pragma once
 
 #include <algorithm>
@@ -13,11 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "agent/team.h"
 #include "db/writer.h"
 #include "evaluator/goal_functions.h"
 #include "evaluator/situation.h"
 #include "evaluator/weights.h"
 #include "tests/db/sample_records.h"
+#include "tuner/run_config.h"
 
 namespace teamtune::reports::testing {
 
@@ -138,24 +141,22 @@ inline void score(db::TrialRecord& record) {
   if (n >= 2) record.standard_error = std::sqrt(std::max(0.0, (squares - sum * sum / n) / (n - 1)) / n);
 }
 
-inline nlohmann::json run_config(const std::string& algorithm, int matches, int validation_matches, int max_evals) {
-  nlohmann::json situations = nlohmann::json::array();
-  nlohmann::json goals = nlohmann::json::array();
-  for (int s = 0; s < evaluator::kSituationCount; ++s) {
-    situations.push_back(evaluator::situation_name(static_cast<evaluator::TacticalSituation>(s)));
-  }
-  for (int g = 0; g < evaluator::kGoalCount; ++g) goals.push_back(evaluator::goal_name(static_cast<evaluator::GoalId>(g)));
-  nlohmann::json seeds = nlohmann::json::array();
-  for (int i = 0; i < (matches + 3) / 4; ++i) seeds.push_back(1000 + i);
-  return {{"format", "teamtune-run-config"},
-          {"version", 1},
-          {"algorithm", algorithm},
-          {"seed", 7},
-          {"parameters", {{"situations", situations}, {"goals", goals}, {"lower", 0.0}, {"upper", 1.0}}},
-          {"objective", {{"matches", matches}, {"opponents", {{{"name", "chaser"}}, {{"name", "mrb"}}}}, {"seeds", seeds}}},
-          {"validation", {{"matches", validation_matches}, {"first_seed", 900000}}},
-          {"match_config", {{"referee", {{"half_seconds", 60}}}}},
-          {"stopping", {{"max_evals", max_evals}, {"max_time_seconds", 8 * 3600.0}, {"stopval", nullptr}}}};
+// the config of a run of every weight against chaser and mrb on the training seeds 1000, 1001,
+// ... (fixture_match's plan: 2 opponents x 2 sides per seed) as `teamtune tune` would make it
+inline tuner::RunConfig run_config(const std::string& algorithm, int matches, int validation_matches, int max_evals) {
+  tuner::RunConfig config;
+  config.algorithm = algorithm;
+  config.seed = 7;
+  config.matches = matches;
+  config.opponents = {agent::parse_team_spec("chaser"), agent::parse_team_spec("mrb")};
+  config.first_seed = 1000;
+  config.validation_matches = validation_matches;
+  config.validation_first_seed = 900000;
+  config.match_config.referee.half_seconds = 60;
+  config.stopping.max_evals = max_evals;
+  config.stopping.max_time_seconds = 8 * 3600.0;
+  config.validate();
+  return config;
 }
 
 struct WrittenRun {
@@ -167,13 +168,13 @@ struct WrittenRun {
 // One run: a (1+1) search from the default weights, like a local optimiser's trials.
 inline WrittenRun write_run(db::Writer& writer, const std::string& name, const std::string& algorithm, int trials,
                             int matches, int validation_matches, std::uint64_t seed) {
-  const nlohmann::json config = run_config(algorithm, matches, validation_matches, trials + 20);
+  const tuner::RunConfig config = run_config(algorithm, matches, validation_matches, trials + 20);
   db::RunSpec spec;
   spec.name = name;
-  spec.algorithm = algorithm;
-  spec.seed = 7;
-  for (const auto& s : config["objective"]["seeds"]) spec.seeds.push_back(s.get<std::uint64_t>());
-  spec.config_json = config.dump();
+  spec.algorithm = config.algorithm;
+  spec.seed = config.seed;
+  spec.seeds = config.training_seeds();
+  spec.config_json = config.to_json().dump();
   spec.git_commit = "0123456789abcdef0123456789abcdef01234567";
   const db::RunHandle run = writer.create_or_find_run(spec);
   writer.record_event(run.id, "started", "{}");

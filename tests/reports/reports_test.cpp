@@ -178,8 +178,17 @@ TEST_F(ReportTest, SummaryHeatmapAndValidationsComeFromTheRun) {
   EXPECT_EQ(run["summary"]["failed_trials"].get<int>(), summary.failed_count);
   EXPECT_EQ(run["summary"]["best"]["trial_id"].get<std::int64_t>(), *summary.best_trial_id);
   EXPECT_EQ(run["summary"]["best"]["objective"].get<double>(), *summary.best_objective);
-  EXPECT_EQ(run["summary"]["budget"]["max_evals"].get<int>(), 80);
+  // the settings, read through the tuner's parser from the stored config
+  EXPECT_FALSE(run.contains("config_error")) << run["config_error"];
+  EXPECT_EQ(run["config"]["format"], "teamtune-run-config");
+  EXPECT_EQ(run["summary"]["budget"], json({{"max_evals", 80}, {"max_time_seconds", 8 * 3600.0}}));
   EXPECT_EQ(run["summary"]["opponents"], json({"chaser", "mrb"}));
+  EXPECT_EQ(run["summary"]["tuned_situations"].size(), 11u);
+  EXPECT_EQ(run["summary"]["tuned_goals"].size(), 10u);
+  EXPECT_EQ(run["summary"]["lower"].get<double>(), 0.0);
+  EXPECT_EQ(run["summary"]["upper"].get<double>(), 1.0);
+  EXPECT_EQ(run["summary"]["validation_matches"].get<int>(), 10);
+  EXPECT_EQ(run["summary"]["training_seeds"].get<int>(), 2);
 
   // the heatmap: catalogue order, the best trial's weights, the default from the validation
   const json& heatmap = run["heatmap"];
@@ -313,13 +322,13 @@ TEST_F(ReportTest, ARunTuningSomeWeightsOutlinesThemAndAFlatObjectiveHasNoImport
   const std::filesystem::path file = *directory_ / "flat.db";
   {
     db::Writer writer(file);
-    nlohmann::json config = testing::run_config("LN_BOBYQA", 2, 0, 4);
-    config["parameters"]["situations"] = {"ours_attack"};
-    config["parameters"]["goals"] = {"possession", "shot_chance"};
+    tuner::RunConfig config = testing::run_config("LN_BOBYQA", 2, 0, 4);
+    config.situations = tuner::parse_situations({"ours_attack"}, "--situations");
+    config.goals = tuner::parse_goals({"possession", "shot_chance"}, "--goals");
     db::RunSpec spec;
     spec.name = "flat";
     spec.algorithm = "LN_BOBYQA";
-    spec.config_json = config.dump();
+    spec.config_json = config.to_json().dump();
     const db::RunHandle run = writer.create_or_find_run(spec);
     testing::Gaussian random(5);
     for (int number = 1; number <= 4; ++number) {
@@ -359,6 +368,85 @@ TEST_F(ReportTest, ARunTuningSomeWeightsOutlinesThemAndAFlatObjectiveHasNoImport
   EXPECT_EQ(bare["situations"], json({"ours_attack"}));
   EXPECT_EQ(bare["goals"], json({"possession", "shot_chance"}));
   EXPECT_EQ(render_report(report_data(reader, options())).find("Outlined cells"), std::string::npos);
+}
+
+TEST_F(ReportTest, ARunWhoseConfigCannotBeReadSaysWhyAndShowsItAsStored) {
+  // an older run, one with a field the tuner has since renamed, a foreign flat config
+  json older = testing::run_config("LN_SBPLX", 4, 0, 10).to_json();
+  older["version"] = 0;
+  json renamed = testing::run_config("LN_SBPLX", 4, 0, 10).to_json();
+  renamed["stopping"]["max_evaluations"] = renamed["stopping"]["max_evals"];
+  renamed["stopping"].erase("max_evals");
+  const std::pair<std::string, std::string> configs[] = {
+      {"older", older.dump()},
+      {"renamed", renamed.dump()},
+      {"foreign", R"({"algorithm": "LN_SBPLX", "max_evals": 10, "opponents": ["<b>chaser</b>"]})"}};
+  const std::filesystem::path file = *directory_ / "unreadable.db";
+  {
+    db::Writer writer(file);
+    testing::Gaussian random(3);
+    for (const auto& [name, text] : configs) {
+      db::RunSpec spec;
+      spec.name = name;
+      spec.algorithm = "LN_SBPLX";
+      spec.config_json = text;
+      const db::RunHandle run = writer.create_or_find_run(spec);
+      db::TrialRecord trial;
+      trial.number = 1;
+      trial.params = {{"ours_attack", "possession", 0.5}};
+      for (int position = 1; position <= 4; ++position) trial.matches.push_back(testing::fixture_match(random, position, 0, 1000));
+      testing::score(trial);
+      writer.record_trial(run.id, trial);
+    }
+  }
+  const db::Reader reader(file);
+  const json data = report_data(reader, options());
+  ASSERT_EQ(data["runs"].size(), 3u);
+  const std::string reasons[] = {"run 1: runs.config_json: version: this teamtune reads run config version 1",
+                                 "run 2: runs.config_json: stopping.max_evaluations: unknown key",
+                                 "run 3: runs.config_json: format: missing"};
+  for (std::size_t r = 0; r < 3; ++r) {
+    const json& run = data["runs"][r];
+    SCOPED_TRACE(run["name"].get<std::string>());
+    ASSERT_TRUE(run["config_error"].is_string());
+    EXPECT_EQ(run["config_error"], reasons[r]);
+    // no setting is made up: the summary has only what the trials and the run row give
+    for (const char* key : {"budget", "opponents", "lower", "upper", "tuned_situations", "tuned_goals",
+                            "validation_matches"}) {
+      EXPECT_FALSE(run["summary"].contains(key)) << key;
+    }
+    EXPECT_EQ(run["summary"]["trials"].get<int>(), 1);
+    EXPECT_EQ(run["config"], json::parse(configs[r].second));
+  }
+
+  // the page: the reason, and the config as stored, open; none of the settings' facts
+  ReportOptions one = options();
+  one.runs = {"renamed"};
+  std::string html = render_report(report_data(reader, one));
+  EXPECT_NE(html.find("The run config could not be read, so its budget, opponents, tuned weights, bounds and held-out "
+                      "matches are not shown: run 2: runs.config_json: stopping.max_evaluations: unknown key"),
+            std::string::npos);
+  EXPECT_NE(html.find("<details open><summary>run config (JSON, as stored)</summary><pre class=\"config\">{\n  "
+                      "&quot;algorithm&quot;: &quot;LN_SBPLX&quot;"),
+            std::string::npos);
+  EXPECT_NE(html.find("&quot;max_evaluations&quot;: 10"), std::string::npos);
+  for (const char* fact : {"<dt>budget</dt>", "<dt>opponents</dt>", "<dt>tuned weights</dt>", "<dt>bounds</dt>",
+                           "<dt>held-out matches</dt>"}) {
+    EXPECT_EQ(html.find(fact), std::string::npos) << fact;
+  }
+  EXPECT_NE(html.find("<dt>training seeds</dt>"), std::string::npos);
+  EXPECT_NE(html.find("Which weights the run tunes is not known: its config could not be read."), std::string::npos);
+  // the stored config is escaped like every string from the database
+  one.runs = {"foreign"};
+  html = render_report(report_data(reader, one));
+  EXPECT_NE(html.find("run 3: runs.config_json: format: missing"), std::string::npos);
+  EXPECT_NE(html.find("&quot;&lt;b&gt;chaser&lt;/b&gt;&quot;"), std::string::npos);
+  EXPECT_EQ(html.find("<b>chaser"), std::string::npos);
+  // and a readable config has neither
+  const db::Reader fixture(database());
+  html = render_report(report_data(fixture, options()));
+  EXPECT_EQ(html.find("could not be read"), std::string::npos);
+  EXPECT_NE(html.find("<dt>budget</dt><dd>80 evaluations, 8 h 0 min of trials</dd>"), std::string::npos);
 }
 
 // ---- the replay viewer ----
