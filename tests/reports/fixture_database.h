@@ -155,7 +155,7 @@ inline tuner::RunConfig run_config(const std::string& algorithm, int matches, in
   config.match_config.referee.half_seconds = 60;
   config.stopping.max_evals = max_evals;
   config.stopping.max_time_seconds = 8 * 3600.0;
-  config.validate();
+  config.check();
   return config;
 }
 
