@@ -8,15 +8,15 @@ add_library(teamtune_agent
   executor.cpp
   field.cpp
   kick_model.cpp
-  mrb_team.cpp
   player_agent.cpp
   situation_input.cpp
-  simple_team.cpp
   skills.cpp
   team.cpp
   world_model.cpp
-  builtin/chaser.cpp
-  builtin/idle.cpp
+  teams/chaser.cpp
+  teams/idle.cpp
+  teams/mrb.cpp
+  teams/simple.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/kick_calibration_data.cpp)
 target_include_directories(teamtune_agent PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_agent

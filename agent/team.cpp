@@ -2,10 +2,10 @@
 
 #include <stdexcept>
 
-#include "agent/builtin/chaser.h"
-#include "agent/builtin/idle.h"
-#include "agent/mrb_team.h"
-#include "agent/simple_team.h"
+#include "agent/teams/chaser.h"
+#include "agent/teams/idle.h"
+#include "agent/teams/mrb.h"
+#include "agent/teams/simple.h"
 
 namespace teamtune::agent {
 

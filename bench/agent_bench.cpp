@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "agent/player_agent.h"
-#include "agent/simple_team.h"
+#include "agent/teams/simple.h"
 #include "agent/team.h"
 #include "simcore/match.h"
 

@@ -9,7 +9,7 @@
 #include <memory>
 #include <vector>
 
-#include "agent/mrb_team.h"
+#include "agent/teams/mrb.h"
 #include "agent/team.h"
 #include "evaluator/evaluator.h"
 #include "simcore/match.h"

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <vector>
 
-#include "agent/builtin/chaser.h"
+#include "agent/teams/chaser.h"
 #include "agent/player_agent.h"
 #include "agent/team.h"
 #include "simcore/match.h"

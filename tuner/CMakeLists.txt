@@ -17,7 +17,7 @@ add_library(teamtune_tuner
   database_lock.cpp
   dispatch.cpp
   duration.cpp
-  executor.cpp
+  match_executor.cpp
   objective.cpp
   parameters.cpp
   progress.cpp

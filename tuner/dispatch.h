@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "tuner/executor.h"
+#include "tuner/match_executor.h"
 
 namespace teamtune::tuner {
 

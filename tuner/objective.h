@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "db/records.h"
-#include "tuner/executor.h"
+#include "tuner/match_executor.h"
 #include "tuner/run_config.h"
 
 namespace teamtune::tuner {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "tuner/executor.h"
+#include "tuner/match_executor.h"
 #include "tuner/progress.h"
 #include "tuner/run_config.h"
 #include "tuner/signals.h"

@@ -8,7 +8,7 @@
 
 #include "db/records.h"
 #include "db/writer.h"
-#include "tuner/executor.h"
+#include "tuner/match_executor.h"
 #include "tuner/objective.h"
 #include "tuner/run_config.h"
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "tuner/executor.h"
+#include "tuner/match_executor.h"
 
 namespace teamtune::tuner {
 

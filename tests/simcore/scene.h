@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "agent/agent.h"
-#include "agent/builtin/idle.h"
+#include "agent/teams/idle.h"
 #include "simcore/match.h"
 
 namespace teamtune::simcore::testing {

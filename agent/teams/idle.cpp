@@ -1,4 +1,4 @@
-#include "agent/builtin/idle.h"
+#include "agent/teams/idle.h"
 
 #include "agent/field.h"
 

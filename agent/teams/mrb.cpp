@@ -1,4 +1,4 @@
-#include "agent/mrb_team.h"
+#include "agent/teams/mrb.h"
 
 #include <cmath>
 

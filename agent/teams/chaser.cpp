@@ -1,4 +1,4 @@
-#include "agent/builtin/chaser.h"
+#include "agent/teams/chaser.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "tuner/executor.h"
+#include "tuner/match_executor.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,4 +1,4 @@
-#include "agent/simple_team.h"
+#include "agent/teams/simple.h"
 
 #include <algorithm>
 #include <cmath>
