@@ -26,8 +26,8 @@ import tempfile
 THIS_FILE = "tests/docs/citations_test.py"  # names the patterns below, so is not scanned
 
 OUT_OF_TREE = [
-    (re.compile(r"\bDESIGN(?: §|\.md\b)"), "the founders' design notes are not in the repository"),
-    (re.compile(r"\bREFERENCE(?: §|\.md\b)"), "the server notes are not in the repository; cite the public source or docs/SIMULATOR.md"),
+    (re.compile(r"(?<!docs/)\bDESIGN(?: §|\.md\b)"), "the founders' design notes are not in the repository"),
+    (re.compile(r"(?<!docs/)\bREFERENCE(?: §|\.md\b)"), "the server notes are not in the repository; cite the public source or docs/SIMULATOR.md"),
     (re.compile(r"\bSTYLE(?:\.md\b|:)"), "the style guide is not in the repository; say the rule in words"),
     (re.compile(r"\bseed(?:'s)? (?:§|fig\.|figure|footnote)", re.I),
      "cite the Mainz Rolling Brains team description (RoboCup 2005) by its title"),
