@@ -205,6 +205,26 @@ class JsonWriter {
   std::vector<nlohmann::json*> current_;
 };
 
+// A whole document of a format whose member list is `bind_fields(JsonReader&, T&)` and
+// `bind_fields(JsonWriter&, const T&)` (found by argument-dependent lookup). Reading
+// starts from `value` (the defaults) and ends with the unknown-key and missing-member
+// checks; `unknown` is the reason given for unknown top-level keys.
+template <class T>
+T read_document(const nlohmann::json& document, const std::string& source, T value = T{},
+                std::string_view unknown = {}) {
+  JsonReader reader(document, source);
+  bind_fields(reader, value);
+  reader.finish(unknown);
+  return value;
+}
+
+template <class T>
+nlohmann::json write_document(const T& value) {
+  JsonWriter writer;
+  bind_fields(writer, value);
+  return std::move(writer).document();
+}
+
 template <class T>
 void JsonReader::decode(const nlohmann::json& value, T& out, Bounds bounds, const std::string& key) const {
   const auto wrong = [&](std::string_view reason) { return field_error(source_, key, shown_json(value), reason); };

@@ -64,11 +64,8 @@ const Weights& Weights::defaults() {
 }
 
 Weights Weights::from_json(const nlohmann::json& document, const std::string& source) {
-  Weights w;
-  base::JsonReader reader(document, source);
-  bind_fields(reader, w);
-  reader.finish("unknown key (expected format, version, weights, expected_utility)");
-  return w;
+  return base::read_document<Weights>(document, source, Weights{},
+                                      "unknown key (expected format, version, weights, expected_utility)");
 }
 
 Weights Weights::from_file(const std::string& path) {
@@ -76,9 +73,7 @@ Weights Weights::from_file(const std::string& path) {
 }
 
 nlohmann::json Weights::to_json() const {
-  base::JsonWriter writer;
-  bind_fields(writer, *this);
-  return std::move(writer).document();
+  return base::write_document(*this);
 }
 
 }  // namespace teamtune::evaluator

@@ -67,18 +67,13 @@ void bind_fields(base::JsonReader& fields, ApproachLearnerConfig& config) { bind
 void bind_fields(base::JsonWriter& fields, const ApproachLearnerConfig& config) { bind(fields, config); }
 
 ApproachLearnerConfig ApproachLearnerConfig::from_json(const nlohmann::json& document, const std::string& source) {
-  ApproachLearnerConfig config;
-  base::JsonReader reader(document, source);
-  bind(reader, config);
-  reader.finish();
+  ApproachLearnerConfig config = base::read_document<ApproachLearnerConfig>(document, source);
   config.check(source);
   return config;
 }
 
 nlohmann::json ApproachLearnerConfig::to_json() const {
-  base::JsonWriter writer;
-  bind(writer, *this);
-  return std::move(writer).document();
+  return base::write_document(*this);
 }
 
 void ApproachLearnerConfig::check(const std::string& source, std::string_view prefix) const {

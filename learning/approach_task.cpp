@@ -73,18 +73,13 @@ void bind_fields(base::JsonReader& fields, ApproachTaskConfig& config) { bind(fi
 void bind_fields(base::JsonWriter& fields, const ApproachTaskConfig& config) { bind(fields, config); }
 
 ApproachTaskConfig ApproachTaskConfig::from_json(const nlohmann::json& document, const std::string& source) {
-  ApproachTaskConfig config;
-  base::JsonReader reader(document, source);
-  bind(reader, config);
-  reader.finish();
+  ApproachTaskConfig config = base::read_document<ApproachTaskConfig>(document, source);
   config.check(source);
   return config;
 }
 
 nlohmann::json ApproachTaskConfig::to_json() const {
-  base::JsonWriter writer;
-  bind(writer, *this);
-  return std::move(writer).document();
+  return base::write_document(*this);
 }
 
 void ApproachTaskConfig::check(const std::string& source, std::string_view prefix) const {

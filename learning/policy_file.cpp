@@ -32,7 +32,7 @@ struct PolicyFields {
 };
 
 template <class Fields, class Document>
-void bind(Fields& f, Document& d) {
+void bind_policy(Fields& f, Document& d) {
   f.constant("format", std::string(kPolicyFormat), std::string("must be \"") + kPolicyFormat + "\"");
   f.constant("version", kPolicyVersion, "this teamtune reads version " + std::to_string(kPolicyVersion));
   f.section(
@@ -64,6 +64,9 @@ void bind(Fields& f, Document& d) {
       base::kRequired);
 }
 
+void bind_fields(base::JsonReader& fields, PolicyFields& document) { bind_policy(fields, document); }
+void bind_fields(base::JsonWriter& fields, const PolicyFields& document) { bind_policy(fields, document); }
+
 }  // namespace
 
 nlohmann::json policy_to_json(const ApproachPolicy& policy) {
@@ -76,16 +79,11 @@ nlohmann::json policy_to_json(const ApproachPolicy& policy) {
                        outputs[ReinforceGng::kMean], outputs[ReinforceGng::kLogSigma], outputs[ReinforceGng::kValue]});
   }
   for (const GrowingNeuralGas::Edge& edge : network.edges()) d.edges.push_back({edge.a, edge.b, edge.age});
-  base::JsonWriter writer;
-  bind(writer, d);
-  return std::move(writer).document();
+  return base::write_document(d);
 }
 
 ApproachPolicy policy_from_json(const nlohmann::json& document, const std::string& source) {
-  PolicyFields d;
-  base::JsonReader reader(document, source);
-  bind(reader, d);
-  reader.finish();
+  const PolicyFields d = base::read_document<PolicyFields>(document, source);
   d.task.check(source, "task.");
   d.learner.check(source, "learner.");
 

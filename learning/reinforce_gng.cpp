@@ -68,18 +68,13 @@ void bind_fields(base::JsonWriter& fields, const ReinforceGngConfig& config) { b
 
 ReinforceGngConfig ReinforceGngConfig::from_json(const nlohmann::json& document, const std::string& source,
                                                  const ReinforceGngConfig& defaults) {
-  ReinforceGngConfig config = defaults;
-  base::JsonReader reader(document, source);
-  bind(reader, config);
-  reader.finish();
+  ReinforceGngConfig config = base::read_document<ReinforceGngConfig>(document, source, defaults);
   config.check(source);
   return config;
 }
 
 nlohmann::json ReinforceGngConfig::to_json() const {
-  base::JsonWriter writer;
-  bind(writer, *this);
-  return std::move(writer).document();
+  return base::write_document(*this);
 }
 
 void ReinforceGngConfig::check(const std::string& source, std::string_view prefix) const {

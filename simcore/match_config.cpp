@@ -111,10 +111,7 @@ int steps_of(double seconds, const PhysicsConfig& physics) {
 }
 
 MatchConfig MatchConfig::from_json(const json& overrides, const std::string& source) {
-  MatchConfig config;
-  base::JsonReader reader(overrides, source);
-  bind(reader, config);
-  reader.finish();
+  MatchConfig config = base::read_document<MatchConfig>(overrides, source);
   config.check(source);
   return config;
 }
@@ -124,9 +121,7 @@ MatchConfig MatchConfig::from_file(const std::string& path) {
 }
 
 json MatchConfig::to_json() const {
-  base::JsonWriter writer;
-  bind(writer, *this);
-  return std::move(writer).document();
+  return base::write_document(*this);
 }
 
 void MatchConfig::check(const std::string& source, std::string_view prefix) const {

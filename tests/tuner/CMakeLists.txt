@@ -6,6 +6,7 @@ teamtune_test(tuner_parameters_test SOURCES parameters_test.cpp LIBS ${tuner_tes
 teamtune_test(tuner_run_config_test SOURCES run_config_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_search_test SOURCES search_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_progress_test SOURCES progress_test.cpp LIBS ${tuner_test_libs})
+teamtune_test(tuner_dispatch_test SOURCES dispatch_test.cpp LIBS ${tuner_test_libs})
 
 # A worker that misbehaves on request (crash, hang, error) for the pool's failure tests.
 add_executable(tuner_fault_worker fault_worker.cpp)
