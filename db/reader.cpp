@@ -8,24 +8,13 @@
 
 #include "base/text.h"
 #include "db/connection.h"
+#include "db/statement_use.h"
 
 namespace teamtune::db {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Resets a reused statement when its use ends, so no read snapshot stays open.
-class Use {
- public:
-  explicit Use(SQLite::Statement& statement) : statement_(statement) {}
-  ~Use() { statement_.tryReset(); }
-  Use(const Use&) = delete;
-  Use& operator=(const Use&) = delete;
-  SQLite::Statement* operator->() const { return &statement_; }
-
- private:
-  SQLite::Statement& statement_;
-};
+using detail::Use;
 
 // One read transaction: the statements inside it see the same committed state, even
 // while the writer commits more trials (WAL snapshot isolation).

@@ -13,29 +13,16 @@
 
 #include "base/text.h"
 #include "db/connection.h"
+#include "db/statement_use.h"
 
 namespace teamtune::db {
 namespace {
 
 namespace fs = std::filesystem;
 using detail::rethrow_sqlite_error;
+using detail::Use;
 
 constexpr std::uint64_t kMaxSeed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
-
-// Resets a reused statement when its use ends, however it ends: a statement left
-// mid-step would keep a read snapshot open and the next use would fail.
-class Use {
- public:
-  explicit Use(SQLite::Statement& statement) : statement_(statement) {}
-  ~Use() { statement_.tryReset(); }
-  Use(const Use&) = delete;
-  Use& operator=(const Use&) = delete;
-  SQLite::Statement* operator->() const { return &statement_; }
-  SQLite::Statement& operator*() const { return statement_; }
-
- private:
-  SQLite::Statement& statement_;
-};
 
 std::string shown(double value) {
   char text[32];
