@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/field_error.h"
 #include "base/text.h"
 #include "db/connection.h"
 #include "db/statement_use.h"
@@ -312,7 +313,7 @@ std::optional<RunDetail> Reader::run_detail(std::int64_t run_id) const {
 std::vector<TrialSummary> Reader::trials(std::int64_t run_id, TrialOrder order, std::optional<int> limit) const {
   Impl& r = *impl_;
   if (limit && *limit < 1) {
-    throw std::invalid_argument(r.file.string() + ": a limit of " + std::to_string(*limit) + " trials; must be >= 1");
+    throw base::field_error(r.file.string(), "limit", std::to_string(*limit), "must be >= 1");
   }
   return r.guarded("listing the trials of run " + std::to_string(run_id), [&r, run_id, order, limit] {
     SQLite::Statement& statement = order == TrialOrder::kObjective ? r.trials_by_objective : r.trials_by_number;

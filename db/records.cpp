@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <cstdio>
-#include <stdexcept>
+#include <nlohmann/json.hpp>
+#include <string>
 #include <xxhash.h>
+
+#include "base/field_error.h"
 
 namespace teamtune::db {
 namespace {
@@ -17,7 +19,7 @@ Enum parse_name(const std::array<std::string_view, N>& names, std::string_view t
   }
   std::string expected;
   for (std::string_view name : names) expected += (expected.empty() ? "" : ", ") + std::string(name);
-  throw std::invalid_argument(std::string(field) + " = \"" + std::string(text) + "\": must be one of " + expected);
+  throw base::field_error("", field, base::shown_json(nlohmann::json(std::string(text))), "must be one of " + expected);
 }
 
 // indexed by the enumerators' values

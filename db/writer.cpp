@@ -4,13 +4,14 @@
 #include <SQLiteCpp/Transaction.h>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 
+#include "base/field_error.h"
 #include "base/text.h"
 #include "db/connection.h"
 #include "db/statement_use.h"
@@ -24,50 +25,46 @@ using detail::Use;
 
 constexpr std::uint64_t kMaxSeed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
 
-std::string shown(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", value);
-  return text;
-}
+// A text value as messages quote it: JSON-escaped, shortened.
+std::string shown(const std::string& text) { return base::shown_json(nlohmann::json(text)); }
 
-std::string shown(const std::string& text) {
-  constexpr std::size_t kLongest = 60;
-  const std::string cut = text.size() > kLongest ? text.substr(0, kLongest) + "..." : text;
-  return nlohmann::json(cut).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-}
-
-// Where a field of bad input sits: "<file>: <record>: <field> = <value>: <problem>".
+// Where a field of bad input sits: the file and the record, as the source of a
+// base::field_error ("<file>: <record>: <field> = <value>: <problem>").
 class Place {
  public:
-  Place(const fs::path& file, std::string record) : file_(file), record_(std::move(record)) {}
+  Place(const fs::path& file, std::string record)
+      : record_(std::move(record)), source_(file.string() + ": " + record_) {}
   const std::string& record() const { return record_; }
 
-  [[noreturn]] void fail(const std::string& field, const std::string& value, const std::string& problem) const {
-    throw std::invalid_argument(file_.string() + ": " + record_ + ": " + field + " = " + value + ": " + problem);
+  [[noreturn]] void fail(std::string_view field, std::string_view value, std::string_view problem) const {
+    throw base::field_error(source_, field, value, problem);
   }
-  [[noreturn]] void fail(const std::string& problem) const {
-    throw std::invalid_argument(file_.string() + ": " + record_ + ": " + problem);
+  // a field without one value to quote (absent, or a whole document)
+  [[noreturn]] void fail(std::string_view field, std::string_view problem) const {
+    throw base::field_error(source_, field, problem);
   }
+  // the record as a whole
+  [[noreturn]] void fail(std::string_view problem) const { throw base::field_error(source_, "", problem); }
 
-  void seed(const std::string& field, std::uint64_t value) const {
+  void seed(std::string_view field, std::uint64_t value) const {
     if (value > kMaxSeed) fail(field, std::to_string(value), "must be < 2^63 (SQLite integers are signed)");
   }
-  void text(const std::string& field, const std::string& value) const {
+  void text(std::string_view field, const std::string& value) const {
     if (value.empty()) fail(field, "\"\"", "must not be empty");
   }
-  void json(const std::string& field, const std::string& value) const {
+  void json(std::string_view field, const std::string& value) const {
     if (!nlohmann::json::accept(value)) fail(field, shown(value), "not valid JSON");
   }
-  void finite(const std::string& field, double value) const {
-    if (!std::isfinite(value)) fail(field, shown(value), "must be a finite number");
+  void finite(std::string_view field, double value) const {
+    if (!std::isfinite(value)) fail(field, base::shown_number(value), "must be a finite number");
   }
-  void non_negative(const std::string& field, double value) const {
-    if (!(std::isfinite(value) && value >= 0)) fail(field, shown(value), "must be a finite number >= 0");
+  void non_negative(std::string_view field, double value) const {
+    if (!(std::isfinite(value) && value >= 0)) fail(field, base::shown_number(value), "must be a finite number >= 0");
   }
 
  private:
-  const fs::path& file_;
   std::string record_;
+  std::string source_;
 };
 
 void check_match(const Place& place, std::size_t index, const MatchRow& match) {
@@ -111,7 +108,9 @@ void check_trial(const Place& place, const TrialRecord& trial) {
     }
     if (trial.matches.empty()) place.fail("matches", "[]", "an ok trial needs at least one match");
   } else {
-    if (trial.objective) place.fail("objective", shown(*trial.objective), "a failed trial has no objective");
+    if (trial.objective) {
+      place.fail("objective", base::shown_number(*trial.objective), "a failed trial has no objective");
+    }
     place.text("failure_reason", trial.failure_reason);
   }
   if (trial.standard_error) place.non_negative("standard_error", *trial.standard_error);
@@ -209,7 +208,7 @@ struct Writer::Impl {
     Use query(run_name);
     query->bind(1, run_id);
     if (!query->executeStep()) {
-      throw std::invalid_argument(file.string() + ": no run with run_id " + std::to_string(run_id));
+      throw base::field_error(file.string(), "run_id", std::to_string(run_id), "no such run");
     }
     return "run '" + query->getColumn(0).getString() + "'";
   }
@@ -218,8 +217,8 @@ struct Writer::Impl {
     Use query(learning_run_name);
     query->bind(1, learning_run_id);
     if (!query->executeStep()) {
-      throw std::invalid_argument(file.string() + ": no learning run with learning_run_id " +
-                                  std::to_string(learning_run_id));
+      throw base::field_error(file.string(), "learning_run_id", std::to_string(learning_run_id),
+                              "no such learning run");
     }
     return "learning run '" + query->getColumn(0).getString() + "'";
   }

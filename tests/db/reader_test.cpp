@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
 
 #include "db/reader.h"
 #include "db/writer.h"
@@ -62,7 +64,12 @@ TEST_F(ReaderTest, TrialsByObjectiveAreBestFirstTiesByNumberFailedLast) {
   EXPECT_EQ(numbers(reader.trials(run_id_, TrialOrder::kNumber)), (std::vector<int>{1, 2, 3, 4, 5, 6, 7}));
   EXPECT_EQ(numbers(reader.trials(run_id_, TrialOrder::kNumber, 2)), (std::vector<int>{1, 2}));
   EXPECT_EQ(numbers(reader.trials(run_id_, TrialOrder::kObjective, 100)).size(), 7U);
-  EXPECT_THROW(reader.trials(run_id_, TrialOrder::kObjective, 0), std::invalid_argument);
+  try {
+    reader.trials(run_id_, TrialOrder::kObjective, 0);
+    ADD_FAILURE() << "a limit of 0 was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_EQ(std::string(error.what()), file_.string() + ": limit = 0: must be >= 1");
+  }
   EXPECT_TRUE(reader.trials(12345).empty());
 }
 

@@ -170,7 +170,7 @@ TEST_F(WriterTest, TrialNumbersRunFromOneWithoutGaps) {
   // numbers are per run
   const RunHandle other = writer_.create_or_find_run(sample::run("other", 2));
   writer_.record_trial(other.id, sample::trial(1, 2));
-  EXPECT_NE(refusal([&] { writer_.record_trial(999, sample::trial(1, 2)); }).find("no run with run_id 999"),
+  EXPECT_NE(refusal([&] { writer_.record_trial(999, sample::trial(1, 2)); }).find(file_.string() + ": run_id = 999: no such run"),
             std::string::npos);
 }
 
@@ -198,7 +198,7 @@ TEST_F(WriterTest, BadTrialInputIsRefusedNamingTheFieldAndStoresNothing) {
       {"matches[1].goals_against = -1: must be >= 0", [](TrialRecord& t) { t.matches[1].goals_against = -1; }},
       {"matches[1].opponent = \"\": must not be empty", [](TrialRecord& t) { t.matches[1].opponent.clear(); }},
       {"failure_reason = \"oops\": only a failed trial has one", [](TrialRecord& t) { t.failure_reason = "oops"; }},
-      {"objective = 0.33333333333333331: a failed trial has no objective",
+      {"objective = 0.3333333333333333: a failed trial has no objective",
        [](TrialRecord& t) {
          t.status = TrialStatus::kFailed;
          t.failure_reason = "crash";
