@@ -6,10 +6,12 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "base/field_error.h"
 #include "base/text.h"
@@ -153,6 +155,121 @@ std::string first_difference(const nlohmann::json& stored, const nlohmann::json&
   return (pointer.empty() ? std::string("/") : pointer.to_string()) + ": stored " + at(stored) + ", given " + at(given);
 }
 
+// What a tuning run and a learning run share when they are created or found again: the
+// fields of their specs, ...
+struct RunKey {
+  std::string_view kind;  // "run" or "learning run", in messages
+  const std::string& name;
+  const std::string& algorithm;
+  std::uint64_t seed;
+  const std::string& config_json;
+  const std::string& git_commit;
+  const std::vector<std::uint64_t>* seeds;  // a tuning run's match seeds; nullptr for a learning run
+};
+
+// ... and the statements of their tables, whose columns line up for the shared fields.
+struct RunTable {
+  SQLite::Database& database;
+  std::string_view status_column;  // names the column when a stored status is unreadable
+  SQLite::Statement& find;         // by name: id, algorithm, seed, config_json, status[, seeds_json]
+  SQLite::Statement& insert;       // name, algorithm, seed, config_json, git_commit[, seeds_json]
+  SQLite::Statement& count;        // by id: what the run has stored (trials, training episodes)
+};
+
+// A run as create_or_find leaves it.
+struct FoundRun {
+  std::int64_t id = 0;
+  RunStatus status = RunStatus::kRunning;
+  int stored = 0;  // the count of RunTable::count
+  bool created = false;
+};
+
+void check_run_key(const Place& place, const RunKey& key) {
+  place.text("name", key.name);
+  place.text("algorithm", key.algorithm);
+  place.seed("seed", key.seed);
+  if (key.seeds) {
+    for (std::size_t i = 0; i < key.seeds->size(); ++i) place.seed("seeds[" + std::to_string(i) + "]", (*key.seeds)[i]);
+  }
+  place.json("config_json", key.config_json);
+}
+
+// A name found again must be the same run (a resume); anything else is refused, so that
+// two different searches never share their rows.
+void check_same_run(const Place& place, const RunKey& key, SQLite::Statement& stored) {
+  const std::string stored_algorithm = stored.getColumn(1).getString();
+  const auto stored_seed = static_cast<std::uint64_t>(stored.getColumn(2).getInt64());
+  const auto stored_config = nlohmann::json::parse(stored.getColumn(3).getString());
+  const std::string advice = "; a different " + std::string(key.kind) + " needs a new name";
+  if (stored_algorithm != key.algorithm) {
+    place.fail("algorithm", shown(key.algorithm), "the stored run has " + shown(stored_algorithm) + advice);
+  }
+  if (stored_seed != key.seed) {
+    place.fail("seed", std::to_string(key.seed), "the stored run has " + std::to_string(stored_seed) + advice);
+  }
+  if (key.seeds) {
+    const auto stored_seeds = nlohmann::json::parse(stored.getColumn(5).getString());
+    if (stored_seeds != nlohmann::json(*key.seeds)) {
+      place.fail("seeds", seeds_json(*key.seeds), "the stored run has " + stored_seeds.dump() + advice);
+    }
+  }
+  const std::string difference = first_difference(stored_config, nlohmann::json::parse(key.config_json));
+  if (!difference.empty()) place.fail("config_json", "differs at " + difference + advice);
+}
+
+// The stored run of that name, checked to be the same run; nullopt when there is none.
+std::optional<FoundRun> find_stored_run(const Place& place, const RunTable& table, const RunKey& key) {
+  Use find(table.find);
+  find->bind(1, key.name);
+  if (!find->executeStep()) return std::nullopt;
+  FoundRun run;
+  run.id = find->getColumn(0).getInt64();
+  run.status = parse_run_status(find->getColumn(4).getString(), table.status_column);
+  check_same_run(place, key, *find);
+  return run;
+}
+
+std::int64_t insert_new_run(const RunTable& table, const RunKey& key) {
+  Use insert(table.insert);
+  insert->bind(1, key.name);
+  insert->bind(2, key.algorithm);
+  insert->bind(3, static_cast<std::int64_t>(key.seed));
+  insert->bind(4, key.config_json);
+  insert->bind(5, key.git_commit);
+  if (key.seeds) insert->bind(6, seeds_json(*key.seeds));
+  insert->exec();
+  return table.database.getLastInsertRowid();
+}
+
+int stored_count(const RunTable& table, std::int64_t id) {
+  Use count(table.count);
+  count->bind(1, id);
+  count->executeStep();
+  return count->getColumn(0).getInt();
+}
+
+// The steps of Writer::create_or_find_run and create_or_find_learning_run, in one
+// transaction: another writer cannot create the same name in between.
+FoundRun create_or_find(const fs::path& file, const RunTable& table, const RunKey& key) {
+  const Place place(file, std::string(key.kind) + " '" + key.name + "'");
+  check_run_key(place, key);
+  try {
+    SQLite::Transaction transaction(table.database, SQLite::TransactionBehavior::IMMEDIATE);
+    FoundRun run;
+    if (const std::optional<FoundRun> stored = find_stored_run(place, table, key)) {
+      run = *stored;
+      run.stored = stored_count(table, run.id);
+    } else {
+      run.id = insert_new_run(table, key);
+      run.created = true;
+    }
+    transaction.commit();
+    return run;
+  } catch (const SQLite::Exception& error) {
+    rethrow_sqlite_error(error, file, "creating or finding " + place.record());
+  }
+}
+
 SQLite::Database open_for_writing(const fs::path& file, Durability durability) {
   SQLite::Database database = detail::open_database(file, detail::OpenMode::kWrite);
   database.exec(durability == Durability::kSynced ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = NORMAL");
@@ -165,9 +282,9 @@ struct Writer::Impl {
   Impl(const fs::path& path, Durability durability)
       : file(path),
         database(open_for_writing(path, durability)),
-        find_run(database, "SELECT run_id, algorithm, seed, seeds_json, config_json, status FROM runs WHERE name = ?"),
+        find_run(database, "SELECT run_id, algorithm, seed, config_json, status, seeds_json FROM runs WHERE name = ?"),
         insert_run(database,
-                   "INSERT INTO runs (name, algorithm, seed, seeds_json, config_json, git_commit) "
+                   "INSERT INTO runs (name, algorithm, seed, config_json, git_commit, seeds_json) "
                    "VALUES (?, ?, ?, ?, ?, ?)"),
         run_name(database, "SELECT name FROM runs WHERE run_id = ?"),
         last_trial(database, "SELECT count(*), coalesce(max(number), 0) FROM trials WHERE run_id = ?"),
@@ -285,62 +402,10 @@ const fs::path& Writer::file() const { return impl_->file; }
 
 RunHandle Writer::create_or_find_run(const RunSpec& spec) {
   Impl& w = *impl_;
-  const Place place(w.file, "run '" + spec.name + "'");
-  place.text("name", spec.name);
-  place.text("algorithm", spec.algorithm);
-  place.seed("seed", spec.seed);
-  for (std::size_t i = 0; i < spec.seeds.size(); ++i) place.seed("seeds[" + std::to_string(i) + "]", spec.seeds[i]);
-  place.json("config_json", spec.config_json);
-  try {
-    SQLite::Transaction transaction(w.database, SQLite::TransactionBehavior::IMMEDIATE);
-    RunHandle handle;
-    handle.name = spec.name;
-    {
-      Use find(w.find_run);
-      find->bind(1, spec.name);
-      if (find->executeStep()) {
-        handle.id = find->getColumn(0).getInt64();
-        const std::string stored_algorithm = find->getColumn(1).getString();
-        const auto stored_seed = static_cast<std::uint64_t>(find->getColumn(2).getInt64());
-        const auto stored_seeds = nlohmann::json::parse(find->getColumn(3).getString());
-        const auto stored_config = nlohmann::json::parse(find->getColumn(4).getString());
-        handle.status = parse_run_status(find->getColumn(5).getString(), "runs.status");
-        const std::string advice = "; a different run needs a new name";
-        if (stored_algorithm != spec.algorithm) {
-          place.fail("algorithm", shown(spec.algorithm), "the stored run has " + shown(stored_algorithm) + advice);
-        }
-        if (stored_seed != spec.seed) {
-          place.fail("seed", std::to_string(spec.seed), "the stored run has " + std::to_string(stored_seed) + advice);
-        }
-        if (stored_seeds != nlohmann::json(spec.seeds)) {
-          place.fail("seeds", seeds_json(spec.seeds), "the stored run has " + stored_seeds.dump() + advice);
-        }
-        const std::string difference = first_difference(stored_config, nlohmann::json::parse(spec.config_json));
-        if (!difference.empty()) place.fail("config_json differs at " + difference + advice);
-      }
-    }
-    if (handle.id == 0) {
-      Use insert(w.insert_run);
-      insert->bind(1, spec.name);
-      insert->bind(2, spec.algorithm);
-      insert->bind(3, static_cast<std::int64_t>(spec.seed));
-      insert->bind(4, seeds_json(spec.seeds));
-      insert->bind(5, spec.config_json);
-      insert->bind(6, spec.git_commit);
-      insert->exec();
-      handle.id = w.database.getLastInsertRowid();
-      handle.created = true;
-    } else {
-      Use count(w.last_trial);
-      count->bind(1, handle.id);
-      count->executeStep();
-      handle.trial_count = count->getColumn(0).getInt();
-    }
-    transaction.commit();
-    return handle;
-  } catch (const SQLite::Exception& error) {
-    rethrow_sqlite_error(error, w.file, "creating or finding " + place.record());
-  }
+  const RunTable table{w.database, "runs.status", w.find_run, w.insert_run, w.last_trial};
+  const FoundRun run = create_or_find(
+      w.file, table, {"run", spec.name, spec.algorithm, spec.seed, spec.config_json, spec.git_commit, &spec.seeds});
+  return {.id = run.id, .name = spec.name, .status = run.status, .trial_count = run.stored, .created = run.created};
 }
 
 void Writer::set_run_status(std::int64_t run_id, RunStatus status) {
@@ -482,56 +547,11 @@ std::int64_t Writer::record_validation(std::int64_t run_id, const ValidationReco
 
 LearningRunHandle Writer::create_or_find_learning_run(const LearningRunSpec& spec) {
   Impl& w = *impl_;
-  const Place place(w.file, "learning run '" + spec.name + "'");
-  place.text("name", spec.name);
-  place.text("algorithm", spec.algorithm);
-  place.seed("seed", spec.seed);
-  place.json("config_json", spec.config_json);
-  try {
-    SQLite::Transaction transaction(w.database, SQLite::TransactionBehavior::IMMEDIATE);
-    LearningRunHandle handle;
-    handle.name = spec.name;
-    {
-      Use find(w.find_learning_run);
-      find->bind(1, spec.name);
-      if (find->executeStep()) {
-        handle.id = find->getColumn(0).getInt64();
-        const std::string stored_algorithm = find->getColumn(1).getString();
-        const auto stored_seed = static_cast<std::uint64_t>(find->getColumn(2).getInt64());
-        const auto stored_config = nlohmann::json::parse(find->getColumn(3).getString());
-        handle.status = parse_run_status(find->getColumn(4).getString(), "learning_runs.status");
-        const std::string advice = "; a different learning run needs a new name";
-        if (stored_algorithm != spec.algorithm) {
-          place.fail("algorithm", shown(spec.algorithm), "the stored run has " + shown(stored_algorithm) + advice);
-        }
-        if (stored_seed != spec.seed) {
-          place.fail("seed", std::to_string(spec.seed), "the stored run has " + std::to_string(stored_seed) + advice);
-        }
-        const std::string difference = first_difference(stored_config, nlohmann::json::parse(spec.config_json));
-        if (!difference.empty()) place.fail("config_json differs at " + difference + advice);
-      }
-    }
-    if (handle.id == 0) {
-      Use insert(w.insert_learning_run);
-      insert->bind(1, spec.name);
-      insert->bind(2, spec.algorithm);
-      insert->bind(3, static_cast<std::int64_t>(spec.seed));
-      insert->bind(4, spec.config_json);
-      insert->bind(5, spec.git_commit);
-      insert->exec();
-      handle.id = w.database.getLastInsertRowid();
-      handle.created = true;
-    } else {
-      Use count(w.count_train_episodes);
-      count->bind(1, handle.id);
-      count->executeStep();
-      handle.train_episodes = count->getColumn(0).getInt();
-    }
-    transaction.commit();
-    return handle;
-  } catch (const SQLite::Exception& error) {
-    rethrow_sqlite_error(error, w.file, "creating or finding " + place.record());
-  }
+  const RunTable table{w.database, "learning_runs.status", w.find_learning_run, w.insert_learning_run,
+                       w.count_train_episodes};
+  const FoundRun run = create_or_find(
+      w.file, table, {"learning run", spec.name, spec.algorithm, spec.seed, spec.config_json, spec.git_commit, nullptr});
+  return {.id = run.id, .name = spec.name, .status = run.status, .train_episodes = run.stored, .created = run.created};
 }
 
 void Writer::set_learning_run_status(std::int64_t learning_run_id, RunStatus status) {

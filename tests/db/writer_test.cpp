@@ -140,8 +140,8 @@ TEST_F(WriterTest, ARunNameWithAnotherConfigIsRefusedNamingTheDifference) {
   config["match"]["referee"]["half_seconds"] = 30;
   other.config_json = config.dump();
   const std::string message = refusal([&] { writer_.create_or_find_run(other); });
-  EXPECT_NE(message.find(file_.string() + ": run 'taken': config_json differs at /match/referee/half_seconds: "
-                                          "stored 60, given 30"),
+  EXPECT_NE(message.find(file_.string() + ": run 'taken': config_json: differs at /match/referee/half_seconds: "
+                                          "stored 60, given 30; a different run needs a new name"),
             std::string::npos)
       << message;
   other = sample::run("taken", 2);
@@ -376,6 +376,40 @@ TEST_F(WriterTest, LearningEpisodesAreStoredInBatches) {
   EXPECT_EQ(stored[3].time_to_kick, 1.5);
   EXPECT_FALSE(stored[0].time_to_kick);
   EXPECT_EQ(stored[4].phase, EpisodePhase::kEval);
+}
+
+TEST_F(WriterTest, ALearningRunNameWithAnotherSpecIsRefusedNamingTheDifference) {
+  LearningRunSpec spec;
+  spec.name = "taken";
+  spec.algorithm = "reinforce-gng";
+  spec.seed = 3;
+  spec.config_json = R"({"task": {"noise": 0}, "episodes": 4})";
+  writer_.create_or_find_learning_run(spec);
+  const std::string prefix = file_.string() + ": learning run 'taken': ";
+  const std::string advice = "; a different learning run needs a new name";
+  LearningRunSpec other = spec;
+  other.algorithm = "reinforce";
+  EXPECT_EQ(refusal([&] { writer_.create_or_find_learning_run(other); }),
+            prefix + "algorithm = \"reinforce\": the stored run has \"reinforce-gng\"" + advice);
+  other = spec;
+  other.seed = 4;
+  EXPECT_EQ(refusal([&] { writer_.create_or_find_learning_run(other); }),
+            prefix + "seed = 4: the stored run has 3" + advice);
+  other = spec;
+  other.config_json = R"({"task": {"noise": 1}, "episodes": 4})";
+  EXPECT_EQ(refusal([&] { writer_.create_or_find_learning_run(other); }),
+            prefix + "config_json: differs at /task/noise: stored 0, given 1" + advice);
+  other = spec;
+  other.config_json = "{oops";
+  EXPECT_EQ(refusal([&] { writer_.create_or_find_learning_run(other); }),
+            prefix + "config_json = \"{oops\": not valid JSON");
+  other = spec;
+  other.seed = std::uint64_t{1} << 63;
+  EXPECT_EQ(refusal([&] { writer_.create_or_find_learning_run(other); }),
+            prefix + "seed = 9223372036854775808: must be < 2^63 (SQLite integers are signed)");
+  EXPECT_EQ(count("learning_runs"), 1);
+  EXPECT_EQ(refusal([&] { writer_.set_learning_run_status(999, RunStatus::kFailed); }),
+            file_.string() + ": learning_run_id = 999: no such learning run");
 }
 
 TEST(ParamsHashTest, IsOrderFreeAndBitExact) {
