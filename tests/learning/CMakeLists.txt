@@ -5,3 +5,5 @@ teamtune_test(learning_approach_task_test SOURCES approach_task_test.cpp LIBS ${
 teamtune_test(learning_determinism_test SOURCES determinism_test.cpp LIBS ${learning_libs})
 # trains 2 x 10 000 episodes: the result docs/LEARNING.md records
 teamtune_test(learning_training_test SOURCES training_test.cpp LIBS ${learning_libs} LABELS slow TIMEOUT 900)
+# learning runs stored in real database files
+teamtune_test(learning_run_test SOURCES learning_run_test.cpp LIBS ${learning_libs} teamtune_db)
