@@ -5,6 +5,7 @@
 
 #include "app/command.h"
 #include "app/tuner_support.h"
+#include "base/field_error.h"
 #include "db/reader.h"
 #include "db/writer.h"
 #include "tuner/database_lock.h"
@@ -28,7 +29,7 @@ int run_validate(const ValidateOptions& options) {
   if (options.trial_id.has_value() == !options.weights.empty()) {
     throw std::invalid_argument("validate: give either --trial ID, or --run R with --weights FILE");
   }
-  if (options.matches < 1) throw std::invalid_argument("--matches = " + std::to_string(options.matches) + ": must be >= 1");
+  if (options.matches < 1) throw base::field_error("", "--matches", std::to_string(options.matches), "must be >= 1");
   tuner::ValidationRequest request;
   request.matches = options.matches;
   std::int64_t run_id = 0;

@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "base/field_error.h"
 #include "base/text.h"
 
 namespace teamtune::tuner {
@@ -55,7 +56,7 @@ ParameterSpace::ParameterSpace(const evaluator::Weights& start, std::vector<Tact
   if (!std::isfinite(lower) || !std::isfinite(upper)) {
     throw std::invalid_argument("bounds [" + base::exact_text(lower) + ", " + base::exact_text(upper) + "]: must be finite");
   }
-  if (lower < 0) throw std::invalid_argument("--lower = " + base::exact_text(lower) + ": weights are >= 0, so the lower bound must be >= 0");
+  if (lower < 0) throw base::field_error("", "--lower", base::exact_text(lower), "weights are >= 0, so the lower bound must be >= 0");
   if (!(lower < upper)) {
     throw std::invalid_argument("inverted bounds: --lower " + base::exact_text(lower) + " must be below --upper " + base::exact_text(upper));
   }

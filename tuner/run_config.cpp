@@ -160,24 +160,24 @@ std::vector<std::uint64_t> RunConfig::validation_seeds(int count) const {
 }
 
 void RunConfig::check() const {
-  if (matches < 1) throw std::invalid_argument("--matches = " + std::to_string(matches) + ": K must be >= 1");
+  if (matches < 1) throw base::field_error("", "--matches", std::to_string(matches), "K must be >= 1");
   if (validation_matches < 0) {
-    throw std::invalid_argument("--validation-matches = " + std::to_string(validation_matches) + ": must be >= 0");
+    throw base::field_error("", "--validation-matches", std::to_string(validation_matches), "must be >= 0");
   }
   if (opponents.empty()) throw std::invalid_argument("--opponents: the pool needs at least one team");
-  if (seed >= kSeedLimit) throw std::invalid_argument("--seed = " + std::to_string(seed) + ": must be below 2^63");
+  if (seed >= kSeedLimit) throw base::field_error("", "--seed", std::to_string(seed), "must be below 2^63");
   if (first_seed >= kSeedLimit - static_cast<std::uint64_t>(matches)) {
-    throw std::invalid_argument("--first-seed = " + std::to_string(first_seed) + ": training seeds must be below 2^63");
+    throw base::field_error("", "--first-seed", std::to_string(first_seed), "training seeds must be below 2^63");
   }
   if (!(std::isfinite(initial_step) && initial_step > 0)) {
-    throw std::invalid_argument("--initial-step = " + base::exact_text(initial_step) + ": must be > 0");
+    throw base::field_error("", "--initial-step", base::exact_text(initial_step), "must be > 0");
   }
   if (stopping.max_evals && *stopping.max_evals < 1) {
-    throw std::invalid_argument("--max-evals = " + std::to_string(*stopping.max_evals) + ": must be >= 1");
+    throw base::field_error("", "--max-evals", std::to_string(*stopping.max_evals), "must be >= 1");
   }
   auto positive = [](const std::optional<double>& value, const char* flag) {
     if (value && !(std::isfinite(*value) && *value > 0)) {
-      throw std::invalid_argument(std::string(flag) + " = " + base::exact_text(*value) + ": must be > 0");
+      throw base::field_error("", flag, base::exact_text(*value), "must be > 0");
     }
   };
   positive(stopping.max_time_seconds, "--max-time");

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "base/field_error.h"
 #include "base/text.h"
 
 namespace teamtune::tuner {
@@ -10,7 +11,7 @@ namespace teamtune::tuner {
 ValidationResult validate(db::Writer& writer, std::int64_t run_id, const RunConfig& config,
                           const ValidationRequest& request, MatchExecutor& executor) {
   if (request.matches < 1) {
-    throw std::invalid_argument("--matches = " + std::to_string(request.matches) + ": must be >= 1");
+    throw base::field_error("", "--matches", std::to_string(request.matches), "must be >= 1");
   }
   const std::vector<MatchSlot> plan =
       match_plan(config.validation_seeds(request.matches), static_cast<int>(config.opponents.size()), request.matches);

@@ -17,6 +17,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "base/field_error.h"
 #include "tuner/dispatch.h"
 #include "tuner/worker.h"
 
@@ -56,7 +57,7 @@ int milliseconds_until(Clock::time_point deadline) {
 }  // namespace
 
 WorkerPool::WorkerPool(WorkerPoolOptions options) : options_(std::move(options)) {
-  if (options_.workers < 1) throw std::invalid_argument("--workers = " + std::to_string(options_.workers) + ": must be >= 1");
+  if (options_.workers < 1) throw base::field_error("", "--workers", std::to_string(options_.workers), "must be >= 1");
   if (options_.command.empty()) throw std::invalid_argument("worker pool: no worker command");
   workers_.resize(static_cast<std::size_t>(options_.workers));
   for (std::size_t slot = 0; slot < workers_.size(); ++slot) start(slot);

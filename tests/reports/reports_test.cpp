@@ -402,9 +402,9 @@ TEST_F(ReportTest, ARunWhoseConfigCannotBeReadSaysWhyAndShowsItAsStored) {
   const db::Reader reader(file);
   const json data = report_data(reader, options());
   ASSERT_EQ(data["runs"].size(), 3u);
-  const std::string reasons[] = {"run 1: runs.config_json: version: this teamtune reads run config version 1",
-                                 "run 2: runs.config_json: stopping.max_evaluations: unknown key",
-                                 "run 3: runs.config_json: format: missing"};
+  const std::string reasons[] = {"run 1: runs.config_json: version = 0: this teamtune reads run config version 1",
+                                 "run 2: runs.config_json: stopping.max_evaluations = 10: unknown key",
+                                 "run 3: runs.config_json: max_evals = 10: unknown key"};
   for (std::size_t r = 0; r < 3; ++r) {
     const json& run = data["runs"][r];
     SCOPED_TRACE(run["name"].get<std::string>());
@@ -424,7 +424,7 @@ TEST_F(ReportTest, ARunWhoseConfigCannotBeReadSaysWhyAndShowsItAsStored) {
   one.runs = {"renamed"};
   std::string html = render_report(report_data(reader, one));
   EXPECT_NE(html.find("The run config could not be read, so its budget, opponents, tuned weights, bounds and held-out "
-                      "matches are not shown: run 2: runs.config_json: stopping.max_evaluations: unknown key"),
+                      "matches are not shown: run 2: runs.config_json: stopping.max_evaluations = 10: unknown key"),
             std::string::npos);
   EXPECT_NE(html.find("<details open><summary>run config (JSON, as stored)</summary><pre class=\"config\">{\n  "
                       "&quot;algorithm&quot;: &quot;LN_SBPLX&quot;"),
@@ -439,7 +439,7 @@ TEST_F(ReportTest, ARunWhoseConfigCannotBeReadSaysWhyAndShowsItAsStored) {
   // the stored config is escaped like every string from the database
   one.runs = {"foreign"};
   html = render_report(report_data(reader, one));
-  EXPECT_NE(html.find("run 3: runs.config_json: format: missing"), std::string::npos);
+  EXPECT_NE(html.find("run 3: runs.config_json: max_evals = 10: unknown key"), std::string::npos);
   EXPECT_NE(html.find("&quot;&lt;b&gt;chaser&lt;/b&gt;&quot;"), std::string::npos);
   EXPECT_EQ(html.find("<b>chaser"), std::string::npos);
   // and a readable config has neither
