@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "agent/field.h"
+#include "evaluator/physics_model.h"
 
 namespace teamtune::agent {
 namespace {
@@ -15,8 +16,6 @@ constexpr double kPositionGain = 1.6;        // 1/s: desired speed per metre to 
 constexpr double kVelocityGain = 420.0;      // N per m/s of velocity error
 constexpr double kStandOff = 0.35;           // m, horizontal distance behind the ball when kicking
 constexpr double kLineTolerance = 0.15;      // m beside the kick line still counted as on it
-constexpr double kPassPace = 1.15;           // rest distance / target distance for passes
-constexpr double kPassExtra = 2.0;           // m beyond the target a pass comes to rest
 constexpr double kInterceptHorizon = 6.0;    // s looked ahead for interception
 constexpr double kInterceptStep = 0.05;      // s
 constexpr double kGoalieArc = 1.2;           // m in front of the goal centre
@@ -66,7 +65,8 @@ double Skills::time_to_reach(const Eigen::Vector2d& point) const {
 InterceptPlan Skills::plan_intercept() const {
   InterceptPlan plan;
   const double start = world_.action_time();
-  const double reach = world_.game().field.player_radius + world_.game().field.ball_radius;
+  const double reach =
+      evaluator::model::ball_reach(world_.game().field.player_radius, world_.game().field.ball_radius);
   for (double dt = 0; dt <= kInterceptHorizon; dt += kInterceptStep) {
     const Eigen::Vector3d ball = world_.ball_position_at(start + dt);
     // a ball in the air is met where it comes down; meanwhile it cannot be played
@@ -95,7 +95,8 @@ KickChoice Skills::choose_kick(double distance, KickStyle style) const {
     case KickStyle::kClear: return kicks_.strongest(30.0);
     case KickStyle::kPass: break;
   }
-  return kicks_.for_distance(distance * kPassPace + kPassExtra);
+  // the pace the prediction models (evaluator/physics_model.h)
+  return kicks_.for_distance(evaluator::model::pass_rest(distance));
 }
 
 Commands Skills::kick_to(const Eigen::Vector2d& target, KickStyle style) const {

@@ -1,6 +1,8 @@
 // What the agent assumes about the simulation: the 2005 server's documented figures
 // (docs/SIMULATOR.md), not values read from the simulator. If a match config changes them,
-// the agent's predictions are off, as a real team's would be.
+// the agent's predictions are off, as a real team's would be. At the end, the figures of
+// our own skills (agent/skills.cpp) that the decision layer's prediction models: defined
+// once here so that the prediction cannot drift from the skill.
 #pragma once
 
 #include <cmath>
@@ -56,5 +58,17 @@ inline constexpr double kMaxKickRest = 26.0;  // m
 // Ball speed time constants: rolling (with the rolling inertia) and in flight.
 inline constexpr double kBallRollingTau = 1.4 * kBallMass / kBallDrag;  // s
 inline constexpr double kBallFlightTau = kBallMass / kBallDrag;         // s
+
+// Centre distance (m) within which a player is at the ball, touching it: the interception
+// skill plans to get there, and the decision layer's races to the ball and along its path
+// count a player there from it. (A kick reaches a little further, by the kick margin.)
+inline constexpr double ball_reach(double player_radius, double ball_radius) { return player_radius + ball_radius; }
+
+// The pass skill kicks a pass `distance` m long to come to rest pass_rest(distance) m
+// from the kick, so that it still rolls when it reaches its target. Not capped here: the
+// skill's kick table stops at its farthest kick, the prediction at kMaxKickRest.
+inline constexpr double kPassPace = 1.15;  // m of rest distance per m to the target
+inline constexpr double kPassExtra = 2.0;  // m more
+inline constexpr double pass_rest(double distance) { return kPassPace * distance + kPassExtra; }
 
 }  // namespace teamtune::evaluator::model

@@ -16,8 +16,6 @@ constexpr double kTurnReach = 3.0;         // m: from further away the approach 
 constexpr double kInterceptScale = 0.3;    // s: logistic scale of an interception race
 constexpr double kPossessionScale = 0.4;   // s: ... of the race for the ball before the kick
 constexpr double kReceiveScale = 0.4;      // s: ... of the receiver's race to a pass into space
-constexpr double kPassPace = 1.15;         // a pass comes to rest at 1.15 d + 2 m (the pass skill)
-constexpr double kPassExtra = 2.0;         // m
 constexpr double kDribbleSpeed = 1.2;      // m/s the ball moves with a dribbling player
 constexpr double kShotSpread = 0.035;      // rad: kick noise (0.02) plus alignment error
 constexpr double kShotReach = 0.95 * model::kMaxKickRest;  // m: from further a shot stops short of the line
@@ -76,7 +74,7 @@ double path_safety(const WorldSituation& world, const PathRace& race) {
   const std::array<Eigen::Vector2d, kPathSamples>& points = race.points;
   const std::array<double, kPathSamples>& times = race.times;
   const model::Rolling rolling = model::player_rolling(world.field.player_radius);
-  const double reach = world.field.player_radius + world.field.ball_radius;
+  const double reach = model::ball_reach(world.field.player_radius, world.field.ball_radius);
   const double vmax = rolling.terminal_speed();
   const double last = times[kPathSamples - 1];
   // an opponent that cannot be within this lead of the ball anywhere is skipped: its
@@ -216,7 +214,8 @@ BallOutcomes ball_outcomes(const TeamAction& action, const WorldSituation& world
   return {held, held};
 }
 
-double pass_rest(double distance) { return std::min(kPassPace * distance + kPassExtra, model::kMaxKickRest); }
+// where a pass `distance` m long comes to rest (the pass skill), at most the strongest kick's roll
+double pass_rest_capped(double distance) { return std::min(model::pass_rest(distance), model::kMaxKickRest); }
 
 // the probability that a shot `distance` metres from `target` stays inside the posts (the
 // kick's lateral error grows with the distance)
@@ -245,7 +244,7 @@ Outline outline(const TeamAction& action, const WorldSituation& world, const Bal
   switch (action.kind) {
     case TeamActionKind::kPass: {
       const double distance = (aim.target - aim.start).norm();
-      o.success_max = distance >= pass_rest(distance) ? 0.0 : kick_first;
+      o.success_max = distance >= pass_rest_capped(distance) ? 0.0 : kick_first;
       break;
     }
     case TeamActionKind::kDribble: o.success_max = kick_first; break;
@@ -287,13 +286,14 @@ void predict_into(Prediction& p, const TeamAction& action, TacticalSituation sit
   switch (action.kind) {
     case TeamActionKind::kPass: {
       const double distance = (target - start).norm();
-      const double rest = pass_rest(distance);
+      const double rest = pass_rest_capped(distance);
       const double arrival = kick_time + ball_travel_time(distance, rest);
       // out of range, or a race against the interceptors (and of the receiver, into space)
       double receive = 1.0;
       if (action.form == kIntoSpace) {
         const PlayerInfo& r = world.ours[action.receiver - 1];
-        const double receiver = reach_time(r.position, target, field.player_radius + field.ball_radius, rolling);
+        const double receiver =
+            reach_time(r.position, target, model::ball_reach(field.player_radius, field.ball_radius), rolling);
         receive = logistic(arrival + 0.3 - receiver, kReceiveScale);
       }
       if (distance >= rest) {

@@ -45,7 +45,7 @@ std::optional<TacticalSituation> situation_from_name(std::string_view name) {
 
 BallAnalysis analyse_ball(const WorldSituation& world) {
   const model::Rolling rolling = model::player_rolling(world.field.player_radius);
-  const double reach = world.field.player_radius + world.field.ball_radius;
+  const double reach = model::ball_reach(world.field.player_radius, world.field.ball_radius);
   const std::array<double, kSamples>& along = path_offsets();
   std::array<Eigen::Vector2d, kSamples> path;
   for (int k = 0; k < kSamples; ++k) path[k] = world.ball + world.ball_velocity * along[k];
