@@ -268,107 +268,140 @@ Prediction predict(const TeamAction& action, TacticalSituation situation, const 
   return p;
 }
 
-void predict_into(Prediction& p, const TeamAction& action, TacticalSituation situation, const WorldSituation& world,
-                  const BallAnalysis& ball, bool defer_race) {
-  const base::FieldGeometry& field = world.field;
+namespace {
+
+// What the prediction of every kind of team action starts from: the action in its
+// situation, where its kick starts and goes, and when our holder kicks.
+struct Predicting {
+  const TeamAction& action;
+  TacticalSituation situation;
+  const WorldSituation& world;
+  const BallAnalysis& ball;
+  const Aim& aim;
+  double preparation;  // s from our holder reaching the ball to the kick (kick_preparation)
+  double kick_time;    // s from now
+  bool defer_race;
+};
+
+void predict_pass(Prediction& p, const Predicting& c) {
+  const base::FieldGeometry& field = c.world.field;
   const model::Rolling rolling = model::player_rolling(field.player_radius);
-  const Aim aim = aim_of(action, world, ball);
-  const Eigen::Vector2d& start = aim.start;
-  const Eigen::Vector2d& target = aim.target;
-  const double preparation = kick_preparation(world, ball, start, target);
-  const double kick_time = ball.our_time + preparation;
+  const Eigen::Vector2d& start = c.aim.start;
+  const Eigen::Vector2d& target = c.aim.target;
   ResultingSituation& ok = p.result;
   ResultingSituation& lost = p.failure;
-  const BallOutcomes outcomes = ball_outcomes(action, world, ball, aim);
-  static_cast<BallOutcome&>(ok) = outcomes.success;
-  static_cast<BallOutcome&>(lost) = outcomes.failure;
+  const double distance = (target - start).norm();
+  const double rest = pass_rest_capped(distance);
+  const double arrival = c.kick_time + ball_travel_time(distance, rest);
+  // out of range, or a race against the interceptors (and of the receiver, into space)
+  double receive = 1.0;
+  if (c.action.form == kIntoSpace) {
+    const PlayerInfo& r = c.world.ours[c.action.receiver - 1];
+    const double receiver =
+        reach_time(r.position, target, model::ball_reach(field.player_radius, field.ball_radius), rolling);
+    receive = logistic(arrival + 0.3 - receiver, kReceiveScale);
+  }
+  if (distance >= rest) {
+    p.success = 0.0;
+  } else {
+    p.kicked = true;
+    p.kick = {start, target, c.kick_time, rest};
+    race_for_success(p, c.world, first_to_ball(c.situation, c.ball, c.preparation), receive, c.defer_race);
+  }
+  ok.duration = std::min(arrival, 10.0);
+  ok.holder = c.action.receiver;
+  to_settle(ok, attacking_situation_at(target, field), c.action.receiver);
+  lost.duration = ok.duration * 0.6;
+  to_settle(lost, defending_situation_at(lost.ball, field), 0);
+}
 
+void predict_dribble(Prediction& p, const Predicting& c) {
+  const Eigen::Vector2d& start = c.aim.start;
+  const Eigen::Vector2d& target = c.aim.target;
+  ResultingSituation& ok = p.result;
+  ResultingSituation& lost = p.failure;
+  const Eigen::Vector2d path = target - start;
+  const double length = path.norm();
+  p.race.from = start;
+  for (int k = 0; k < kPathSamples; ++k) {
+    p.race.points[k] = start + path * ((k + 1.0) / kPathSamples);
+    p.race.times[k] = c.kick_time + length * (k + 1) / kPathSamples / kDribbleSpeed;
+  }
+  race_for_success(p, c.world, first_to_ball(c.situation, c.ball, c.preparation), 1.0, c.defer_race);
+  ok.duration = c.kick_time + length / kDribbleSpeed;
+  ok.holder = c.action.player;
+  to_settle(ok, attacking_situation_at(target, c.world.field), c.action.player);
+  lost.duration = ok.duration * 0.5;
+  to_settle(lost, defending_situation_at(lost.ball, c.world.field), 0);
+}
+
+void predict_shot(Prediction& p, const Predicting& c) {
+  const Eigen::Vector2d& start = c.aim.start;
+  const Eigen::Vector2d& target = c.aim.target;
+  ResultingSituation& ok = p.result;
+  ResultingSituation& lost = p.failure;
+  const double distance = (target - start).norm();
+  const double rest = model::kMaxKickRest;
+  // a shot that would stop short of the line cannot score; one that reaches it, only
+  // if on target and kicked before they get to the ball
+  if (distance >= kShotReach) {
+    p.success = 0.0;
+  } else {
+    p.kicked = true;
+    p.kick = {start, target, c.kick_time, rest};
+    const double before =
+        first_to_ball(c.situation, c.ball, c.preparation) * shot_on_target(distance, target, c.world.field);
+    race_for_success(p, c.world, before, 1.0, c.defer_race);
+  }
+  ok.duration = c.kick_time + ball_travel_time(distance, rest);
+  to_settle(ok, TacticalSituation::kOursAttack, 0);
+  lost.duration = ok.duration;
+  to_settle(lost, TacticalSituation::kTheirsDefence, 0);
+}
+
+void predict_clear(Prediction& p, const Predicting& c) {
+  p.success = first_to_ball(c.situation, c.ball, c.preparation) * kClearSuccess;
+  p.result.duration = c.kick_time + kClearFlight;
+  to_settle(p.result, TacticalSituation::kLooseMidfield, 0);
+  p.failure.duration = c.kick_time;
+  to_settle(p.failure, defending_situation_at(c.aim.start, c.world.field), 0);
+}
+
+void predict_press(Prediction& p, const Predicting& c) {
+  ResultingSituation& ok = p.result;
+  ResultingSituation& lost = p.failure;
+  p.success = press_success(c.ball);
+  ok.duration = c.ball.our_time;
+  ok.holder = c.action.player;
+  to_settle(ok, attacking_situation_at(ok.ball, c.world.field), c.action.player);
+  lost.duration = c.ball.our_time;
+  to_settle(lost, defending_situation_at(lost.ball, c.world.field), 0);
+}
+
+void predict_formation(Prediction& p, const Predicting& c) {
+  p.success = 1.0;
+  p.result.duration = kFormationHorizon;
+  to_settle(p.result, c.situation, 0);
+  p.failure = p.result;
+}
+
+}  // namespace
+
+void predict_into(Prediction& p, const TeamAction& action, TacticalSituation situation, const WorldSituation& world,
+                  const BallAnalysis& ball, bool defer_race) {
+  const Aim aim = aim_of(action, world, ball);
+  const double preparation = kick_preparation(world, ball, aim.start, aim.target);
+  const Predicting c{action, situation, world, ball, aim, preparation, ball.our_time + preparation, defer_race};
+  const BallOutcomes outcomes = ball_outcomes(action, world, ball, aim);
+  static_cast<BallOutcome&>(p.result) = outcomes.success;
+  static_cast<BallOutcome&>(p.failure) = outcomes.failure;
   switch (action.kind) {
-    case TeamActionKind::kPass: {
-      const double distance = (target - start).norm();
-      const double rest = pass_rest_capped(distance);
-      const double arrival = kick_time + ball_travel_time(distance, rest);
-      // out of range, or a race against the interceptors (and of the receiver, into space)
-      double receive = 1.0;
-      if (action.form == kIntoSpace) {
-        const PlayerInfo& r = world.ours[action.receiver - 1];
-        const double receiver =
-            reach_time(r.position, target, model::ball_reach(field.player_radius, field.ball_radius), rolling);
-        receive = logistic(arrival + 0.3 - receiver, kReceiveScale);
-      }
-      if (distance >= rest) {
-        p.success = 0.0;
-      } else {
-        p.kicked = true;
-        p.kick = {start, target, kick_time, rest};
-        race_for_success(p, world, first_to_ball(situation, ball, preparation), receive, defer_race);
-      }
-      ok.duration = std::min(arrival, 10.0);
-      ok.holder = action.receiver;
-      to_settle(ok, attacking_situation_at(target, field), action.receiver);
-      lost.duration = ok.duration * 0.6;
-      to_settle(lost, defending_situation_at(lost.ball, field), 0);
-      break;
-    }
-    case TeamActionKind::kDribble: {
-      const Eigen::Vector2d path = target - start;
-      const double length = path.norm();
-      p.race.from = start;
-      for (int k = 0; k < kPathSamples; ++k) {
-        p.race.points[k] = start + path * ((k + 1.0) / kPathSamples);
-        p.race.times[k] = kick_time + length * (k + 1) / kPathSamples / kDribbleSpeed;
-      }
-      race_for_success(p, world, first_to_ball(situation, ball, preparation), 1.0, defer_race);
-      ok.duration = kick_time + length / kDribbleSpeed;
-      ok.holder = action.player;
-      to_settle(ok, attacking_situation_at(target, field), action.player);
-      lost.duration = ok.duration * 0.5;
-      to_settle(lost, defending_situation_at(lost.ball, field), 0);
-      break;
-    }
-    case TeamActionKind::kShoot: {
-      const double distance = (target - start).norm();
-      const double rest = model::kMaxKickRest;
-      // a shot that would stop short of the line cannot score; one that reaches it, only
-      // if on target and kicked before they get to the ball
-      if (distance >= kShotReach) {
-        p.success = 0.0;
-      } else {
-        p.kicked = true;
-        p.kick = {start, target, kick_time, rest};
-        race_for_success(p, world, first_to_ball(situation, ball, preparation) * shot_on_target(distance, target, field),
-                         1.0, defer_race);
-      }
-      ok.duration = kick_time + ball_travel_time(distance, rest);
-      to_settle(ok, TacticalSituation::kOursAttack, 0);
-      lost.duration = ok.duration;
-      to_settle(lost, TacticalSituation::kTheirsDefence, 0);
-      break;
-    }
-    case TeamActionKind::kClear: {
-      p.success = first_to_ball(situation, ball, preparation) * kClearSuccess;
-      ok.duration = kick_time + kClearFlight;
-      to_settle(ok, TacticalSituation::kLooseMidfield, 0);
-      lost.duration = kick_time;
-      to_settle(lost, defending_situation_at(start, field), 0);
-      break;
-    }
-    case TeamActionKind::kPress: {
-      p.success = press_success(ball);
-      ok.duration = ball.our_time;
-      ok.holder = action.player;
-      to_settle(ok, attacking_situation_at(ok.ball, field), action.player);
-      lost.duration = ball.our_time;
-      to_settle(lost, defending_situation_at(lost.ball, field), 0);
-      break;
-    }
-    case TeamActionKind::kFormation: {
-      p.success = 1.0;
-      ok.duration = kFormationHorizon;
-      to_settle(ok, situation, 0);
-      lost = ok;
-      break;
-    }
+    case TeamActionKind::kPass: predict_pass(p, c); break;
+    case TeamActionKind::kDribble: predict_dribble(p, c); break;
+    case TeamActionKind::kShoot: predict_shot(p, c); break;
+    case TeamActionKind::kClear: predict_clear(p, c); break;
+    case TeamActionKind::kPress: predict_press(p, c); break;
+    case TeamActionKind::kFormation: predict_formation(p, c); break;
   }
 }
 
