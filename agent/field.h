@@ -21,8 +21,4 @@ inline Eigen::Vector2d own_goal_centre(const GameState& game) {
   return {-game.field.length / 2, 0};
 }
 
-// The position a player of uniform number `unum` takes before kick-off: a 4-4-2
-// in the own half, scaled to the field; the goalie (1) on the goal line.
-Eigen::Vector2d kick_off_position(int unum, const GameState& game);
-
 }  // namespace teamtune::agent

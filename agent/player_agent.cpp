@@ -2,6 +2,7 @@
 
 #include "agent/executor.h"
 #include "agent/field.h"
+#include "evaluator/formation.h"
 
 namespace teamtune::agent {
 
@@ -9,7 +10,7 @@ Commands PlayerAgent::think(const Percept& percept) {
   world_.update(percept);
   Commands commands;
   if (percept.game.play_mode == PlayMode::kBeforeKickOff) {
-    commands.set_beam(kick_off_position(percept.game.unum, percept.game));
+    commands.set_beam(evaluator::kick_off_position(percept.game.unum, percept.game.field));
     commands.set_drive(Eigen::Vector3d::Zero());
   } else if (world_.has_seen() && world_.ball_known()) {
     action_ = decider_->decide(world_);

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "agent/field.h"
+#include "evaluator/formation.h"
 
 namespace teamtune::agent {
 namespace {
@@ -82,7 +83,7 @@ Commands ChaserAgent::think(const Percept& percept) {
   const GameState& game = percept.game;
   if (game.play_mode == PlayMode::kBeforeKickOff) {
     Commands commands;
-    commands.set_beam(kick_off_position(game.unum, game));
+    commands.set_beam(evaluator::kick_off_position(game.unum, game.field));
     commands.set_drive(Eigen::Vector3d::Zero());
     seen_ = false;
     velocity_.setZero();

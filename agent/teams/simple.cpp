@@ -6,6 +6,7 @@
 
 #include "agent/field.h"
 #include "agent/skills.h"
+#include "evaluator/formation.h"
 
 namespace teamtune::agent {
 namespace {
@@ -15,8 +16,6 @@ using evaluator::KickStyle;
 
 constexpr double kShotRange = 22.0;        // m from the goal within which we shoot
 constexpr double kKickAhead = 20.0;        // m a forward kick travels otherwise
-constexpr double kFollowX = 0.6;           // share of the ball's x the formation follows
-constexpr double kFollowY = 0.35;          // and of its y
 constexpr double kPostClearance = 0.8;     // m inside the post that shots aim at
 
 bool our_restart(PlayMode mode) {
@@ -30,22 +29,12 @@ bool their_restart(PlayMode mode) {
 
 }  // namespace
 
-Eigen::Vector2d shifted_formation(int unum, const Eigen::Vector2d& ball, const GameState& game) {
-  const Eigen::Vector2d base = kick_off_position(unum, game);
-  const double half_length = game.field.length / 2;
-  const double half_width = game.field.width / 2;
-  Eigen::Vector2d spot(base.x() + kFollowX * (ball.x() + 0.3 * half_length), base.y() + kFollowY * ball.y());
-  spot.x() = std::clamp(spot.x(), -half_length + 3.0, half_length - 3.0);
-  spot.y() = std::clamp(spot.y(), -half_width + 1.0, half_width - 1.0);
-  return spot;
-}
-
 IndividualAction SimpleDecider::decide(const WorldModel& world) {
   const GameState& game = world.game();
   if (game.unum == 1) return IndividualAction::goalie();
   const double t = world.action_time();
   const Eigen::Vector2d ball = world.ball_position_at(t).head<2>();
-  if (their_restart(game.play_mode)) return IndividualAction::move_to(shifted_formation(game.unum, ball, game));
+  if (their_restart(game.play_mode)) return IndividualAction::move_to(evaluator::shifted_formation(game.unum, ball, game.field));
 
   // the field player who reaches the ball first (as far as we can tell) takes it
   const Skills skills(world);
@@ -59,8 +48,8 @@ IndividualAction SimpleDecider::decide(const WorldModel& world) {
     const double their_time = (mate.position_at(t, 0.5) - ball).norm() / speed;
     mine = my_time < their_time || (my_time == their_time && game.unum < unum);
   }
-  if (!mine && !our_restart(game.play_mode)) return IndividualAction::move_to(shifted_formation(game.unum, ball, game));
-  if (!mine) return IndividualAction::move_to(shifted_formation(game.unum, ball, game));
+  if (!mine && !our_restart(game.play_mode)) return IndividualAction::move_to(evaluator::shifted_formation(game.unum, ball, game.field));
+  if (!mine) return IndividualAction::move_to(evaluator::shifted_formation(game.unum, ball, game.field));
 
   // shoot at the side of the goal away from their goalie; from afar, kick forwards
   const Eigen::Vector2d goal = opponent_goal_centre(game);

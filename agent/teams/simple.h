@@ -13,8 +13,4 @@ class SimpleDecider final : public Decider {
   std::unique_ptr<Decider> clone() const override { return std::make_unique<SimpleDecider>(*this); }
 };
 
-// The formation spot of `unum` when the ball is at `ball` (own frame): the kick-off
-// position moved part of the way with the ball, used by `simple` and by team actions.
-Eigen::Vector2d shifted_formation(int unum, const Eigen::Vector2d& ball, const GameState& game);
-
 }  // namespace teamtune::agent
