@@ -16,7 +16,7 @@ PACKAGES=(
   libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libsqlite3-dev libsqlitecpp-dev sqlite3 python3-pandas
-  libnlopt-cxx-dev
+  libnlopt-cxx-dev libpagmo-dev
   # reports/: node runs npm ci (the pinned Vega packages the report inlines) and the
   # browser tests, which drive Debian's chromium headless
   nodejs chromium

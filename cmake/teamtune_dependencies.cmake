@@ -7,6 +7,10 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # NLopt's C++ build (libnlopt-cxx-dev): the tuner's search; only tuner/ links it. Its CMake
 # package shares the name NLopt with the C library's, so pkg-config tells them apart.
 pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx>=2.7)
+# pagmo (libpagmo-dev): the tuner's CMA-ES (tuner/search_cmaes.cpp); only tuner/ links it.
+# 2.18 is Debian's: its cmaes has no batch evaluator, which search_cmaes.cpp works around.
+# Its config finds Boost's serialization and Eigen itself.
+find_package(pagmo 2.18 REQUIRED CONFIG)
 # Boost's headers (libboost-dev): the ziggurat normal variates of simcore's Random.
 find_package(Boost 1.74 REQUIRED CONFIG)
 find_package(Eigen3 3.4 REQUIRED CONFIG)

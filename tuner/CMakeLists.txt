@@ -1,6 +1,6 @@
-# The tuner (docs/TUNING.md): NLopt search over per-situation weights, the match objective,
-# match executors (worker processes), resume by replay, validation. The only folder
-# that includes <nlopt.hpp>.
+# The tuner (docs/TUNING.md): NLopt or CMA-ES (pagmo) search over per-situation weights,
+# the match objective, match executors (worker processes), resume by replay, validation.
+# The only folder that includes <nlopt.hpp> or pagmo.
 #
 # The commit the binary is built from is stored with every run (runs.git_commit); it is
 # read at build time (not configure time) so it follows new commits without a re-run of
@@ -23,6 +23,7 @@ add_library(teamtune_tuner
   progress.cpp
   run_config.cpp
   search.cpp
+  search_cmaes.cpp
   signals.cpp
   tuner.cpp
   validation.cpp
@@ -33,4 +34,4 @@ add_dependencies(teamtune_tuner teamtune_git_commit)
 target_include_directories(teamtune_tuner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_tuner
   PUBLIC teamtune_simcore teamtune_measure teamtune_db nlohmann_json::nlohmann_json
-  PRIVATE teamtune_options PkgConfig::NLOPT_CXX)
+  PRIVATE teamtune_options PkgConfig::NLOPT_CXX Pagmo::pagmo)

@@ -6,6 +6,8 @@
 #include <exception>
 #include <stdexcept>
 
+#include "base/field_error.h"
+
 namespace teamtune::tuner {
 namespace {
 
@@ -63,11 +65,13 @@ std::vector<std::string> derivative_free_algorithms() {
   return names;
 }
 
-void check_algorithm(std::string_view name, std::string_view flag) {
+namespace {
+
+void check_nlopt_algorithm(std::string_view name, std::string_view flag, const std::vector<std::string>& valid_names) {
   const std::string text(name);
   const int algorithm = nlopt_algorithm_from_string(text.c_str());
   const std::string head = std::string(flag) + " = '" + text + "': ";
-  const std::string valid = " (valid: " + joined(derivative_free_algorithms()) + ")";
+  const std::string valid = " (valid: " + joined(valid_names) + ")";
   if (algorithm < 0) throw std::invalid_argument(head + "unknown NLopt algorithm" + valid);
   if (!compiled(static_cast<nlopt_algorithm>(algorithm))) {
     throw std::invalid_argument(head + "not compiled into this NLopt" + valid);
@@ -77,11 +81,51 @@ void check_algorithm(std::string_view name, std::string_view flag) {
   }
 }
 
+}  // namespace
+
+void check_algorithm(std::string_view name, std::string_view flag) {
+  if (is_population_algorithm(name)) return;
+  std::vector<std::string> valid = derivative_free_algorithms();
+  valid.emplace_back(kCmaesAlgorithm);
+  check_nlopt_algorithm(name, flag, valid);
+}
+
+void check_local_algorithm(std::string_view name, std::string_view flag) {
+  if (is_population_algorithm(name)) {
+    throw std::invalid_argument(std::string(flag) + " = '" + std::string(name) +
+                                "': a population search, which NLopt cannot run inside " +
+                                "MLSL or AUGLAG (valid: " + joined(derivative_free_algorithms()) + ")");
+  }
+  check_nlopt_algorithm(name, flag, derivative_free_algorithms());
+}
+
 bool needs_local_algorithm(std::string_view name) {
   return name.find("MLSL") != std::string_view::npos || name.find("AUGLAG") != std::string_view::npos;
 }
 
+bool is_population_algorithm(std::string_view name) { return name == kCmaesAlgorithm; }
+
+void check_stopping_rules(std::string_view algorithm, const StoppingRules& stopping) {
+  if (!is_population_algorithm(algorithm)) return;
+  const std::pair<const char*, const std::optional<double>*> tolerances[] = {{"--ftol-rel", &stopping.ftol_rel},
+                                                                            {"--ftol-abs", &stopping.ftol_abs},
+                                                                            {"--xtol-rel", &stopping.xtol_rel},
+                                                                            {"--xtol-abs", &stopping.xtol_abs}};
+  for (const auto& [flag, value] : tolerances) {
+    if (*value) {
+      throw base::field_error("", flag, base::shown_number(**value),
+                              "an NLopt tolerance, which " + std::string(algorithm) +
+                                  " does not use (stop it with --max-evals, --max-time or --stopval)");
+    }
+  }
+}
+
 SearchEnd run_search(const SearchSpec& spec, const PointFunction& f) {
+  // NLopt would only say "unknown algorithm"
+  if (is_population_algorithm(spec.algorithm)) {
+    throw std::invalid_argument(spec.algorithm + " is a population search: run_population_search runs it");
+  }
+  if (needs_local_algorithm(spec.algorithm)) check_local_algorithm(spec.local_algorithm, "--local-algorithm");
   const auto n = static_cast<unsigned>(spec.start.size());
   // seeds NLopt's generator on this thread; without it stochastic algorithms use the clock
   nlopt::srand(static_cast<unsigned long>(spec.seed));

@@ -1,10 +1,12 @@
 # The tuner: the parameterisation, the objective, NLopt with a fake executor and a
-# synthetic objective on real SQLite files, and the worker pool with real processes.
+# synthetic objective on real SQLite files, CMA-ES (pagmo) on a bowl, and the worker pool
+# with real processes.
 set(tuner_test_libs teamtune_tuner teamtune_db SQLiteCpp SQLite::SQLite3 nlohmann_json::nlohmann_json)
 
 teamtune_test(tuner_parameters_test SOURCES parameters_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_run_config_test SOURCES run_config_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_search_test SOURCES search_test.cpp LIBS ${tuner_test_libs})
+teamtune_test(tuner_cmaes_test SOURCES cmaes_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_progress_test SOURCES progress_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_dispatch_test SOURCES dispatch_test.cpp LIBS ${tuner_test_libs})
 

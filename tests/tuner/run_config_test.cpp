@@ -140,5 +140,45 @@ TEST(Algorithms, NamesAreChecked) {
   EXPECT_THROW(check_algorithm("GD_STOGO", "--algorithm"), std::invalid_argument);
 }
 
+TEST(Algorithms, CmaesIsThePopulationSearch) {
+  EXPECT_NO_THROW(check_algorithm("CMAES", "--algorithm"));
+  EXPECT_TRUE(is_population_algorithm("CMAES"));
+  EXPECT_FALSE(is_population_algorithm("LN_COBYLA"));
+  EXPECT_FALSE(is_population_algorithm("GN_ISRES"));
+  try {
+    check_algorithm("cmaes", "--algorithm");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("(valid: "), std::string::npos) << what;
+    EXPECT_NE(what.find(", CMAES)"), std::string::npos) << what;
+  }
+  // NLopt runs the local algorithm of MLSL and AUGLAG
+  EXPECT_NO_THROW(check_local_algorithm("LN_BOBYQA", "--local-algorithm"));
+  try {
+    check_local_algorithm("CMAES", "--local-algorithm");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("--local-algorithm = 'CMAES': a population search"), std::string::npos) << what;
+    EXPECT_EQ(what.find(", CMAES"), std::string::npos) << what;
+  }
+  // NLopt's tolerances mean nothing to CMA-ES
+  StoppingRules stopping;
+  stopping.max_evals = 10;
+  stopping.stopval = 0.1;
+  EXPECT_NO_THROW(check_stopping_rules("CMAES", stopping));
+  stopping.ftol_rel = 1e-3;
+  EXPECT_NO_THROW(check_stopping_rules("LN_COBYLA", stopping));
+  try {
+    check_stopping_rules("CMAES", stopping);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--ftol-rel = 0.001: an NLopt tolerance, which CMAES does not use"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace teamtune::tuner
