@@ -1,5 +1,5 @@
 // teamtune trials: the trials of a run (best first, or by number), or one trial with
-// its weights and matches.
+// its blocks, weights and matches.
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -27,30 +27,61 @@ struct TrialsOptions {
 
 constexpr std::size_t kSeconds = 19;  // times to the second in a table
 
-Tabular trial_list(const std::vector<db::TrialSummary>& trials) {
+// Whether a trial played more than its own evaluation (training block 0): further
+// training blocks or the final race.
+bool raced(const db::TrialSummary& trial) { return trial.training_blocks > 1 || trial.final_blocks > 0; }
+
+// The trial lines. A table shows the blocks stored as one `blocks` cell, training+final
+// (e.g. 3+1), when some trial raced: a run that never raced lists as it did before races
+// existed. CSV and JSON always carry the two counts as numbers, after the columns of
+// before, so that CSV read by position keeps working.
+Tabular trial_list(const std::vector<db::TrialSummary>& trials, OutputFormat format) {
+  const bool table_format = format == OutputFormat::kTable;
+  const bool any_raced = std::any_of(trials.begin(), trials.end(), raced);
   Tabular table;
   table.columns = {{"id"},
                    {"number"},
                    {"objective", 4},
                    {"se", 4},
                    {"status"},
-                   {"match_count"},
-                   {"wins"},
-                   {"draws"},
-                   {"losses"},
-                   {"goals_for"},
-                   {"goals_against"},
-                   {"wall_seconds", 1},
-                   {"finished_at", -1, kSeconds},
-                   {"params_hash", -1, 0, false},
-                   {"failure_reason"}};
+                   {"match_count"}};
+  if (table_format) table.columns.push_back({"blocks", -1, 0, any_raced});
+  table.columns.insert(table.columns.end(), {{"wins"},
+                                             {"draws"},
+                                             {"losses"},
+                                             {"goals_for"},
+                                             {"goals_against"},
+                                             {"wall_seconds", 1},
+                                             {"finished_at", -1, kSeconds},
+                                             {"params_hash", -1, 0, false},
+                                             {"failure_reason"}});
+  if (!table_format) table.columns.insert(table.columns.end(), {{"training_blocks"}, {"final_blocks"}});
   for (const db::TrialSummary& trial : trials) {
-    table.rows.push_back({trial.id, trial.number, cell(trial.objective), cell(trial.standard_error),
-                          std::string(db::to_string(trial.status)), trial.match_count, trial.wins, trial.draws,
-                          trial.losses, trial.goals_for, trial.goals_against, trial.wall_seconds, trial.finished_at,
-                          base::hash_hex(trial.params_hash),
-                          trial.failure_reason.empty() ? nlohmann::ordered_json(nullptr)
-                                                       : nlohmann::ordered_json(trial.failure_reason)});
+    std::vector<nlohmann::ordered_json> row{trial.id, trial.number, cell(trial.objective), cell(trial.standard_error),
+                                            std::string(db::to_string(trial.status)), trial.match_count};
+    if (table_format) {
+      row.emplace_back(std::to_string(trial.training_blocks) + "+" + std::to_string(trial.final_blocks));
+    }
+    row.insert(row.end(), {trial.wins, trial.draws, trial.losses, trial.goals_for, trial.goals_against,
+                           trial.wall_seconds, trial.finished_at, base::hash_hex(trial.params_hash),
+                           trial.failure_reason.empty() ? nlohmann::ordered_json(nullptr)
+                                                        : nlohmann::ordered_json(trial.failure_reason)});
+    if (!table_format) row.insert(row.end(), {trial.training_blocks, trial.final_blocks});
+    table.rows.push_back(std::move(row));
+  }
+  return table;
+}
+
+// The blocks of one trial, training first; `terms` (JSON only) is the block's terms object.
+Tabular block_rows(const std::vector<db::StoredBlock>& blocks) {
+  Tabular table;
+  table.columns = {{"kind"},        {"block"},           {"objective", 4},
+                   {"se", 4},       {"match_count"},     {"wall_seconds", 1},
+                   {"finished_at", -1, kSeconds}, {"terms", -1, 0, false}};
+  for (const db::StoredBlock& block : blocks) {
+    table.rows.push_back({std::string(db::to_string(block.kind)), block.block, block.objective,
+                          cell(block.standard_error), block.match_count, block.wall_seconds, block.finished_at,
+                          nlohmann::ordered_json::parse(block.terms_json)});
   }
   return table;
 }
@@ -88,13 +119,13 @@ Tabular weight_matrix(const db::TrialDetail& trial) {
   return table;
 }
 
-Tabular match_rows(const db::TrialDetail& trial, bool with_stats) {
+Tabular match_rows(const std::vector<db::MatchRow>& matches, bool with_stats) {
   Tabular table;
   table.columns = {{"position"},      {"seed"},       {"opponent"},          {"side"},
                    {"goals_for"},     {"goals_against"}, {"goal_difference"}, {"state_hash"},
                    {"wall_seconds", 3}, {"stats", -1, 0, false}};
   int position = 0;
-  for (const db::MatchRow& match : trial.matches) {
+  for (const db::MatchRow& match : matches) {
     nlohmann::ordered_json stats = with_stats ? nlohmann::ordered_json::parse(match.stats_json)
                                               : nlohmann::ordered_json(match.stats_json);
     table.rows.push_back({++position, match.seed, match.opponent, std::string(db::to_string(match.side)),
@@ -123,30 +154,56 @@ std::string headline(const db::TrialDetail& trial) {
   return line;
 }
 
+// The headline, the blocks when the trial raced (its training block 0 alone is what the
+// headline says already), the weights, and with `matches` its own matches, then each
+// further block's under the block's name.
+void print_trial_table(const db::TrialDetail& trial, const std::vector<db::StoredBlock>& blocks, bool matches) {
+  std::cout << headline(trial) << "\n\n";
+  if (raced(trial.summary)) {
+    print_tabular(std::cout, block_rows(blocks), OutputFormat::kTable);
+    std::cout << '\n';
+  }
+  print_tabular(std::cout, weight_matrix(trial), OutputFormat::kTable);
+  if (!matches) return;
+  std::cout << '\n';
+  print_tabular(std::cout, match_rows(trial.matches, false), OutputFormat::kTable);
+  for (const db::StoredBlock& block : blocks) {
+    if (block.kind == db::BlockKind::kTraining && block.block == 0) continue;  // shown just above
+    std::cout << '\n' << db::to_string(block.kind) << " block " << block.block << ":\n";
+    print_tabular(std::cout, match_rows(block.matches, false), OutputFormat::kTable);
+  }
+}
+
 int show_trial(const db::Reader& reader, const TrialsOptions& options) {
   const auto trial = reader.trial(*options.trial_id);
   if (!trial) {
     throw std::invalid_argument(reader.file().string() + ": no trial with id " + std::to_string(*options.trial_id));
   }
-  switch (parse_format(options.format)) {
+  const OutputFormat format = parse_format(options.format);
+  // a trial's own matches are those of its training block 0; the other blocks' matches
+  // are shown with --matches in a table or JSON (CSV keeps the one table of before)
+  const std::vector<db::StoredBlock> blocks = reader.blocks(trial->summary.id, options.matches);
+  switch (format) {
     case OutputFormat::kTable:
-      std::cout << headline(*trial) << "\n\n";
-      print_tabular(std::cout, weight_matrix(*trial), OutputFormat::kTable);
-      if (options.matches) {
-        std::cout << '\n';
-        print_tabular(std::cout, match_rows(*trial, false), OutputFormat::kTable);
-      }
+      print_trial_table(*trial, blocks, options.matches);
       break;
     case OutputFormat::kCsv:
       // CSV holds one table: the matches when asked for, otherwise the weights
-      print_tabular(std::cout, options.matches ? match_rows(*trial, false) : weight_rows(*trial), OutputFormat::kCsv);
+      print_tabular(std::cout, options.matches ? match_rows(trial->matches, false) : weight_rows(*trial),
+                    OutputFormat::kCsv);
       break;
     case OutputFormat::kJson: {
-      nlohmann::ordered_json document =
-          tabular_json(trial_list({trial->summary}))[0];
+      nlohmann::ordered_json document = tabular_json(trial_list({trial->summary}, format))[0];
       document["run"] = trial->run_name;
+      nlohmann::ordered_json block_list = tabular_json(block_rows(blocks));
+      if (options.matches) {
+        for (std::size_t i = 0; i < blocks.size(); ++i) {
+          block_list[i]["matches"] = tabular_json(match_rows(blocks[i].matches, true));
+        }
+      }
+      document["blocks"] = std::move(block_list);
       document["weights"] = tabular_json(weight_rows(*trial));
-      if (options.matches) document["matches"] = tabular_json(match_rows(*trial, true));
+      if (options.matches) document["matches"] = tabular_json(match_rows(trial->matches, true));
       std::cout << document.dump(2) << '\n';
       break;
     }
@@ -163,14 +220,15 @@ int run_trials(const TrialsOptions& options) {
   const auto run = reader.find_run(options.run);
   if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + options.run + "'");
   const db::TrialOrder order = options.order == "number" ? db::TrialOrder::kNumber : db::TrialOrder::kObjective;
-  print_tabular(std::cout, trial_list(reader.trials(run->id, order, options.top)), parse_format(options.format));
+  const OutputFormat format = parse_format(options.format);
+  print_tabular(std::cout, trial_list(reader.trials(run->id, order, options.top), format), format);
   return kExitOk;
 }
 
 }  // namespace
 
 Command trials_command() {
-  return {"trials", "List the trials of a run, best first, or show one trial's weights and matches",
+  return {"trials", "List the trials of a run, best first, or show one trial's blocks, weights and matches",
           [](CLI::App& sub) -> std::function<int()> {
             auto options = std::make_shared<TrialsOptions>();
             sub.add_option("--db", options->db_path, "The trial database (never created by this command)")

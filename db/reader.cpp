@@ -56,24 +56,50 @@ std::string text_or_empty(const SQLite::Column& column) { return column.isNull()
 // The trial columns of a TrialSummary; `rest` picks and orders the trials. The match
 // outcomes come from match_outcomes per trial: a GROUP BY over a join would sort every
 // match of the run in a temporary B-tree, where a seek per trial reads only the covering
-// index matches_goals_by_trial.
+// index matches_goals_by_trial. The block counts are seeks into trial_blocks' key.
 std::string trial_sql(const std::string& rest) {
   return "SELECT trial_id, run_id, number, params_hash, objective, standard_error, status, failure_reason, "
-         "match_count, wall_seconds, finished_at FROM trials " +
+         "match_count, wall_seconds, finished_at, "
+         "(SELECT count(*) FROM trial_blocks AS b WHERE b.trial_id = trials.trial_id AND b.kind = 'training'), "
+         "(SELECT count(*) FROM trial_blocks AS b WHERE b.trial_id = trials.trial_id AND b.kind = 'final') "
+         "FROM trials " +
          rest;
 }
 
+// Of the trial's own matches only (training block 0): what its objective was computed on.
 constexpr const char* kMatchOutcomes =
     "SELECT coalesce(sum(goals_for > goals_against), 0), coalesce(sum(goals_for = goals_against), 0), "
     "coalesce(sum(goals_for < goals_against), 0), coalesce(sum(goals_for), 0), coalesce(sum(goals_against), 0) "
-    "FROM matches WHERE trial_id = ?";
+    "FROM matches WHERE trial_id = ? AND block_kind = 'training' AND block = 0";
 
 constexpr const char* kRunColumns =
     "SELECT run_id, name, algorithm, seed, status, git_commit, started_at, ended_at, trials, failed_trials, "
-    "last_trial_at, best_trial_id, best_number, best_objective, best_standard_error FROM run_overview ";
+    "last_trial_at, best_trial_id, best_number, best_objective, best_standard_error, chosen FROM run_overview ";
 
 constexpr const char* kMatchColumns =
     "SELECT seed, opponent, side, goals_for, goals_against, state_hash, stats_json, wall_seconds FROM matches ";
+
+// Training blocks first, each kind by number.
+constexpr const char* kBlocks =
+    "SELECT kind, block, objective, standard_error, terms_json, match_count, wall_seconds, finished_at "
+    "FROM trial_blocks WHERE trial_id = ? ORDER BY kind = 'final', block";
+
+// Blocks whose stored matches disagree with their row: rows counting other than what is
+// stored, and matches of a block without a row (except a failed trial's own matches,
+// which have none by design). Training blocks first, as blocks() orders them.
+constexpr const char* kIncompleteBlocks =
+    "SELECT trial_id, kind, block, stored, match_count FROM ("
+    " SELECT b.trial_id, b.kind, b.block, b.match_count, (SELECT count(*) FROM matches AS m"
+    "  WHERE m.trial_id = b.trial_id AND m.block_kind = b.kind AND m.block = b.block) AS stored"
+    " FROM trial_blocks AS b"
+    " UNION ALL"
+    " SELECT m.trial_id, m.block_kind, m.block, NULL, count(*) FROM matches AS m"
+    " JOIN trials AS t ON t.trial_id = m.trial_id"
+    " WHERE NOT (t.status = 'failed' AND m.block_kind = 'training' AND m.block = 0)"
+    "  AND NOT EXISTS (SELECT 1 FROM trial_blocks AS b"
+    "   WHERE b.trial_id = m.trial_id AND b.kind = m.block_kind AND b.block = m.block)"
+    " GROUP BY m.trial_id, m.block_kind, m.block) "
+    "WHERE match_count IS NULL OR stored <> match_count ORDER BY trial_id, kind = 'final', block";
 
 RunSummary run_summary(SQLite::Statement& row) {
   RunSummary run;
@@ -92,6 +118,7 @@ RunSummary run_summary(SQLite::Statement& row) {
   if (const auto number = optional_int64(row.getColumn(12))) run.best_number = static_cast<int>(*number);
   run.best_objective = optional_double(row.getColumn(13));
   run.best_standard_error = optional_double(row.getColumn(14));
+  run.chosen = row.getColumn(15).getInt() != 0;
   return run;
 }
 
@@ -108,6 +135,8 @@ TrialSummary trial_summary(SQLite::Statement& row) {
   trial.match_count = row.getColumn(8).getInt();
   trial.wall_seconds = row.getColumn(9).getDouble();
   trial.finished_at = row.getColumn(10).getString();
+  trial.training_blocks = row.getColumn(11).getInt();
+  trial.final_blocks = row.getColumn(12).getInt();
   return trial;
 }
 
@@ -141,7 +170,11 @@ struct Reader::Impl {
         trial_id_by_number(database, "SELECT trial_id FROM trials WHERE run_id = ? AND number = ?"),
         run_name(database, "SELECT name FROM runs WHERE run_id = ?"),
         params(database, "SELECT situation, goal, value FROM trial_params WHERE trial_id = ? ORDER BY situation, goal"),
-        trial_matches(database, std::string(kMatchColumns) + "WHERE trial_id = ? ORDER BY position"),
+        trial_matches(database, std::string(kMatchColumns) +
+                                    "WHERE trial_id = ? AND block_kind = 'training' AND block = 0 ORDER BY position"),
+        blocks(database, kBlocks),
+        block_matches(database, std::string(kMatchColumns) +
+                                    "WHERE trial_id = ?1 AND block_kind = ?2 AND block = ?3 ORDER BY position"),
         validation_matches(database, std::string(kMatchColumns) + "WHERE validation_id = ? ORDER BY position"),
         best_so_far(database,
                     "SELECT number, objective, standard_error, best_objective FROM best_so_far WHERE run_id = ? "
@@ -214,6 +247,16 @@ struct Reader::Impl {
     return rows;
   }
 
+  std::vector<MatchRow> load_block_matches(std::int64_t trial_id, BlockKind kind, int block) {
+    std::vector<MatchRow> rows;
+    Use query(block_matches);
+    query->bind(1, trial_id);
+    query->bind(2, std::string(to_string(kind)));
+    query->bind(3, block);
+    while (query->executeStep()) rows.push_back(match_row(block_matches));
+    return rows;
+  }
+
   // Runs `body`, turning a SQLite failure into an exception naming the file.
   template <typename Body>
   auto guarded(const std::string& what, Body body) {
@@ -239,6 +282,8 @@ struct Reader::Impl {
   SQLite::Statement run_name;
   SQLite::Statement params;
   SQLite::Statement trial_matches;
+  SQLite::Statement blocks;
+  SQLite::Statement block_matches;
   SQLite::Statement validation_matches;
   SQLite::Statement best_so_far;
   SQLite::Statement events;
@@ -361,6 +406,34 @@ std::vector<TrialParam> Reader::weights(std::int64_t trial_id) const {
                    [&r, trial_id] { return r.load_params(trial_id); });
 }
 
+std::vector<StoredBlock> Reader::blocks(std::int64_t trial_id, bool with_matches) const {
+  Impl& r = *impl_;
+  return r.guarded("reading the blocks of trial " + std::to_string(trial_id), [&r, trial_id, with_matches] {
+    Snapshot snapshot(r.database);
+    std::vector<StoredBlock> rows;
+    {
+      Use query(r.blocks);
+      query->bind(1, trial_id);
+      while (query->executeStep()) {
+        StoredBlock block;
+        block.kind = parse_block_kind(query->getColumn(0).getString(), "trial_blocks.kind");
+        block.block = query->getColumn(1).getInt();
+        block.objective = query->getColumn(2).getDouble();
+        block.standard_error = optional_double(query->getColumn(3));
+        block.terms_json = query->getColumn(4).getString();
+        block.match_count = query->getColumn(5).getInt();
+        block.wall_seconds = query->getColumn(6).getDouble();
+        block.finished_at = query->getColumn(7).getString();
+        rows.push_back(std::move(block));
+      }
+    }
+    if (with_matches) {
+      for (StoredBlock& block : rows) block.matches = r.load_block_matches(trial_id, block.kind, block.block);
+    }
+    return rows;
+  });
+}
+
 std::vector<BestSoFarPoint> Reader::best_so_far(std::int64_t run_id) const {
   Impl& r = *impl_;
   return r.guarded("reading the best-so-far curve of run " + std::to_string(run_id), [&r, run_id] {
@@ -481,8 +554,21 @@ CheckReport Reader::check() const {
     {
       SQLite::Statement incomplete(r.database,
                                    "SELECT trial_id FROM trials AS t WHERE match_count <> "
-                                   "(SELECT count(*) FROM matches AS m WHERE m.trial_id = t.trial_id) ORDER BY trial_id");
+                                   "(SELECT count(*) FROM matches AS m WHERE m.trial_id = t.trial_id "
+                                   "AND m.block_kind = 'training' AND m.block = 0) ORDER BY trial_id");
       while (incomplete.executeStep()) report.incomplete_trials.push_back(incomplete.getColumn(0).getInt64());
+    }
+    {
+      SQLite::Statement incomplete(r.database, kIncompleteBlocks);
+      while (incomplete.executeStep()) {
+        IncompleteBlock block;
+        block.trial_id = incomplete.getColumn(0).getInt64();
+        block.kind = parse_block_kind(incomplete.getColumn(1).getString(), "matches.block_kind");
+        block.block = incomplete.getColumn(2).getInt();
+        block.stored_matches = incomplete.getColumn(3).getInt();
+        if (const auto count = optional_int64(incomplete.getColumn(4))) block.match_count = static_cast<int>(*count);
+        report.incomplete_blocks.push_back(block);
+      }
     }
     {
       SQLite::Statement incomplete(r.database,

@@ -39,12 +39,15 @@ class Reader {
   // A run's trials in `order`, the first `limit` of them when given (limit >= 1).
   std::vector<TrialSummary> trials(std::int64_t run_id, TrialOrder order = TrialOrder::kObjective,
                                    std::optional<int> limit = std::nullopt) const;
-  // One trial with its weights and matches.
+  // One trial with its weights and its own matches (training block 0).
   std::optional<TrialDetail> trial(std::int64_t trial_id) const;
   // The same by run and number: what resume-by-replay and reproduce look up.
   std::optional<TrialDetail> trial_by_number(std::int64_t run_id, int number) const;
   // A trial's weights, ordered by situation, then goal.
   std::vector<TrialParam> weights(std::int64_t trial_id) const;
+  // The stored blocks of a trial, training blocks first, each by number; with their
+  // matches when asked. Empty for a failed or unknown trial.
+  std::vector<StoredBlock> blocks(std::int64_t trial_id, bool with_matches = false) const;
 
   std::vector<BestSoFarPoint> best_so_far(std::int64_t run_id) const;
   std::vector<StoredEvent> events(std::int64_t run_id) const;
@@ -53,8 +56,8 @@ class Reader {
   std::vector<LearningRunSummary> learning_runs() const;
   std::vector<LearningEpisode> learning_episodes(std::int64_t learning_run_id) const;
 
-  // PRAGMA integrity_check and foreign_key_check, and every trial or validation whose
-  // stored matches differ from its match_count. Reads the whole file.
+  // PRAGMA integrity_check and foreign_key_check, and every trial, block or validation
+  // whose stored matches differ from its match_count. Reads the whole file.
   CheckReport check() const;
 
  private:

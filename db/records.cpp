@@ -27,6 +27,7 @@ constexpr std::array<std::string_view, 4> kRunStatusNames{"running", "interrupte
 constexpr std::array<std::string_view, 2> kTrialStatusNames{"ok", "failed"};
 constexpr std::array<std::string_view, 2> kSideNames{"left", "right"};
 constexpr std::array<std::string_view, 2> kPhaseNames{"train", "eval"};
+constexpr std::array<std::string_view, 2> kBlockKindNames{"training", "final"};
 
 }  // namespace
 
@@ -34,6 +35,7 @@ std::string_view to_string(RunStatus status) { return kRunStatusNames[static_cas
 std::string_view to_string(TrialStatus status) { return kTrialStatusNames[static_cast<std::size_t>(status)]; }
 std::string_view to_string(Side side) { return kSideNames[static_cast<std::size_t>(side)]; }
 std::string_view to_string(EpisodePhase phase) { return kPhaseNames[static_cast<std::size_t>(phase)]; }
+std::string_view to_string(BlockKind kind) { return kBlockKindNames[static_cast<std::size_t>(kind)]; }
 
 RunStatus parse_run_status(std::string_view text, std::string_view field) {
   return parse_name<RunStatus>(kRunStatusNames, text, field);
@@ -44,6 +46,9 @@ TrialStatus parse_trial_status(std::string_view text, std::string_view field) {
 Side parse_side(std::string_view text, std::string_view field) { return parse_name<Side>(kSideNames, text, field); }
 EpisodePhase parse_episode_phase(std::string_view text, std::string_view field) {
   return parse_name<EpisodePhase>(kPhaseNames, text, field);
+}
+BlockKind parse_block_kind(std::string_view text, std::string_view field) {
+  return parse_name<BlockKind>(kBlockKindNames, text, field);
 }
 
 std::uint64_t params_hash(std::span<const TrialParam> params) {

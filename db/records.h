@@ -28,16 +28,23 @@ enum class Side { kLeft, kRight };
 // Learning episodes are either training episodes or held-out evaluation episodes.
 enum class EpisodePhase { kTrain, kEval };
 
+// The seeds a block of a trial was played on: the run's training seeds (block 0 is the
+// trial's own evaluation, blocks 1, 2, ... further passes on other seeds) or the final
+// race's fresh seeds.
+enum class BlockKind { kTraining, kFinal };
+
 // The names stored in the database ('running', 'ok', 'left', 'train', ...).
 std::string_view to_string(RunStatus status);
 std::string_view to_string(TrialStatus status);
 std::string_view to_string(Side side);
 std::string_view to_string(EpisodePhase phase);
+std::string_view to_string(BlockKind kind);  // "training", "final"
 // The inverse; throws std::invalid_argument naming `field` and the value.
 RunStatus parse_run_status(std::string_view text, std::string_view field = "status");
 TrialStatus parse_trial_status(std::string_view text, std::string_view field = "status");
 Side parse_side(std::string_view text, std::string_view field = "side");
 EpisodePhase parse_episode_phase(std::string_view text, std::string_view field = "phase");
+BlockKind parse_block_kind(std::string_view text, std::string_view field = "kind");
 
 // One weight of a trial: w_{goal, situation} (docs/DECISION.md, "Weights").
 struct TrialParam {
@@ -68,6 +75,22 @@ struct TrialRecord {
   std::string failure_reason;              // required when status is failed
   double wall_seconds = 0;                 // s, from the first match sent to the last result
   std::vector<MatchRow> matches;           // in the tuner's aggregation order
+  // A JSON object: the mean of each objective term over the matches. Stored with the
+  // trial's training block 0 when the trial is ok; a failed trial has no block, so it is
+  // checked but not stored.
+  std::string terms_json = "{}";
+};
+
+// One more block of a stored ok trial (Writer::record_block): K more matches on other
+// training seeds, or on the final race's seeds.
+struct BlockRecord {
+  BlockKind kind = BlockKind::kTraining;
+  int block = 0;                         // >= 0; (kind, block) unique per trial; training 0 is stored by record_trial
+  double objective = 0;                  // the run's objective over the block's matches
+  std::optional<double> standard_error;
+  std::string terms_json = "{}";         // a JSON object: the mean of each objective term over the block's matches
+  double wall_seconds = 0;
+  std::vector<MatchRow> matches;         // in the tuner's plan order; at least one
 };
 
 // What the tuner hands over to create (or find, on resume) a run.
@@ -145,10 +168,13 @@ struct RunSummary {
   std::optional<std::string> last_trial_at;
   int trial_count = 0;
   int failed_count = 0;
-  std::optional<std::int64_t> best_trial_id;  // highest objective, ties to the earlier trial
+  // the final race's choice when there is one (chosen), else the highest objective,
+  // ties to the earlier trial
+  std::optional<std::int64_t> best_trial_id;
   std::optional<int> best_number;
   std::optional<double> best_objective;
   std::optional<double> best_standard_error;
+  bool chosen = false;  // true when best_trial_id is the final race's choice rather than the highest objective
 };
 
 struct RunDetail {
@@ -174,13 +200,29 @@ struct TrialSummary {
   int goals_against = 0;
   double wall_seconds = 0;
   std::string finished_at;
+  // blocks stored, training block 0 included (so 1/0 for an ok trial never raced, 0/0 for a failed trial)
+  int training_blocks = 0;
+  int final_blocks = 0;
+};
+
+// A stored block of a trial (Reader::blocks).
+struct StoredBlock {
+  BlockKind kind = BlockKind::kTraining;
+  int block = 0;
+  double objective = 0;
+  std::optional<double> standard_error;
+  std::string terms_json;
+  int match_count = 0;
+  double wall_seconds = 0;
+  std::string finished_at;
+  std::vector<MatchRow> matches;  // empty when not asked for
 };
 
 struct TrialDetail {
   TrialSummary summary;
   std::string run_name;
   std::vector<TrialParam> params;  // ordered by situation, then goal
-  std::vector<MatchRow> matches;   // in the stored order
+  std::vector<MatchRow> matches;   // its own matches (training block 0), in the stored order
 };
 
 enum class TrialOrder {
@@ -227,15 +269,27 @@ struct LearningRunSummary {
   std::optional<double> eval_success_rate;
 };
 
+// A block of a trial whose stored matches disagree with its row (Reader::check()).
+struct IncompleteBlock {
+  std::int64_t trial_id = 0;
+  BlockKind kind = BlockKind::kTraining;
+  int block = 0;
+  int stored_matches = 0;          // the matches stored for the block
+  std::optional<int> match_count;  // the row's; absent when matches of the block are stored but its row is not
+};
+
 // The outcome of Reader::check(): empty vectors mean a healthy database.
 struct CheckReport {
   std::vector<std::string> integrity_errors;      // PRAGMA integrity_check lines other than "ok"
   int foreign_key_violations = 0;                 // PRAGMA foreign_key_check rows
-  std::vector<std::int64_t> incomplete_trials;       // trials whose stored matches ≠ match_count
+  std::vector<std::int64_t> incomplete_trials;       // trials whose own (training block 0) matches ≠ match_count
   std::vector<std::int64_t> incomplete_validations;  // the same for validations
+  // blocks whose stored matches ≠ match_count, and blocks with matches but no row (the
+  // matches of a failed trial, which has no block row, are the trial's own)
+  std::vector<IncompleteBlock> incomplete_blocks;
   bool ok() const {
     return integrity_errors.empty() && foreign_key_violations == 0 && incomplete_trials.empty() &&
-           incomplete_validations.empty();
+           incomplete_validations.empty() && incomplete_blocks.empty();
   }
 };
 

@@ -57,6 +57,10 @@ class Place {
   void json(std::string_view field, const std::string& value) const {
     if (!nlohmann::json::accept(value)) fail(field, shown(value), "not valid JSON");
   }
+  void json_object(std::string_view field, const std::string& value) const {
+    json(field, value);
+    if (!nlohmann::json::parse(value).is_object()) fail(field, shown(value), "must be a JSON object");
+  }
   void finite(std::string_view field, double value) const {
     if (!std::isfinite(value)) fail(field, base::shown_number(value), "must be a finite number");
   }
@@ -117,7 +121,26 @@ void check_trial(const Place& place, const TrialRecord& trial) {
   }
   if (trial.standard_error) place.non_negative("standard_error", *trial.standard_error);
   place.non_negative("wall_seconds", trial.wall_seconds);
+  place.json_object("terms_json", trial.terms_json);
   for (std::size_t i = 0; i < trial.matches.size(); ++i) check_match(place, i, trial.matches[i]);
+}
+
+void check_block(const Place& place, const BlockRecord& block) {
+  if (block.block < 0) place.fail("block", std::to_string(block.block), "must be >= 0");
+  if (block.kind == BlockKind::kTraining && block.block == 0) {
+    place.fail("block", "0", "training block 0 is the trial's own evaluation, stored by record_trial");
+  }
+  place.finite("objective", block.objective);
+  if (block.standard_error) place.non_negative("standard_error", *block.standard_error);
+  place.json_object("terms_json", block.terms_json);
+  place.non_negative("wall_seconds", block.wall_seconds);
+  if (block.matches.empty()) place.fail("matches", "[]", "a block needs at least one match");
+  for (std::size_t i = 0; i < block.matches.size(); ++i) check_match(place, i, block.matches[i]);
+}
+
+// "training block 2"
+std::string block_name(BlockKind kind, int block) {
+  return std::string(to_string(kind)) + " block " + std::to_string(block);
 }
 
 void check_episode(const Place& place, std::size_t index, const LearningEpisode& episode) {
@@ -296,8 +319,22 @@ struct Writer::Impl {
                      "failure_reason, match_count, wall_seconds) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)"),
         insert_param(database, "INSERT INTO trial_params (trial_id, situation, goal, value) VALUES (?, ?, ?, ?)"),
         insert_match(database,
-                     "INSERT INTO matches (trial_id, validation_id, position, seed, opponent, side, goals_for, "
-                     "goals_against, state_hash, stats_json, wall_seconds) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+                     "INSERT INTO matches (trial_id, validation_id, block_kind, block, position, seed, opponent, side, "
+                     "goals_for, goals_against, state_hash, stats_json, wall_seconds) "
+                     "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+        // block 0 copies the trial's row, so the two can never disagree
+        insert_own_block(database,
+                         "INSERT INTO trial_blocks (trial_id, kind, block, objective, standard_error, terms_json, "
+                         "match_count, wall_seconds, finished_at) SELECT trial_id, 'training', 0, objective, "
+                         "standard_error, ?2, match_count, wall_seconds, finished_at FROM trials WHERE trial_id = ?1"),
+        insert_block(database,
+                     "INSERT INTO trial_blocks (trial_id, kind, block, objective, standard_error, terms_json, "
+                     "match_count, wall_seconds) VALUES (?, ?, ?, ?, ?, ?, ?, ?)"),
+        has_block(database, "SELECT 1 FROM trial_blocks WHERE trial_id = ? AND kind = ? AND block = ?"),
+        find_trial(database,
+                   "SELECT t.run_id, t.number, t.status, r.name FROM trials AS t JOIN runs AS r ON r.run_id = t.run_id "
+                   "WHERE t.trial_id = ?"),
+        set_chosen(database, "UPDATE runs SET chosen_trial_id = ?2 WHERE run_id = ?1"),
         insert_event(database, "INSERT INTO events (run_id, kind, detail_json) VALUES (?, ?, ?)"),
         trial_run(database, "SELECT run_id FROM trials WHERE trial_id = ?"),
         insert_validation(database,
@@ -340,26 +377,65 @@ struct Writer::Impl {
     return "learning run '" + query->getColumn(0).getString() + "'";
   }
 
-  // a match row belongs to a trial or to a validation: the columns of the statement
-  enum class Owner { kTrial = 1, kValidation = 2 };
+  // A stored trial as record_block and set_chosen_trial look it up.
+  struct StoredTrial {
+    std::int64_t run_id = 0;
+    int number = 0;
+    TrialStatus status = TrialStatus::kOk;
+    std::string label;  // "trial 3 of run 'name'"
+  };
 
-  void add_matches(Owner owner, std::int64_t owner_id, const std::vector<MatchRow>& matches) {
-    const int owner_column = static_cast<int>(owner);
-    const int other_column = 3 - owner_column;
+  std::optional<StoredTrial> find_stored_trial(std::int64_t trial_id) {
+    Use query(find_trial);
+    query->bind(1, trial_id);
+    if (!query->executeStep()) return std::nullopt;
+    StoredTrial trial;
+    trial.run_id = query->getColumn(0).getInt64();
+    trial.number = query->getColumn(1).getInt();
+    trial.status = parse_trial_status(query->getColumn(2).getString(), "trials.status");
+    trial.label = "trial " + std::to_string(trial.number) + " of run '" + query->getColumn(3).getString() + "'";
+    return trial;
+  }
+
+  // The trial, or bad input when there is no such trial
+  StoredTrial stored_trial(std::int64_t trial_id) {
+    std::optional<StoredTrial> trial = find_stored_trial(trial_id);
+    if (!trial) throw base::field_error(file.string(), "trial_id", std::to_string(trial_id), "no such trial");
+    return *trial;
+  }
+
+  // Whose matches: a block of a trial, or a validation (whose matches have no block).
+  struct MatchOwner {
+    std::int64_t trial_id = 0;       // 0: a validation's
+    std::int64_t validation_id = 0;  // 0: a trial's
+    BlockKind kind = BlockKind::kTraining;
+    int block = 0;
+  };
+
+  void add_matches(const MatchOwner& owner, const std::vector<MatchRow>& matches) {
     for (std::size_t i = 0; i < matches.size(); ++i) {
       const MatchRow& match = matches[i];
       Use insert(insert_match);
-      insert->bind(owner_column, owner_id);
-      insert->bind(other_column);
-      insert->bind(3, static_cast<std::int64_t>(i + 1));
-      insert->bind(4, static_cast<std::int64_t>(match.seed));
-      insert->bindNoCopy(5, match.opponent);
-      insert->bindNoCopy(6, to_string(match.side).data());
-      insert->bind(7, match.goals_for);
-      insert->bind(8, match.goals_against);
-      insert->bind(9, base::hash_hex(match.state_hash));
-      insert->bindNoCopy(10, match.stats_json);
-      insert->bind(11, match.wall_seconds);
+      if (owner.trial_id != 0) {
+        insert->bind(1, owner.trial_id);
+        insert->bind(2);
+        insert->bindNoCopy(3, to_string(owner.kind).data());
+        insert->bind(4, owner.block);
+      } else {
+        insert->bind(1);
+        insert->bind(2, owner.validation_id);
+        insert->bind(3);
+        insert->bind(4);
+      }
+      insert->bind(5, static_cast<std::int64_t>(i + 1));
+      insert->bind(6, static_cast<std::int64_t>(match.seed));
+      insert->bindNoCopy(7, match.opponent);
+      insert->bindNoCopy(8, to_string(match.side).data());
+      insert->bind(9, match.goals_for);
+      insert->bind(10, match.goals_against);
+      insert->bind(11, base::hash_hex(match.state_hash));
+      insert->bindNoCopy(12, match.stats_json);
+      insert->bind(13, match.wall_seconds);
       insert->exec();
     }
   }
@@ -375,6 +451,11 @@ struct Writer::Impl {
   SQLite::Statement insert_trial;
   SQLite::Statement insert_param;
   SQLite::Statement insert_match;
+  SQLite::Statement insert_own_block;
+  SQLite::Statement insert_block;
+  SQLite::Statement has_block;
+  SQLite::Statement find_trial;
+  SQLite::Statement set_chosen;
   SQLite::Statement insert_event;
   SQLite::Statement trial_run;
   SQLite::Statement insert_validation;
@@ -465,11 +546,82 @@ std::int64_t Writer::record_trial(std::int64_t run_id, const TrialRecord& trial)
       insert->bind(4, param.value);
       insert->exec();
     }
-    w.add_matches(Impl::Owner::kTrial, trial_id, trial.matches);
+    // a failed trial's matches are its own too, but it has no block row: no objective
+    w.add_matches({.trial_id = trial_id}, trial.matches);
+    if (trial.status == TrialStatus::kOk) {
+      Use insert(w.insert_own_block);
+      insert->bind(1, trial_id);
+      insert->bindNoCopy(2, trial.terms_json);
+      insert->exec();
+    }
     transaction.commit();
     return trial_id;
   } catch (const SQLite::Exception& error) {
     rethrow_sqlite_error(error, w.file, "recording " + place.record());
+  }
+}
+
+void Writer::record_block(std::int64_t trial_id, const BlockRecord& block) {
+  Impl& w = *impl_;
+  const Impl::StoredTrial trial = w.stored_trial(trial_id);
+  const std::string name = block_name(block.kind, block.block);
+  const Place place(w.file, name + " of " + trial.label);
+  if (trial.status != TrialStatus::kOk) {
+    place.fail("trial_id", std::to_string(trial_id), "the trial failed; only an ok trial plays further blocks");
+  }
+  check_block(place, block);
+  const std::string kind(to_string(block.kind));
+  try {
+    SQLite::Transaction transaction(w.database, SQLite::TransactionBehavior::IMMEDIATE);
+    {
+      Use query(w.has_block);
+      query->bind(1, trial_id);
+      query->bind(2, kind);
+      query->bind(3, block.block);
+      if (query->executeStep()) {
+        place.fail("block", std::to_string(block.block), "the trial has its " + name + " already");
+      }
+    }
+    {
+      Use insert(w.insert_block);
+      insert->bind(1, trial_id);
+      insert->bind(2, kind);
+      insert->bind(3, block.block);
+      insert->bind(4, block.objective);
+      bind_optional(*insert, 5, block.standard_error);
+      insert->bindNoCopy(6, block.terms_json);
+      insert->bind(7, static_cast<std::int64_t>(block.matches.size()));
+      insert->bind(8, block.wall_seconds);
+      insert->exec();
+    }
+    w.add_matches({.trial_id = trial_id, .kind = block.kind, .block = block.block}, block.matches);
+    transaction.commit();
+  } catch (const SQLite::Exception& error) {
+    rethrow_sqlite_error(error, w.file, "recording " + place.record());
+  }
+}
+
+void Writer::set_chosen_trial(std::int64_t run_id, std::int64_t trial_id) {
+  Impl& w = *impl_;
+  const std::string run = w.run_label(run_id);
+  const Place place(w.file, "the chosen trial of " + run);
+  try {
+    SQLite::Transaction transaction(w.database, SQLite::TransactionBehavior::IMMEDIATE);
+    {
+      const std::optional<Impl::StoredTrial> trial = w.find_stored_trial(trial_id);
+      if (!trial || trial->run_id != run_id) place.fail("trial_id", std::to_string(trial_id), "not a trial of " + run);
+      if (trial->status != TrialStatus::kOk) {
+        place.fail("trial_id", std::to_string(trial_id),
+                   trial->label + " failed; the best of a run is a trial with an objective");
+      }
+    }
+    Use update(w.set_chosen);
+    update->bind(1, run_id);
+    update->bind(2, trial_id);
+    update->exec();
+    transaction.commit();
+  } catch (const SQLite::Exception& error) {
+    rethrow_sqlite_error(error, w.file, "setting " + place.record());
   }
 }
 
@@ -537,7 +689,7 @@ std::int64_t Writer::record_validation(std::int64_t run_id, const ValidationReco
       insert->exec();
       validation_id = w.database.getLastInsertRowid();
     }
-    w.add_matches(Impl::Owner::kValidation, validation_id, validation.matches);
+    w.add_matches({.validation_id = validation_id}, validation.matches);
     transaction.commit();
     return validation_id;
   } catch (const SQLite::Exception& error) {

@@ -53,8 +53,20 @@ class Writer {
   void set_run_status(std::int64_t run_id, RunStatus status);
 
   // Stores the trial with its params and all its matches; returns its trial_id.
-  // trial.number must be the run's stored trial count + 1.
+  // trial.number must be the run's stored trial count + 1. An ok trial's matches are its
+  // training block 0, stored with it (objective, standard error, terms_json, match count,
+  // wall seconds: the trial's own).
   std::int64_t record_trial(std::int64_t run_id, const TrialRecord& trial);
+
+  // Stores one more block of a stored ok trial with all its matches in one transaction;
+  // refuses an unknown or failed trial, a (kind, block) the trial has, an empty block,
+  // bad JSON or numbers, naming the field (std::invalid_argument).
+  void record_block(std::int64_t trial_id, const BlockRecord& block);
+  // The run's best, chosen by its final race: from then on the best trial of the run
+  // (best_trial_per_run, run_overview, Reader::find_run/runs ... best_*) is this one. The
+  // trial must belong to the run and be ok (a failed trial has no objective to be best
+  // with). Calling it again replaces the choice.
+  void set_chosen_trial(std::int64_t run_id, std::int64_t trial_id);
 
   // kind: 'started', 'resumed', 'interrupted', 'finished', 'failed', or any other word
   // the tuner documents; detail_json: a JSON value with the particulars.

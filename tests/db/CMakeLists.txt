@@ -10,6 +10,8 @@ teamtune_test(db_open_test SOURCES open_test.cpp LIBS ${db_test_libs})
 teamtune_test(db_writer_test SOURCES writer_test.cpp LIBS ${db_test_libs})
 teamtune_test(db_reader_test SOURCES reader_test.cpp LIBS ${db_test_libs})
 teamtune_test(db_two_connections_test SOURCES two_connections_test.cpp LIBS ${db_test_libs})
+# The upgrade of a file of schema version 1, made by the test with version 1's SQL only.
+teamtune_test(db_migration_test SOURCES migration_test.cpp LIBS ${db_test_libs})
 
 # Real processes: the helper as writer and reader, killed with SIGKILL.
 teamtune_test(db_concurrency_test SOURCES concurrency_test.cpp LIBS ${db_test_libs} LABELS slow TIMEOUT 120)

@@ -2,11 +2,14 @@
 // the fixture database the Python and command-line tests query.
 //
 //   db_test_helper write FILE RUN TRIALS MATCHES   continue run RUN up to TRIALS trials,
-//                                                  printing "committed N" after each commit
+//                                                  each followed by its sample::extra_blocks
+//                                                  (one commit each), printing "committed N"
+//                                                  after each trial's last commit
 //   db_test_helper read FILE STOP_FILE INTERVAL_MS query until STOP_FILE exists (then once
 //                                                  more), verifying every trial it sees;
 //                                                  prints a JSON summary, exit 1 on a problem
 //   db_test_helper fixture FILE                    a small database with every kind of record
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -29,7 +32,10 @@ int write(const std::string& file, const std::string& run_name, int trials, int 
   const RunHandle run = writer.create_or_find_run(sample::run(run_name, matches));
   writer.record_event(run.id, run.created ? "started" : "resumed", "{}");
   for (int number = run.trial_count + 1; number <= trials; ++number) {
-    writer.record_trial(run.id, sample::trial(number, matches));
+    const std::int64_t trial_id = writer.record_trial(run.id, sample::trial(number, matches));
+    for (const auto& [kind, block] : sample::extra_blocks(number)) {
+      writer.record_block(trial_id, sample::block(number, kind, block, matches));
+    }
     std::printf("committed %d\n", number);
     std::fflush(stdout);
   }
@@ -57,6 +63,47 @@ std::string problem_with(const TrialDetail& trial) {
   return "";
 }
 
+// What must hold for the blocks of a trial a reader is shown: training block 0 is the
+// trial's own evaluation, then a prefix of its extra blocks (the writer may not have
+// committed the rest yet, or have been killed before), each with all its matches.
+std::string problem_with_blocks(const TrialDetail& trial, const std::vector<StoredBlock>& blocks) {
+  const int number = trial.summary.number;
+  const std::string name = "trial " + std::to_string(number);
+  if (blocks.empty() || blocks[0].kind != BlockKind::kTraining || blocks[0].block != 0) {
+    return name + " has no training block 0";
+  }
+  if (blocks[0].objective != trial.summary.objective || blocks[0].match_count != trial.summary.match_count) {
+    return name + ": training block 0 differs from the trial";
+  }
+  const auto extra = sample::extra_blocks(number);
+  if (blocks.size() - 1 > extra.size()) return name + " has " + std::to_string(blocks.size()) + " blocks";
+  const std::size_t training = static_cast<std::size_t>(
+      std::count_if(blocks.begin(), blocks.end(), [](const StoredBlock& b) { return b.kind == BlockKind::kTraining; }));
+  for (std::size_t i = 1; i < blocks.size(); ++i) {
+    // extra blocks are written training first, as blocks() orders them, so the stored ones are a prefix
+    if (blocks[i].kind != extra[i - 1].first || blocks[i].block != extra[i - 1].second) {
+      return name + ": block " + std::to_string(i) + " is not the expected one (" + std::to_string(training) +
+             " training)";
+    }
+    const BlockRecord expected = sample::block(number, blocks[i].kind, blocks[i].block, trial.summary.match_count);
+    if (blocks[i].objective != expected.objective || blocks[i].terms_json != expected.terms_json) {
+      return name + ": block " + std::to_string(i) + " objective or terms";
+    }
+    if (blocks[i].matches.size() != expected.matches.size() ||
+        static_cast<int>(blocks[i].matches.size()) != blocks[i].match_count) {
+      return name + ": block " + std::to_string(i) + " has " + std::to_string(blocks[i].matches.size()) +
+             " of its " + std::to_string(blocks[i].match_count) + " matches";
+    }
+    for (std::size_t m = 0; m < expected.matches.size(); ++m) {
+      if (blocks[i].matches[m].state_hash != expected.matches[m].state_hash ||
+          blocks[i].matches[m].seed != expected.matches[m].seed) {
+        return name + ": block " + std::to_string(i) + " match " + std::to_string(m + 1) + " differs";
+      }
+    }
+  }
+  return "";
+}
+
 int read(const std::string& file, const std::string& stop_file, int interval_ms) {
   int queries = 0;
   int errors = 0;
@@ -79,9 +126,11 @@ int read(const std::string& file, const std::string& stop_file, int interval_ms)
         const auto all = reader.trials(run.id, TrialOrder::kNumber);
         trials_seen = std::max(trials_seen, static_cast<int>(all.size()));
         for (const TrialSummary& summary : all) {
-          if (verified.count(summary.id) != 0 && summary.number != static_cast<int>(all.size())) continue;
+          // the last pass verifies everything again: blocks committed after a trial's first check
+          if (!last && verified.count(summary.id) != 0 && summary.number != static_cast<int>(all.size())) continue;
           const auto trial = reader.trial(summary.id);
-          const std::string problem = trial ? problem_with(*trial) : "listed trial vanished";
+          std::string problem = trial ? problem_with(*trial) : "listed trial vanished";
+          if (problem.empty()) problem = problem_with_blocks(*trial, reader.blocks(summary.id, true));
           if (!problem.empty()) {
             ++problems;
             std::cerr << "problem: " << problem << '\n';
@@ -119,6 +168,26 @@ int fixture(const std::string& file) {
     }
     writer.record_trial(overnight.id, trial);
   }
+  // racing: the three best trials play training blocks 1 and 2, then a final race of two
+  // blocks; its winner (the best mean over the final blocks) becomes the run's best
+  std::int64_t winner = 0;
+  double winner_objective = 0;
+  for (const TrialSummary& candidate : Reader(file).trials(overnight.id, TrialOrder::kObjective, 3)) {
+    for (int block = 1; block <= 2; ++block) {
+      writer.record_block(candidate.id, sample::block(candidate.number, BlockKind::kTraining, block, 8));
+    }
+    double final_objective = 0;
+    for (int block = 0; block <= 1; ++block) {
+      const BlockRecord race = sample::block(candidate.number, BlockKind::kFinal, block, 8);
+      writer.record_block(candidate.id, race);
+      final_objective += race.objective / 2;
+    }
+    if (winner == 0 || final_objective > winner_objective) {
+      winner = candidate.id;
+      winner_objective = final_objective;
+    }
+  }
+  writer.set_chosen_trial(overnight.id, winner);
   const auto best = Reader(file).find_run("overnight")->best_trial_id;
   ValidationRecord validation;
   validation.label = "best";

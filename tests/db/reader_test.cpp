@@ -236,6 +236,81 @@ TEST_F(ReaderTest, CheckFindsAnIncompleteTrial) {
   EXPECT_EQ(report.incomplete_trials, std::vector<std::int64_t>{trial_ids_[2]});
 }
 
+TEST_F(ReaderTest, CheckFindsABlockWithMissingMatchesOrWithoutItsRow) {
+  const std::int64_t raced = trial_ids_[4];
+  {
+    Writer writer(file_);
+    writer.record_block(raced, sample::block(5, BlockKind::kTraining, 1, 4));
+    writer.record_block(raced, sample::block(5, BlockKind::kFinal, 0, 3));
+    writer.record_block(trial_ids_[1], sample::block(2, BlockKind::kFinal, 0, 3));
+  }
+  // the failed trial's matches have no block row, and that is no fault
+  EXPECT_TRUE(Reader(file_).check().ok());
+  {
+    SQLite::Database raw(file_.string(), SQLite::OPEN_READWRITE);
+    raw.exec("DELETE FROM matches WHERE trial_id = " + std::to_string(raced) +
+             " AND block_kind = 'final' AND block = 0 AND position = 2");
+  }
+  CheckReport report = Reader(file_).check();
+  EXPECT_FALSE(report.ok());
+  EXPECT_TRUE(report.integrity_errors.empty());
+  EXPECT_TRUE(report.incomplete_trials.empty());  // its own matches are all there
+  ASSERT_EQ(report.incomplete_blocks.size(), 1U);
+  EXPECT_EQ(report.incomplete_blocks[0].trial_id, raced);
+  EXPECT_EQ(report.incomplete_blocks[0].kind, BlockKind::kFinal);
+  EXPECT_EQ(report.incomplete_blocks[0].block, 0);
+  EXPECT_EQ(report.incomplete_blocks[0].stored_matches, 2);
+  EXPECT_EQ(report.incomplete_blocks[0].match_count, 3);
+
+  // a block's row gone, its matches left; and an ok trial without its training block 0 row
+  {
+    SQLite::Database raw(file_.string(), SQLite::OPEN_READWRITE);
+    raw.exec("DELETE FROM trial_blocks WHERE trial_id = " + std::to_string(raced) +
+             " AND kind = 'training' AND block = 1");
+    raw.exec("DELETE FROM trial_blocks WHERE trial_id = " + std::to_string(trial_ids_[0]));
+  }
+  report = Reader(file_).check();
+  ASSERT_EQ(report.incomplete_blocks.size(), 3U);
+  EXPECT_EQ(report.incomplete_blocks[0].trial_id, trial_ids_[0]);
+  EXPECT_EQ(report.incomplete_blocks[0].kind, BlockKind::kTraining);
+  EXPECT_EQ(report.incomplete_blocks[0].block, 0);
+  EXPECT_EQ(report.incomplete_blocks[0].stored_matches, 4);
+  EXPECT_FALSE(report.incomplete_blocks[0].match_count);
+  // training before final within a trial
+  EXPECT_EQ(report.incomplete_blocks[1].trial_id, raced);
+  EXPECT_EQ(report.incomplete_blocks[1].kind, BlockKind::kTraining);
+  EXPECT_EQ(report.incomplete_blocks[1].block, 1);
+  EXPECT_EQ(report.incomplete_blocks[1].stored_matches, 4);
+  EXPECT_FALSE(report.incomplete_blocks[1].match_count);
+  EXPECT_EQ(report.incomplete_blocks[2].kind, BlockKind::kFinal);
+  EXPECT_TRUE(report.incomplete_trials.empty());
+}
+
+TEST_F(ReaderTest, TheTrialsOwnMatchesAreOnlyThoseOfTrainingBlockZero) {
+  const std::int64_t raced = trial_ids_[1];
+  {
+    Writer writer(file_);
+    writer.record_block(raced, sample::block(2, BlockKind::kTraining, 1, 4));
+    writer.record_block(raced, sample::block(2, BlockKind::kFinal, 0, 4));
+  }
+  const Reader reader(file_);
+  const auto trial = reader.trial(raced);
+  ASSERT_TRUE(trial);
+  const TrialRecord own = sample::trial(2, 4);
+  ASSERT_EQ(trial->matches.size(), 4U);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(trial->matches[i].state_hash, own.matches[i].state_hash);
+  EXPECT_EQ(reader.trial_by_number(run_id_, 2)->matches.size(), 4U);
+  // the listing counts the same matches as before the blocks, and the blocks
+  const auto listed = reader.trials(run_id_, TrialOrder::kNumber);
+  EXPECT_EQ(listed[1].wins + listed[1].draws + listed[1].losses, 4);
+  EXPECT_EQ(listed[1].training_blocks, 2);
+  EXPECT_EQ(listed[1].final_blocks, 1);
+  EXPECT_EQ(listed[0].training_blocks, 1);
+  EXPECT_EQ(listed[kFailed - 1].training_blocks, 0);  // a failed trial has none
+  EXPECT_EQ(listed[kFailed - 1].final_blocks, 0);
+  EXPECT_EQ(numbers(reader.trials(run_id_)), (std::vector<int>{5, 2, 6, 1, 3, 7, 4}));  // the order is the objective's
+}
+
 TEST_F(ReaderTest, ReadingNeverChangesTheFile) {
   const std::string before = file_bytes(file_);
   {
@@ -243,6 +318,7 @@ TEST_F(ReaderTest, ReadingNeverChangesTheFile) {
     reader.runs();
     reader.trials(run_id_);
     reader.trial(trial_ids_[0]);
+    reader.blocks(trial_ids_[0], true);
     reader.best_so_far(run_id_);
     reader.events(run_id_);
     reader.validations(run_id_);

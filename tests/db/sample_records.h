@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "db/records.h"
@@ -81,8 +82,21 @@ inline std::vector<TrialParam> params(int trial_number) {
   return rows;
 }
 
+// The objective terms of some matches as the tuner stores them: a JSON object of means.
+inline std::string terms_json(const std::vector<MatchRow>& matches) {
+  double goals_for = 0;
+  double goals_against = 0;
+  for (const MatchRow& row : matches) {
+    goals_for += row.goals_for;
+    goals_against += row.goals_against;
+  }
+  const auto n = static_cast<double>(matches.size());
+  return "{\"goals_against\":" + std::to_string(goals_against / n) + ",\"goals_for\":" + std::to_string(goals_for / n) +
+         "}";
+}
+
 // Trial `number` of a run whose trials play `match_count` matches; objective = mean goal
-// difference with its standard error.
+// difference with its standard error, terms the mean goals.
 inline TrialRecord trial(int number, int match_count) {
   TrialRecord record;
   record.number = number;
@@ -102,7 +116,49 @@ inline TrialRecord trial(int number, int match_count) {
     record.standard_error = std::sqrt(std::max(0.0, variance) / n);
   }
   record.wall_seconds = 0.8 * n;
+  record.terms_json = terms_json(record.matches);
   return record;
+}
+
+// Block `block` of kind `kind` of trial `number`: `match_count` matches on seeds of its
+// own (2000 + 100 * the block's index + ...), objective = mean goal difference, terms the
+// mean goals for and against. Different for every (number, kind, block).
+inline BlockRecord block(int number, BlockKind kind, int block, int match_count) {
+  const int index = 1 + 2 * block + (kind == BlockKind::kFinal ? 1 : 0);
+  BlockRecord record;
+  record.kind = kind;
+  record.block = block;
+  double sum = 0;
+  double sum_squares = 0;
+  for (int position = 1; position <= match_count; ++position) {
+    MatchRow row = match(number + 10000000 * index, position);
+    row.seed = static_cast<std::uint64_t>(2000 + 100 * index + (position - 1) / 2);
+    const double difference = row.goals_for - row.goals_against;
+    sum += difference;
+    sum_squares += difference * difference;
+    record.matches.push_back(std::move(row));
+  }
+  const double n = match_count;
+  record.objective = sum / n;
+  if (match_count >= 2) {
+    record.standard_error = std::sqrt(std::max(0.0, (sum_squares - sum * sum / n) / (n - 1)) / n);
+  }
+  record.terms_json = terms_json(record.matches);
+  record.wall_seconds = 0.8 * n;
+  return record;
+}
+
+// The blocks the writer of the concurrency and crash tests adds after trial `number`, in
+// the order it records them: every 10th trial plays training block 1, every 25th also
+// final blocks 0 and 1.
+inline std::vector<std::pair<BlockKind, int>> extra_blocks(int number) {
+  std::vector<std::pair<BlockKind, int>> blocks;
+  if (number % 10 == 0) blocks.emplace_back(BlockKind::kTraining, 1);
+  if (number % 25 == 0) {
+    blocks.emplace_back(BlockKind::kFinal, 0);
+    blocks.emplace_back(BlockKind::kFinal, 1);
+  }
+  return blocks;
 }
 
 inline RunSpec run(const std::string& name, int match_count) {

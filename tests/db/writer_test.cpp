@@ -330,6 +330,300 @@ TEST_F(WriterTest, ValidationsKeepTheirMatchesAndTheirWeights) {
   EXPECT_TRUE(Reader(file_).check().ok());
 }
 
+// The matches of two lists are the same, field by field.
+void expect_same_matches(const std::vector<MatchRow>& seen, const std::vector<MatchRow>& want,
+                         const std::string& what) {
+  ASSERT_EQ(seen.size(), want.size()) << what;
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(seen[i].seed, want[i].seed) << what << " match " << i + 1;
+    EXPECT_EQ(seen[i].opponent, want[i].opponent) << what << " match " << i + 1;
+    EXPECT_EQ(seen[i].side, want[i].side) << what << " match " << i + 1;
+    EXPECT_EQ(seen[i].goals_for, want[i].goals_for) << what << " match " << i + 1;
+    EXPECT_EQ(seen[i].goals_against, want[i].goals_against) << what << " match " << i + 1;
+    EXPECT_EQ(seen[i].state_hash, want[i].state_hash) << what << " match " << i + 1;
+    EXPECT_EQ(seen[i].stats_json, want[i].stats_json) << what << " match " << i + 1;
+    EXPECT_EQ(seen[i].wall_seconds, want[i].wall_seconds) << what << " match " << i + 1;
+  }
+}
+
+TEST_F(WriterTest, AnOkTrialIsItsOwnTrainingBlockZeroAFailedTrialHasNoBlock) {
+  const RunHandle run = writer_.create_or_find_run(sample::run("own", 4));
+  TrialRecord record = sample::trial(1, 4);
+  record.terms_json = R"({"goal_difference": 0.25, "possession": 0.5})";
+  const std::int64_t ok = writer_.record_trial(run.id, record);
+  TrialRecord failed = sample::trial(2, 4);
+  failed.status = TrialStatus::kFailed;
+  failed.objective.reset();
+  failed.standard_error.reset();
+  failed.failure_reason = "worker 1 hung";
+  failed.matches.resize(2);
+  failed.terms_json = R"({"possession": 0.5})";  // checked, not stored: a failed trial has no block
+  const std::int64_t failed_id = writer_.record_trial(run.id, failed);
+
+  const Reader reader(file_);
+  const auto trial = reader.trial(ok);
+  const auto blocks = reader.blocks(ok, true);
+  ASSERT_EQ(blocks.size(), 1U);
+  EXPECT_EQ(blocks[0].kind, BlockKind::kTraining);
+  EXPECT_EQ(blocks[0].block, 0);
+  EXPECT_EQ(blocks[0].objective, *record.objective);
+  EXPECT_EQ(blocks[0].standard_error, record.standard_error);
+  EXPECT_EQ(blocks[0].terms_json, record.terms_json);
+  EXPECT_EQ(blocks[0].match_count, 4);
+  EXPECT_EQ(blocks[0].wall_seconds, record.wall_seconds);
+  EXPECT_EQ(blocks[0].finished_at, trial->summary.finished_at);
+  expect_same_matches(blocks[0].matches, record.matches, "training block 0");
+  EXPECT_TRUE(reader.blocks(ok, false)[0].matches.empty());
+  EXPECT_EQ(trial->summary.training_blocks, 1);
+  EXPECT_EQ(trial->summary.final_blocks, 0);
+
+  EXPECT_TRUE(reader.blocks(failed_id, true).empty());
+  EXPECT_EQ(reader.trial(failed_id)->summary.training_blocks, 0);
+  EXPECT_EQ(reader.trial(failed_id)->matches.size(), 2U);
+  EXPECT_TRUE(reader.blocks(12345).empty());
+  EXPECT_EQ(count("trial_blocks"), 1);
+  EXPECT_TRUE(reader.check().ok());
+
+  TrialRecord bad = sample::trial(3, 4);
+  bad.terms_json = "[1, 2]";
+  EXPECT_NE(refusal([&] { writer_.record_trial(run.id, bad); }).find("terms_json = \"[1, 2]\": must be a JSON object"),
+            std::string::npos);
+  bad.terms_json = "{";
+  EXPECT_NE(refusal([&] { writer_.record_trial(run.id, bad); }).find("terms_json = \"{\": not valid JSON"),
+            std::string::npos);
+  EXPECT_EQ(count("trials"), 2);
+}
+
+TEST_F(WriterTest, BlocksAreStoredWithTheirMatchesAndReadTrainingFirstEachByNumber) {
+  const RunHandle run = writer_.create_or_find_run(sample::run("race", 4));
+  const TrialRecord record = sample::trial(1, 4);
+  const std::int64_t trial_id = writer_.record_trial(run.id, record);
+  // recorded out of order: readers order by kind, then number, never by insertion
+  const std::vector<BlockRecord> recorded{
+      sample::block(1, BlockKind::kFinal, 1, 3), sample::block(1, BlockKind::kTraining, 2, 4),
+      sample::block(1, BlockKind::kFinal, 0, 3), sample::block(1, BlockKind::kTraining, 1, 4),
+      sample::block(1, BlockKind::kTraining, 10, 1)};
+  for (const BlockRecord& block : recorded) writer_.record_block(trial_id, block);
+
+  const Reader reader(file_);
+  const auto blocks = reader.blocks(trial_id, true);
+  std::vector<std::string> order;
+  for (const StoredBlock& block : blocks) {
+    order.push_back(std::string(to_string(block.kind)) + " " + std::to_string(block.block));
+  }
+  EXPECT_EQ(order, (std::vector<std::string>{"training 0", "training 1", "training 2", "training 10", "final 0",
+                                             "final 1"}));
+  for (const StoredBlock& block : blocks) {
+    if (block.kind == BlockKind::kTraining && block.block == 0) continue;
+    const int match_count = block.kind == BlockKind::kFinal ? 3 : block.block == 10 ? 1 : 4;
+    const BlockRecord want = sample::block(1, block.kind, block.block, match_count);
+    const std::string what = std::string(to_string(block.kind)) + " block " + std::to_string(block.block);
+    EXPECT_EQ(block.objective, want.objective) << what;
+    EXPECT_EQ(block.standard_error, want.standard_error) << what;
+    EXPECT_EQ(block.terms_json, want.terms_json) << what;
+    EXPECT_EQ(block.match_count, static_cast<int>(want.matches.size())) << what;
+    EXPECT_EQ(block.wall_seconds, want.wall_seconds) << what;
+    EXPECT_FALSE(block.finished_at.empty()) << what;
+    expect_same_matches(block.matches, want.matches, what);
+  }
+  EXPECT_FALSE(blocks[3].standard_error);  // a block of one match has none
+
+  // the trial itself stays what training block 0 was: its matches, counts and outcomes
+  const auto trial = reader.trial(trial_id);
+  expect_same_matches(trial->matches, record.matches, "the trial's own matches");
+  EXPECT_EQ(trial->summary.match_count, 4);
+  EXPECT_EQ(trial->summary.objective, record.objective);
+  int wins = 0;
+  int goals_for = 0;
+  for (const MatchRow& match : record.matches) {
+    wins += match.goals_for > match.goals_against ? 1 : 0;
+    goals_for += match.goals_for;
+  }
+  EXPECT_EQ(trial->summary.wins, wins);
+  EXPECT_EQ(trial->summary.goals_for, goals_for);
+  EXPECT_EQ(trial->summary.wins + trial->summary.draws + trial->summary.losses, 4);
+  EXPECT_EQ(trial->summary.training_blocks, 4);
+  EXPECT_EQ(trial->summary.final_blocks, 2);
+  const auto listed = reader.trials(run.id);
+  ASSERT_EQ(listed.size(), 1U);
+  EXPECT_EQ(listed[0].training_blocks, 4);
+  EXPECT_EQ(listed[0].final_blocks, 2);
+  EXPECT_EQ(listed[0].wins, wins);
+
+  // and so does the view
+  SQLite::Database raw(file_.string(), SQLite::OPEN_READONLY);
+  SQLite::Statement stats(raw, "SELECT matches, wins, goals_for, training_blocks, final_blocks FROM trial_match_stats "
+                               "WHERE trial_id = ?");
+  stats.bind(1, trial_id);
+  ASSERT_TRUE(stats.executeStep());
+  EXPECT_EQ(stats.getColumn(0).getInt(), 4);
+  EXPECT_EQ(stats.getColumn(1).getInt(), wins);
+  EXPECT_EQ(stats.getColumn(2).getInt(), goals_for);
+  EXPECT_EQ(stats.getColumn(3).getInt(), 4);
+  EXPECT_EQ(stats.getColumn(4).getInt(), 2);
+  EXPECT_EQ(count("matches"), 4 + 3 + 4 + 3 + 4 + 1);
+  EXPECT_TRUE(reader.check().ok());
+}
+
+TEST_F(WriterTest, BadBlocksAreRefusedNamingTheFieldAndStoreNothing) {
+  const RunHandle run = writer_.create_or_find_run(sample::run("strict", 3));
+  const std::int64_t trial_id = writer_.record_trial(run.id, sample::trial(1, 3));
+  TrialRecord failed = sample::trial(2, 3);
+  failed.status = TrialStatus::kFailed;
+  failed.objective.reset();
+  failed.failure_reason = "crash";
+  const std::int64_t failed_id = writer_.record_trial(run.id, failed);
+  writer_.record_block(trial_id, sample::block(1, BlockKind::kFinal, 0, 3));
+  const int blocks_before = count("trial_blocks");
+  const int matches_before = count("matches");
+
+  const std::string prefix = file_.string() + ": final block 1 of trial 1 of run 'strict': ";
+  struct Case {
+    const char* expected;
+    void (*spoil)(BlockRecord&);
+  };
+  const Case cases[] = {
+      {"objective = nan: must be a finite number", [](BlockRecord& b) { b.objective = std::nan(""); }},
+      {"objective = inf: must be a finite number", [](BlockRecord& b) { b.objective = INFINITY; }},
+      {"standard_error = -0.5: must be a finite number >= 0", [](BlockRecord& b) { b.standard_error = -0.5; }},
+      {"wall_seconds = -1: must be a finite number >= 0", [](BlockRecord& b) { b.wall_seconds = -1; }},
+      {"terms_json = \"{\\\"a\\\": \": not valid JSON", [](BlockRecord& b) { b.terms_json = "{\"a\": "; }},
+      {"terms_json = \"[3]\": must be a JSON object", [](BlockRecord& b) { b.terms_json = "[3]"; }},
+      {"matches = []: a block needs at least one match", [](BlockRecord& b) { b.matches.clear(); }},
+      {"matches[1].seed = 9223372036854775808: must be < 2^63",
+       [](BlockRecord& b) { b.matches[1].seed = std::uint64_t{1} << 63; }},
+      {"matches[2].stats_json = \"nope\": not valid JSON", [](BlockRecord& b) { b.matches[2].stats_json = "nope"; }},
+      {"matches[0].goals_for = -2: must be >= 0", [](BlockRecord& b) { b.matches[0].goals_for = -2; }},
+  };
+  for (const Case& c : cases) {
+    BlockRecord block = sample::block(1, BlockKind::kFinal, 1, 3);
+    c.spoil(block);
+    const std::string message = refusal([&] { writer_.record_block(trial_id, block); });
+    EXPECT_EQ(message.rfind(prefix, 0), 0U) << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << "expected " << c.expected << "\n got " << message;
+  }
+  // the block's identity
+  EXPECT_EQ(refusal([&] { writer_.record_block(trial_id, sample::block(1, BlockKind::kFinal, 0, 3)); }),
+            file_.string() + ": final block 0 of trial 1 of run 'strict': block = 0: the trial has its final block 0 "
+                             "already");
+  EXPECT_EQ(refusal([&] { writer_.record_block(trial_id, sample::block(1, BlockKind::kTraining, 0, 3)); }),
+            file_.string() + ": training block 0 of trial 1 of run 'strict': block = 0: training block 0 is the "
+                             "trial's own evaluation, stored by record_trial");
+  BlockRecord negative = sample::block(1, BlockKind::kTraining, 1, 3);
+  negative.block = -1;
+  EXPECT_EQ(refusal([&] { writer_.record_block(trial_id, negative); }),
+            file_.string() + ": training block -1 of trial 1 of run 'strict': block = -1: must be >= 0");
+  // the trial's
+  EXPECT_EQ(refusal([&] { writer_.record_block(999, sample::block(1, BlockKind::kFinal, 1, 3)); }),
+            file_.string() + ": trial_id = 999: no such trial");
+  EXPECT_EQ(refusal([&] { writer_.record_block(failed_id, sample::block(2, BlockKind::kFinal, 0, 3)); }),
+            file_.string() + ": final block 0 of trial 2 of run 'strict': trial_id = " + std::to_string(failed_id) +
+                ": the trial failed; only an ok trial plays further blocks");
+
+  EXPECT_EQ(count("trial_blocks"), blocks_before);
+  EXPECT_EQ(count("matches"), matches_before);
+  // and the writer is as good as new
+  writer_.record_block(trial_id, sample::block(1, BlockKind::kFinal, 1, 3));
+  EXPECT_EQ(count("matches"), matches_before + 3);
+  EXPECT_TRUE(Reader(file_).check().ok());
+}
+
+TEST_F(WriterTest, ABlockThatFailsHalfwayLeavesNothingBehind) {
+  const RunHandle run = writer_.create_or_find_run(sample::run("half", 6));
+  const std::int64_t trial_id = writer_.record_trial(run.id, sample::trial(1, 6));
+  {
+    SQLite::Database raw(file_.string(), SQLite::OPEN_READWRITE);
+    raw.exec(
+        "CREATE TRIGGER fail_fourth BEFORE INSERT ON matches WHEN NEW.block_kind = 'final' AND NEW.position = 4 "
+        "BEGIN SELECT RAISE(ABORT, 'disk on fire'); END");
+  }
+  try {
+    writer_.record_block(trial_id, sample::block(1, BlockKind::kFinal, 0, 6));
+    ADD_FAILURE() << "the trigger did not fire";
+  } catch (const std::exception& error) {
+    EXPECT_NE(std::string(error.what()).find("recording final block 0 of trial 1 of run 'half'"), std::string::npos)
+        << error.what();
+  }
+  EXPECT_EQ(count("trial_blocks"), 1);
+  EXPECT_EQ(count("matches"), 6);
+  {
+    SQLite::Database raw(file_.string(), SQLite::OPEN_READWRITE);
+    raw.exec("DROP TRIGGER fail_fourth");
+  }
+  writer_.record_block(trial_id, sample::block(1, BlockKind::kFinal, 0, 6));
+  EXPECT_EQ(Reader(file_).blocks(trial_id, true).back().matches.size(), 6U);
+  EXPECT_TRUE(Reader(file_).check().ok());
+}
+
+TEST_F(WriterTest, TheChosenTrialIsTheRunsBestInTheViewsAndTheReaders) {
+  const RunHandle run = writer_.create_or_find_run(sample::run("raced", 2));
+  std::vector<std::int64_t> ids;
+  for (const double objective : {0.5, 2.0, 1.0}) {
+    TrialRecord trial = sample::trial(static_cast<int>(ids.size()) + 1, 2);
+    trial.objective = objective;
+    ids.push_back(writer_.record_trial(run.id, trial));
+  }
+  TrialRecord failed = sample::trial(4, 2);
+  failed.status = TrialStatus::kFailed;
+  failed.objective.reset();
+  failed.failure_reason = "crash";
+  const std::int64_t failed_id = writer_.record_trial(run.id, failed);
+  const RunHandle other = writer_.create_or_find_run(sample::run("other", 2));
+  const std::int64_t other_trial = writer_.record_trial(other.id, sample::trial(1, 2));
+
+  // before the race: the highest objective
+  {
+    const auto found = Reader(file_).find_run("raced");
+    EXPECT_EQ(found->best_trial_id, ids[1]);
+    EXPECT_FALSE(found->chosen);
+  }
+  // the race chose trial 3, not the highest objective
+  writer_.set_chosen_trial(run.id, ids[2]);
+  const auto expect_best = [&](std::int64_t trial_id, int number, double objective) {
+    const Reader reader(file_);
+    const auto found = reader.find_run("raced");
+    ASSERT_TRUE(found);
+    EXPECT_EQ(found->best_trial_id, trial_id);
+    EXPECT_EQ(found->best_number, number);
+    EXPECT_EQ(found->best_objective, objective);
+    EXPECT_TRUE(found->chosen);
+    const auto runs = reader.runs();
+    ASSERT_EQ(runs.size(), 2U);
+    EXPECT_EQ(runs[0].best_trial_id, trial_id);
+    EXPECT_TRUE(runs[0].chosen);
+    EXPECT_EQ(runs[1].best_trial_id, other_trial);  // the other run keeps its highest objective
+    EXPECT_FALSE(runs[1].chosen);
+    EXPECT_EQ(reader.run_detail(run.id)->summary.best_trial_id, trial_id);
+    SQLite::Database raw(file_.string(), SQLite::OPEN_READONLY);
+    EXPECT_EQ(raw.execAndGet("SELECT trial_id || '/' || number || '/' || chosen FROM best_trial_per_run "
+                             "WHERE run_name = 'raced'")
+                  .getString(),
+              std::to_string(trial_id) + "/" + std::to_string(number) + "/1");
+    EXPECT_EQ(raw.execAndGet("SELECT best_trial_id || '/' || best_number || '/' || chosen FROM run_overview "
+                             "WHERE name = 'raced'")
+                  .getString(),
+              std::to_string(trial_id) + "/" + std::to_string(number) + "/1");
+    EXPECT_EQ(raw.execAndGet("SELECT chosen FROM run_overview WHERE name = 'other'").getInt(), 0);
+    EXPECT_EQ(raw.execAndGet("SELECT chosen FROM best_trial_per_run WHERE run_name = 'other'").getInt(), 0);
+  };
+  expect_best(ids[2], 3, 1.0);
+  // a choice even below the earlier best of the run, and a second choice replaces the first
+  writer_.set_chosen_trial(run.id, ids[0]);
+  expect_best(ids[0], 1, 0.5);
+
+  const std::string prefix = file_.string() + ": the chosen trial of run 'raced': ";
+  EXPECT_EQ(refusal([&] { writer_.set_chosen_trial(run.id, other_trial); }),
+            prefix + "trial_id = " + std::to_string(other_trial) + ": not a trial of run 'raced'");
+  EXPECT_EQ(refusal([&] { writer_.set_chosen_trial(run.id, 999); }),
+            prefix + "trial_id = 999: not a trial of run 'raced'");
+  EXPECT_EQ(refusal([&] { writer_.set_chosen_trial(run.id, failed_id); }),
+            prefix + "trial_id = " + std::to_string(failed_id) +
+                ": trial 4 of run 'raced' failed; the best of a run is a trial with an objective");
+  EXPECT_EQ(refusal([&] { writer_.set_chosen_trial(999, ids[0]); }), file_.string() + ": run_id = 999: no such run");
+  expect_best(ids[0], 1, 0.5);  // refusals change nothing
+  EXPECT_TRUE(Reader(file_).check().ok());
+}
+
 TEST_F(WriterTest, LearningEpisodesAreStoredInBatches) {
   LearningRunSpec spec;
   spec.name = "approach";
