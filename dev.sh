@@ -66,13 +66,16 @@ case "${1:-}" in
     echo "== teamtune tune: 20 trials of 16 matches (2 x 2 min) against chaser, run '$run' in ./teamtune.db =="
     "$TEAMTUNE" tune --db teamtune.db --run "$run" --max-evals 20 --matches 16 --half-seconds 120 \
       --opponents chaser --situations ours_midfield,ours_attack \
-      --goals possession,free_pass_partners,space_around_ball_holder --validation-matches 50
+      --goals possession,free_pass_partners,space_around_ball_holder --validation-matches 50 | tee demo/tune.log
     echo
     echo "== the best weights: demo/best.json =="
     "$TEAMTUNE" best --db teamtune.db --run "$run" -o demo/best.json
     echo
     echo "== the report: demo/report.html =="
     "$TEAMTUNE" report --db teamtune.db --run "$run" -o demo/report.html
+    echo
+    echo "== held-out: the best trial against the default weights, paired by match =="
+    grep -E "^(held-out '|best - default)" demo/tune.log
     ;;
   test)
     build

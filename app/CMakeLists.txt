@@ -7,6 +7,7 @@ add_library(teamtune_app_commands STATIC
   replay_command.cpp
   report_command.cpp
   runs_command.cpp
+  shots_command.cpp
   skills_command.cpp
   tabular.cpp
   trials_command.cpp

@@ -38,5 +38,6 @@ Command reproduce_command();
 Command worker_command();
 Command report_command();
 Command replay_command();
+Command shots_command();
 
 }  // namespace teamtune::app

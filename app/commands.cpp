@@ -10,6 +10,7 @@ const std::vector<Command>& command_table() {
       runs_command(),
       trials_command(),
       skills_command(),
+      shots_command(),
       tune_command(),
       validate_command(),
       best_command(),

@@ -12,6 +12,7 @@
 #include "tuner/duration.h"
 #include "tuner/search.h"
 #include "tuner/tuner.h"
+#include "tuner/validation.h"
 
 namespace teamtune::app {
 namespace {
@@ -28,13 +29,18 @@ struct TuneOptions {
   double lower = 0;
   double upper = 1;
   double initial_step = 0.25;
+  std::optional<int> population;
+  std::string objective = tuner::Objective::legacy().text();
   int matches = 16;
   std::vector<std::string> opponents{"mrb", "chaser"};
   std::uint64_t first_seed = 1;
   std::uint64_t validation_first_seed = 1000001;
   int validation_matches = 100;
   MatchConfigOptions config;
+  std::optional<double> race;
+  tuner::RaceRules race_rules;
   std::optional<int> max_evals;
+  std::optional<std::int64_t> max_matches;
   std::string max_time;
   std::optional<double> stopval;
   std::optional<double> ftol_rel;
@@ -52,7 +58,7 @@ tuner::RunConfig run_config(const TuneOptions& options) {
   tuner::check_algorithm(options.algorithm, "--algorithm");
   config.algorithm = options.algorithm;
   if (tuner::needs_local_algorithm(options.algorithm)) {
-    tuner::check_algorithm(options.local_algorithm, "--local-algorithm");
+    tuner::check_local_algorithm(options.local_algorithm, "--local-algorithm");
     config.local_algorithm = options.local_algorithm;
   }
   config.seed = options.seed;
@@ -64,6 +70,8 @@ tuner::RunConfig run_config(const TuneOptions& options) {
   config.lower = options.lower;
   config.upper = options.upper;
   config.initial_step = options.initial_step;
+  config.population = options.population;
+  config.objective = tuner::Objective::parse(options.objective, "--objective");
   config.matches = options.matches;
   config.opponents.clear();
   for (const std::string& opponent : options.opponents) {
@@ -77,9 +85,16 @@ tuner::RunConfig run_config(const TuneOptions& options) {
   config.validation_first_seed = options.validation_first_seed;
   config.validation_matches = options.validation_matches;
   config.match_config = options.config.load();
+  if (options.race) {
+    config.race = options.race_rules;
+    config.race->level = *options.race;
+  }
   config.stopping.max_evals = options.max_evals;
+  config.stopping.max_matches = options.max_matches;
   if (!options.max_time.empty()) config.stopping.max_time_seconds = tuner::parse_duration(options.max_time, "--max-time");
-  if (!config.stopping.max_evals && !config.stopping.max_time_seconds) config.stopping.max_evals = kDefaultMaxEvals;
+  if (!config.stopping.max_evals && !config.stopping.max_time_seconds && !config.stopping.max_matches) {
+    config.stopping.max_evals = kDefaultMaxEvals;
+  }
   config.stopping.stopval = options.stopval;
   config.stopping.ftol_rel = options.ftol_rel;
   config.stopping.ftol_abs = options.ftol_abs;
@@ -87,6 +102,40 @@ tuner::RunConfig run_config(const TuneOptions& options) {
   config.stopping.xtol_abs = options.xtol_abs;
   config.check();
   return config;
+}
+
+// The run's held-out validations as stored (this session's and earlier ones): each one's
+// mean goal difference in all and per opponent, then best against default, paired by
+// match — the line a user reads first in the morning.
+void print_held_out(const tuner::TuneRequest& request, std::int64_t run_id) {
+  const db::Reader reader(request.database);
+  const std::vector<db::StoredValidation> validations = reader.validations(run_id);
+  const auto find = [&](const std::string& label) -> const db::StoredValidation* {
+    for (auto it = validations.rbegin(); it != validations.rend(); ++it) {
+      if (it->label == label) return &*it;
+    }
+    return nullptr;
+  };
+  for (const std::string label : {"best", "default", "start"}) {
+    const db::StoredValidation* validation = find(label);
+    if (validation == nullptr) continue;
+    std::cout << "held-out '" << label << "' (" << validation->matches.size() << " matches): mean goal difference "
+              << tuner::objective_text(validation->objective, validation->standard_error);
+    if (request.config.opponents.size() > 1) {
+      std::string list;
+      for (const std::string& part : tuner::per_opponent_text(*validation, request.config)) {
+        list += (list.empty() ? "" : ", ") + part;
+      }
+      std::cout << "; " << list;
+    }
+    std::cout << '\n';
+  }
+  const db::StoredValidation* best = find("best");
+  const db::StoredValidation* defaults = find("default");
+  if (best == nullptr || defaults == nullptr) return;
+  if (const auto difference = tuner::compare_validations(*best, *defaults)) {
+    std::cout << tuner::comparison_text("best", "default", *difference) << '\n';
+  }
 }
 
 void print_summary(const tuner::TuneRequest& request, const tuner::TuneOutcome& outcome) {
@@ -110,13 +159,7 @@ void print_summary(const tuner::TuneRequest& request, const tuner::TuneOutcome& 
               << "): objective " << tuner::objective_text(outcome.best_objective, outcome.best_standard_error);
   }
   std::cout << '\n';
-  for (const tuner::ValidationResult& validation : outcome.validations) {
-    std::cout << "held-out '" << validation.label << "' (" << validation.matches
-              << " matches): mean goal difference "
-              << tuner::objective_text(validation.score.objective, validation.score.standard_error)
-              << ", possession difference " << tuner::objective_text(validation.score.mean_possession_difference, std::nullopt)
-              << '\n';
-  }
+  if (!outcome.validations.empty()) print_held_out(request, outcome.run_id);
   if (outcome.best_trial_id && outcome.end != tuner::TuneEnd::kAborted) {
     std::cout << "best weights: teamtune best --db " << request.database.string() << " --run " << request.run_name
               << " -o best.json\n";
@@ -155,18 +198,22 @@ int run_tune(const TuneOptions& options) {
 }  // namespace
 
 Command tune_command() {
-  return {"tune", "Tune the goal-function weights with NLopt (or resume a run): trials of matches on worker processes",
+  return {"tune", "Tune the goal-function weights with NLopt or CMA-ES (or resume a run): trials of matches on worker processes",
           [](CLI::App& sub) -> std::function<int()> {
             auto options = std::make_shared<TuneOptions>();
             sub.add_option("--db", options->db_path, "The trial database (created if missing)")->capture_default_str();
             sub.add_option("--run", options->run, "The run's name; the same command with the same settings resumes it")
                 ->required();
-            sub.add_option("--algorithm", options->algorithm, "NLopt algorithm, e.g. LN_COBYLA, LN_SBPLX, LN_BOBYQA, GN_ISRES (docs/TUNING.md compares them)")
+            sub.add_option("--algorithm", options->algorithm,
+                           "CMAES (pagmo's CMA-ES) or an NLopt algorithm, e.g. LN_COBYLA, LN_SBPLX, LN_BOBYQA, GN_ISRES "
+                           "(docs/TUNING.md compares them)")
                 ->capture_default_str();
+            sub.add_option("--population", options->population,
+                           "CMAES: points per generation, played as one batch (default 4 + floor(3 ln n), at least 5)");
             sub.add_option("--local-algorithm", options->local_algorithm,
                            "The local algorithm inside MLSL and AUGLAG")
                 ->capture_default_str();
-            sub.add_option("--seed", options->seed, "Run seed: nlopt_srand (stochastic algorithms)")->capture_default_str();
+            sub.add_option("--seed", options->seed, "Run seed: the search's (nlopt_srand, CMA-ES)")->capture_default_str();
             sub.add_option("--start", options->start_path, "Weights file to start from (default: the default weights)");
             sub.add_option("--situations", options->situations, "Situations to tune, comma-separated (default: all)")
                 ->delimiter(',');
@@ -174,7 +221,11 @@ Command tune_command() {
                 ->delimiter(',');
             sub.add_option("--lower", options->lower, "Lower bound of every tuned weight (in its row's power-of-two scaled units)")->capture_default_str();
             sub.add_option("--upper", options->upper, "Upper bound of every tuned weight (in its row's power-of-two scaled units)")->capture_default_str();
-            sub.add_option("--initial-step", options->initial_step, "NLopt's initial step of every weight")
+            sub.add_option("--initial-step", options->initial_step, "Initial step of every weight (CMAES: its sigma)")
+                ->capture_default_str();
+            sub.add_option("--objective", options->objective,
+                           "Terms and weights of the objective, e.g. goals, xg=1,goals=0.5 (terms: goals, xg, "
+                           "shots_on_target, territory, possession, tie_break; docs/TUNING.md)")
                 ->capture_default_str();
             sub.add_option("--matches", options->matches, "K: matches per trial (seeds x opponents x both sides)")
                 ->capture_default_str();
@@ -191,8 +242,31 @@ Command tune_command() {
                            "Held-out matches for best and default weights at the end (0: none)")
                 ->capture_default_str();
             options->config.add_to(sub);
+            CLI::Option* race = sub.add_option("--race", options->race,
+                           "Race at this one-sided level (e.g. 0.05): challengers meet the incumbent on common seed "
+                           "blocks, a final race on fresh seeds chooses the best (docs/TUNING.md, \"Racing\")");
+            sub.add_option("--race-max-blocks", options->race_rules.max_blocks,
+                           "With --race: training blocks an incumbent plays at most")
+                ->needs(race)
+                ->capture_default_str();
+            sub.add_option("--final-candidates", options->race_rules.final_candidates,
+                           "With --race: candidates of the final race (the incumbent and the best trials)")
+                ->needs(race)
+                ->capture_default_str();
+            sub.add_option("--final-blocks", options->race_rules.final_blocks,
+                           "With --race: fresh blocks the final race plays at most")
+                ->needs(race)
+                ->capture_default_str();
+            sub.add_option("--final-first-seed", options->race_rules.first_seed,
+                           "With --race: first seed of the final race's blocks")
+                ->needs(race)
+                ->capture_default_str();
             sub.add_option("--max-evals", options->max_evals,
-                           "Stop after this many trials in all (default 100 when --max-time is not given)");
+                           "Stop after this many trials in all (default 100 when neither --max-time nor --max-matches "
+                           "is given)");
+            sub.add_option("--max-matches", options->max_matches,
+                           "Stop before trials and races would play more matches than this in all (with --race, the "
+                           "final race's matches are kept aside from it)");
             sub.add_option("--max-time", options->max_time, "Stop after this much trial time in all, e.g. 90s, 30m, 8h");
             sub.add_option("--stopval", options->stopval, "Stop once a trial's objective reaches this");
             sub.add_option("--ftol-rel", options->ftol_rel, "NLopt relative tolerance on the objective");

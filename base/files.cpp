@@ -98,6 +98,19 @@ nlohmann::json read_json_file(const std::filesystem::path& path, std::string_vie
   return parse_json_text(read_text_file(path, what), path.string());
 }
 
+void check_writable(const std::filesystem::path& path, std::string_view what) {
+  std::filesystem::path probe_path = path;
+  probe_path += ".tmp";
+  std::ofstream probe(probe_path, std::ios::app);
+  if (!probe) {
+    throw std::invalid_argument(path.string() + ": cannot write the " + std::string(what) +
+                                " (is the directory there and writable?)");
+  }
+  probe.close();
+  std::error_code ignored;
+  std::filesystem::remove(probe_path, ignored);
+}
+
 void write_file_atomically(const std::filesystem::path& path, std::string_view text) {
   std::filesystem::path temporary = path;
   temporary += ".tmp";

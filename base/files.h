@@ -22,5 +22,8 @@ nlohmann::json parse_json_text(std::string_view text, std::string_view source);
 
 // Writes `text` to `path`.tmp and renames it onto `path`.
 void write_file_atomically(const std::filesystem::path& path, std::string_view text);
+// Whether write_file_atomically could write `path` now (its temporary can be created):
+// long work checks its outputs first. @throws std::invalid_argument naming `what`.
+void check_writable(const std::filesystem::path& path, std::string_view what);
 
 }  // namespace teamtune::base

@@ -27,3 +27,9 @@ target_include_directories(tuner_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(tuner_bench PRIVATE teamtune_tuner teamtune_db nlohmann_json::nlohmann_json teamtune_options)
 target_compile_definitions(tuner_bench PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
 add_dependencies(tuner_bench teamtune)
+
+# Search strategies on a noisy test function with a known optimum, through the real
+# coordinator and trial database (docs/TUNING.md, "The search benchmark").
+add_executable(search_bench search_bench.cpp)
+target_include_directories(search_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(search_bench PRIVATE teamtune_tuner teamtune_db nlohmann_json::nlohmann_json teamtune_options)

@@ -43,14 +43,6 @@ void check_noise(double noise) {
 }
 
 // fails before a long training rather than after it
-void check_writable(const std::string& path, const char* what) {
-  const std::string probe_path = path + ".tmp";
-  std::ofstream probe(probe_path, std::ios::app);
-  if (!probe) throw std::invalid_argument(path + ": cannot write the " + what + " (is the directory there and writable?)");
-  probe.close();
-  std::remove(probe_path.c_str());
-}
-
 struct TrainingSetup {
   ApproachTaskConfig task;
   ApproachLearnerConfig learner;
@@ -73,8 +65,8 @@ TrainingSetup training_setup(const TrainOptions& options) {
   }
   setup.task.noise.level = options.noise;
   setup.task.check("--noise");
-  check_writable(options.output, "policy file");
-  if (!options.curve_path.empty()) check_writable(options.curve_path, "learning curve");
+  base::check_writable(options.output, "policy file");
+  if (!options.curve_path.empty()) base::check_writable(options.curve_path, "learning curve");
   return setup;
 }
 

@@ -2,6 +2,7 @@
 
 #include "measure/match_record.h"
 #include "measure/oracle.h"
+#include "measure/shot_quality.h"
 
 namespace teamtune::measure {
 
@@ -12,6 +13,7 @@ MatchOutput play_match(const simcore::MatchConfig& config, std::uint64_t seed, c
   match.set_decision_observer(&oracle);
   MatchOutput played{match.run(), std::nullopt};
   oracle.add_to(played.result);
+  add_expected_goals(played.result.tally);
   if (options.record) played.record = match_record(match, played.result);
   return played;
 }

@@ -311,6 +311,79 @@ std::string top_trials_section(const json& run) {
   return html + "</div>\n";
 }
 
+// The objective's terms and the top trials' mean of each over their own matches.
+std::string objective_section(const json& run) {
+  const json& objective = run["objective"];
+  const std::string anchor = run_anchor(run);
+  std::string html = "<div class=\"block\" id=\"" + anchor + "-objective\">\n<h3>Objective and its components</h3>\n";
+  if (objective["text"].is_null()) return html + empty_note("The run's objective is not known: its config could not be read.") + "</div>\n";
+  html += "<p class=\"note\">The run maximises <code>" + text(objective["text"]) +
+          "</code>: the mean over a trial's matches of the weighted terms (docs/TUNING.md, \"Objective\"). Below, each "
+          "top trial's mean of every term over its own matches, from the tuned team's side.</p>\n";
+  if (objective["trials"].empty()) return html + empty_note("No successful trial yet.") + "</div>\n";
+  std::vector<std::string> names;
+  for (const auto& [name, value] : objective["trials"][0]["terms"].items()) names.push_back(name);
+  html += "<div class=\"scroll\"><table class=\"terms\"><thead><tr><th>trial</th><th>objective</th>";
+  for (const std::string& name : names) html += "<th>" + name + "</th>";
+  html += "</tr></thead><tbody>\n";
+  for (const json& trial : objective["trials"]) {
+    html += "<tr><td>#" + trial["number"].dump() + "</td><td class=\"num\">" + fixed(trial["objective"], 4) + "</td>";
+    for (const std::string& name : names) {
+      html += "<td class=\"num\">" + (trial["terms"].contains(name) ? fixed(trial["terms"][name], 4) : std::string("–")) + "</td>";
+    }
+    html += "</tr>\n";
+  }
+  return html + "</tbody></table></div>\n</div>\n";
+}
+
+// What the race made of a candidate, in words.
+std::string race_fate(const json& decision) {
+  if (decision.is_null()) return "played the incumbent's blocks; not better on their mean";
+  const std::string kind = decision["kind"];
+  const json& d = decision["detail"];
+  const auto comparison = [&](const char* other) {
+    return " #" + d[other].dump() + " by " + fixed(d["mean_difference"], 3) + " ± " + fixed(d["standard_error"], 3) +
+           " per match over " + d["matches"].dump() + " paired matches (upper bound " + fixed(d["upper_bound"], 3) +
+           " < 0 at level " + fixed(d["level"], 2) + ")";
+  };
+  if (kind == "race_dropped") return "dropped: worse than the incumbent" + comparison("incumbent");
+  if (kind == "race_final_dropped") return "out of the final race: worse than the leader" + comparison("leader");
+  if (kind == "race_final_winner") {
+    return "<strong>chosen</strong>: the final race's winner, mean " + fixed(d["final_mean"], 3) + " over " +
+           d["final_matches"].dump() + " fresh matches";
+  }
+  if (kind == "race_incumbent") {
+    return d["replaces"].is_null() ? std::string("the first incumbent")
+                                   : "became the incumbent, better than #" + d["replaces"].dump() + " by " +
+                                         fixed(d["mean_difference"], 3) + " over " + d["matches"].dump() + " paired matches";
+  }
+  return kind;
+}
+
+std::string race_section(const json& run) {
+  const json& race = run["race"];
+  if (race.is_null()) return "";
+  const std::string anchor = run_anchor(run);
+  const json& rules = race["rules"];
+  std::string html = "<div class=\"block\" id=\"" + anchor + "-race\">\n<h3>The race</h3>\n";
+  html += "<p class=\"note\">Challengers meet the incumbent on the seed blocks both have played (a paired one-sided t "
+          "test at level " + fixed(rules["level"], 2) + "); the incumbent plays up to " + rules["max_blocks"].dump() +
+          " training blocks; up to " + rules["final_candidates"].dump() + " candidates race on up to " +
+          rules["final_blocks"].dump() + " fresh blocks at the end, and the winner is the run's best (docs/TUNING.md, "
+          "\"Racing\"). " + race["dropped"].dump() + " trials were dropped after their own block or a few more.</p>\n";
+  if (race["candidates"].empty()) return html + empty_note("No trial has raced yet.") + "</div>\n";
+  html += "<div class=\"scroll\"><table class=\"race\"><thead><tr><th>trial</th><th>own objective</th>"
+          "<th>training blocks</th><th>training mean</th><th>final blocks</th><th>final mean</th><th>the race</th>"
+          "</tr></thead><tbody>\n";
+  for (const json& c : race["candidates"]) {
+    html += "<tr><td>#" + c["number"].dump() + "</td><td class=\"num\">" + fixed(c["objective"], 3) + "</td><td>" +
+            c["training_blocks"].dump() + "</td><td class=\"num\">" + fixed(c["training_mean"], 3) + "</td><td>" +
+            c["final_blocks"].dump() + "</td><td class=\"num\">" + fixed(c["final_mean"], 3) + "</td><td>" +
+            race_fate(c["decision"]) + "</td></tr>\n";
+  }
+  return html + "</tbody></table></div>\n</div>\n";
+}
+
 std::string validation_section(const json& run, std::size_t index) {
   const std::string anchor = run_anchor(run);
   std::string html = "<div class=\"block\" id=\"" + anchor + "-validation\">\n<h3>Training vs held-out validation</h3>\n";
@@ -346,7 +419,9 @@ std::string run_section(const json& run, std::size_t index) {
   html += "<nav class=\"local\"><a href=\"#" + anchor + "-summary\">summary</a><a href=\"#" + anchor +
           "-convergence\">convergence</a><a href=\"#" + anchor + "-weights\">weights</a><a href=\"#" + anchor +
           "-importance\">importance</a><a href=\"#" + anchor + "-validation\">held-out</a><a href=\"#" + anchor +
-          "-matches\">match statistics</a><a href=\"#" + anchor + "-top\">top trials</a></nav>\n";
+          "-matches\">match statistics</a><a href=\"#" + anchor + "-top\">top trials</a><a href=\"#" + anchor +
+          "-objective\">objective</a>" + (run["race"].is_null() ? std::string() : "<a href=\"#" + anchor + "-race\">race</a>") +
+          "</nav>\n";
   html += summary_section(run);
 
   const json& summary = run["summary"];
@@ -424,6 +499,8 @@ std::string run_section(const json& run, std::size_t index) {
   html += "</div>\n";
 
   html += top_trials_section(run);
+  html += objective_section(run);
+  html += race_section(run);
   return html + "</section>\n";
 }
 

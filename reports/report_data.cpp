@@ -14,6 +14,7 @@
 #include "reports/importance.h"
 #include "reports/report.h"
 #include "tuner/run_config.h"
+#include "tuner/terms.h"
 
 namespace teamtune::reports {
 namespace {
@@ -247,12 +248,14 @@ struct RunTrials {
   std::vector<const db::TrialSummary*> ok;      // the successful ones (with an objective), in number order
   std::vector<const db::TrialSummary*> ranked;  // `ok`, best first
   WeightTable weights;                          // of the `ok` trials
+  const db::TrialSummary* chosen = nullptr;     // the final race's choice, when the run raced
 
   RunTrials() = default;
   // `ok` and `ranked` point into `all`: a move keeps its buffer, a copy would not
   RunTrials(RunTrials&&) = default;
   RunTrials(const RunTrials&) = delete;
-  const db::TrialSummary* best() const { return ranked.empty() ? nullptr : ranked.front(); }
+  // the run's best: the final race's choice, else the highest objective
+  const db::TrialSummary* best() const { return chosen != nullptr ? chosen : ranked.empty() ? nullptr : ranked.front(); }
 };
 
 RunTrials read_trials(const db::Reader& reader, std::int64_t run_id) {
@@ -265,6 +268,12 @@ RunTrials read_trials(const db::Reader& reader, std::int64_t run_id) {
   std::sort(trials.ranked.begin(), trials.ranked.end(),
             [](const db::TrialSummary* a, const db::TrialSummary* b) { return better(*a, *b); });
   for (const db::TrialSummary* trial : trials.ok) trials.weights.add(trial->id, reader.weights(trial->id));
+  const std::optional<db::RunSummary> run = reader.find_run(std::to_string(run_id));
+  if (run && run->chosen && run->best_trial_id) {
+    for (const db::TrialSummary* trial : trials.ok) {
+      if (trial->id == *run->best_trial_id) trials.chosen = trial;
+    }
+  }
   return trials;
 }
 
@@ -480,6 +489,78 @@ json top_trials_section(const RunTrials& trials, const WeightAxes& axes, int top
   return rows;
 }
 
+// The objective the run maximises and, for each top trial, the mean of every term over
+// its own matches (training block 0): which components moved the trials to the top.
+json objective_section(const db::Reader& reader, const RunTrials& trials, const StoredConfig& config, int top) {
+  json terms = json::array();
+  if (config.typed) {
+    for (int t = 0; t < tuner::kTermCount; ++t) {
+      const double weight = config.typed->objective.weights[static_cast<std::size_t>(t)];
+      if (weight != 0) terms.push_back({{"term", tuner::term_name(static_cast<tuner::Term>(t))}, {"weight", weight}});
+    }
+  }
+  json rows = json::array();
+  for (std::size_t k = 0; k < trials.ranked.size() && k < static_cast<std::size_t>(top); ++k) {
+    const db::TrialSummary& trial = *trials.ranked[k];
+    json means = json::object();
+    for (const db::StoredBlock& block : reader.blocks(trial.id)) {
+      if (block.kind == db::BlockKind::kTraining && block.block == 0) means = json::parse(block.terms_json, nullptr, false);
+    }
+    rows.push_back({{"number", trial.number}, {"objective", optional_number(trial.objective)}, {"terms", means}});
+  }
+  return {{"text", config.typed ? json(config.typed->objective.text()) : json(nullptr)},
+          {"terms", terms},
+          {"trials", rows}};
+}
+
+// The race (docs/TUNING.md, "Racing"): the candidates that played more than their own
+// block or were decided on, with their blocks and means and what the race made of them,
+// and every decision in order. Null for a run that does not race.
+json race_section(const db::Reader& reader, std::int64_t run_id, const RunTrials& trials, const StoredConfig& config) {
+  if (!config.typed || !config.typed->race) return nullptr;
+  const tuner::RaceRules& rules = *config.typed->race;
+  json decisions = json::array();
+  std::map<int, json> last;  // trial number -> the last decision about it
+  for (const db::StoredEvent& event : reader.events(run_id)) {
+    if (event.kind.rfind("race_", 0) != 0) continue;
+    json detail = json::parse(event.detail_json, nullptr, false);
+    decisions.push_back({{"kind", event.kind}, {"at", event.at}, {"detail", detail}});
+    if (detail.is_object() && detail.contains("trial") && detail["trial"].is_number_integer()) {
+      last[detail["trial"].get<int>()] = {{"kind", event.kind}, {"detail", detail}};
+    }
+  }
+  json candidates = json::array();
+  int dropped = 0;
+  for (const db::TrialSummary& trial : trials.all) {
+    const auto decided = last.find(trial.number);
+    if (decided != last.end() && decided->second["kind"] == "race_dropped") ++dropped;
+    if (trial.training_blocks <= 1 && trial.final_blocks == 0 && decided == last.end()) continue;
+    double training_sum = 0, final_sum = 0;
+    int training_matches = 0, final_matches = 0;
+    for (const db::StoredBlock& block : reader.blocks(trial.id)) {
+      const bool final = block.kind == db::BlockKind::kFinal;
+      (final ? final_sum : training_sum) += block.objective * block.match_count;
+      (final ? final_matches : training_matches) += block.match_count;
+    }
+    candidates.push_back({{"number", trial.number},
+                          {"trial_id", trial.id},
+                          {"objective", optional_number(trial.objective)},
+                          {"training_blocks", trial.training_blocks},
+                          {"training_mean", training_matches > 0 ? json(training_sum / training_matches) : json(nullptr)},
+                          {"final_blocks", trial.final_blocks},
+                          {"final_mean", final_matches > 0 ? json(final_sum / final_matches) : json(nullptr)},
+                          {"decision", decided != last.end() ? decided->second : json(nullptr)}});
+  }
+  return {{"rules",
+           {{"level", rules.level},
+            {"max_blocks", rules.max_blocks},
+            {"final_candidates", rules.final_candidates},
+            {"final_blocks", rules.final_blocks}}},
+          {"dropped", dropped},
+          {"candidates", candidates},
+          {"decisions", decisions}};
+}
+
 json events_section(const db::Reader& reader, std::int64_t run_id) {
   json events = json::array();
   for (const db::StoredEvent& event : reader.events(run_id)) {
@@ -514,6 +595,8 @@ json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions
           {"validations", validations_section(trials, validations)},
           {"match_stats", match_stats_section(reader, trials, validations)},
           {"top_trials", top_trials_section(trials, axes, options.top_trials)},
+          {"objective", objective_section(reader, trials, config, options.top_trials)},
+          {"race", race_section(reader, run_id, trials, config)},
           {"events", events_section(reader, run_id)}};
   // only a config that could not be read has one: the page says so and shows the stored text
   if (!config.typed) data["config_error"] = config.error;

@@ -212,7 +212,61 @@ bool Match::apply_kick(int player, const agent::KickCommand& kick) {
                        Eigen::Vector3d(-kicker.kick_force.y(), kicker.kick_force.x(), 0);
   kicker.kick_steps_left = c.steps;
   ++state_.tally.teams[index_of(kicker.side)].kicks;
+  note_kick(player, theta, phi, force * c.steps * config_.physics.step);
   return true;
+}
+
+// A kick aimed at the goal, hard enough to reach the goal line, is a shot attempt; a kick
+// that takes effect ends the attempt before it (the ball has been touched).
+void Match::note_kick(int player, double direction, double elevation, double impulse) {
+  state_.pending_shot = -1;
+  const PlayerState& kicker = state_.players[player];
+  const Side side = kicker.side;
+  const Eigen::Vector2d ball = to_team_frame(Eigen::Vector2d(physics_->position(kBallBody).head<2>()), side);
+  const Eigen::Vector2d aim = to_team_frame(Eigen::Vector2d(std::cos(direction), std::sin(direction)), side);
+  const double goal_line = field_.half_length();
+  if (aim.x() <= 0 || ball.x() >= goal_line) return;
+  const double reach = (goal_line - ball.x()) / aim.x();  // along the line, to the goal line
+  const double crossing = ball.y() + reach * aim.y();
+  const double half_goal = config_.field.goal_width / 2;
+  if (std::abs(crossing) > half_goal + kShotMargin) return;
+  // A rolling ball kicked with impulse J comes to rest J / drag further on (its
+  // rolling mass, 1.4 m, cancels out); the kick's topspin takes it some 14 % beyond,
+  // and a dribble's touch not a fifth of the way
+  const double carry = impulse * std::cos(elevation) / std::max(config_.ball.drag, 1e-9);
+  if (carry < kShotCarry * reach) return;
+
+  ShotAttempt shot;
+  shot.team = side;
+  shot.player = player;
+  shot.unum = kicker.unum;
+  shot.time = game_time();
+  shot.distance = (Eigen::Vector2d(goal_line, 0) - ball).norm();
+  const Eigen::Vector2d to_left_post = Eigen::Vector2d(goal_line, half_goal) - ball;
+  const Eigen::Vector2d to_right_post = Eigen::Vector2d(goal_line, -half_goal) - ball;
+  shot.angle = std::abs(std::atan2(to_left_post.x() * to_right_post.y() - to_left_post.y() * to_right_post.x(),
+                                   to_left_post.dot(to_right_post)));
+  shot.on_target = std::abs(crossing) < half_goal;
+  shot.elevation = elevation * 180.0 / std::numbers::pi;
+  // a goalie behind the ball, or none, leaves the line as open as a far one
+  constexpr double kOpen = 10.0;  // m
+  shot.goalie_gap = kOpen;
+  for (int i = 0; i < player_count(); ++i) {
+    const PlayerState& other = state_.players[i];
+    if (other.side == side) continue;
+    const Eigen::Vector2d offset =
+        to_team_frame(Eigen::Vector2d(physics_->position(player_body(i)).head<2>()), side) - ball;
+    const double along = offset.dot(aim);
+    if (along <= 0 || along > reach) continue;
+    const double off_line = std::abs(aim.x() * offset.y() - aim.y() * offset.x());
+    if (other.unum == 1) {
+      shot.goalie_gap = std::min(off_line, kOpen);
+    } else if (off_line < 1.0) {
+      ++shot.blockers;
+    }
+  }
+  state_.tally.shot_attempts.push_back(shot);
+  state_.pending_shot = static_cast<int>(state_.tally.shot_attempts.size()) - 1;
 }
 
 void Match::apply_beam(int player, const Eigen::Vector2d& beam) {

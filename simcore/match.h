@@ -108,6 +108,7 @@ class Match {
   void apply_due_commands();
   void apply_drive(int player, const Eigen::Vector3d& drive);
   bool apply_kick(int player, const agent::KickCommand& kick);
+  void note_kick(int player, double direction, double elevation, double impulse);
   void apply_beam(int player, const Eigen::Vector2d& beam);
   void apply_effector_forces();
   // perception and agents

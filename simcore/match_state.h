@@ -94,6 +94,25 @@ struct AgentLink {
   DueQueue<agent::Commands> commands;  // sent, in effect action_latency later
 };
 
+// A kick aimed at the opponent goal: its line crosses the goal line within the posts
+// widened by kShotMargin on each side. What a shot-quality model looks at is taken as
+// the ball is kicked, in the kicking team's frame (docs/SIMULATOR.md, "Shots").
+inline constexpr double kShotMargin = 1.0;  // m beside each post
+inline constexpr double kShotCarry = 0.8;   // ... with a kick that would roll this share of the way there
+struct ShotAttempt {
+  Side team = Side::kLeft;
+  int player = -1;              // the kicker's player index
+  int unum = 0;                 // ... and uniform number
+  double time = 0;              // s of game time
+  double distance = 0;          // m, ball to the goal centre
+  double angle = 0;             // rad, the goal mouth as seen from the ball
+  double goalie_gap = 0;        // m, the opponent goalie from the line of the kick (ahead of the ball)
+  int blockers = 0;             // opponent field players within 1 m of that line, ahead of the ball
+  double elevation = 0;         // deg, the kick's vertical angle as it took effect
+  bool on_target = false;       // the line crosses within the posts
+  bool goal = false;            // it went in before anybody else touched the ball
+};
+
 struct TeamTally {
   int kicks = 0;
   int passes_attempted = 0;
@@ -101,6 +120,10 @@ struct TeamTally {
   int shots = 0;
   int outs = 0;                    // times the team put the ball out of play
   double possession_seconds = 0;   // play-on time with this team the last to touch the ball
+  double attacking_third_seconds = 0;  // play-on time with the ball in this team's attacking third
+  // the expected goals of its shot attempts: filled by the shot-quality model
+  // (measure/shot_quality.h), which the match itself does not run
+  double expected_goals = 0;
   // coordination (teams with a decision layer)
   int decisions = 0;               // team decisions taken by its players
   int agreement_samples = 0;       // decision instants for which all field players decided in play
@@ -121,6 +144,8 @@ struct InstantVotes {
 
 struct Tally {
   std::array<TeamTally, 2> teams{};
+  double play_on_seconds = 0;
+  std::vector<ShotAttempt> shot_attempts;  // in the order they were kicked
   int kick_ins = 0;
   int corner_kicks = 0;
   int goal_kicks = 0;
@@ -149,6 +174,7 @@ struct MatchState {
   std::vector<AgentLink> links;                  // by player index
   Random referee_random;                         // the coin toss
   std::uint32_t kick_touches = 0;                // players whose kick took effect this step
+  int pending_shot = -1;                         // the shot attempt whose ball is untouched since
   StateHash hash;                                // the running state hash
   std::vector<std::uint64_t> hash_checkpoints;   // its digest after each simulated second
   std::uint64_t final_hash = 0;                  // the digest at the end

@@ -117,11 +117,21 @@ void Referee::step(std::uint32_t touches, std::uint32_t kicks) {
     case GameMode::kGameOver: return;
   }
 
-  if (state_.mode == GameMode::kPlayOn && state_.last_toucher >= 0) {
-    state_.tally.teams[index_of(state_.players[state_.last_toucher].side)].possession_seconds +=
-        config_.physics.step;
-  }
+  if (state_.mode == GameMode::kPlayOn) tally_play_on();
   if (clock_ran) advance_clock();
+}
+
+// possession, and territory: the ball in the third a team attacks
+void Referee::tally_play_on() {
+  const double dt = config_.physics.step;
+  state_.tally.play_on_seconds += dt;
+  if (state_.last_toucher >= 0) {
+    state_.tally.teams[index_of(state_.players[state_.last_toucher].side)].possession_seconds += dt;
+  }
+  const double x = physics_.position(kBallBody).x();
+  const double third = field_.length / 6;  // from the centre line
+  if (x > third) state_.tally.teams[index_of(Side::kLeft)].attacking_third_seconds += dt;
+  if (x < -third) state_.tally.teams[index_of(Side::kRight)].attacking_third_seconds += dt;
 }
 
 void Referee::advance_clock() {
@@ -145,6 +155,10 @@ void Referee::record_touches(std::uint32_t touches, std::uint32_t kicks) {
     }
   }
   resolve_open_kick(toucher);
+  const int pending = state_.pending_shot;
+  if (pending >= 0 && state_.tally.shot_attempts[static_cast<std::size_t>(pending)].player != toucher) {
+    state_.pending_shot = -1;
+  }
   state_.last_toucher = toucher;
   state_.last_touch_step = state_.step;
   if ((kicks >> toucher & 1U) != 0) state_.open_kick = toucher;
@@ -193,6 +207,11 @@ void Referee::check_goal_and_out() {
     goal.own_goal = touched && toucher_side != scorer;
     state_.tally.goals.push_back(goal);
     if (kicker >= 0 && state_.players[kicker].side == scorer) ++state_.tally.teams[index_of(scorer)].shots;
+    if (state_.pending_shot >= 0) {
+      ShotAttempt& shot = state_.tally.shot_attempts[static_cast<std::size_t>(state_.pending_shot)];
+      shot.goal = shot.team == scorer;
+      state_.pending_shot = -1;
+    }
     enter_mode(GameMode::kGoal, scorer);
     return;
   }
@@ -261,6 +280,7 @@ void Referee::enter_mode(GameMode mode, Side side) {
 }
 
 void Referee::place_ball_for_restart(const Eigen::Vector3d& spot) {
+  state_.pending_shot = -1;
   state_.restart_spot = spot;
   physics_.set_ball_held(true);
   physics_.set_position(kBallBody, spot);

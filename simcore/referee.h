@@ -45,6 +45,7 @@ class Referee {
   void keep_in_own_halves();
   void keep_out_of_penalty_area(Side intruders, Side area_of);
   void drop_ball();
+  void tally_play_on();
   void advance_clock();
 
   const MatchConfig& config_;

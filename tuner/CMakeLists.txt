@@ -17,14 +17,18 @@ add_library(teamtune_tuner
   database_lock.cpp
   dispatch.cpp
   duration.cpp
+  function_executor.cpp
   match_executor.cpp
   objective.cpp
   parameters.cpp
   progress.cpp
+  race.cpp
+  racing.cpp
   run_config.cpp
   search.cpp
   search_cmaes.cpp
   signals.cpp
+  terms.cpp
   tuner.cpp
   validation.cpp
   worker.cpp

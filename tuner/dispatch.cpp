@@ -15,7 +15,8 @@ Dispatch::Dispatch(std::span<const MatchTask> tasks, std::size_t slots)
     : tasks_(tasks), assigned_(slots), outcomes_(tasks.size()) {}
 
 std::optional<std::size_t> Dispatch::next_task() {
-  if (stopped_ || next_ == tasks_.size()) return std::nullopt;
+  while (next_ < tasks_.size() && failed_groups_.count(tasks_[next_].group) != 0) ++next_;
+  if (next_ == tasks_.size()) return std::nullopt;
   return next_++;
 }
 
@@ -36,7 +37,7 @@ std::optional<std::size_t> Dispatch::fail(std::size_t slot, const std::string& a
   std::vector<std::string>& failures = outcomes_[task].failures;
   failures.push_back(tasks_[task].label + ": " + attempt);
   if (failures.size() < max_attempts) return task;
-  stopped_ = true;
+  failed_groups_.insert(tasks_[task].group);
   return std::nullopt;
 }
 

@@ -2,12 +2,13 @@
 // processes now (worker_pool.h), MPI ranks later — without any transport: which task
 // comes next, which slot plays which task, the outcomes in task order, and the failure
 // rules of MatchExecutor::play. A failed attempt is tried once more; after a second
-// failure of one match no further task is handed out, while the matches already in
-// flight (and their retries) are finished.
+// failure of one match no further task of its group is handed out, while the matches
+// already in flight (and their retries) are finished.
 #pragma once
 
 #include <cstddef>
 #include <optional>
+#include <set>
 #include <span>
 #include <string>
 #include <utility>
@@ -22,8 +23,8 @@ class Dispatch {
   // `tasks` must outlive the dispatch.
   Dispatch(std::span<const MatchTask> tasks, std::size_t slots);
 
-  // The next task not yet started, in task order; none when all are, or when a match has
-  // failed twice (the rest of the batch is not started).
+  // The next task not yet started, in task order; none when all are. After a match has
+  // failed twice, the rest of its group (MatchTask::group) is not started.
   std::optional<std::size_t> next_task();
   // `slot` plays `task` from now on: a new one, or a retry.
   void assign(std::size_t slot, std::size_t task);
@@ -44,7 +45,7 @@ class Dispatch {
   std::size_t next_ = 0;                              // the tasks before it were started
   std::vector<std::optional<std::size_t>> assigned_;  // by slot: the task it plays
   std::vector<MatchOutcome> outcomes_;
-  bool stopped_ = false;  // a match failed twice
+  std::set<int> failed_groups_;  // groups with a match that failed twice
 };
 
 }  // namespace teamtune::tuner

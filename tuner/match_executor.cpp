@@ -1,6 +1,7 @@
 #include "tuner/match_executor.h"
 
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "measure/play_match.h"
 #include "simcore/match.h"
@@ -17,7 +18,13 @@ PlayedMatch played_match(const nlohmann::json& result) {
     if (used != hash.size() || hash.size() != 16) throw std::invalid_argument("hash '" + hash + "'");
     const nlohmann::json& stats = result.at("stats");
     played.stats_json = stats.dump();
-    played.possession = {stats.at("left").at("possession").get<double>(), stats.at("right").at("possession").get<double>()};
+    const auto both = [&stats](const char* key) {
+      return std::array<double, 2>{stats.at("left").at(key).get<double>(), stats.at("right").at(key).get<double>()};
+    };
+    played.possession = both("possession");
+    played.expected_goals = both("expected_goals");
+    played.attacking_third = both("attacking_third");
+    played.shots_on_target = {stats.at("left").at("shots_on_target").get<int>(), stats.at("right").at("shots_on_target").get<int>()};
     played.wall_seconds = result.at("wall_seconds").get<double>();
     return played;
   } catch (const nlohmann::json::exception& e) {
@@ -31,12 +38,14 @@ PlayedMatch played_match(const simcore::MatchResult& result) { return played_mat
 
 std::vector<MatchOutcome> InProcessExecutor::play(const simcore::MatchConfig& config, std::span<const MatchTask> tasks) {
   std::vector<MatchOutcome> outcomes(tasks.size());
+  std::set<int> failed_groups;
   for (std::size_t i = 0; i < tasks.size(); ++i) {
+    if (failed_groups.count(tasks[i].group) != 0) continue;
     try {
       outcomes[i].played = played_match(measure::play_match(config, tasks[i].seed, tasks[i].left, tasks[i].right).result);
     } catch (const std::exception& e) {
       outcomes[i].failures.push_back(tasks[i].label + ": " + e.what());
-      break;
+      failed_groups.insert(tasks[i].group);
     }
   }
   return outcomes;

@@ -23,6 +23,7 @@ struct MatchTask {
   agent::TeamSpec left;
   agent::TeamSpec right;
   std::string label;  // names the match in failure reasons, e.g. "match 3 (seed 2, chaser, tuned right)"
+  int group = 0;      // the trial (or block) of a batch it belongs to: a failure ends only its group
 };
 
 // What a played match reports back: all the tuner stores and aggregates.
@@ -31,6 +32,9 @@ struct PlayedMatch {
   std::uint64_t hash = 0;              // the state hash (docs/DETERMINISM.md)
   std::string stats_json = "{}";       // MatchResult::to_json()["stats"]
   std::array<double, 2> possession{};  // share of play-on time, left and right
+  std::array<double, 2> expected_goals{};  // left and right (measure/shot_quality.h)
+  std::array<int, 2> shots_on_target{};
+  std::array<double, 2> attacking_third{};  // share of play-on time with the ball in the third each attacks
   double wall_seconds = 0;             // s the match took where it ran
 };
 
@@ -52,8 +56,9 @@ class MatchExecutor {
   // Plays every task with `config` and returns one outcome per task, in task order —
   // never in completion order, so the result does not depend on how many matches ran
   // at once. A failed attempt (crash, hang, error) is retried once on a fresh worker;
-  // after a second failure of one match the rest of the batch is not played (its
-  // outcomes are empty): one failed match fails the trial.
+  // after a second failure of one match the rest of its group (MatchTask::group: the
+  // trial or block it belongs to) is not played (their outcomes are empty): one failed
+  // match fails its trial, and the other trials of a batch go on.
   // @throws Aborted when told to stop at once.
   virtual std::vector<MatchOutcome> play(const simcore::MatchConfig& config, std::span<const MatchTask> tasks) = 0;
 

@@ -1,6 +1,7 @@
 #include "tuner/objective.h"
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <tuple>
 
@@ -56,35 +57,84 @@ std::pair<double, std::optional<double>> mean_and_standard_error(std::span<const
   return {mean, std::sqrt(squares / (n - 1) / n)};
 }
 
+MatchTerms match_terms(const MatchSlot& slot, const PlayedMatch& played, int matches_in_trial) {
+  const std::size_t ours = slot.side == db::Side::kLeft ? 0 : 1;
+  const std::size_t theirs = 1 - ours;
+  MatchTerms terms{};
+  const auto set = [&terms](Term term, double value) { terms[static_cast<std::size_t>(term)] = value; };
+  set(Term::kGoals, played.score[ours] - played.score[theirs]);
+  set(Term::kExpectedGoals, played.expected_goals[ours] - played.expected_goals[theirs]);
+  set(Term::kShotsOnTarget, played.shots_on_target[ours] - played.shots_on_target[theirs]);
+  set(Term::kTerritory, played.attacking_third[ours] - played.attacking_third[theirs]);
+  const double possession = possession_difference(slot, played);
+  set(Term::kPossession, possession);
+  set(Term::kTieBreak, possession / (4 * static_cast<double>(matches_in_trial)));
+  return terms;
+}
+
+MatchTerms stored_match_terms(const db::MatchRow& match, int matches_in_trial) {
+  PlayedMatch played;
+  const std::size_t ours = match.side == db::Side::kLeft ? 0 : 1;
+  played.score[ours] = match.goals_for;
+  played.score[1 - ours] = match.goals_against;
+  try {
+    const nlohmann::json stats = nlohmann::json::parse(match.stats_json);
+    const auto both = [&stats](const char* key) {
+      return std::array<double, 2>{stats.at("left").at(key).get<double>(), stats.at("right").at(key).get<double>()};
+    };
+    played.possession = both("possession");
+    played.expected_goals = both("expected_goals");
+    played.attacking_third = both("attacking_third");
+    played.shots_on_target = {stats.at("left").at("shots_on_target").get<int>(),
+                              stats.at("right").at("shots_on_target").get<int>()};
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument("match of seed " + std::to_string(match.seed) + ": stats_json: " + e.what());
+  }
+  return match_terms({match.seed, 0, match.side}, played, matches_in_trial);
+}
+
+nlohmann::json terms_json(const MatchTerms& terms) {
+  nlohmann::json out = nlohmann::json::object();
+  for (int t = 0; t < kTermCount; ++t) out[term_name(static_cast<Term>(t))] = terms[static_cast<std::size_t>(t)];
+  return out;
+}
+
 namespace {
 
-Score score(std::span<const db::MatchRow> rows, std::span<const double> possession, bool tie_break) {
-  if (rows.size() != possession.size() || rows.empty()) throw std::invalid_argument("score: no matches");
-  const double k = static_cast<double>(rows.size());
-  std::vector<double> values;
-  std::vector<double> goals;
-  double possession_sum = 0;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const double d = rows[i].goals_for - rows[i].goals_against;
-    goals.push_back(d);
-    possession_sum += possession[i];
-    values.push_back(tie_break ? d + possession[i] / (4 * k) : d);
+MatchTerms term_means(std::span<const MatchTerms> matches) {
+  MatchTerms sums{};
+  for (const MatchTerms& match : matches) {
+    for (std::size_t t = 0; t < sums.size(); ++t) sums[t] += match[t];
   }
+  for (double& sum : sums) sum /= static_cast<double>(matches.size());
+  return sums;
+}
+
+Score score_of(std::span<const MatchTerms> matches, const std::vector<double>& values) {
   Score result;
   std::tie(result.objective, result.standard_error) = mean_and_standard_error(values);
-  result.mean_goal_difference = mean_and_standard_error(goals).first;
-  result.mean_possession_difference = possession_sum / k;
+  result.term_means = term_means(matches);
+  result.mean_goal_difference = result.term_means[static_cast<std::size_t>(Term::kGoals)];
+  result.mean_possession_difference = result.term_means[static_cast<std::size_t>(Term::kPossession)];
   return result;
 }
 
 }  // namespace
 
-Score trial_score(std::span<const db::MatchRow> rows, std::span<const double> possession_differences) {
-  return score(rows, possession_differences, true);
+Score trial_score(const Objective& objective, std::span<const MatchTerms> matches) {
+  if (matches.empty()) throw std::invalid_argument("score: no matches");
+  std::vector<double> values;
+  values.reserve(matches.size());
+  for (const MatchTerms& match : matches) values.push_back(objective.value(match));
+  return score_of(matches, values);
 }
 
-Score validation_score(std::span<const db::MatchRow> rows, std::span<const double> possession_differences) {
-  return score(rows, possession_differences, false);
+Score validation_score(std::span<const MatchTerms> matches) {
+  if (matches.empty()) throw std::invalid_argument("score: no matches");
+  std::vector<double> values;
+  values.reserve(matches.size());
+  for (const MatchTerms& match : matches) values.push_back(match[static_cast<std::size_t>(Term::kGoals)]);
+  return score_of(matches, values);
 }
 
 }  // namespace teamtune::tuner

@@ -1,24 +1,29 @@
 // The objective of a trial (docs/TUNING.md, "Objective"): K matches of the tuned team on
 // the run's fixed seeds against the opponent pool on both sides (common random numbers),
-// scored as
+// scored as the mean over the matches of a weighted sum of terms, each taken from the
+// tuned team's side:
 //
-//   f = (1/K) sum_k [ d_k + t_k / (4K) ]
+//   f = (1/K) sum_k sum_t w_t x_{t,k}
 //
-// with d_k the tuned team's goal difference in match k and t_k its possession minus the
-// opponent's (shares of play-on time, so t_k in [-1, 1]). The tie-break term lies in
-// [-1/(4K), 1/(4K)]: trials with the same goal difference are ordered by possession,
-// and no possession can make up a goal (that takes 1/K). Short matches end 0-0 often;
-// without the term the objective would be flat over most of the space.
+// The terms are the goal difference (the truth, always reported), the expected-goals
+// difference (measure/shot_quality.h), the difference of shot attempts on target, of
+// territory (the share of play-on time with the ball in the attacking third) and of
+// possession, and the legacy tie-break, the possession difference / (4K): with weight
+// 1 beside goals at weight 1 it orders trials of equal goal difference by possession,
+// and no possession can make up a goal (that takes 1/K).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "db/records.h"
 #include "tuner/match_executor.h"
 #include "tuner/run_config.h"
+#include "tuner/terms.h"
 
 namespace teamtune::tuner {
 
@@ -32,20 +37,28 @@ std::vector<MatchTask> plan_tasks(const std::vector<MatchSlot>& plan, const std:
 
 // A played match as the database stores it (from the tuned team's side).
 db::MatchRow match_row(const MatchSlot& slot, const std::string& opponent, const PlayedMatch& played);
-// Its possession difference t_k.
+// Its possession difference.
 double possession_difference(const MatchSlot& slot, const PlayedMatch& played);
+// Its terms, from the tuned team's side; the tie-break needs the trial's match count K.
+MatchTerms match_terms(const MatchSlot& slot, const PlayedMatch& played, int matches_in_trial);
+// The same of a stored match (its goals and statistics), bit for bit what match_terms
+// gave when it was played. @throws std::invalid_argument when its statistics lack a term.
+MatchTerms stored_match_terms(const db::MatchRow& match, int matches_in_trial);
+// {"goals": ..., "xg": ..., ...}: every term by name
+nlohmann::json terms_json(const MatchTerms& terms);
 
 struct Score {
   double objective = 0;
   std::optional<double> standard_error;  // of the objective; absent with one match
   double mean_goal_difference = 0;
   double mean_possession_difference = 0;
+  MatchTerms term_means{};               // each term's mean over the matches
 };
 
-// The training objective f above, over the matches in plan order.
-Score trial_score(std::span<const db::MatchRow> rows, std::span<const double> possession_differences);
+// The objective over the matches (in plan order).
+Score trial_score(const Objective& objective, std::span<const MatchTerms> matches);
 // Validation: the mean goal difference alone, with its standard error.
-Score validation_score(std::span<const db::MatchRow> rows, std::span<const double> possession_differences);
+Score validation_score(std::span<const MatchTerms> matches);
 
 // Mean and standard error (sample standard deviation / sqrt(n)) of `values`.
 std::pair<double, std::optional<double>> mean_and_standard_error(std::span<const double> values);

@@ -131,4 +131,17 @@ evaluator::Weights ParameterSpace::weights(std::span<const double> x) const {
   return w;
 }
 
+std::vector<double> ParameterSpace::point(const evaluator::Weights& weights) const {
+  std::vector<double> x;
+  x.reserve(coordinates_.size());
+  for (const Coordinate& c : coordinates_) {
+    int exponent = 0;
+    for (const RowScale& row : scaled_) {
+      if (row.situation == c.situation) exponent = row.exponent;
+    }
+    x.push_back(std::ldexp(weights.get(c.situation, c.goal), exponent));
+  }
+  return x;
+}
+
 }  // namespace teamtune::tuner

@@ -81,6 +81,8 @@ class ParameterSpace {
   // back by its power of two. weights(start_point()) is the start itself unless a start
   // weight was clamped.
   evaluator::Weights weights(std::span<const double> x) const;
+  // The point whose weights these are (the inverse of weights(), exact for its results).
+  std::vector<double> point(const evaluator::Weights& weights) const;
 
  private:
   evaluator::Weights base_;

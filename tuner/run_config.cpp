@@ -10,6 +10,7 @@
 #include "base/field_error.h"
 #include "base/json_fields.h"
 #include "base/text.h"
+#include "measure/shot_quality.h"
 
 namespace teamtune::tuner {
 
@@ -52,10 +53,70 @@ void bind_names(Fields& f, std::string_view key, Items& items, Name name, Parse 
   if constexpr (Fields::kReading) items = parse(names, f.source() + ": " + f.path(key));
 }
 
+std::string known_terms() {
+  std::string list;
+  for (int t = 0; t < kTermCount; ++t) list += (list.empty() ? "" : ", ") + std::string(term_name(static_cast<Term>(t)));
+  return list;
+}
+
+// Version 2: the weights of the terms the objective uses ({"xg": 1, "goals": 0.5}), and
+// the shot-quality model's identity when it weighs expected goals. Version 1 had one
+// objective, named by its definition.
+template <class Fields, class Config>
+void bind_objective_terms(Fields& f, Config& c, int version) {
+  if (version == 1) {
+    f.constant("definition", std::string(kLegacyObjectiveDefinition),
+               "another objective than this teamtune's (" + std::string(kLegacyObjectiveDefinition) + ")");
+    if constexpr (Fields::kReading) c.objective = Objective::legacy();
+    return;
+  }
+  // a term the stored run does not name has weight 0, not the default objective's
+  if constexpr (Fields::kReading) c.objective.weights.fill(0);
+  f.section(
+      "terms",
+      [&] {
+        for (int t = 0; t < kTermCount; ++t) {
+          if constexpr (!Fields::kReading) {
+            if (c.objective.weights[static_cast<std::size_t>(t)] == 0) continue;
+          }
+          f.field(term_name(static_cast<Term>(t)), c.objective.weights[static_cast<std::size_t>(t)]);
+        }
+      },
+      base::kRequired, "unknown term (expected one of: " + known_terms() + ")");
+  std::optional<std::string> model;
+  if (c.objective.uses(Term::kExpectedGoals)) model = measure::ShotQualityModel::standard().identity();
+  if constexpr (Fields::kReading) {
+    std::optional<std::string> stored;
+    f.field("shot_quality", stored, base::kRequired);
+    if (stored != model) {
+      f.fail("shot_quality", model ? "the run weighs expected goals by another shot-quality model than this teamtune's (" +
+                                         *model + ")"
+                                   : "names a shot-quality model, but the objective weighs no expected goals");
+    }
+  } else {
+    f.field("shot_quality", model);
+  }
+}
+
+template <class Fields, class Race>
+void bind_race(Fields& f, Race& race) {
+  f.field("level", race.level, base::kRequired);
+  f.field("max_blocks", race.max_blocks, base::kRequired);
+  f.field("final_candidates", race.final_candidates, base::kRequired);
+  f.field("final_blocks", race.final_blocks, base::kRequired);
+  f.field("first_seed", race.first_seed, base::kRequired);
+}
+
 template <class Fields, class Config>
 void bind(Fields& f, Config& c) {
   f.constant("format", std::string(kRunConfigFormat), "must be \"" + std::string(kRunConfigFormat) + "\"");
-  f.constant("version", kRunConfigVersion, "this teamtune reads run config version " + std::to_string(kRunConfigVersion));
+  int version = kRunConfigVersion;
+  f.field("version", version, base::kRequired);
+  if constexpr (Fields::kReading) {
+    if (version < 1 || version > kRunConfigVersion) {
+      f.fail("version", "this teamtune reads run config versions 1 to " + std::to_string(kRunConfigVersion));
+    }
+  }
   f.field("algorithm", c.algorithm, base::kRequired);
   // stored as null when the algorithm needs none
   std::optional<std::string> local_algorithm;
@@ -63,6 +124,7 @@ void bind(Fields& f, Config& c) {
   f.field("local_algorithm", local_algorithm, base::kRequired);
   if constexpr (Fields::kReading) c.local_algorithm = local_algorithm.value_or("");
   f.field("seed", c.seed, base::kRequired);
+  if (version >= 2) f.field("population", c.population, base::kRequired);
   f.section(
       "parameters",
       [&] {
@@ -77,8 +139,7 @@ void bind(Fields& f, Config& c) {
   f.section(
       "objective",
       [&] {
-        f.constant("definition", std::string(kObjectiveDefinition),
-                   "another objective than this teamtune's (" + std::string(kObjectiveDefinition) + ")");
+        bind_objective_terms(f, c, version);
         f.field("matches", c.matches, base::kRequired);
         f.items("opponents", c.opponents, [&](auto& team) { bind_team(f, team); }, base::kRequired);
         f.field("first_seed", c.first_seed, base::kRequired);
@@ -98,10 +159,25 @@ void bind(Fields& f, Config& c) {
       },
       base::kRequired);
   f.section("match_config", [&] { simcore::bind_fields(f, c.match_config); }, base::kRequired);
+  if (version >= 2) {
+    if constexpr (Fields::kReading) {
+      if (f.has("race")) {
+        c.race.emplace();
+        f.section("race", [&] { bind_race(f, *c.race); });
+      } else {
+        f.raw("race", base::kRequired);
+      }
+    } else if (c.race) {
+      f.section("race", [&] { bind_race(f, *c.race); });
+    } else {
+      f.put("race", nullptr);
+    }
+  }
   f.section(
       "stopping",
       [&] {
         f.field("max_evals", c.stopping.max_evals);
+        if (version >= 2) f.field("max_matches", c.stopping.max_matches);
         f.field("max_time_seconds", c.stopping.max_time_seconds);
         f.field("stopval", c.stopping.stopval);
         f.field("ftol_rel", c.stopping.ftol_rel);
@@ -136,12 +212,38 @@ std::vector<agent::TeamSpec> RunConfig::default_opponents() {
 
 ParameterSpace RunConfig::space() const { return ParameterSpace(start, situations, goals, lower, upper); }
 
-std::vector<std::uint64_t> RunConfig::training_seeds() const {
-  const int per_seed = 2 * static_cast<int>(std::max<std::size_t>(opponents.size(), 1));
-  const int count = (matches + per_seed - 1) / per_seed;
+namespace {
+
+// The seeds one pass of the match plan takes: one per round of 2 x |opponents| matches.
+int seeds_per_block(int matches, std::size_t opponents) {
+  const int per_seed = 2 * static_cast<int>(std::max<std::size_t>(opponents, 1));
+  return (matches + per_seed - 1) / per_seed;
+}
+
+std::vector<std::uint64_t> seed_range(std::uint64_t first, int count) {
   std::vector<std::uint64_t> seeds;
-  for (int i = 0; i < count; ++i) seeds.push_back(first_seed + static_cast<std::uint64_t>(i));
+  for (int i = 0; i < count; ++i) seeds.push_back(first + static_cast<std::uint64_t>(i));
   return seeds;
+}
+
+// the seeds first..last of two ranges overlap
+bool overlap(std::uint64_t first_a, std::uint64_t last_a, std::uint64_t first_b, std::uint64_t last_b) {
+  return first_a <= last_b && first_b <= last_a;
+}
+
+}  // namespace
+
+std::vector<std::uint64_t> RunConfig::training_seeds() const { return block_seeds(0); }
+
+std::vector<std::uint64_t> RunConfig::block_seeds(int block) const {
+  const int count = seeds_per_block(matches, opponents.size());
+  return seed_range(first_seed + static_cast<std::uint64_t>(block) * static_cast<std::uint64_t>(count), count);
+}
+
+std::vector<std::uint64_t> RunConfig::final_block_seeds(int block) const {
+  const int count = seeds_per_block(matches, opponents.size());
+  const std::uint64_t first = race ? race->first_seed : RaceRules{}.first_seed;
+  return seed_range(first + static_cast<std::uint64_t>(block) * static_cast<std::uint64_t>(count), count);
 }
 
 std::vector<std::uint64_t> RunConfig::validation_seeds(int count) const {
@@ -186,8 +288,51 @@ void RunConfig::check() const {
   positive(stopping.xtol_rel, "--xtol-rel");
   positive(stopping.xtol_abs, "--xtol-abs");
   if (stopping.stopval && !std::isfinite(*stopping.stopval)) throw std::invalid_argument("--stopval: must be finite");
+  if (stopping.max_matches && *stopping.max_matches < 1) {
+    throw base::field_error("", "--max-matches", std::to_string(*stopping.max_matches), "must be >= 1");
+  }
+  if (population && *population < 5) {
+    throw base::field_error("", "--population", std::to_string(*population), "CMA-ES needs at least 5");
+  }
+  if (population && algorithm != kCmaesAlgorithm) {
+    throw base::field_error("", "--population", std::to_string(*population), "only CMAES has a population");
+  }
+  check_race();
   (void)space();
   (void)validation_seeds(validation_matches);
+}
+
+void RunConfig::check_race() const {
+  const int blocks = race ? race->max_blocks : 1;
+  const std::vector<std::uint64_t> last_block = block_seeds(blocks - 1);
+  if (last_block.back() >= kSeedLimit) throw std::invalid_argument("--race-max-blocks: training seeds must be below 2^63");
+  if (validation_matches > 0 && overlap(first_seed, last_block.back(), validation_first_seed,
+                                        validation_first_seed + static_cast<std::uint64_t>(validation_matches))) {
+    throw base::field_error("", "--validation-first-seed", std::to_string(validation_first_seed),
+                            "the held-out seeds must not meet the training blocks' seeds " + std::to_string(first_seed) +
+                                ".." + std::to_string(last_block.back()));
+  }
+  if (!race) return;
+  const RaceRules& rules = *race;
+  if (!(rules.level > 0 && rules.level <= 0.5)) {
+    throw base::field_error("", "--race", base::exact_text(rules.level), "the level must be in (0, 0.5]");
+  }
+  if (rules.max_blocks < 1) throw base::field_error("", "--race-max-blocks", std::to_string(rules.max_blocks), "must be >= 1");
+  if (rules.final_candidates < 1) {
+    throw base::field_error("", "--final-candidates", std::to_string(rules.final_candidates), "must be >= 1");
+  }
+  if (rules.final_blocks < 1) throw base::field_error("", "--final-blocks", std::to_string(rules.final_blocks), "must be >= 1");
+  const std::uint64_t final_last = final_block_seeds(rules.final_blocks - 1).back();
+  if (final_last >= kSeedLimit) throw std::invalid_argument("--final-first-seed: final race seeds must be below 2^63");
+  if (overlap(rules.first_seed, final_last, first_seed, last_block.back())) {
+    throw base::field_error("", "--final-first-seed", std::to_string(rules.first_seed),
+                            "the final race's seeds must not meet the training blocks' seeds");
+  }
+  if (validation_matches > 0 && overlap(rules.first_seed, final_last, validation_first_seed,
+                                        validation_first_seed + static_cast<std::uint64_t>(validation_matches))) {
+    throw base::field_error("", "--final-first-seed", std::to_string(rules.first_seed),
+                            "the final race's seeds must not meet the held-out seeds");
+  }
 }
 
 json RunConfig::to_json() const {

@@ -15,17 +15,34 @@
 #include "evaluator/weights.h"
 #include "simcore/match_config.h"
 #include "tuner/parameters.h"
+#include "tuner/terms.h"
 
 namespace teamtune::tuner {
 
 inline constexpr const char* kRunConfigFormat = "teamtune-run-config";
-inline constexpr int kRunConfigVersion = 1;
-// The objective as stored; a run made with another definition is not resumed.
-inline constexpr const char* kObjectiveDefinition =
+// pagmo's CMA-ES, the one population search (tuner/search.h, run_population_search).
+inline constexpr const char* kCmaesAlgorithm = "CMAES";
+// Version 2 stores the objective's terms, the population and the race; version 1 (the
+// legacy objective, no race) is read too.
+inline constexpr int kRunConfigVersion = 2;
+// Version 1's objective, which the legacy terms reproduce bit for bit.
+inline constexpr const char* kLegacyObjectiveDefinition =
     "mean goal difference + mean possession difference / (4 K)";
+
+// Racing (docs/TUNING.md, "Racing"): how challengers meet the incumbent on common seed
+// blocks, and how the final race on fresh blocks chooses the run's best.
+struct RaceRules {
+  double level = 0.05;          // a challenger is dropped when worse at this one-sided level
+  int max_blocks = 8;           // blocks of the training seeds an incumbent plays at most
+  int final_candidates = 8;     // the trials with the highest objectives that race at the end
+  int final_blocks = 6;         // fresh blocks the final race plays at most
+  std::uint64_t first_seed = 2000001;  // the final race's seeds first_seed, first_seed + 1, ...
+  bool operator==(const RaceRules& other) const = default;
+};
 
 struct StoppingRules {
   std::optional<int> max_evals;            // trials in all, replayed ones included
+  std::optional<std::int64_t> max_matches; // matches of trials and races in all (the final race's reserved)
   std::optional<double> max_time_seconds;  // wall time of the run's trials in all sessions
   std::optional<double> stopval;           // stop once a trial's objective >= this
   std::optional<double> ftol_rel;          // NLopt's tolerances
@@ -35,18 +52,21 @@ struct StoppingRules {
 };
 
 struct RunConfig {
-  // NLopt's name (nlopt_algorithm_to_string); the default won the comparison of docs/TUNING.md
+  // NLopt's name (nlopt_algorithm_to_string), or CMAES (pagmo's); the default won the
+  // comparison of docs/TUNING.md
   std::string algorithm = "LN_COBYLA";
   std::string local_algorithm;          // for algorithms that need one (MLSL, AUGLAG); "" otherwise
-  std::uint64_t seed = 1;               // nlopt_srand(seed), < 2^63
+  std::uint64_t seed = 1;               // the search's seed (nlopt_srand; CMA-ES's), < 2^63
+  std::optional<int> population;        // CMA-ES's lambda; absent: 4 + floor(3 ln n)
   // parameter space
   std::vector<evaluator::TacticalSituation> situations = parse_situations({}, "");  // catalogue order
   std::vector<evaluator::GoalId> goals = parse_goals({}, "");
   double lower = 0;
   double upper = 1;
-  double initial_step = 0.25;           // NLopt's initial step of every coordinate
+  double initial_step = 0.25;           // the initial step of every coordinate (CMA-ES: its sigma)
   evaluator::Weights start = evaluator::Weights::defaults();
   // objective
+  Objective objective = Objective::legacy();
   int matches = 16;                     // K per trial
   std::vector<agent::TeamSpec> opponents;  // the pool; each is met on both sides
   std::uint64_t first_seed = 1;         // training seeds first_seed, first_seed + 1, ...
@@ -54,6 +74,7 @@ struct RunConfig {
   // validation on held-out seeds
   int validation_matches = 100;         // at the end of a run, for best and default; 0: none
   std::uint64_t validation_first_seed = 1000001;
+  std::optional<RaceRules> race;        // absent: no racing, the best trial is the highest objective
   StoppingRules stopping;
 
   // The default opponent pool: mrb (the default weights) and chaser.
@@ -62,10 +83,15 @@ struct RunConfig {
   ParameterSpace space() const;
   // The training seeds: one per round of 2 x |opponents| matches.
   std::vector<std::uint64_t> training_seeds() const;
+  // The seeds of training block b (block 0: training_seeds()) and of the final race's
+  // block b: each block one pass of the match plan on seeds of its own.
+  std::vector<std::uint64_t> block_seeds(int block) const;
+  std::vector<std::uint64_t> final_block_seeds(int block) const;
   // The held-out seeds for `count` matches; they never meet the training seeds (checked).
   std::vector<std::uint64_t> validation_seeds(int count) const;
   // Checks every setting; throws std::invalid_argument naming the flag.
   void check() const;
+  void check_race() const;
 
   nlohmann::json to_json() const;
   // @throws std::invalid_argument naming `source` and the key.

@@ -17,8 +17,6 @@
 
 namespace teamtune::tuner {
 
-// pagmo's CMA-ES, the one population search (run_population_search).
-inline constexpr const char* kCmaesAlgorithm = "CMAES";
 
 // The derivative-free algorithms this NLopt build offers (LN_*, GN_*, and those that
 // need a local sub-algorithm), by nlopt_algorithm_to_string.

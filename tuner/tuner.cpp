@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <cstring>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "db/reader.h"
 #include "db/writer.h"
 #include "tuner/database_lock.h"
 #include "tuner/git_commit.h"
 #include "tuner/objective.h"
+#include "tuner/racing.h"
 #include "tuner/search.h"
 #include "base/text.h"
 
@@ -20,6 +22,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// A stop request met where the race would have to play: the race must not decide on the
+// blocks it has (an uninterrupted run would have played on), so it is left where it is
+// and taken up again, decision by decision, when the run resumes.
+struct RaceStopped {};
 
 struct Best {
   std::optional<double> objective;
@@ -74,31 +81,49 @@ namespace {
 // stored trials first (replay), then by playing new trials — validate, and finish. Every
 // way out (the stopping rules, a signal, a second signal, a failure) leaves the run marked
 // so that the same command resumes it.
-class TuneSession {
+class TuneSession final : public BlockSource {
  public:
   TuneSession(const TuneRequest& request, MatchExecutor& executor, Progress& progress, const StopRequests* stops);
 
   TuneOutcome run();
 
+  // the race's blocks and decisions (BlockSource)
+  std::optional<std::vector<std::vector<double>>> blocks(const std::vector<const Candidate*>& candidates,
+                                                           db::BlockKind kind, int block) override;
+  void decided(const std::string& kind, const nlohmann::json& detail) override;
+
  private:
   // open or resume
-  void refuse_other_settings() const;
+  // The stored config of a run of this name (as stored), after checking it has these settings.
+  std::optional<std::string> stored_config() const;
   void load_stored_trials();
   TuneOutcome already_finished() const;
   void announce();
   // the search's points
-  std::optional<double> evaluate(int number, std::span<const double> x);
+  std::optional<std::vector<double>> evaluate(int first, const std::vector<std::vector<double>>& points);
   double replay(int number, const evaluator::Weights& weights);
-  bool budget_used(int number);
-  double play_trial(int number, const evaluator::Weights& weights);
+  bool budget_used(int last_number, int trials);
+  std::vector<double> play_trials(int first, const std::vector<evaluator::Weights>& weights);
+  double store_trial(int number, const evaluator::Weights& weights, const std::vector<MatchOutcome>& outcomes,
+                     double wall);
   // record
   db::TrialRecord trial_record(int number, const evaluator::Weights& weights, const std::vector<MatchOutcome>& outcomes,
                                double wall, std::string& failure);
   void record_worker_failures(int number, const std::vector<MatchOutcome>& outcomes);
   void report_trial(int number, const db::TrialRecord& record, const std::string& failure, int matches, double wall);
+  // the race
+  void race(int number);
+  Candidate candidate(const db::TrialDetail& trial) const;
+  std::vector<double> values_of(const std::vector<db::MatchRow>& matches) const;
+  std::vector<std::vector<double>> play_blocks(const std::vector<const Candidate*>& candidates, db::BlockKind kind,
+                                               int block);
+  std::int64_t final_race_reserve() const;
+  void final_race();
+  void load_recorded_decisions();
   // validate and finish
   bool validate_at_end();
   std::vector<ValidationRequest> wanted_validations() const;
+  SearchEnd search();
   SearchSpec search_spec() const;
   bool stop_requested() const { return stops_ != nullptr && stops_->count() > 0; }
   void fill_outcome();
@@ -131,6 +156,11 @@ class TuneSession {
   int session_matches_ = 0;
   int in_flight_ = 0;  // the trial being played, 0 between trials
   std::string stop_reason_;
+  std::optional<Racing> racing_;
+  // matches of trials and race blocks so far, counted as the run goes (replay too), so
+  // that --max-matches decides alike in every session
+  std::int64_t matches_used_ = 0;
+  std::set<std::string> recorded_decisions_;  // race events stored, as kind + detail
 };
 
 // Takes the database's tuning lock (after the writer has opened, and so checked, the
@@ -144,7 +174,8 @@ const RunConfig& checked(const TuneRequest& request) {
   const RunConfig& config = request.config;
   config.check();
   check_algorithm(config.algorithm, "--algorithm");
-  if (needs_local_algorithm(config.algorithm)) check_algorithm(config.local_algorithm, "--local-algorithm");
+  if (needs_local_algorithm(config.algorithm)) check_local_algorithm(config.local_algorithm, "--local-algorithm");
+  check_stopping_rules(config.algorithm, config.stopping);
   if (request.run_name.empty()) throw std::invalid_argument("--run: the run needs a name");
   return config;
 }
@@ -161,28 +192,36 @@ TuneSession::TuneSession(const TuneRequest& request, MatchExecutor& executor, Pr
       file_(request.database.string()),
       writer_(request.database),
       reader_(locked(lock_, request.database)) {
-  refuse_other_settings();
+  const std::optional<std::string> stored = stored_config();
   db::RunSpec spec;
   spec.name = request_.run_name;
   spec.algorithm = config_.algorithm;
   spec.seed = config_.seed;
   spec.seeds = config_.training_seeds();
-  spec.config_json = config_json_.dump();
+  // a run stored in an earlier version of the config keeps its text
+  spec.config_json = stored ? *stored : config_json_.dump();
   spec.git_commit = git_commit();
   run_ = writer_.create_or_find_run(spec);
   outcome_.run_id = run_.id;
   load_stored_trials();
   plan_ = match_plan(config_.training_seeds(), static_cast<int>(config_.opponents.size()), config_.matches);
+  if (config_.race) {
+    racing_.emplace(*config_.race, *this);
+    load_recorded_decisions();
+  }
 }
 
-// the same name with other settings: say which
-void TuneSession::refuse_other_settings() const {
+// The same name with other settings is refused, naming them. The stored config is read
+// as this teamtune reads it (an earlier version's too) and compared in today's form.
+std::optional<std::string> TuneSession::stored_config() const {
   const auto existing = reader_.find_run(request_.run_name);
-  if (!existing || existing->name != request_.run_name) return;
+  if (!existing || existing->name != request_.run_name) return std::nullopt;
   const auto detail = reader_.run_detail(existing->id);
-  const std::vector<std::string> differences =
-      config_differences(nlohmann::json::parse(detail->config_json), config_json_);
-  if (differences.empty()) return;
+  const nlohmann::json stored = RunConfig::from_json(nlohmann::json::parse(detail->config_json),
+                                                     file_ + ": run '" + request_.run_name + "': runs.config_json")
+                                    .to_json();
+  const std::vector<std::string> differences = config_differences(stored, config_json_);
+  if (differences.empty()) return detail->config_json;
   std::string list;
   for (const std::string& difference : differences) list += (list.empty() ? "" : "; ") + difference;
   throw std::invalid_argument(file_ + ": run '" + request_.run_name + "' was started with other settings (" + list +
@@ -228,11 +267,37 @@ void TuneSession::announce() {
                     std::to_string(run_.trial_count) + " stored trials");
 }
 
-std::optional<double> TuneSession::evaluate(int number, std::span<const double> x) {
-  const evaluator::Weights weights = space_.weights(x);
-  if (number <= run_.trial_count) return replay(number, weights);
-  if (stop_requested() || budget_used(number)) return std::nullopt;
-  return play_trial(number, weights);
+// The points of one batch (NLopt's one point, CMA-ES's generation): the stored trials
+// answer first; the others are played as one batch of matches, stored in number order
+// and then raced in number order — as they would be had the run never stopped.
+std::optional<std::vector<double>> TuneSession::evaluate(int first, const std::vector<std::vector<double>>& points) {
+  std::vector<double> values;
+  std::vector<evaluator::Weights> fresh;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const int number = first + static_cast<int>(i);
+    const evaluator::Weights weights = space_.weights(points[i]);
+    if (number <= run_.trial_count) {
+      values.push_back(replay(number, weights));
+    } else {
+      fresh.push_back(weights);
+    }
+  }
+  const int first_fresh = first + static_cast<int>(values.size());
+  if (!fresh.empty()) {
+    if (stop_requested() || budget_used(first_fresh + static_cast<int>(fresh.size()) - 1, static_cast<int>(fresh.size()))) {
+      return std::nullopt;
+    }
+    const std::vector<double> played = play_trials(first_fresh, fresh);
+    values.insert(values.end(), played.begin(), played.end());
+  }
+  if (racing_) {
+    try {
+      for (std::size_t i = 0; i < points.size(); ++i) race(first + static_cast<int>(i));
+    } catch (const RaceStopped&) {
+      return std::nullopt;  // the trials are stored; their race goes on when the run resumes
+    }
+  }
+  return values;
 }
 
 // the stored trial answers, provided the search asks for exactly its point
@@ -246,14 +311,21 @@ double TuneSession::replay(int number, const evaluator::Weights& weights) {
                          existing_commit(reader_, run_.id) + ")");
   }
   best_.add(number, trial->summary.id, trial->summary.objective, trial->summary.standard_error);
+  matches_used_ += config_.matches;
   ++outcome_.replayed;
   progress_.replayed(outcome_.replayed, run_.trial_count);
   return trial->summary.objective ? *trial->summary.objective : failed_trial_value(best_.lowest);
 }
 
-bool TuneSession::budget_used(int number) {
-  if (config_.stopping.max_evals && number > *config_.stopping.max_evals) {
+// whether the budget stops the search before trials ..last_number (`trials` of them)
+bool TuneSession::budget_used(int last_number, int trials) {
+  if (config_.stopping.max_evals && last_number > *config_.stopping.max_evals) {
     stop_reason_ = "max_evals";
+    return true;
+  }
+  if (config_.stopping.max_matches &&
+      matches_used_ + static_cast<std::int64_t>(trials) * config_.matches > *config_.stopping.max_matches - final_race_reserve()) {
+    stop_reason_ = "max_matches";
     return true;
   }
   if (config_.stopping.max_time_seconds && time_used_ >= *config_.stopping.max_time_seconds) {
@@ -263,18 +335,39 @@ bool TuneSession::budget_used(int number) {
   return false;
 }
 
-double TuneSession::play_trial(int number, const evaluator::Weights& weights) {
-  in_flight_ = number;
-  const std::vector<MatchTask> tasks = plan_tasks(plan_, config_.opponents, weights, "trial " + std::to_string(number));
+// All their matches as one batch (a failed match ends only its own trial), then each
+// stored in number order. A batch's wall time is shared out equally among its trials.
+std::vector<double> TuneSession::play_trials(int first, const std::vector<evaluator::Weights>& weights) {
+  in_flight_ = first;
+  std::vector<MatchTask> tasks;
+  for (std::size_t j = 0; j < weights.size(); ++j) {
+    const int number = first + static_cast<int>(j);
+    for (MatchTask& task : plan_tasks(plan_, config_.opponents, weights[j], "trial " + std::to_string(number))) {
+      task.group = static_cast<int>(j);
+      tasks.push_back(std::move(task));
+    }
+  }
   const auto start = Clock::now();
   const std::vector<MatchOutcome> outcomes = executor_.play(config_.match_config, tasks);
-  const double wall = seconds_since(start);
+  const double wall = seconds_since(start) / static_cast<double>(weights.size());
+  std::vector<double> values;
+  for (std::size_t j = 0; j < weights.size(); ++j) {
+    const auto begin = outcomes.begin() + static_cast<std::ptrdiff_t>(j * plan_.size());
+    const std::vector<MatchOutcome> own(begin, begin + static_cast<std::ptrdiff_t>(plan_.size()));
+    values.push_back(store_trial(first + static_cast<int>(j), weights[j], own, wall));
+  }
+  in_flight_ = 0;
+  return values;
+}
 
+double TuneSession::store_trial(int number, const evaluator::Weights& weights, const std::vector<MatchOutcome>& outcomes,
+                                double wall) {
+  in_flight_ = number;
   std::string failure;
   const db::TrialRecord record = trial_record(number, weights, outcomes, wall, failure);
   record_worker_failures(number, outcomes);
   const std::int64_t id = writer_.record_trial(run_.id, record);
-  in_flight_ = 0;
+  matches_used_ += config_.matches;
   if (!failure.empty()) {
     ++outcome_.failed;
     writer_.record_event(run_.id, "trial_failed", nlohmann::json{{"trial", number}, {"reason", failure}}.dump());
@@ -284,7 +377,7 @@ double TuneSession::play_trial(int number, const evaluator::Weights& weights) {
   session_trial_seconds_ += wall;
   ++session_trials_;
   session_matches_ += static_cast<int>(record.matches.size());
-  report_trial(number, record, failure, static_cast<int>(tasks.size()), wall);
+  report_trial(number, record, failure, static_cast<int>(outcomes.size()), wall);
   return record.objective ? *record.objective : failed_trial_value(best_.lowest);
 }
 
@@ -298,21 +391,22 @@ db::TrialRecord TuneSession::trial_record(int number, const evaluator::Weights& 
   record.number = number;
   record.params = trial_params(weights);
   record.wall_seconds = wall;
-  std::vector<double> possession;
+  std::vector<MatchTerms> terms;
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     if (outcomes[i].played) {
       const std::string& opponent = config_.opponents[static_cast<std::size_t>(plan_[i].opponent)].name;
       record.matches.push_back(match_row(plan_[i], opponent, *outcomes[i].played));
-      possession.push_back(possession_difference(plan_[i], *outcomes[i].played));
+      terms.push_back(match_terms(plan_[i], *outcomes[i].played, config_.matches));
     } else if (failure.empty() && !outcomes[i].failures.empty()) {
       failure = outcomes[i].failures.back() + " (after " + std::to_string(outcomes[i].failures.size()) + " attempts)";
     }
   }
   if (failure.empty() && record.matches.size() != outcomes.size()) failure = "not every match was played";
   if (failure.empty()) {
-    const Score score = trial_score(record.matches, possession);
+    const Score score = trial_score(config_.objective, terms);
     record.objective = score.objective;
     record.standard_error = score.standard_error;
+    record.terms_json = terms_json(score.term_means).dump();
   } else {
     record.status = db::TrialStatus::kFailed;
     record.failure_reason = failure;
@@ -362,6 +456,158 @@ void TuneSession::report_trial(int number, const db::TrialRecord& record, const 
   progress_.trial(report);
 }
 
+// ---- the race -------------------------------------------------------------------
+
+void TuneSession::race(int number) {
+  const auto trial = reader_.trial_by_number(run_.id, number);
+  if (!trial || !trial->summary.objective) return;  // a failed trial does not race
+  racing_->challenge(candidate(*trial));
+}
+
+Candidate TuneSession::candidate(const db::TrialDetail& trial) const {
+  Candidate c;
+  c.number = trial.summary.number;
+  c.trial_id = trial.summary.id;
+  c.objective = *trial.summary.objective;
+  c.training[0] = values_of(trial.matches);
+  return c;
+}
+
+// The objective's value of each stored match: what the race compares, the same for a
+// match played now and one read back
+std::vector<double> TuneSession::values_of(const std::vector<db::MatchRow>& matches) const {
+  std::vector<double> values;
+  values.reserve(matches.size());
+  for (const db::MatchRow& match : matches) values.push_back(config_.objective.value(stored_match_terms(match, config_.matches)));
+  return values;
+}
+
+std::optional<std::vector<std::vector<double>>> TuneSession::blocks(const std::vector<const Candidate*>& candidates,
+                                                                      db::BlockKind kind, int block) {
+  std::vector<std::vector<double>> values(candidates.size());
+  std::vector<const Candidate*> missing;
+  std::vector<std::size_t> missing_at;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    bool stored = false;
+    for (const db::StoredBlock& b : reader_.blocks(candidates[i]->trial_id, true)) {
+      if (b.kind != kind || b.block != block) continue;
+      values[i] = values_of(b.matches);
+      stored = true;
+    }
+    if (!stored) {
+      missing.push_back(candidates[i]);
+      missing_at.push_back(i);
+    }
+  }
+  if (!missing.empty()) {
+    const std::int64_t cost = static_cast<std::int64_t>(missing.size()) * config_.matches;
+    const std::int64_t reserve = kind == db::BlockKind::kFinal ? 0 : final_race_reserve();
+    if (stop_requested()) throw RaceStopped{};
+    // the budget, unlike a signal, ends a race alike in every session
+    if (config_.stopping.max_matches && matches_used_ + cost > *config_.stopping.max_matches - reserve) {
+      return std::nullopt;
+    }
+    std::vector<std::vector<double>> played = play_blocks(missing, kind, block);
+    if (played.size() != missing.size()) return std::nullopt;
+    for (std::size_t j = 0; j < missing.size(); ++j) values[missing_at[j]] = std::move(played[j]);
+  }
+  matches_used_ += static_cast<std::int64_t>(candidates.size()) * config_.matches;
+  return values;
+}
+
+// The candidates' matches on the block, as one batch, each stored as a block of its trial;
+// fewer values than candidates when a match failed twice (the race then waits)
+std::vector<std::vector<double>> TuneSession::play_blocks(const std::vector<const Candidate*>& candidates,
+                                                          db::BlockKind kind, int block) {
+  const std::vector<MatchSlot> plan = match_plan(
+      kind == db::BlockKind::kFinal ? config_.final_block_seeds(block) : config_.block_seeds(block),
+      static_cast<int>(config_.opponents.size()), config_.matches);
+  const std::string what = std::string(kind == db::BlockKind::kFinal ? "final" : "training") + " block " +
+                           std::to_string(block) + " of trial ";
+  std::vector<MatchTask> tasks;
+  std::vector<evaluator::Weights> weights;
+  for (std::size_t j = 0; j < candidates.size(); ++j) {
+    const auto trial = reader_.trial(candidates[j]->trial_id);
+    weights.push_back(weights_of(trial->params, config_, "trial " + std::to_string(trial->summary.id)));
+    for (MatchTask& task : plan_tasks(plan, config_.opponents, weights.back(), what + std::to_string(candidates[j]->number))) {
+      task.group = static_cast<int>(j);
+      tasks.push_back(std::move(task));
+    }
+  }
+  const auto start = Clock::now();
+  const std::vector<MatchOutcome> outcomes = executor_.play(config_.match_config, tasks);
+  const double wall = seconds_since(start) / static_cast<double>(candidates.size());
+  std::vector<std::vector<double>> values;
+  for (std::size_t j = 0; j < candidates.size(); ++j) {
+    db::BlockRecord record;
+    record.kind = kind;
+    record.block = block;
+    record.wall_seconds = wall;
+    std::vector<MatchTerms> terms;
+    for (std::size_t i = 0; i < plan.size(); ++i) {
+      const MatchOutcome& outcome = outcomes[j * plan.size() + i];
+      if (!outcome.played) {
+        const std::string reason = outcome.failures.empty() ? "not played" : outcome.failures.back();
+        writer_.record_event(run_.id, "race_block_failed",
+                             nlohmann::json{{"trial", candidates[j]->number}, {"kind", db::to_string(kind)},
+                                            {"block", block}, {"reason", reason}}
+                                 .dump());
+        return {};
+      }
+      const std::string& opponent = config_.opponents[static_cast<std::size_t>(plan[i].opponent)].name;
+      record.matches.push_back(match_row(plan[i], opponent, *outcome.played));
+      terms.push_back(match_terms(plan[i], *outcome.played, config_.matches));
+    }
+    const Score score = trial_score(config_.objective, terms);
+    record.objective = score.objective;
+    record.standard_error = score.standard_error;
+    record.terms_json = terms_json(score.term_means).dump();
+    writer_.record_block(candidates[j]->trial_id, record);
+    values.push_back(values_of(record.matches));
+  }
+  return values;
+}
+
+void TuneSession::decided(const std::string& kind, const nlohmann::json& detail) {
+  const std::string text = detail.dump();
+  if (!recorded_decisions_.insert(kind + text).second) return;
+  writer_.record_event(run_.id, kind, text);
+}
+
+void TuneSession::load_recorded_decisions() {
+  for (const db::StoredEvent& event : reader_.events(run_.id)) {
+    if (event.kind.rfind("race_", 0) == 0) recorded_decisions_.insert(event.kind + event.detail_json);
+  }
+}
+
+// the matches the final race may need, kept out of --max-matches' budget for trials
+std::int64_t TuneSession::final_race_reserve() const {
+  if (!config_.race) return 0;
+  return static_cast<std::int64_t>(config_.race->final_candidates) * config_.race->final_blocks * config_.matches;
+}
+
+// The incumbent and the trials with the highest objectives race on fresh blocks; the
+// winner becomes the run's best.
+void TuneSession::final_race() {
+  std::vector<Candidate> top;
+  for (const db::TrialSummary& trial : reader_.trials(run_.id, db::TrialOrder::kObjective)) {
+    if (!trial.objective) continue;
+    if (static_cast<int>(top.size()) >= config_.race->final_candidates + static_cast<int>(racing_->incumbent().has_value())) break;
+    if (racing_->dropped(trial.number)) continue;
+    top.push_back(candidate(*reader_.trial(trial.id)));
+  }
+  progress_.message("final race among " + std::to_string(std::min<std::size_t>(top.size(), static_cast<std::size_t>(config_.race->final_candidates))) +
+                    " candidates on up to " + std::to_string(config_.race->final_blocks) + " fresh blocks");
+  const std::optional<int> winner = racing_->final_race(std::move(top));
+  if (!winner) return;
+  const auto trial = reader_.trial_by_number(run_.id, *winner);
+  writer_.set_chosen_trial(run_.id, trial->summary.id);
+  best_.trial_id = trial->summary.id;
+  best_.number = *winner;
+  best_.objective = trial->summary.objective;
+  best_.standard_error = trial->summary.standard_error;
+}
+
 // The best trial's weights, the default weights and the start (when it is not the
 // default), each on the held-out seeds.
 std::vector<ValidationRequest> TuneSession::wanted_validations() const {
@@ -406,6 +652,20 @@ bool TuneSession::validate_at_end() {
   return true;
 }
 
+// NLopt asks for one point at a time, CMA-ES for a generation at a time
+SearchEnd TuneSession::search() {
+  if (is_population_algorithm(config_.algorithm)) {
+    return run_population_search(search_spec(), [this](int first, const std::vector<std::vector<double>>& points) {
+      return evaluate(first, points);
+    });
+  }
+  return run_search(search_spec(), [this](int number, std::span<const double> x) -> std::optional<double> {
+    const auto values = evaluate(number, {std::vector<double>(x.begin(), x.end())});
+    if (!values) return std::nullopt;
+    return values->front();
+  });
+}
+
 SearchSpec TuneSession::search_spec() const {
   SearchSpec search;
   search.algorithm = config_.algorithm;
@@ -415,6 +675,7 @@ SearchSpec TuneSession::search_spec() const {
   search.upper.assign(static_cast<std::size_t>(space_.dimension()), config_.upper);
   search.start = space_.start_point();
   search.initial_step = config_.initial_step;
+  search.population = config_.population;
   search.stopping = config_.stopping;
   return search;
 }
@@ -480,14 +741,21 @@ TuneOutcome TuneSession::run() {
   if (!run_.created && run_.status == db::RunStatus::kFinished) return already_finished();
   announce();
   try {
-    const SearchEnd end =
-        run_search(search_spec(), [this](int number, std::span<const double> x) { return evaluate(number, x); });
+    const SearchEnd end = search();
     if (outcome_.replayed < run_.trial_count) {
       throw ReplayMismatch("replay of run '" + request_.run_name + "': NLopt ended (" + end.nlopt_result + ") after " +
                            std::to_string(outcome_.replayed) + " of the " + std::to_string(run_.trial_count) +
                            " stored trials; this build does not reproduce the run");
     }
     if (stop_requested()) return interrupted();
+    if (racing_) {
+      try {
+        final_race();
+      } catch (const RaceStopped&) {
+        return interrupted();
+      }
+      if (stop_requested()) return interrupted();
+    }
     outcome_.stop_reason = stop_reason_.empty() ? end.nlopt_result : stop_reason_;
     fill_outcome();
     progress_.finish();

@@ -1,10 +1,13 @@
 #include "tuner/validation.h"
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "base/field_error.h"
 #include "base/text.h"
+#include "tuner/progress.h"
 
 namespace teamtune::tuner {
 
@@ -25,7 +28,7 @@ ValidationResult validate(db::Writer& writer, std::int64_t run_id, const RunConf
   record.trial_id = request.trial_id;
   if (!request.trial_id) record.weights_json = request.weights.to_json().dump();
   record.wall_seconds = wall;
-  std::vector<double> possession;
+  std::vector<MatchTerms> terms;
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     if (!outcomes[i].played) {
       const std::string reason = outcomes[i].failures.empty() ? tasks[i].label + ": not played" : outcomes[i].failures.back();
@@ -33,18 +36,79 @@ ValidationResult validate(db::Writer& writer, std::int64_t run_id, const RunConf
     }
     record.matches.push_back(match_row(plan[i], config.opponents[static_cast<std::size_t>(plan[i].opponent)].name,
                                        *outcomes[i].played));
-    possession.push_back(possession_difference(plan[i], *outcomes[i].played));
+    terms.push_back(match_terms(plan[i], *outcomes[i].played, request.matches));
   }
   ValidationResult result;
   result.label = request.label;
   result.trial_id = request.trial_id;
-  result.score = validation_score(record.matches, possession);
+  result.score = validation_score(terms);
   result.matches = static_cast<int>(record.matches.size());
   result.wall_seconds = wall;
   record.objective = result.score.objective;
   record.standard_error = result.score.standard_error;
   result.validation_id = writer.record_validation(run_id, record);
   return result;
+}
+
+namespace {
+
+std::vector<double> goal_differences(const db::StoredValidation& validation) {
+  std::vector<double> values;
+  for (const db::MatchRow& match : validation.matches) values.push_back(match.goals_for - match.goals_against);
+  return values;
+}
+
+std::string signed_text(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%+.2f", value);
+  return text;
+}
+
+}  // namespace
+
+std::optional<PairedDifference> compare_validations(const db::StoredValidation& a, const db::StoredValidation& b) {
+  if (a.matches.size() != b.matches.size() || a.matches.size() < 2) return std::nullopt;
+  for (std::size_t i = 0; i < a.matches.size(); ++i) {
+    const db::MatchRow& x = a.matches[i];
+    const db::MatchRow& y = b.matches[i];
+    if (x.seed != y.seed || x.opponent != y.opponent || x.side != y.side) return std::nullopt;
+  }
+  return paired_difference(goal_differences(a), goal_differences(b));
+}
+
+std::string comparison_text(const std::string& a, const std::string& b, const PairedDifference& d) {
+  std::string text = a + " - " + b + ": " + signed_text(d.mean) + " goals per match, 95 % interval [" +
+                     signed_text(d.low) + ", " + signed_text(d.high) + "] over " + std::to_string(d.matches) +
+                     " paired held-out matches: ";
+  if (d.significant) return text + (d.mean > 0 ? a + " is better (significant)" : a + " is worse (significant)");
+  text += "not significant";
+  if (d.matches_needed) {
+    text += "; a true difference of this size needs about " + std::to_string(*d.matches_needed) +
+            " matches to show (80 % power at the 5 % level)";
+  } else {
+    text += "; no difference at all on these matches";
+  }
+  return text;
+}
+
+std::vector<std::string> per_opponent_text(const db::StoredValidation& validation, const RunConfig& config) {
+  std::vector<std::string> lines;
+  for (const agent::TeamSpec& opponent : config.opponents) {
+    std::vector<double> values;
+    for (const db::MatchRow& match : validation.matches) {
+      if (match.opponent == opponent.name) values.push_back(match.goals_for - match.goals_against);
+    }
+    if (values.empty()) continue;
+    double mean = 0;
+    for (const double v : values) mean += v / static_cast<double>(values.size());
+    double squares = 0;
+    for (const double v : values) squares += (v - mean) * (v - mean);
+    const auto n = static_cast<double>(values.size());
+    const std::optional<double> se =
+        values.size() > 1 ? std::optional<double>(std::sqrt(squares / (n - 1) / n)) : std::nullopt;
+    lines.push_back(opponent.name + " " + objective_text(mean, se) + " (" + std::to_string(values.size()) + ")");
+  }
+  return lines;
 }
 
 ReproduceReport reproduce(const db::TrialDetail& trial, const RunConfig& config, MatchExecutor& executor) {

@@ -10,6 +10,7 @@
 #include "db/writer.h"
 #include "tuner/match_executor.h"
 #include "tuner/objective.h"
+#include "tuner/race.h"
 #include "tuner/run_config.h"
 
 namespace teamtune::tuner {
@@ -35,6 +36,19 @@ struct ValidationResult {
 // @throws std::runtime_error naming the match when one failed twice (nothing stored).
 ValidationResult validate(db::Writer& writer, std::int64_t run_id, const RunConfig& config,
                           const ValidationRequest& request, MatchExecutor& executor);
+
+// The held-out comparison of two validations of one run (the same held-out seeds, so
+// match i of each met the same seed, opponent and side): a's goal difference minus b's,
+// paired by match. Nothing when they did not play the same matches.
+std::optional<PairedDifference> compare_validations(const db::StoredValidation& a, const db::StoredValidation& b);
+
+// One line: "best - default: +0.12 goals per match, 95 % interval [-0.05, +0.29] over
+// 50 paired matches: not significant; a difference of this size needs about 340 matches"
+std::string comparison_text(const std::string& a, const std::string& b, const PairedDifference& difference);
+
+// A validation's mean goal difference against each opponent of the pool, in pool order:
+// "chaser +1.20 ± 0.15 (50)".
+std::vector<std::string> per_opponent_text(const db::StoredValidation& validation, const RunConfig& config);
 
 struct ReproduceReport {
   int matches = 0;                       // matches compared

@@ -26,12 +26,20 @@ using db::testing::TempDir;
 using testing::teamtune;
 using namespace testing::tuning;
 
-TEST(TuneCommand, TheSameCommandGivesIdenticalTrialsForAnyNumberOfWorkers) {
+// Each property for NLopt's default search and for CMA-ES with racing (whose trials come
+// in generations and whose race stores blocks, decisions and a chosen trial).
+class TuneSearch : public ::testing::TestWithParam<std::vector<std::string>> {};
+
+INSTANTIATE_TEST_SUITE_P(Searches, TuneSearch, ::testing::Values(std::vector<std::string>{}, kCmaesWithRace),
+                         [](const auto& info) { return info.param.empty() ? "Nlopt" : "CmaesWithRace"; });
+
+TEST_P(TuneSearch, TheSameCommandGivesIdenticalTrialsForAnyNumberOfWorkers) {
+  const std::vector<std::string>& search = GetParam();
   const TempDir dir;
-  const std::filesystem::path reference = reference_run(dir);
-  const auto again = teamtune(shell(tune_arguments(dir / "again.db")) + " --quiet");
+  const std::filesystem::path reference = reference_run(dir, "5", search);
+  const auto again = teamtune(shell(tune_arguments(dir / "again.db", "2", "5", search)) + " --quiet");
   ASSERT_EQ(again.exit_code, 0) << again.err;
-  const auto one = teamtune(shell(tune_arguments(dir / "one.db", "1")));
+  const auto one = teamtune(shell(tune_arguments(dir / "one.db", "1", "5", search)));
   ASSERT_EQ(one.exit_code, 0) << one.err;
 
   const std::vector<StoredTrial> trials = stored_trials(reference);
@@ -40,6 +48,16 @@ TEST(TuneCommand, TheSameCommandGivesIdenticalTrialsForAnyNumberOfWorkers) {
   EXPECT_EQ(stored_trials(dir / "one.db"), trials);
   EXPECT_EQ(stored_validations(dir / "again.db"), stored_validations(reference));
   EXPECT_EQ(stored_validations(dir / "one.db"), stored_validations(reference));
+  EXPECT_EQ(race_outcome(dir / "one.db"), race_outcome(reference));
+  if (!search.empty()) {
+    // the race did race: blocks beyond the trials' own, decisions, a chosen best
+    const auto [decisions, chosen] = race_outcome(reference);
+    EXPECT_TRUE(chosen.has_value());
+    EXPECT_GE(decisions.size(), 3u);
+    std::size_t blocks = 0;
+    for (const StoredTrial& t : trials) blocks += t.blocks.size();
+    EXPECT_GE(blocks, 3u);
+  }
   // the search moved: not every trial played the same weights
   std::set<std::uint64_t> points;
   for (const StoredTrial& t : trials) points.insert(t.params_hash);
@@ -50,24 +68,29 @@ TEST(TuneCommand, TheSameCommandGivesIdenticalTrialsForAnyNumberOfWorkers) {
   EXPECT_NE(one.out.find("matches/s; ETA"), std::string::npos) << one.out;
   EXPECT_NE(one.out.find("held-out 'best' (4 matches): mean goal difference"), std::string::npos) << one.out;
   EXPECT_NE(one.out.find("held-out 'default' (4 matches)"), std::string::npos) << one.out;
-  EXPECT_EQ(event_kinds(dir / "one.db"), (std::vector<std::string>{"started", "finished"}));
+  std::vector<std::string> kinds = event_kinds(dir / "one.db");
+  std::erase_if(kinds, [](const std::string& kind) { return kind.rfind("race_", 0) == 0; });
+  EXPECT_EQ(kinds, (std::vector<std::string>{"started", "finished"}));
 }
 
-TEST(TuneCommand, SigkillAtFiveRandomMomentsAndResumingEndsWithTheTrialsOfAnUninterruptedRun) {
+TEST_P(TuneSearch, SigkillAtFiveRandomMomentsAndResumingEndsWithTheTrialsOfAnUninterruptedRun) {
+  const std::vector<std::string>& search = GetParam();
   const TempDir dir;
-  const std::filesystem::path reference = reference_run(dir);
+  const std::filesystem::path reference = reference_run(dir, "5", search);
   const std::vector<StoredTrial> expected = stored_trials(reference);
   const std::filesystem::path file = dir / "killed.db";
   db::sample::SplitMix64 random(6);  // fixed: the same moments every run
-  int stored = 0;
+  const int expected_units = stored_units(reference);
+  int stored = 0;        // trials
+  int stored_work = 0;   // trials and race blocks
   int killed_runs = 0;
   int killed_mid_run = 0;
   for (int kill = 0; kill < 5; ++kill) {
     // the first right after process start (before the database exists); the others at a
-    // random moment after the resumed run has stored a trial of its own, so that they
+    // random moment after the resumed run has stored a trial or race block of its own, so that they
     // fall in the middle of the run however fast or loaded the machine is
-    Child tune(tune_arguments(file));
-    if (kill > 0) wait_for_trials(file, stored + 1);
+    Child tune(tune_arguments(file, "2", "5", search));
+    if (kill > 0) wait_for_units(file, stored_work + 1);
     const int delay_ms = kill == 0 ? random.below(40) : random.below(250);
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     tune.kill_now();
@@ -85,7 +108,12 @@ TEST(TuneCommand, SigkillAtFiveRandomMomentsAndResumingEndsWithTheTrialsOfAnUnin
     // nothing committed is lost, and what is there is exactly the reference's beginning
     ASSERT_GE(now.size(), static_cast<std::size_t>(stored));
     ASSERT_LE(now.size(), expected.size());
-    EXPECT_TRUE(std::equal(now.begin(), now.end(), expected.begin()));
+    // (a trial's race blocks may still be missing: compare the trials' own matches)
+    for (std::size_t n = 0; n < now.size(); ++n) {
+      EXPECT_EQ(now[n].params_hash, expected[n].params_hash);
+      EXPECT_EQ(now[n].matches, expected[n].matches);
+      EXPECT_TRUE(std::equal(now[n].blocks.begin(), now[n].blocks.end(), expected[n].blocks.begin()));
+    }
     // every trial the run reported as done is stored
     for (std::size_t n = now.size() + 1; n <= expected.size(); ++n) {
       EXPECT_EQ(output.find("trial " + std::to_string(n) + "/"), std::string::npos) << output;
@@ -93,17 +121,18 @@ TEST(TuneCommand, SigkillAtFiveRandomMomentsAndResumingEndsWithTheTrialsOfAnUnin
     if (!now.empty()) {
       EXPECT_TRUE(db::Reader(file).check().ok());
     }
-    if (WIFSIGNALED(status) && now.size() > static_cast<std::size_t>(stored) && now.size() < expected.size()) {
-      ++killed_mid_run;
-    }
+    const int work = stored_units(file);
+    if (WIFSIGNALED(status) && work > stored_work && work < expected_units) ++killed_mid_run;
     stored = static_cast<int>(now.size());
+    stored_work = work;
   }
   // most kills hit a run in progress: after new trials were stored, before the last
   EXPECT_GE(killed_runs, 4);
   EXPECT_GE(killed_mid_run, 3);
-  const auto last = teamtune(shell(tune_arguments(file)));
+  const auto last = teamtune(shell(tune_arguments(file, "2", "5", search)));
   ASSERT_EQ(last.exit_code, 0) << last.err;
   EXPECT_EQ(stored_trials(file), expected);
+  EXPECT_EQ(race_outcome(file), race_outcome(reference));
   EXPECT_EQ(stored_validations(file), stored_validations(reference));
   const std::vector<std::string> kinds = event_kinds(file);
   EXPECT_EQ(kinds.front(), "started");

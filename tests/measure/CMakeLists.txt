@@ -1,2 +1,4 @@
 # the agent's world model and skills against the simulator's truth: full matches
 teamtune_test(measure_skills_test SOURCES skills_test.cpp LIBS teamtune_measure LABELS slow TIMEOUT 900)
+# the shot-quality model: its fit, its calibration table, and a short real match's attempts
+teamtune_test(measure_shot_quality_test SOURCES shot_quality_test.cpp LIBS teamtune_measure)

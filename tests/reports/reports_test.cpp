@@ -402,7 +402,7 @@ TEST_F(ReportTest, ARunWhoseConfigCannotBeReadSaysWhyAndShowsItAsStored) {
   const db::Reader reader(file);
   const json data = report_data(reader, options());
   ASSERT_EQ(data["runs"].size(), 3u);
-  const std::string reasons[] = {"run 1: runs.config_json: version = 0: this teamtune reads run config version 1",
+  const std::string reasons[] = {"run 1: runs.config_json: version = 0: this teamtune reads run config versions 1 to 2",
                                  "run 2: runs.config_json: stopping.max_evaluations = 10: unknown key",
                                  "run 3: runs.config_json: max_evals = 10: unknown key"};
   for (std::size_t r = 0; r < 3; ++r) {

@@ -109,16 +109,15 @@ TEST(Objective, TieBreakNeverOutweighsAGoal) {
   PlayedMatch drawn;
   drawn.possession = {1.0, 0.0};
   // two matches each: one goal in all against a draw with full possession
-  const std::vector<db::MatchRow> a{match_row(left, "x", won), match_row(left, "x", drawn)};
-  const std::vector<double> pa{possession_difference(left, won), possession_difference(left, drawn)};
-  const std::vector<db::MatchRow> b{match_row(left, "x", drawn), match_row(left, "x", drawn)};
-  const std::vector<double> pb{1.0, 1.0};
-  EXPECT_GT(trial_score(a, pa).objective, trial_score(b, pb).objective);
-  EXPECT_DOUBLE_EQ(trial_score(b, pb).objective, 1.0 / 8.0);
+  const std::vector<MatchTerms> a{match_terms(left, won, 2), match_terms(left, drawn, 2)};
+  const std::vector<MatchTerms> b{match_terms(left, drawn, 2), match_terms(left, drawn, 2)};
+  const Objective legacy = Objective::legacy();
+  EXPECT_GT(trial_score(legacy, a).objective, trial_score(legacy, b).objective);
+  EXPECT_DOUBLE_EQ(trial_score(legacy, b).objective, 1.0 / 8.0);
   // the right side sees the score and possession the other way round
   EXPECT_EQ(match_row(right, "x", won).goals_for, 0);
   EXPECT_EQ(possession_difference(right, won), 1.0);
-  const Score validation = validation_score(a, pa);
+  const Score validation = validation_score(a);
   EXPECT_DOUBLE_EQ(validation.objective, 0.5);
   ASSERT_TRUE(validation.standard_error.has_value());
   EXPECT_DOUBLE_EQ(*validation.standard_error, 0.5);

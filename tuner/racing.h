@@ -1,0 +1,75 @@
+// The race of a tuning run (docs/TUNING.md, "Racing"): who the incumbent is while the
+// search goes on, and which candidate the final race chooses as the run's best. The
+// rules are RaceRules (tuner/run_config.h); the blocks come from a BlockSource, which
+// answers from the database what is stored and plays what is not, so that a resumed run
+// takes every decision again exactly as before.
+//
+// While the search goes on, each new trial challenges the incumbent on the blocks both
+// have played, block by block: it is dropped as soon as the paired test says it is worse
+// at the level; it plays the incumbent's further blocks while it is not; having played
+// them all it replaces the incumbent when its mean over them is higher. Either way the
+// incumbent then plays one block more, up to max_blocks, so the candidate that stays
+// incumbent has the most evidence. At the end the final race puts the incumbent and the
+// best trials by their own objective on fresh blocks, round by round: after each round
+// the leader is the highest mean over the fresh blocks, and whoever the paired test says
+// is worse than the leader is out; the leader after the last round (or the last one in)
+// is the run's best. The search itself is never told any of this: it sees each trial's
+// own objective, as without racing.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include "db/records.h"
+#include "tuner/race.h"
+#include "tuner/run_config.h"
+
+namespace teamtune::tuner {
+
+struct Candidate {
+  int number = 0;                // the trial's number
+  std::int64_t trial_id = 0;
+  double objective = 0;          // its own (training block 0) objective
+  BlockValues training;          // per-match values by training block
+  BlockValues final_blocks;      // ... by final block
+};
+
+class BlockSource {
+ public:
+  virtual ~BlockSource() = default;
+  // The per-match values of each candidate on `block` of `kind`, in the candidates'
+  // order: stored ones from the database, the others played now (all in one batch).
+  // Nothing when the budget cannot pay for what would have to be played.
+  virtual std::optional<std::vector<std::vector<double>>> blocks(const std::vector<const Candidate*>& candidates,
+                                                                   db::BlockKind kind, int block) = 0;
+  // A decision of the race, for the run's events (told once per decision, also on resume).
+  virtual void decided(const std::string& kind, const nlohmann::json& detail) = 0;
+};
+
+class Racing {
+ public:
+  Racing(const RaceRules& rules, BlockSource& source) : rules_(rules), source_(source) {}
+
+  // `candidate` (with its training block 0) meets the incumbent.
+  void challenge(Candidate candidate);
+  // The final race among the incumbent and `top` (the trials with the highest objectives,
+  // best first); returns the winner's trial number, or none without candidates.
+  std::optional<int> final_race(std::vector<Candidate> top);
+
+  const std::optional<Candidate>& incumbent() const { return incumbent_; }
+  bool dropped(int number) const { return dropped_.count(number) != 0; }
+
+ private:
+  bool play_next_training_block(Candidate& candidate);
+  nlohmann::json comparison_json(const Comparison& comparison) const;
+
+  RaceRules rules_;
+  BlockSource& source_;
+  std::optional<Candidate> incumbent_;
+  std::set<int> dropped_;
+};
+
+}  // namespace teamtune::tuner
