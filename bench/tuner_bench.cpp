@@ -6,7 +6,14 @@
 //   scaling   the same batch of matches on a pool of 1 and of 2 worker processes, runs
 //             interleaved; matches/s and their ratio; target >= 1.8x on 2 cores
 //
-//   tuner_bench [--trials N] [--matches K] [--half-seconds S] [--runs R] [--batch M] [--json]
+//   population  (with --search cmaes-race) whole tuning runs of CMA-ES, its generations
+//             played as batches, on 1 and 2 workers: matches/s of the run; target >= 1.8x
+//
+//   tuner_bench [--trials N] [--matches K] [--half-seconds S] [--runs R] [--batch M]
+//               [--search nlopt|cmaes-race] [--json]
+//
+// --search cmaes-race: CMA-ES (population 6) with racing (level 0.05, up to 4 blocks,
+// a final race of 3 on 2 blocks); the overhead then counts every block's matches.
 //
 // Real worker processes of the teamtune binary, real matches (mrb against the default
 // pool), a real trial database in a temporary directory.
@@ -41,6 +48,7 @@ struct Options {
   double half_seconds = 30;
   int runs = 3;
   int batch = 16;
+  std::string search = "nlopt";
   bool json = false;
 };
 
@@ -67,6 +75,11 @@ tuner::RunConfig run_config(const Options& options) {
   config.match_config.referee.half_seconds = options.half_seconds;
   config.validation_matches = 0;
   config.stopping.max_evals = options.trials;
+  if (options.search == "cmaes-race") {
+    config.algorithm = "CMAES";
+    config.population = 6;
+    config.race = tuner::RaceRules{.level = 0.05, .max_blocks = 4, .final_candidates = 3, .final_blocks = 2};
+  }
   return config;
 }
 
@@ -93,14 +106,33 @@ Overhead overhead_run(const Options& options, const std::filesystem::path& file,
   result.session = seconds_since(start);
   const db::Reader reader(file);
   for (const db::TrialSummary& trial : reader.trials(outcome.run_id, db::TrialOrder::kNumber)) {
-    result.trials += trial.wall_seconds;
-    const std::optional<db::TrialDetail> detail = reader.trial(trial.id);
-    for (const db::MatchRow& match : detail->matches) {
-      result.matches += match.wall_seconds;
-      ++result.match_count;
+    // every block: the trial's own (block 0) and, with racing, the race's
+    for (const db::StoredBlock& block : reader.blocks(trial.id, true)) {
+      result.trials += block.wall_seconds;
+      for (const db::MatchRow& match : block.matches) {
+        result.matches += match.wall_seconds;
+        ++result.match_count;
+      }
     }
   }
   return result;
+}
+
+// Matches per second of a whole tuning run on `workers` (trials and race blocks).
+double run_rate(const Options& options, const std::filesystem::path& file, int workers, int run) {
+  tuner::WorkerPool pool = make_pool(workers);
+  std::ostringstream log;
+  tuner::Progress progress(tuner::ProgressMode::kQuiet, log);
+  tuner::TuneRequest request{file, "rate-" + std::to_string(workers) + "-" + std::to_string(run), run_config(options)};
+  const auto start = Clock::now();
+  const tuner::TuneOutcome outcome = tuner::tune(request, pool, progress, nullptr);
+  const double wall = seconds_since(start);
+  const db::Reader reader(file);
+  int matches = 0;
+  for (const db::TrialSummary& trial : reader.trials(outcome.run_id, db::TrialOrder::kNumber)) {
+    for (const db::StoredBlock& block : reader.blocks(trial.id)) matches += block.match_count;
+  }
+  return matches / wall;
 }
 
 // Matches per second of `pool` on one batch.
@@ -155,11 +187,21 @@ int run(const Options& options) {
   }
   std::vector<double> ratios;
   for (int r = 0; r < options.runs; ++r) ratios.push_back(rate_two[r] / rate_one[r]);
+  // population: whole runs on 1 and 2 workers, interleaved
+  std::vector<double> run_one, run_two, run_ratios;
+  if (options.search != "nlopt") {
+    for (int r = 0; r < options.runs; ++r) {
+      run_one.push_back(run_rate(options, dir / "rate.db", 1, r));
+      run_two.push_back(run_rate(options, dir / "rate.db", 2, r));
+      run_ratios.push_back(run_two.back() / run_one.back());
+      if (!options.json) std::cerr << "tuner_bench: population run " << r + 1 << "/" << options.runs << " done\n";
+    }
+  }
   std::filesystem::remove_all(dir);
 
   const double simulated = 2 * (options.half_seconds + config.match_config.referee.wait_before_kick_off);
   if (options.json) {
-    const nlohmann::json out{{"trials", options.trials},
+    nlohmann::json out{{"trials", options.trials},
                              {"matches_per_trial", options.matches},
                              {"half_seconds", options.half_seconds},
                              {"runs", options.runs},
@@ -170,13 +212,20 @@ int run(const Options& options) {
                              {"batch", options.batch},
                              {"matches_per_second_1_worker", median(rate_one)},
                              {"matches_per_second_2_workers", median(rate_two)},
-                             {"speedup_2_workers", median(ratios)}};
+                             {"speedup_2_workers", median(ratios)},
+                             {"search", options.search}};
+    if (!run_ratios.empty()) {
+      out["run_matches_per_second_1_worker"] = median(run_one);
+      out["run_matches_per_second_2_workers"] = median(run_two);
+      out["run_speedup_2_workers"] = median(run_ratios);
+    }
     std::cout << out.dump(2) << '\n';
     return 0;
   }
   std::printf("medians of %d runs; matches of 2 x %.0f s (%.0f simulated s), mrb against mrb and chaser\n", options.runs,
               options.half_seconds, simulated);
-  std::printf("overhead, %d trials x %d matches on 1 worker:\n", options.trials, options.matches);
+  std::printf("overhead, %d trials x %d matches on 1 worker (%s):\n", options.trials, options.matches,
+              options.search.c_str());
   std::printf("  match time (in the worker)     %8.3f s per match\n", median(match_seconds));
   std::printf("  pipes + worker protocol        %8.2f ms per trial\n", 1e3 * median(ipc_per_trial));
   std::printf("  NLopt + database + coordinator %8.2f ms per trial\n", 1e3 * median(coordinator_per_trial));
@@ -185,6 +234,12 @@ int run(const Options& options) {
   std::printf("  1 worker                       %8.3f matches/s\n", median(rate_one));
   std::printf("  2 workers                      %8.3f matches/s\n", median(rate_two));
   std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", median(ratios));
+  if (!run_ratios.empty()) {
+    std::printf("whole %s runs (generations as batches):\n", options.search.c_str());
+    std::printf("  1 worker                       %8.3f matches/s\n", median(run_one));
+    std::printf("  2 workers                      %8.3f matches/s\n", median(run_two));
+    std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", median(run_ratios));
+  }
   return 0;
 }
 
@@ -206,6 +261,10 @@ int main(int argc, char** argv) {
       else if (flag == "--half-seconds") options.half_seconds = std::stod(value);
       else if (flag == "--runs") options.runs = std::stoi(value);
       else if (flag == "--batch") options.batch = std::stoi(value);
+      else if (flag == "--search") {
+        if (value != "nlopt" && value != "cmaes-race") throw std::invalid_argument("--search: nlopt or cmaes-race, not " + value);
+        options.search = value;
+      }
       else throw std::invalid_argument("unknown option " + flag);
     }
     if (options.trials < 1 || options.matches < 1 || options.runs < 1 || options.batch < 1 || !(options.half_seconds > 0)) {

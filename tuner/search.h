@@ -46,6 +46,8 @@ struct SearchSpec {
   double initial_step = 0.25;
   StoppingRules stopping;
   std::optional<int> population;  // CMAES: lambda, the points of a generation (>= 5)
+  // CMAES: evaluate each generation's recombination point too (see run_population_search)
+  bool recombination_points = false;
 };
 
 // Called with the number of the evaluation (1, 2, ...) and the point; returns the value
@@ -78,6 +80,13 @@ using BatchFunction =
 //   generation g is evaluations 2 + (g - 1) lambda ... 1 + g lambda. The last batch is cut
 //   to the first points of its generation when spec.stopping.max_evals is reached, so the
 //   budget is exact and the points of a run are a prefix of those of a longer one.
+// - spec.recombination_points: each batch after the second starts with the previous
+//   generation's recombination point, CMA-ES's own estimate of the optimum: the weighted
+//   mean of its best half by value (recombination_point). Its value is not told to
+//   CMA-ES; it is there for the race, which can only choose among evaluated points, and
+//   under noise the mean is far closer to the optimum than any sampled point. Generation g
+//   (g >= 2) is then evaluations 2 + (g - 1) lambda + (g - 1) ... and its recombination
+//   point the evaluation before it.
 // - spec.population is lambda; absent: 4 + floor(3 ln n), at least pagmo's 5.
 // - spec.initial_step is the first generation's standard deviation in the units of x (of
 //   the widest coordinate; pagmo scales each coordinate's by its width, so on the tuner's
@@ -93,6 +102,12 @@ using BatchFunction =
 //   thread and starts no threads; f is called on the calling thread, between pagmo calls.
 // An exception thrown by `f` ends the search and is rethrown here unchanged.
 SearchEnd run_population_search(const SearchSpec& spec, const BatchFunction& f);
+
+// sum_i w_i x_(i) over the mu = lambda / 2 best points by value (highest first), with
+// CMA-ES's weights w_i proportional to ln(mu + 1/2) - ln(i), i = 1 .. mu: the mean
+// CMA-ES moves to after the generation (pagmo's update has no learning rate for it).
+std::vector<double> recombination_point(const std::vector<std::vector<double>>& points,
+                                        const std::vector<double>& values);
 
 // pagmo's 32-bit seed for a 64-bit run seed: the two halves xor'ed (seeds < 2^32 are kept).
 unsigned cmaes_seed(std::uint64_t seed);

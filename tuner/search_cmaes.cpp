@@ -214,6 +214,28 @@ void CmaesGenerations::tell(const std::vector<double>& values) {
 
 const std::vector<std::vector<double>>& CmaesGenerations::told_points() const { return state_->told; }
 
+std::vector<double> recombination_point(const std::vector<std::vector<double>>& points,
+                                        const std::vector<double>& values) {
+  if (points.empty() || points.size() != values.size()) throw std::logic_error("recombination_point: bad generation");
+  std::vector<std::size_t> order(points.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  // best first; ties to the earlier point, so the result does not depend on the sort
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return values[a] > values[b]; });
+  const std::size_t mu = std::max<std::size_t>(1, points.size() / 2);
+  std::vector<double> weights(mu);
+  double total = 0;
+  for (std::size_t i = 0; i < mu; ++i) {
+    weights[i] = std::log(static_cast<double>(mu) + 0.5) - std::log(static_cast<double>(i + 1));
+    total += weights[i];
+  }
+  std::vector<double> mean(points.front().size(), 0.0);
+  for (std::size_t i = 0; i < mu; ++i) {
+    const std::vector<double>& x = points[order[i]];
+    for (std::size_t d = 0; d < mean.size(); ++d) mean[d] += weights[i] / total * x[d];
+  }
+  return mean;
+}
+
 SearchEnd run_population_search(const SearchSpec& spec, const BatchFunction& f) {
   if (!is_population_algorithm(spec.algorithm)) {
     throw std::invalid_argument(spec.algorithm + " is not a population search: run_search runs it");
@@ -224,14 +246,17 @@ SearchEnd run_population_search(const SearchSpec& spec, const BatchFunction& f) 
   // as NLopt's maxeval: 0 or less is no limit
   const int budget = stop.max_evals.value_or(0);
   SearchEnd end;
+  std::optional<std::vector<double>> recombined;  // the last generation's, still to be evaluated
+  bool start_batch = true;
   for (;;) {
-    const std::vector<std::vector<double>>& batch = generations.ask();
-    // the last batch of a budget: the first points of the generation
-    std::vector<std::vector<double>> cut;
-    if (budget > 0 && budget - end.evaluations < static_cast<int>(batch.size())) {
-      cut.assign(batch.begin(), batch.begin() + (budget - end.evaluations));
+    const std::vector<std::vector<double>>& generation = generations.ask();
+    std::vector<std::vector<double>> points;
+    if (recombined) points.push_back(*recombined);
+    points.insert(points.end(), generation.begin(), generation.end());
+    // the last batch of a budget: its first points
+    if (budget > 0 && budget - end.evaluations < static_cast<int>(points.size())) {
+      points.resize(static_cast<std::size_t>(budget - end.evaluations));
     }
-    const std::vector<std::vector<double>>& points = cut.empty() ? batch : cut;
     const std::optional<std::vector<double>> values = f(end.evaluations + 1, points);
     if (!values) {
       end.stopped = true;
@@ -251,7 +276,13 @@ SearchEnd run_population_search(const SearchSpec& spec, const BatchFunction& f) 
       end.nlopt_result = "MAXEVAL_REACHED";
       return end;
     }
-    generations.tell(*values);
+    const std::vector<double> own(values->begin() + (recombined ? 1 : 0), values->end());
+    // the start alone (evaluation 1) is no generation to recombine
+    std::optional<std::vector<double>> next;
+    if (spec.recombination_points && !start_batch) next = recombination_point(generation, own);
+    generations.tell(own);
+    recombined = std::move(next);
+    start_batch = false;
   }
 }
 

@@ -676,6 +676,8 @@ SearchSpec TuneSession::search_spec() const {
   search.start = space_.start_point();
   search.initial_step = config_.initial_step;
   search.population = config_.population;
+  // the race chooses among evaluated points: let it meet CMA-ES's own estimates too
+  search.recombination_points = config_.race.has_value();
   search.stopping = config_.stopping;
   return search;
 }

@@ -157,6 +157,44 @@ TEST(Cmaes, BatchesAreTheStartThenOneGenerationEach) {
   EXPECT_EQ(CmaesGenerations(bowl_spec(2, std::nullopt)).lambda(), 6);
 }
 
+TEST(Cmaes, TheRecombinationPointIsTheWeightedMeanOfTheBestHalf) {
+  // 4 points: mu = 2, weights ln(2.5) - ln(1) = 0.9163 and ln(2.5) - ln(2) = 0.2231
+  const Points points{{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+  const std::vector<double> values{-3, 5, 1, 0};  // best: point 1, then point 2
+  const std::vector<double> mean = recombination_point(points, values);
+  const double w1 = std::log(2.5) / (std::log(2.5) + std::log(1.25));
+  EXPECT_NEAR(mean[0], w1, 1e-12);
+  EXPECT_NEAR(mean[1], 1 - w1, 1e-12);
+}
+
+TEST(Cmaes, WithRecombinationPointsEachBatchAfterTheSecondStartsWithThePreviousGenerationsMean) {
+  SearchSpec spec = bowl_spec(3, 1 + 7 + 3 * 8);
+  spec.population = 7;
+  spec.recombination_points = true;
+  const std::vector<Batch> batches = run_bowl(spec);
+  ASSERT_EQ(batches.size(), 5u);
+  EXPECT_EQ(batches[0].points.size(), 1u);  // the start
+  EXPECT_EQ(batches[1].first_number, 2);
+  EXPECT_EQ(batches[1].points.size(), 7u);  // generation 1
+  for (std::size_t b = 2; b < batches.size(); ++b) {
+    EXPECT_EQ(batches[b].first_number, 9 + static_cast<int>(b - 2) * 8);
+    ASSERT_EQ(batches[b].points.size(), 8u);
+    const Batch& previous = batches[b - 1];
+    const std::size_t own = b == 2 ? 0 : 1;  // the previous batch's generation, without its mean
+    const Points generation(previous.points.begin() + static_cast<std::ptrdiff_t>(own), previous.points.end());
+    const std::vector<double> values(previous.values.begin() + static_cast<std::ptrdiff_t>(own), previous.values.end());
+    EXPECT_EQ(batches[b].points.front(), recombination_point(generation, values));
+  }
+  // CMA-ES is told only its own points: the generations are those of a run without means
+  SearchSpec plain = spec;
+  plain.recombination_points = false;
+  plain.stopping.max_evals = 1 + 4 * 7;
+  const std::vector<Batch> without = run_bowl(plain);
+  for (std::size_t b = 2; b < batches.size(); ++b) {
+    EXPECT_EQ(Points(batches[b].points.begin() + 1, batches[b].points.end()), without[b].points);
+  }
+}
+
 TEST(Cmaes, TheSameSeedAndValuesGiveTheSamePoints) {
   const std::string first = points_text(run_bowl(bowl_spec(4, 200)));
   EXPECT_EQ(points_text(run_bowl(bowl_spec(4, 200))), first);
