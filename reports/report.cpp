@@ -337,8 +337,12 @@ std::string objective_section(const json& run) {
 }
 
 // What the race made of a candidate, in words.
-std::string race_fate(const json& decision) {
-  if (decision.is_null()) return "played the incumbent's blocks; not better on their mean";
+std::string race_fate(const json& candidate) {
+  const json& decision = candidate["decision"];
+  if (decision.is_null()) {
+    return candidate["final_blocks"].get<int>() > 0 ? "in the final race to the end, behind the winner"
+                                                    : "played the incumbent's blocks; not better on their mean";
+  }
   const std::string kind = decision["kind"];
   const json& d = decision["detail"];
   const auto comparison = [&](const char* other) {
@@ -351,6 +355,10 @@ std::string race_fate(const json& decision) {
   if (kind == "race_final_winner") {
     return "<strong>chosen</strong>: the final race's winner, mean " + fixed(d["final_mean"], 3) + " over " +
            d["final_matches"].dump() + " fresh matches";
+  }
+  if (kind == "race_replaced") {
+    return "incumbent until #" + d["trial"].dump() + " beat it by " + fixed(d["mean_difference"], 3) + " over " +
+           d["matches"].dump() + " paired matches";
   }
   if (kind == "race_incumbent") {
     return d["replaces"].is_null() ? std::string("the first incumbent")
@@ -379,7 +387,7 @@ std::string race_section(const json& run) {
     html += "<tr><td>#" + c["number"].dump() + "</td><td class=\"num\">" + fixed(c["objective"], 3) + "</td><td>" +
             c["training_blocks"].dump() + "</td><td class=\"num\">" + fixed(c["training_mean"], 3) + "</td><td>" +
             c["final_blocks"].dump() + "</td><td class=\"num\">" + fixed(c["final_mean"], 3) + "</td><td>" +
-            race_fate(c["decision"]) + "</td></tr>\n";
+            race_fate(c) + "</td></tr>\n";
   }
   return html + "</tbody></table></div>\n</div>\n";
 }

@@ -528,6 +528,11 @@ json race_section(const db::Reader& reader, std::int64_t run_id, const RunTrials
     if (detail.is_object() && detail.contains("trial") && detail["trial"].is_number_integer()) {
       last[detail["trial"].get<int>()] = {{"kind", event.kind}, {"detail", detail}};
     }
+    // the incumbent a challenger replaced learns it too
+    if (event.kind == "race_incumbent" && detail.is_object() && detail.contains("replaces") &&
+        detail["replaces"].is_number_integer()) {
+      last[detail["replaces"].get<int>()] = {{"kind", "race_replaced"}, {"detail", detail}};
+    }
   }
   json candidates = json::array();
   int dropped = 0;

@@ -6,8 +6,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <vector>
 
+#include "agent/team.h"
 #include "db/reader.h"
 #include "reports/assets.h"
 #include "reports/html.h"
@@ -16,6 +18,9 @@
 #include "reports/report.h"
 #include "tests/db/temp_dir.h"
 #include "tests/reports/fixture_database.h"
+#include "tuner/function_executor.h"
+#include "tuner/progress.h"
+#include "tuner/tuner.h"
 
 namespace teamtune::reports {
 namespace {
@@ -368,6 +373,56 @@ TEST_F(ReportTest, ARunTuningSomeWeightsOutlinesThemAndAFlatObjectiveHasNoImport
   EXPECT_EQ(bare["situations"], json({"ours_attack"}));
   EXPECT_EQ(bare["goals"], json({"possession", "shot_chance"}));
   EXPECT_EQ(render_report(report_data(reader, options())).find("Outlined cells"), std::string::npos);
+}
+
+// A raced run made by the real coordinator on the search benchmark's executor: the report
+// calls the final race's choice best, lists the candidates with what the race made of
+// them, and shows the objective's terms.
+TEST_F(ReportTest, ARacedRunShowsTheRaceAndTheObjectivesComponents) {
+  const std::filesystem::path file = *directory_ / "raced.db";
+  tuner::RunConfig config;
+  config.algorithm = "CMAES";
+  config.population = 6;
+  config.situations = tuner::parse_situations({"ours_attack"}, "--situations");
+  config.objective = tuner::Objective::parse("xg", "--objective");
+  config.matches = 8;
+  config.opponents = {agent::parse_team_spec("chaser")};
+  config.validation_matches = 0;
+  config.race = tuner::RaceRules{.level = 0.1, .max_blocks = 3, .final_candidates = 3, .final_blocks = 2};
+  config.stopping.max_evals = 20;
+  const tuner::ParameterSpace space = config.space();
+  tuner::NoisyFunction f;
+  f.optimum.assign(static_cast<std::size_t>(space.dimension()), 0.9);
+  f.scale = 20;  // steep: far points lose clearly and are dropped
+  f.noise = 0.3;
+  tuner::FunctionExecutor executor(space, f);
+  std::ostringstream quiet;
+  tuner::Progress progress(tuner::ProgressMode::kQuiet, quiet);
+  const tuner::TuneOutcome outcome = tuner::tune({file, "raced", config}, executor, progress, nullptr);
+  ASSERT_TRUE(outcome.best_trial_id);
+
+  const db::Reader reader(file);
+  const json run = report_data(reader, options())["runs"][0];
+  EXPECT_EQ(run["summary"]["best"]["trial_id"], *outcome.best_trial_id);
+  const json& race = run["race"];
+  ASSERT_TRUE(race.is_object());
+  EXPECT_GT(race["dropped"].get<int>(), 0);
+  int winners = 0;
+  for (const json& candidate : race["candidates"]) {
+    if (!candidate["decision"].is_null() && candidate["decision"]["kind"] == "race_final_winner") {
+      ++winners;
+      EXPECT_EQ(candidate["trial_id"], *outcome.best_trial_id);
+      EXPECT_GT(candidate["final_blocks"].get<int>(), 0);
+    }
+  }
+  EXPECT_EQ(winners, 1);
+  EXPECT_EQ(run["objective"]["text"], "xg=1");
+  EXPECT_TRUE(run["objective"]["trials"][0]["terms"].contains("xg"));
+  const std::string html = render_report(report_data(reader, options()));
+  EXPECT_NE(html.find("<h3>The race</h3>"), std::string::npos);
+  EXPECT_NE(html.find("dropped: worse than the incumbent"), std::string::npos);
+  EXPECT_NE(html.find("the final race's winner"), std::string::npos);
+  EXPECT_NE(html.find("Objective and its components"), std::string::npos);
 }
 
 TEST_F(ReportTest, ARunWhoseConfigCannotBeReadSaysWhyAndShowsItAsStored) {
