@@ -1,6 +1,7 @@
 #include "tuner/racing.h"
 
 #include <algorithm>
+#include <iterator>
 
 namespace teamtune::tuner {
 
@@ -13,48 +14,67 @@ nlohmann::json Racing::comparison_json(const Comparison& comparison) const {
           {"level", rules_.level}};
 }
 
-// false when the budget does not pay for it
-bool Racing::play_next_training_block(Candidate& candidate) {
-  const int block = static_cast<int>(candidate.training.size());
-  const auto values = source_.blocks({&candidate}, db::BlockKind::kTraining, block);
-  if (!values) return false;
-  candidate.training[block] = values->front();
-  return true;
-}
-
-void Racing::challenge(Candidate candidate) {
+void Racing::challenge(std::vector<Candidate> challengers) {
+  if (challengers.empty()) return;
+  std::size_t from = 0;
   if (!incumbent_) {
-    source_.decided("race_incumbent", {{"trial", candidate.number}, {"replaces", nullptr}});
-    incumbent_ = std::move(candidate);
-    return;
+    source_.decided("race_incumbent", {{"trial", challengers.front().number}, {"replaces", nullptr}});
+    incumbent_ = std::move(challengers.front());
+    if (challengers.size() == 1) return;  // nothing to compare it with yet
+    from = 1;
   }
   Candidate& incumbent = *incumbent_;
+  std::vector<Candidate> alive(std::make_move_iterator(challengers.begin() + static_cast<std::ptrdiff_t>(from)),
+                               std::make_move_iterator(challengers.end()));
+  // rounds: every challenger still in plays the incumbent's next block, all in one batch
   for (;;) {
-    const Comparison comparison = compare(candidate.training, incumbent.training, rules_.level);
-    if (comparison.worse) {
+    std::vector<Candidate> in;
+    for (Candidate& candidate : alive) {
+      const Comparison comparison = compare(candidate.training, incumbent.training, rules_.level);
+      if (!comparison.worse) {
+        in.push_back(std::move(candidate));
+        continue;
+      }
       nlohmann::json detail = comparison_json(comparison);
       detail["trial"] = candidate.number;
       detail["incumbent"] = incumbent.number;
       source_.decided("race_dropped", detail);
       dropped_.insert(candidate.number);
-      break;
     }
-    if (candidate.training.size() < incumbent.training.size()) {
-      // undecided while the budget cannot pay for the next block: it neither replaces
-      // the incumbent nor is dropped
-      if (!play_next_training_block(candidate)) return;
-      continue;
-    }
+    alive = std::move(in);
+    // they advance in step: all have played the same blocks
+    const int next = alive.empty() ? 0 : static_cast<int>(alive.front().training.size());
+    if (alive.empty() || next >= static_cast<int>(incumbent.training.size())) break;
+    std::vector<const Candidate*> round;
+    for (const Candidate& candidate : alive) round.push_back(&candidate);
+    const auto values = source_.blocks(round, db::BlockKind::kTraining, next);
+    // undecided while the budget cannot pay for the next block: none replaces the
+    // incumbent nor is dropped, and the incumbent plays no more
+    if (!values) return;
+    for (std::size_t i = 0; i < alive.size(); ++i) alive[i].training[next] = (*values)[i];
+  }
+  // of those that matched the incumbent on all its blocks, the best mean (ties to the
+  // earlier trial) replaces it when better
+  Candidate* best = nullptr;
+  for (Candidate& candidate : alive) {
+    if (best == nullptr || mean_of(candidate.training) > mean_of(best->training)) best = &candidate;
+  }
+  if (best != nullptr) {
+    const Comparison comparison = compare(best->training, incumbent.training, rules_.level);
     if (comparison.mean_difference > 0) {
       nlohmann::json detail = comparison_json(comparison);
-      detail["trial"] = candidate.number;
+      detail["trial"] = best->number;
       detail["replaces"] = incumbent.number;
       source_.decided("race_incumbent", detail);
-      incumbent_ = std::move(candidate);
+      incumbent_ = std::move(*best);
     }
-    break;
   }
-  if (static_cast<int>(incumbent_->training.size()) < rules_.max_blocks) play_next_training_block(*incumbent_);
+  if (static_cast<int>(incumbent_->training.size()) < rules_.max_blocks) {
+    const int block = static_cast<int>(incumbent_->training.size());
+    if (const auto values = source_.blocks({&*incumbent_}, db::BlockKind::kTraining, block)) {
+      incumbent_->training[block] = values->front();
+    }
+  }
 }
 
 std::optional<int> Racing::final_race(std::vector<Candidate> top) {

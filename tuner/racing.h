@@ -4,12 +4,14 @@
 // answers from the database what is stored and plays what is not, so that a resumed run
 // takes every decision again exactly as before.
 //
-// While the search goes on, each new trial challenges the incumbent on the blocks both
-// have played, block by block: it is dropped as soon as the paired test says it is worse
-// at the level; it plays the incumbent's further blocks while it is not; having played
-// them all it replaces the incumbent when its mean over them is higher. Either way the
-// incumbent then plays one block more, up to max_blocks, so the candidate that stays
-// incumbent has the most evidence. At the end the final race puts the incumbent and the
+// While the search goes on, the trials of each batch (NLopt's one point, CMA-ES's
+// generation) challenge the incumbent together, in rounds: each is compared with the
+// incumbent on the blocks both have played and dropped as soon as the paired test says it
+// is worse at the level; those still in play the incumbent's next block, all in one batch
+// of matches; of those that have played all its blocks, the best by mean replaces the
+// incumbent when its mean over them is higher. Either way the incumbent then plays one
+// block more, up to max_blocks, so the candidate that stays incumbent has the most
+// evidence. At the end the final race puts the incumbent and the
 // best trials by their own objective on fresh blocks, round by round: after each round
 // the leader is the highest mean over the fresh blocks, and whoever the paired test says
 // is worse than the leader is out; the leader after the last round (or the last one in)
@@ -53,8 +55,9 @@ class Racing {
  public:
   Racing(const RaceRules& rules, BlockSource& source) : rules_(rules), source_(source) {}
 
-  // `candidate` (with its training block 0) meets the incumbent.
-  void challenge(Candidate candidate);
+  // The trials of one batch (each with its training block 0, in trial order) meet the
+  // incumbent together; the first ever becomes the incumbent.
+  void challenge(std::vector<Candidate> challengers);
   // The final race among the incumbent and `top` (the trials with the highest objectives,
   // best first); returns the winner's trial number, or none without candidates.
   std::optional<int> final_race(std::vector<Candidate> top);
@@ -63,7 +66,6 @@ class Racing {
   bool dropped(int number) const { return dropped_.count(number) != 0; }
 
  private:
-  bool play_next_training_block(Candidate& candidate);
   nlohmann::json comparison_json(const Comparison& comparison) const;
 
   RaceRules rules_;

@@ -112,7 +112,7 @@ class TuneSession final : public BlockSource {
   void record_worker_failures(int number, const std::vector<MatchOutcome>& outcomes);
   void report_trial(int number, const db::TrialRecord& record, const std::string& failure, int matches, double wall);
   // the race
-  void race(int number);
+  void race(int first, int count);
   Candidate candidate(const db::TrialDetail& trial) const;
   std::vector<double> values_of(const std::vector<db::MatchRow>& matches) const;
   std::vector<std::vector<double>> play_blocks(const std::vector<const Candidate*>& candidates, db::BlockKind kind,
@@ -292,7 +292,7 @@ std::optional<std::vector<double>> TuneSession::evaluate(int first, const std::v
   }
   if (racing_) {
     try {
-      for (std::size_t i = 0; i < points.size(); ++i) race(first + static_cast<int>(i));
+      race(first, static_cast<int>(points.size()));
     } catch (const RaceStopped&) {
       return std::nullopt;  // the trials are stored; their race goes on when the run resumes
     }
@@ -458,10 +458,14 @@ void TuneSession::report_trial(int number, const db::TrialRecord& record, const 
 
 // ---- the race -------------------------------------------------------------------
 
-void TuneSession::race(int number) {
-  const auto trial = reader_.trial_by_number(run_.id, number);
-  if (!trial || !trial->summary.objective) return;  // a failed trial does not race
-  racing_->challenge(candidate(*trial));
+// the batch's ok trials challenge the incumbent together (a failed trial does not race)
+void TuneSession::race(int first, int count) {
+  std::vector<Candidate> challengers;
+  for (int number = first; number < first + count; ++number) {
+    const auto trial = reader_.trial_by_number(run_.id, number);
+    if (trial && trial->summary.objective) challengers.push_back(candidate(*trial));
+  }
+  racing_->challenge(std::move(challengers));
 }
 
 Candidate TuneSession::candidate(const db::TrialDetail& trial) const {

@@ -74,6 +74,7 @@ class SyntheticBlocks final : public BlockSource {
       played_ += matches_;
       asked.push_back({c->number, std::string(db::to_string(kind)) + " " + std::to_string(block)});
     }
+    ++calls;
     return values;
   }
   void decided(const std::string& kind, const nlohmann::json& detail) override { decisions.push_back({kind, detail}); }
@@ -104,6 +105,7 @@ class SyntheticBlocks final : public BlockSource {
   std::vector<std::pair<std::string, nlohmann::json>> decisions;
   std::vector<std::pair<int, std::string>> asked;
   int budget_ = -1;
+  int calls = 0;  // batches asked for
   int played_ = 0;
 
  private:
@@ -114,11 +116,11 @@ class SyntheticBlocks final : public BlockSource {
 TEST(Racing, AClearlyWorseChallengerIsDroppedAfterItsFirstBlock) {
   SyntheticBlocks source({{1, 0.0}, {2, -2.0}});
   Racing racing(RaceRules{}, source);
-  racing.challenge(source.candidate(1));
+  racing.challenge({source.candidate(1)});
   ASSERT_TRUE(racing.incumbent());
   EXPECT_EQ(racing.incumbent()->number, 1);
   source.asked.clear();
-  racing.challenge(source.candidate(2));
+  racing.challenge({source.candidate(2)});
   EXPECT_TRUE(racing.dropped(2));
   EXPECT_EQ(racing.incumbent()->number, 1);
   EXPECT_EQ(source.count("race_dropped"), 1);
@@ -130,14 +132,34 @@ TEST(Racing, AClearlyWorseChallengerIsDroppedAfterItsFirstBlock) {
 TEST(Racing, ABetterChallengerPlaysTheIncumbentsBlocksAndReplacesIt) {
   SyntheticBlocks source({{1, 0.0}, {2, 0.0}, {3, 0.4}});
   Racing racing(RaceRules{}, source);
-  racing.challenge(source.candidate(1));
-  racing.challenge(source.candidate(2));  // equal: not dropped (most likely), not better on all
+  racing.challenge({source.candidate(1)});
+  racing.challenge({source.candidate(2)});  // equal: not dropped (most likely), not better on all
   const int incumbent_blocks = static_cast<int>(racing.incumbent()->training.size());
-  racing.challenge(source.candidate(3));
+  racing.challenge({source.candidate(3)});
   EXPECT_EQ(racing.incumbent()->number, 3);
   EXPECT_FALSE(racing.dropped(3));
   // it had to play as many blocks as the incumbent it met, then one more as incumbent
   EXPECT_EQ(static_cast<int>(racing.incumbent()->training.size()), incumbent_blocks + 1);
+}
+
+TEST(Racing, TheChallengersOfABatchPlayEachRoundTogetherAndTheBestReplacesTheIncumbent) {
+  SyntheticBlocks source({{1, 0.0}, {2, -3.0}, {3, 0.1}, {4, 1.0}, {5, 0.4}, {6, -3.0}});
+  Racing racing(RaceRules{}, source);
+  racing.challenge({source.candidate(1)});  // the incumbent
+  racing.challenge({source.candidate(2)});  // dropped; the incumbent plays training 1
+  ASSERT_EQ(racing.incumbent()->training.size(), 2u);
+  source.asked.clear();
+  source.calls = 0;
+  racing.challenge({source.candidate(3), source.candidate(4), source.candidate(5), source.candidate(6)});
+  // 6 is far worse: out after its own block; the others play block 1 in one batch, then
+  // the new incumbent one block more
+  EXPECT_TRUE(racing.dropped(6));
+  EXPECT_EQ(source.calls, 2);
+  EXPECT_EQ(racing.incumbent()->number, 4);
+  int round_one = 0;
+  for (const auto& [number, block] : source.asked) round_one += block == "training 1" ? 1 : 0;
+  EXPECT_GE(round_one, 2);
+  EXPECT_EQ(source.asked.back(), (std::pair<int, std::string>{4, "training 2"}));
 }
 
 TEST(Racing, TheFinalRaceFindsTheTrulyBestNotTheLuckiest) {
@@ -162,9 +184,9 @@ TEST(Racing, TheFinalRaceFindsTheTrulyBestNotTheLuckiest) {
 TEST(Racing, AChallengerTheBudgetCannotPayForStaysUndecided) {
   SyntheticBlocks source({{1, 0.0}, {2, 0.0}});
   Racing racing(RaceRules{}, source);
-  racing.challenge(source.candidate(1));  // plays training 1 as incumbent
+  racing.challenge({source.candidate(1)});  // the incumbent
   source.budget_ = source.played_;        // nothing more
-  racing.challenge(source.candidate(2));
+  racing.challenge({source.candidate(2)});
   EXPECT_EQ(racing.incumbent()->number, 1);
   EXPECT_FALSE(racing.dropped(2));
 }
