@@ -438,7 +438,10 @@ std::string run_section(const json& run, std::size_t index) {
     html += empty_note("No trial stored yet.");
   } else {
     const bool many = summary["trials"].get<int>() > kManyTrials;
-    html += "<p class=\"note\">Every trial's objective (mean goal difference plus the tie-break term) with its standard "
+    const json& objective = run["objective"]["text"];
+    html += "<p class=\"note\">Every trial's objective (" +
+            (objective.is_string() ? "<code>" + text(objective) + "</code>, " : std::string()) +
+            "the mean of its terms over the trial's matches) with its standard "
             "error over the trial's matches, and the best so far with the standard error of the trial holding it; "
             "dots on the best-so-far line mark the trials that took the lead. Failed trials have no objective and are "
             "marked by crosses at the bottom." +

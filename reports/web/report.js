@@ -80,7 +80,7 @@
     const many = run.convergence.number.length > MANY_TRIALS;
     const numbers = run.convergence.number;
     const last = numbers.length ? numbers[numbers.length - 1] : 1;
-    const yTitle = 'objective (mean goal difference)';
+    const yTitle = 'objective (' + (run.objective && run.objective.text ? run.objective.text : 'per match') + ')';
     const series = rows.failed.length
       ? { domain: ['trial objective ± SE', 'best so far ± SE', 'failed trial'], range: [COLOURS.trial, COLOURS.best, COLOURS.failed] }
       : { domain: ['trial objective ± SE', 'best so far ± SE'], range: [COLOURS.trial, COLOURS.best] };
