@@ -5,11 +5,12 @@ Scans the git-tracked files of a source tree (every file under it when it is not
 checkout) and fails, naming file:line, when a file
   - cites docs/<Name>.md and there is no such file, or cites a section of it
     (docs/<Name>.md, "Section" or docs/<Name>.md#anchor) that has no heading;
-  - cites a document kept outside the repository: the founders' design notes
-    ("DESIGN §n", DESIGN.md), their notes on the 2004-2005 server (REFERENCE §n,
-    REFERENCE.md), their style guide (STYLE.md), the 2005 team description by its
-    private name ("seed §n", "seed Fig. 2a", "the seed's footnote") or anything under
-    ../shared/. Those are cited by their public titles or by our own docs instead.
+  - cites a document kept outside the repository: the founders' private design notes,
+    server notes and style guide, the 2005 team description by its private nickname, or
+    files beside the checkout (OUT_OF_TREE below has the patterns). Those are cited by
+    their public titles or by our own docs instead.
+This file is scanned like any other: its patterns and planted examples are written so
+that they match nothing in it.
 SQL's REFERENCES is not a citation and is not matched.
 
 usage: citations_test.py SOURCE_DIR              check the tree
@@ -23,15 +24,13 @@ import subprocess
 import sys
 import tempfile
 
-THIS_FILE = "tests/docs/citations_test.py"  # names the patterns below, so is not scanned
-
 OUT_OF_TREE = [
     (re.compile(r"(?<!docs/)\bDESIGN(?: §|\.md\b)"), "the founders' design notes are not in the repository"),
     (re.compile(r"(?<!docs/)\bREFERENCE(?: §|\.md\b)"), "the server notes are not in the repository; cite the public source or docs/SIMULATOR.md"),
     (re.compile(r"\bSTYLE(?:\.md\b|:)"), "the style guide is not in the repository; say the rule in words"),
     (re.compile(r"\bseed(?:'s)? (?:§|fig\.|figure|footnote)", re.I),
      "cite the Mainz Rolling Brains team description (RoboCup 2005) by its title"),
-    (re.compile(r"\.\./shared/|/work/shared\b"), "files outside the repository"),
+    (re.compile(r"\.\./shared/|/work/(?:shared)\b"), "files outside the repository"),
 ]
 
 # docs/<Name>.md, optionally with #anchor or , "Section"; not tests/docs/... or ../docs/...
@@ -81,8 +80,6 @@ def check(root):
     findings = []
     doc_headings = {}
     for rel in tracked_files(root):
-        if rel.replace(os.sep, "/") == THIS_FILE:
-            continue
         text = text_of(os.path.join(root, rel))
         if text is None:
             continue
@@ -134,13 +131,15 @@ def self_test(source):
         if code != 0:
             failures.append(f"a clean copy of docs/ and README.md fails (exit {code}):\n{output}")
 
+        # put together from parts, so that this file cites nothing itself
+        missing, design, reference, up, seed = "NOT-THERE", "DESIGN", "REFERENCE", "../", "seed"
         planted = {
-            "planted_doc.h": ("// See docs/TUNING.md, \"Objective\".\n"
-                              "// The rules are in docs/NOPE.md.\n", 2, "docs/NOPE.md"),
+            "planted_doc.h": (f"// See docs/TUNING.md, \"Objective\".\n// The rules are in docs/{missing}.md.\n", 2,
+                              f"docs/{missing}.md"),
             "planted_section.h": ("// See docs/TUNING.md, \"No such section\".\n", 1, "No such section"),
-            "planted_design.md": ("Fine.\n\nOne match at a time (DESIGN §3).\n", 3, "DESIGN §"),
-            "planted_shared.md": ("From ../shared/REFERENCE.md.\n", 1, "../shared/"),
-            "planted_seed.h": ("// Kick condition (seed Fig. 2a).\n", 1, "seed Fig."),
+            "planted_design.md": (f"Fine.\n\nOne match at a time ({design} §3).\n", 3, f"{design} §"),
+            "planted_shared.md": (f"From {up}shared/{reference}.md.\n", 1, f"{up}shared/"),
+            "planted_seed.h": (f"// Kick condition ({seed} Fig. 2a).\n", 1, f"{seed} Fig."),
         }
         for name, (content, _, _) in planted.items():
             with open(os.path.join(copy, name), "w", encoding="utf-8") as f:
