@@ -9,10 +9,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <string>
 
 #include "app/command.h"
+#include "base/text.h"
 #include "learning/learning_run.h"
 
 namespace teamtune::app {
@@ -40,14 +40,6 @@ std::string percent(double rate) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.1f %%", 100.0 * rate);
   return buffer;
-}
-
-std::string fixed(double value, int digits) {
-  std::ostringstream text;
-  text.setf(std::ios::fixed);
-  text.precision(digits);
-  text << value;
-  return text.str();
 }
 
 // a line on stderr every tenth of the training
@@ -80,10 +72,10 @@ void print_training(const ApproachOptions& options, const learning::TrainSummary
     return;
   }
   const learning::EvaluationSummary& last = summary.last_episodes;
-  std::cout << "trained " << train.episodes << " episodes (seed " << train.seed << ", noise " << fixed(train.noise, 2)
-            << ") in " << fixed(summary.wall_seconds, 1) << " s\n"
+  std::cout << "trained " << train.episodes << " episodes (seed " << train.seed << ", noise " << base::fixed_text(train.noise, 2)
+            << ") in " << base::fixed_text(summary.wall_seconds, 1) << " s\n"
             << "  last " << last.episodes << " training episodes: " << percent(last.success_rate)
-            << " kicked, mean time to kick " << fixed(last.mean_time_to_kick, 2) << " s\n"
+            << " kicked, mean time to kick " << base::fixed_text(last.mean_time_to_kick, 2) << " s\n"
             << "  GNG: " << summary.nodes << " nodes (bound " << summary.max_nodes << "), " << summary.edges
             << " edges\n"
             << "  policy written to " << train.output << '\n';
@@ -100,8 +92,8 @@ int run_approach(const ApproachOptions& options) {
 
 void print_row(const std::string& name, const learning::EvaluationSummary& s) {
   std::printf("  %-11s %6d  %7s  %8s s  %6s s  %8s deg  %10d  %9d\n", name.c_str(), s.kicked,
-              percent(s.success_rate).c_str(), fixed(s.mean_time_to_kick, 2).c_str(),
-              fixed(s.median_time_to_kick, 2).c_str(), fixed(s.mean_kick_error, 1).c_str(), s.time_limit,
+              percent(s.success_rate).c_str(), base::fixed_text(s.mean_time_to_kick, 2).c_str(),
+              base::fixed_text(s.median_time_to_kick, 2).c_str(), base::fixed_text(s.mean_kick_error, 1).c_str(), s.time_limit,
               s.ball_left_region);
 }
 
@@ -120,7 +112,7 @@ void print_evaluation_json(const learning::EvaluateOptions& options, const learn
 }
 
 void print_evaluation_table(const learning::EvaluateOptions& options, const learning::EvaluationResult& result) {
-  std::cout << options.episodes << " held-out episodes (seed " << options.seed << ", noise " << fixed(options.noise, 2)
+  std::cout << options.episodes << " held-out episodes (seed " << options.seed << ", noise " << base::fixed_text(options.noise, 2)
             << ")\n";
   std::printf("  %-11s %6s  %7s  %10s  %8s  %12s  %10s  %9s\n", "controller", "kicked", "success", "mean time",
               "median", "kick error", "time limit", "ball left");

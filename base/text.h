@@ -11,6 +11,9 @@ namespace teamtune::base {
 // so a message names exactly the value given and two different values never look alike.
 std::string exact_text(double value);
 
+// `value` with `digits` digits after the point ("0.437"), as tables and reports print it.
+std::string fixed_text(double value, int digits);
+
 // 16 lower-case hex digits, as state hashes and parameter hashes are stored and printed.
 std::string hash_hex(std::uint64_t hash);
 // The inverse of hash_hex; anything else throws std::invalid_argument naming `field`.

@@ -7,7 +7,6 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -15,6 +14,7 @@
 #include "base/field_error.h"
 #include "base/files.h"
 #include "base/json_fields.h"
+#include "base/text.h"
 #include "db/reader.h"
 #include "db/writer.h"
 #include "learning/hand_coded_controller.h"
@@ -27,14 +27,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kAlgorithm = "reinforce-gng";
-
-std::string fixed(double value, int digits) {
-  std::ostringstream text;
-  text.setf(std::ios::fixed);
-  text.precision(digits);
-  text << value;
-  return text.str();
-}
 
 void check_noise(double noise) {
   if (!(noise >= 0) || !std::isfinite(noise)) {
@@ -124,7 +116,7 @@ class TrainingStore {
 db::LearningRunSpec learning_run_spec(const TrainOptions& options, const TrainingSetup& setup) {
   db::LearningRunSpec spec;
   spec.name = options.run_name.empty() ? "approach-seed" + std::to_string(options.seed) + "-episodes" +
-                                             std::to_string(options.episodes) + "-noise" + fixed(options.noise, 2)
+                                             std::to_string(options.episodes) + "-noise" + base::fixed_text(options.noise, 2)
                                        : options.run_name;
   spec.algorithm = kAlgorithm;
   spec.seed = options.seed;
@@ -220,7 +212,7 @@ TrainSummary train_and_store(const TrainOptions& options, const std::optional<fs
   if (!options.curve_path.empty()) {
     plot_learning_curve(options.curve_path, run.episodes, options.curve_window,
                         "ReinforceGng learning the approach, seed " + std::to_string(options.seed) + ", noise " +
-                            fixed(options.noise, 2));
+                            base::fixed_text(options.noise, 2));
   }
   if (store) store->set_status(db::RunStatus::kFinished);
 

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "base/files.h"
+#include "base/text.h"
 #include "reports/assets.h"
 #include "reports/html.h"
 
@@ -17,14 +18,8 @@ namespace {
 
 using json = nlohmann::json;
 
-std::string fixed(double value, int decimals) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", decimals, value);
-  return text;
-}
-
 std::string fixed(const json& value, int decimals) {
-  return value.is_number() ? fixed(value.get<double>(), decimals) : std::string("–");
+  return value.is_number() ? base::fixed_text(value.get<double>(), decimals) : std::string("–");
 }
 
 // "0.437 ± 0.112", the error left out when absent
