@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tuner/objective.h"
+
 namespace teamtune::tuner {
 namespace {
 
@@ -13,18 +15,11 @@ struct MeanAndError {
   double standard_error = 0;
 };
 
+// the per-match differences' mean and its standard error (0 with fewer than two)
 MeanAndError mean_and_error(const std::vector<double>& values) {
-  MeanAndError out;
-  if (values.empty()) return out;
-  double sum = 0;
-  for (const double v : values) sum += v;
-  out.mean = sum / static_cast<double>(values.size());
-  if (values.size() < 2) return out;
-  double squares = 0;
-  for (const double v : values) squares += (v - out.mean) * (v - out.mean);
-  const auto n = static_cast<double>(values.size());
-  out.standard_error = std::sqrt(squares / (n - 1) / n);
-  return out;
+  if (values.empty()) return {};
+  const auto [mean, error] = mean_and_standard_error(values);
+  return {mean, error.value_or(0)};
 }
 
 }  // namespace

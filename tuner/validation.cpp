@@ -1,7 +1,6 @@
 #include "tuner/validation.h"
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -99,13 +98,7 @@ std::vector<std::string> per_opponent_text(const db::StoredValidation& validatio
       if (match.opponent == opponent.name) values.push_back(match.goals_for - match.goals_against);
     }
     if (values.empty()) continue;
-    double mean = 0;
-    for (const double v : values) mean += v / static_cast<double>(values.size());
-    double squares = 0;
-    for (const double v : values) squares += (v - mean) * (v - mean);
-    const auto n = static_cast<double>(values.size());
-    const std::optional<double> se =
-        values.size() > 1 ? std::optional<double>(std::sqrt(squares / (n - 1) / n)) : std::nullopt;
+    const auto [mean, se] = mean_and_standard_error(values);
     lines.push_back(opponent.name + " " + objective_text(mean, se) + " (" + std::to_string(values.size()) + ")");
   }
   return lines;
