@@ -137,7 +137,8 @@ inline int stored_units(const std::filesystem::path& file) {
     if (!run) return 0;
     int units = 0;
     for (const db::TrialSummary& t : reader.trials(run->id, db::TrialOrder::kNumber)) {
-      units += 1 + t.training_blocks + t.final_blocks;
+      // an ok trial's own matches are its training block 0; a failed trial has no block
+      units += t.status == db::TrialStatus::kFailed ? 1 : t.training_blocks + t.final_blocks;
     }
     return units;
   } catch (const std::exception&) {
