@@ -7,6 +7,16 @@
 #include <string>
 
 #include "app/command.h"
+#include "tuner/mpi_executor.h"
+
+namespace {
+
+std::ostream& quiet_stream() {
+  static std::ostream nowhere(nullptr);
+  return nowhere;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace teamtune::app;
@@ -34,6 +44,8 @@ int main(int argc, char** argv) {
       return kExitBadInput;
     }
   }
+  // started by mpirun, every rank meets the same bad input: rank 0 alone says so
+  std::ostream& errors = teamtune::tuner::launcher_rank().value_or(0) == 0 ? std::cerr : quiet_stream();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -41,16 +53,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "teamtune: " << e.what() << " (see teamtune --help)\n";
+    errors << "teamtune: " << e.what() << " (see teamtune --help)\n";
     return kExitBadInput;
   }
   try {
     return run ? run() : kExitBadInput;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "teamtune: " << e.what() << '\n';
+    errors << "teamtune: " << e.what() << '\n';
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "teamtune: internal error: " << e.what() << '\n';
+    errors << "teamtune: internal error: " << e.what() << '\n';
     return 3;
   }
 }

@@ -17,13 +17,15 @@ struct ReproduceOptions {
 };
 
 int run_reproduce(const ReproduceOptions& options) {
+  const std::unique_ptr<tuner::MpiWorld> cluster = options.executor.join_cluster();
+  if (cluster && !cluster->coordinator()) return cluster->serve();
   const db::Reader reader(options.db_path);
   const auto trial = reader.trial(options.trial_id);
   if (!trial) {
     throw std::invalid_argument(reader.file().string() + ": no trial with id " + std::to_string(options.trial_id));
   }
   const tuner::RunConfig config = stored_run_config(reader, trial->summary.run_id);
-  auto pool = options.executor.make_pool(config.match_config);
+  auto pool = options.executor.make_executor(config.match_config, cluster.get());
   const tuner::ReproduceReport report = tuner::reproduce(*trial, config, *pool);
   const std::string name = "trial " + std::to_string(trial->summary.id) + " (run '" + trial->run_name + "' number " +
                            std::to_string(trial->summary.number) + ")";

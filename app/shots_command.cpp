@@ -122,6 +122,8 @@ std::pair<double, double> log_losses(const std::vector<double>& predicted, const
 }
 
 int run_fit(const ShotsOptions& options) {
+  const std::unique_ptr<tuner::MpiWorld> cluster = options.executor.join_cluster();
+  if (cluster && !cluster->coordinator()) return cluster->serve();
   if (options.matches < 2) throw base::field_error("", "--matches", std::to_string(options.matches), "must be >= 2");
   if (options.held_out_matches < 2) {
     throw base::field_error("", "--held-out-matches", std::to_string(options.held_out_matches), "must be >= 2");
@@ -133,7 +135,7 @@ int run_fit(const ShotsOptions& options) {
   const simcore::MatchConfig config = options.config.load();
   const std::vector<Pairing> pairings = parse_pairings(options.pairings);
   if (!options.output.empty()) base::check_writable(options.output, "shot-quality model");
-  auto pool = options.executor.make_pool(config);
+  auto pool = options.executor.make_executor(config, cluster.get());
   std::cerr << "shots: playing " << options.matches * static_cast<int>(pairings.size()) << " fitting and "
             << options.held_out_matches * static_cast<int>(pairings.size()) << " held-out matches\n";
   const Shots fitting =

@@ -167,17 +167,25 @@ void print_summary(const tuner::TuneRequest& request, const tuner::TuneOutcome& 
 }
 
 int run_tune(const TuneOptions& options) {
+  const std::unique_ptr<tuner::MpiWorld> cluster = options.executor.join_cluster();
+  if (cluster && !cluster->coordinator()) return cluster->serve();
   tuner::TuneRequest request;
   request.database = options.db_path;
   request.run_name = options.run;
   request.config = run_config(options);
 
   tuner::SignalWatch signals;
-  auto pool = options.executor.make_pool(request.config.match_config, signals.fd(),
-                                         [&signals] { return signals.count() >= 2; });
-  const tuner::ProgressMode mode = options.quiet                ? tuner::ProgressMode::kQuiet
-                                   : ::isatty(STDOUT_FILENO) != 0 ? tuner::ProgressMode::kTerminal
-                                                                  : tuner::ProgressMode::kLines;
+  // A second signal stops at once. Under MPI so does SIGTERM: that is what mpirun sends
+  // every rank when it is interrupted, and it kills them a second later
+  // (docs/CLUSTER.md, "Stopping").
+  auto pool = options.executor.make_executor(request.config.match_config, cluster.get(), signals.fd(),
+                                             [&signals, mpi = cluster != nullptr] {
+                                               return signals.count() >= 2 || (mpi && signals.signal() == SIGTERM);
+                                             });
+  // under mpirun stdout looks like a terminal, but mpirun passes it on line by line
+  const tuner::ProgressMode mode = options.quiet                                ? tuner::ProgressMode::kQuiet
+                                   : !cluster && ::isatty(STDOUT_FILENO) != 0 ? tuner::ProgressMode::kTerminal
+                                                                                : tuner::ProgressMode::kLines;
   tuner::Progress progress(mode, std::cout);
   tuner::TuneOutcome outcome;
   try {
@@ -190,7 +198,9 @@ int run_tune(const TuneOptions& options) {
   progress.finish();
   if (!options.quiet) print_summary(request, outcome);
   if (outcome.end == tuner::TuneEnd::kInterrupted || outcome.end == tuner::TuneEnd::kAborted) {
-    return 128 + (outcome.signal > 0 ? outcome.signal : SIGINT);
+    const int code = 128 + (outcome.signal > 0 ? outcome.signal : SIGINT);
+    if (cluster) cluster->finish(code);
+    return code;
   }
   return kExitOk;
 }

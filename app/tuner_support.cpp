@@ -11,24 +11,44 @@
 namespace teamtune::app {
 
 void ExecutorOptions::add_to(CLI::App& sub) {
-  sub.add_option("--workers", workers, "Worker processes playing matches at once (default: one per CPU)")
+  sub.add_option("--executor", executor,
+                 "Where matches are played: local (worker processes on this machine) or mpi (the other ranks of "
+                 "the MPI job this command was started in by mpirun or srun; docs/CLUSTER.md)")
+      ->check(CLI::IsMember({"local", "mpi"}))
+      ->capture_default_str();
+  sub.add_option("--workers", workers, "Worker processes playing matches at once (default: one per CPU; local only)")
       ->check(CLI::Range(1, 1024));
   sub.add_option("--match-timeout", match_timeout,
-                 "A worker silent this long in one match is killed and the match retried, e.g. 90s, 5m "
-                 "(default: 60 s + half the match's simulated seconds)");
+                 "A worker silent this long in one match is killed (an MPI rank: given no further match) and the "
+                 "match retried, e.g. 90s, 5m (default: 60 s + half the match's simulated seconds)");
 }
 
-std::unique_ptr<tuner::WorkerPool> ExecutorOptions::make_pool(const simcore::MatchConfig& config, int cancel_fd,
-                                                              std::function<bool()> abort_now) const {
+std::unique_ptr<tuner::MpiWorld> ExecutorOptions::join_cluster() const {
+  if (executor != "mpi") return nullptr;
+  if (workers != 0) {
+    throw std::invalid_argument("--workers " + std::to_string(workers) +
+                                ": not with --executor mpi (the job's ranks play; choose how many with mpirun -np)");
+  }
+  return tuner::MpiWorld::join("--executor mpi");
+}
+
+std::unique_ptr<tuner::MatchExecutor> ExecutorOptions::make_executor(const simcore::MatchConfig& config,
+                                                                     tuner::MpiWorld* cluster, int cancel_fd,
+                                                                     std::function<bool()> abort_now) const {
+  double timeout_seconds = 0;
+  if (match_timeout.empty()) {
+    const double simulated = 2 * (config.referee.half_seconds + config.referee.wait_before_kick_off);
+    timeout_seconds = 60 + simulated / 2;
+  } else {
+    timeout_seconds = tuner::parse_duration(match_timeout, "--match-timeout");
+  }
+  if (cluster != nullptr) {
+    return std::make_unique<tuner::MpiExecutor>(*cluster, tuner::MpiExecutorOptions{timeout_seconds, cancel_fd, std::move(abort_now)});
+  }
   tuner::WorkerPoolOptions options;
   options.command = {"/proc/self/exe", "worker"};
   options.workers = workers > 0 ? workers : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  if (match_timeout.empty()) {
-    const double simulated = 2 * (config.referee.half_seconds + config.referee.wait_before_kick_off);
-    options.match_timeout_seconds = 60 + simulated / 2;
-  } else {
-    options.match_timeout_seconds = tuner::parse_duration(match_timeout, "--match-timeout");
-  }
+  options.match_timeout_seconds = timeout_seconds;
   options.cancel_fd = cancel_fd;
   options.abort_now = std::move(abort_now);
   return std::make_unique<tuner::WorkerPool>(std::move(options));

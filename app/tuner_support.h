@@ -1,5 +1,6 @@
-// What the tuner's subcommands (tune, validate, best, reproduce, worker) share: the
-// worker pool's options and reading a stored run's config.
+// What the tuner's subcommands (tune, validate, best, reproduce, shots, worker) share: the
+// match executor's options (worker processes or the ranks of an MPI job) and reading a
+// stored run's config.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -8,19 +9,27 @@
 
 #include "db/reader.h"
 #include "simcore/match_config.h"
+#include "tuner/mpi_executor.h"
 #include "tuner/run_config.h"
 #include "tuner/worker_pool.h"
 
 namespace teamtune::app {
 
 struct ExecutorOptions {
-  int workers = 0;            // --workers; 0: one per CPU
-  std::string match_timeout;  // --match-timeout; "": 60 s + half the simulated seconds
+  std::string executor = "local";  // --executor: local (worker processes) or mpi (docs/CLUSTER.md)
+  int workers = 0;                 // --workers; 0: one per CPU
+  std::string match_timeout;       // --match-timeout; "": 60 s + half the simulated seconds
 
   void add_to(CLI::App& sub);
-  // A pool of `teamtune worker` processes of this very binary.
-  std::unique_ptr<tuner::WorkerPool> make_pool(const simcore::MatchConfig& config, int cancel_fd = -1,
-                                               std::function<bool()> abort_now = {}) const;
+  // With --executor mpi, joins the MPI job (before anything else: only rank 0 may open the
+  // database). The caller returns serve()'s exit code when it is not the coordinator, and
+  // keeps the world alive while it plays. Null with --executor local.
+  // @throws std::invalid_argument as MpiWorld::join, or for --workers with mpi.
+  std::unique_ptr<tuner::MpiWorld> join_cluster() const;
+  // The executor of matches with `config`: `teamtune worker` processes of this very
+  // binary, or the players of `cluster` when it is given.
+  std::unique_ptr<tuner::MatchExecutor> make_executor(const simcore::MatchConfig& config, tuner::MpiWorld* cluster,
+                                                      int cancel_fd = -1, std::function<bool()> abort_now = {}) const;
 };
 
 // The run's stored config; throws std::invalid_argument naming the file and run.

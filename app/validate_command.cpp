@@ -26,6 +26,8 @@ struct ValidateOptions {
 };
 
 int run_validate(const ValidateOptions& options) {
+  const std::unique_ptr<tuner::MpiWorld> cluster = options.executor.join_cluster();
+  if (cluster && !cluster->coordinator()) return cluster->serve();
   if (options.trial_id.has_value() == !options.weights.empty()) {
     throw std::invalid_argument("validate: give either --trial ID, or --run R with --weights FILE");
   }
@@ -66,7 +68,7 @@ int run_validate(const ValidateOptions& options) {
   // the lock is released last: closing its descriptor drops the writer's POSIX locks
   const tuner::DatabaseLock lock(options.db_path);
   db::Writer writer(options.db_path);
-  auto pool = options.executor.make_pool(config.match_config);
+  auto pool = options.executor.make_executor(config.match_config, cluster.get());
   const tuner::ValidationResult result = tuner::validate(writer, run_id, config, request, *pool);
   const std::vector<std::uint64_t> seeds = config.validation_seeds(options.matches);
   std::cout << "validation " << result.validation_id << " '" << result.label << "' of run '" << run_name

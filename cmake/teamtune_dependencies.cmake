@@ -11,6 +11,11 @@ pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx>=2.7)
 # 2.18 is Debian's: its cmaes has no batch evaluator, which search_cmaes.cpp works around.
 # Its config finds Boost's serialization and Eigen itself.
 find_package(pagmo 2.18 REQUIRED CONFIG)
+# Open MPI (libopenmpi-dev, openmpi-bin for mpirun): the cluster executor
+# (tuner/mpi_executor.cpp, its only includer); only tuner/ links it. Its C API, from C++:
+# MPI's C++ bindings are gone from the standard.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI 3.0 REQUIRED COMPONENTS CXX)
 # Boost's headers (libboost-dev): the ziggurat normal variates of simcore's Random.
 find_package(Boost 1.74 REQUIRED CONFIG)
 find_package(Eigen3 3.4 REQUIRED CONFIG)

@@ -1,6 +1,6 @@
 # The tuner (docs/TUNING.md): NLopt or CMA-ES (pagmo) search over per-situation weights,
 # the match objective, match executors (worker processes), resume by replay, validation.
-# The only folder that includes <nlopt.hpp> or pagmo.
+# The only folder that includes <nlopt.hpp>, pagmo or <mpi.h>.
 #
 # The commit the binary is built from is stored with every run (runs.git_commit); it is
 # read at build time (not configure time) so it follows new commits without a re-run of
@@ -19,6 +19,7 @@ add_library(teamtune_tuner
   duration.cpp
   function_executor.cpp
   match_executor.cpp
+  mpi_executor.cpp
   objective.cpp
   parameters.cpp
   progress.cpp
@@ -38,4 +39,4 @@ add_dependencies(teamtune_tuner teamtune_git_commit)
 target_include_directories(teamtune_tuner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_tuner
   PUBLIC teamtune_simcore teamtune_measure teamtune_db nlohmann_json::nlohmann_json
-  PRIVATE teamtune_options PkgConfig::NLOPT_CXX Pagmo::pagmo)
+  PRIVATE teamtune_options PkgConfig::NLOPT_CXX Pagmo::pagmo MPI::MPI_CXX)

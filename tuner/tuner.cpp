@@ -155,6 +155,7 @@ class TuneSession final : public BlockSource {
   int session_trials_ = 0;
   int session_matches_ = 0;
   int in_flight_ = 0;  // the trial being played, 0 between trials
+  bool said_idle_ = false;  // whether the progress said that a batch leaves workers idle
   std::string stop_reason_;
   std::optional<Racing> racing_;
   // matches of trials and race blocks so far, counted as the run goes (replay too), so
@@ -346,6 +347,13 @@ std::vector<double> TuneSession::play_trials(int first, const std::vector<evalua
       task.group = static_cast<int>(j);
       tasks.push_back(std::move(task));
     }
+  }
+  if (!said_idle_ && static_cast<int>(tasks.size()) < executor_.parallelism()) {
+    said_idle_ = true;
+    progress_.message("a batch has " + std::to_string(tasks.size()) + " matches for " +
+                      std::to_string(executor_.parallelism()) + " workers, so " +
+                      std::to_string(executor_.parallelism() - static_cast<int>(tasks.size())) +
+                      " of them wait (more --matches, or CMAES with a --population, keep all busy)");
   }
   const auto start = Clock::now();
   const std::vector<MatchOutcome> outcomes = executor_.play(config_.match_config, tasks);

@@ -43,6 +43,25 @@ std::string answer_request(const std::string& request_line) {
   return response.dump();
 }
 
+Answer read_answer(const std::string& response_line, long id) {
+  nlohmann::json response;
+  try {
+    response = nlohmann::json::parse(response_line);
+  } catch (const nlohmann::json::exception&) {
+    return {std::nullopt, "sent a line that is not JSON"};
+  }
+  if (!response.contains("id") || response["id"] != id) return {std::nullopt, "answered another request"};
+  if (response.contains("error")) {
+    const nlohmann::json& error = response["error"];
+    return {std::nullopt, "reported: " + (error.is_string() ? error.get<std::string>() : error.dump())};
+  }
+  try {
+    return {played_match(response.at("result")), ""};
+  } catch (const std::exception& e) {
+    return {std::nullopt, std::string("sent a bad result (") + e.what() + ")"};
+  }
+}
+
 int run_worker(std::istream& in, std::ostream& out) {
   out << nlohmann::json{{"ready", true}, {"pid", ::getpid()}}.dump() << std::endl;
   std::string line;

@@ -11,6 +11,7 @@
 
 #include <iosfwd>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <sys/types.h>
 
@@ -27,6 +28,14 @@ void prepare_worker_process(pid_t parent);
 
 // The response line (without newline) to one request line: the match played, or the error.
 std::string answer_request(const std::string& request_line);
+
+// What a response line says about the request numbered `id`: the match played, or why the
+// attempt failed (e.g. "reported: <the worker's error>").
+struct Answer {
+  std::optional<PlayedMatch> played;
+  std::string failure;  // when not played
+};
+Answer read_answer(const std::string& response_line, long id);
 
 // The request loop; returns 0 at the end of input.
 int run_worker(std::istream& in, std::ostream& out);

@@ -321,21 +321,9 @@ void WorkerPool::Batch::receive(std::size_t slot) {
 }
 
 void WorkerPool::Batch::answer(std::size_t slot, const std::string& line) {
-  nlohmann::json response;
-  try {
-    response = nlohmann::json::parse(line);
-  } catch (const nlohmann::json::exception&) {
-    return fail_and_retry(slot, "sent a line that is not JSON");
-  }
-  if (!response.contains("id") || response["id"] != requests_[slot].id) return fail_and_retry(slot, "answered another request");
-  if (response.contains("error")) return fail_and_retry(slot, "reported: " + response["error"].get<std::string>());
-  PlayedMatch played;
-  try {
-    played = played_match(response.at("result"));
-  } catch (const std::exception& e) {
-    return fail_and_retry(slot, std::string("sent a bad result (") + e.what() + ")");
-  }
-  dispatch_.record(slot, std::move(played));
+  Answer answer = read_answer(line, requests_[slot].id);
+  if (!answer.played) return fail_and_retry(slot, answer.failure);
+  dispatch_.record(slot, std::move(*answer.played));
 }
 
 void WorkerPool::Batch::check_deadlines() {

@@ -21,3 +21,8 @@ foreach(test app_tuner_commands_test app_tune_command_test)
   target_compile_definitions(${test} PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
   add_dependencies(${test} teamtune)
 endforeach()
+
+# The tuner's commands as an MPI job under the real mpirun, on loopback (docs/CLUSTER.md).
+teamtune_test(app_mpi_test SOURCES mpi_test.cpp LIBS teamtune_db nlohmann_json::nlohmann_json LABELS slow TIMEOUT 600)
+target_compile_definitions(app_mpi_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>" MPIRUN="${MPIEXEC_EXECUTABLE}")
+add_dependencies(app_mpi_test teamtune)

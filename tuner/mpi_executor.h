@@ -1,0 +1,94 @@
+// The cluster MatchExecutor: the ranks of an MPI job (Open MPI, started by mpirun or by
+// Slurm's srun) instead of local worker processes (docs/CLUSTER.md). Every rank runs the
+// same teamtune command with --executor mpi; rank 0 is the coordinator and the only one
+// that opens the trial database, every other rank is a player: it plays one match at a
+// time (docs/DETERMINISM.md), as a worker process does, and answers with the worker
+// protocol's lines (worker.h), carried by MPI messages instead of a socket.
+//
+// Only mpi_executor.cpp includes <mpi.h>.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tuner/match_executor.h"
+
+namespace teamtune::tuner {
+
+// The rank a launcher (mpirun, srun) gave this process, read from its environment without
+// starting MPI; none when the process was not started by one.
+std::optional<int> launcher_rank();
+
+// This process's part of the MPI job, from MPI_Init to MPI_Finalize. One per process.
+class MpiWorld {
+ public:
+  // Starts MPI. `option` names what asked for it in errors (e.g. "--executor mpi").
+  // @throws std::invalid_argument when the process was not started by mpirun or srun, or
+  //   when the job has a single rank (nobody to play the matches).
+  static std::unique_ptr<MpiWorld> join(const std::string& option);
+  // On rank 0: tells every player to stop and waits for them in MPI_Finalize; when a
+  // player is still busy with a match the coordinator abandoned, ends the job with
+  // MPI_Abort and the exit code of finish() (1 if it was not called) instead.
+  ~MpiWorld();
+  MpiWorld(const MpiWorld&) = delete;
+  MpiWorld& operator=(const MpiWorld&) = delete;
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool coordinator() const { return rank_ == 0; }
+
+  // A player (rank > 0): plays the matches rank 0 sends until it says stop; returns the
+  // exit code. SIGINT and SIGTERM are ignored: the coordinator decides when to stop, and
+  // the launcher kills what is left when the job ends.
+  int serve();
+
+  // On rank 0: the exit code the job ends with if it has to be aborted.
+  void finish(int exit_code) { exit_code_ = exit_code; }
+
+ private:
+  friend class MpiExecutor;
+  MpiWorld(int rank, int size);
+
+  int rank_ = 0;
+  int size_ = 1;
+  int exit_code_ = 1;
+  // by player slot (rank - 1), on rank 0: the request it plays, 0 when idle
+  std::vector<long> in_flight_;
+};
+
+struct MpiExecutorOptions {
+  double match_timeout_seconds = 300;  // s a player may take for one match
+  // As in WorkerPoolOptions: readable when a signal arrived; `abort_now` says whether to
+  // abandon the matches in flight and throw Aborted. -1: never.
+  int cancel_fd = -1;
+  std::function<bool()> abort_now;
+};
+
+// Rank 0's side. Matches go to idle players, each as soon as it answers (players pull
+// work: a slow match holds one rank only); outcomes come back in task order. A player
+// that reports an error has the match retried once (on the next idle player); a player
+// silent beyond the match timeout cannot be replaced from here (its process is on
+// another machine), so it gets no further match until it answers, and its match is
+// retried elsewhere. A player that dies makes the launcher end the whole job (Open MPI's
+// default); the run then resumes by replay (docs/CLUSTER.md, "When a rank dies").
+class MpiExecutor final : public MatchExecutor {
+ public:
+  MpiExecutor(MpiWorld& world, MpiExecutorOptions options);
+
+  std::vector<MatchOutcome> play(const simcore::MatchConfig& config, std::span<const MatchTask> tasks) override;
+  int parallelism() const override { return world_.size() - 1; }
+
+ private:
+  class Batch;
+
+  MpiWorld& world_;
+  MpiExecutorOptions options_;
+  long next_id_ = 1;
+  std::vector<bool> silent_;  // by slot: past its match timeout, gets no match until it answers
+};
+
+}  // namespace teamtune::tuner
