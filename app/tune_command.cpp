@@ -187,6 +187,14 @@ int run_tune(const TuneOptions& options) {
                                    : !cluster && ::isatty(STDOUT_FILENO) != 0 ? tuner::ProgressMode::kTerminal
                                                                                 : tuner::ProgressMode::kLines;
   tuner::Progress progress(mode, std::cout);
+  if (cluster) {
+    char host[256] = {};
+    ::gethostname(host, sizeof host - 1);
+    progress.message("MPI job of " + std::to_string(cluster->size()) + " ranks: rank 0 (pid " +
+                     std::to_string(::getpid()) + " on " + host + ") coordinates, " +
+                     std::to_string(cluster->size() - 1) + " play; kill -INT " + std::to_string(::getpid()) +
+                     " there stops the run after the trial in flight");
+  }
   tuner::TuneOutcome outcome;
   try {
     outcome = tuner::tune(request, *pool, progress, &signals);

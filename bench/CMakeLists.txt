@@ -33,3 +33,12 @@ add_dependencies(tuner_bench teamtune)
 add_executable(search_bench search_bench.cpp)
 target_include_directories(search_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(search_bench PRIVATE teamtune_tuner teamtune_db nlohmann_json::nlohmann_json teamtune_options)
+
+# The cluster executor as an MPI job: dispatch rate through MPI with matches that cost
+# nothing (target >= 5 000 tasks/s), and 3 ranks against 2 local workers (target >= 0.95x)
+# (docs/PERFORMANCE.md, "MPI").
+add_executable(mpi_bench mpi_bench.cpp)
+target_include_directories(mpi_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(mpi_bench PRIVATE teamtune_tuner teamtune_measure nlohmann_json::nlohmann_json teamtune_options)
+target_compile_definitions(mpi_bench PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
+add_dependencies(mpi_bench teamtune)

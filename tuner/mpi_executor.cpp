@@ -15,8 +15,11 @@
 #include <stdexcept>
 #include <thread>
 
+#include "agent/team.h"
+#include "base/text.h"
+#include "measure/play_match.h"
 #include "tuner/dispatch.h"
-#include "tuner/worker.h"
+#include "tuner/git_commit.h"
 
 namespace teamtune::tuner {
 namespace {
@@ -27,6 +30,9 @@ using Clock = std::chrono::steady_clock;
 constexpr int kTaskTag = 1;    // rank 0 -> player: a request line
 constexpr int kStopTag = 2;    // rank 0 -> player: no payload, the job is over
 constexpr int kAnswerTag = 3;  // player -> rank 0: a response line
+
+// a rank's host name and build fingerprint, as the ranks exchange them at the start
+constexpr int kIdentityBytes = 512;
 
 // The pause between two looks for a message when none came: short right after one came
 // (the next usually follows at once), growing to 2 ms while nothing comes, so that an
@@ -67,6 +73,31 @@ std::string seconds_text(double seconds) {
 
 }  // namespace
 
+// A request or an answer is larger than Open MPI's eager limit on one node (4 KB): a
+// blocking send would wait, spinning, until the receiver looks for it — up to a poll
+// interval per message, on the coordinator for every task. So the sender posts the
+// message and goes on; one message per destination is outstanding at most (the next
+// request to a rank follows its answer to the last one).
+class MpiWorld::Outbox {
+ public:
+  explicit Outbox(int destinations) : payloads_(static_cast<std::size_t>(destinations)),
+                                      requests_(static_cast<std::size_t>(destinations), MPI_REQUEST_NULL) {}
+
+  // Sends `payload` to `rank`, slot `index` of the outbox, after the slot's previous message.
+  void post(std::size_t index, int rank, int tag, std::string payload) {
+    MPI_Wait(&requests_[index], MPI_STATUS_IGNORE);
+    payloads_[index] = std::move(payload);
+    MPI_Isend(payloads_[index].data(), static_cast<int>(payloads_[index].size()), MPI_CHAR, rank, tag, MPI_COMM_WORLD,
+              &requests_[index]);
+  }
+
+  void flush() { MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE); }
+
+ private:
+  std::vector<std::string> payloads_;
+  std::vector<MPI_Request> requests_;
+};
+
 std::optional<int> launcher_rank() {
   // Open MPI's mpirun; srun and other PMIx or PMI launchers
   for (const char* variable : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"}) {
@@ -79,9 +110,23 @@ std::optional<int> launcher_rank() {
   return std::nullopt;
 }
 
-MpiWorld::MpiWorld(int rank, int size) : rank_(rank), size_(size), in_flight_(static_cast<std::size_t>(size - 1), 0) {}
+MpiWorld::MpiWorld(int rank, int size)
+    : rank_(rank),
+      size_(size),
+      in_flight_(static_cast<std::size_t>(size - 1), 0),
+      outbox_(std::make_unique<Outbox>(rank == 0 ? size - 1 : 1)) {}
 
-std::unique_ptr<MpiWorld> MpiWorld::join(const std::string& option) {
+std::string MpiWorld::build_fingerprint() {
+  simcore::MatchConfig config;
+  config.referee.half_seconds = 2;
+  const agent::TeamSpec mrb = agent::parse_team_spec("mrb");
+  const simcore::MatchResult result = measure::play_match(config, 1, mrb, agent::parse_team_spec("simple")).result;
+  const std::string commit = git_commit();
+  return (commit.empty() ? std::string("no commit") : commit.substr(0, 12)) + ", match hash " +
+         base::hash_hex(result.hash);
+}
+
+std::unique_ptr<MpiWorld> MpiWorld::join(const std::string& option, const std::string& fingerprint) {
   if (!launcher_rank()) {
     throw std::invalid_argument(option + ": this process was not started by mpirun or srun (e.g. mpirun -np 3 teamtune "
                                 "tune ... " + option + ": rank 0 coordinates, the other ranks play)");
@@ -92,10 +137,34 @@ std::unique_ptr<MpiWorld> MpiWorld::join(const std::string& option) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   std::unique_ptr<MpiWorld> world(new MpiWorld(rank, size));
+  world->serving_ = false;
   if (size < 2) {
     throw std::invalid_argument(option + ": the MPI job has a single rank, so nobody plays the matches: start at least "
                                 "2 (rank 0 coordinates, the others play), e.g. mpirun -np 3");
   }
+  // every rank learns every rank's host and fingerprint, so all take the same decision
+  char host[MPI_MAX_PROCESSOR_NAME] = {};
+  int host_length = 0;
+  MPI_Get_processor_name(host, &host_length);
+  std::string mine = std::string(host, static_cast<std::size_t>(host_length)) + '\0' + fingerprint;
+  mine.resize(kIdentityBytes, '\0');
+  std::vector<char> all(static_cast<std::size_t>(size) * kIdentityBytes);
+  MPI_Allgather(mine.data(), kIdentityBytes, MPI_CHAR, all.data(), kIdentityBytes, MPI_CHAR, MPI_COMM_WORLD);
+  const auto identity = [&all](int of) {
+    const char* begin = all.data() + static_cast<std::size_t>(of) * kIdentityBytes;
+    const std::string name(begin);
+    return std::pair<std::string, std::string>(name, std::string(begin + name.size() + 1));
+  };
+  const auto [first_host, first_fingerprint] = identity(0);
+  for (int other = 1; other < size; ++other) {
+    const auto [other_host, other_fingerprint] = identity(other);
+    if (other_fingerprint != first_fingerprint) {
+      throw std::invalid_argument(option + ": rank " + std::to_string(other) + " on " + other_host + " (" +
+                                  other_fingerprint + ") would not play the matches of rank 0 on " + first_host + " (" +
+                                  first_fingerprint + "): every rank must run the same teamtune build");
+    }
+  }
+  world->serving_ = true;
   return world;
 }
 
@@ -105,12 +174,16 @@ MpiWorld::~MpiWorld() {
     if (std::any_of(in_flight_.begin(), in_flight_.end(), [](long id) { return id != 0; })) {
       MPI_Abort(MPI_COMM_WORLD, exit_code_);
     }
-    for (int player = 1; player < size_; ++player) send_payload("", player, kStopTag);
+    outbox_->flush();
+    if (serving_) {
+      for (int player = 1; player < size_; ++player) send_payload("", player, kStopTag);
+    }
   }
+  outbox_->flush();
   MPI_Finalize();
 }
 
-int MpiWorld::serve() {
+int MpiWorld::serve(const std::function<std::string(const std::string&)>& answer) {
   ::signal(SIGINT, SIG_IGN);
   ::signal(SIGTERM, SIG_IGN);
   Backoff backoff;
@@ -125,7 +198,7 @@ int MpiWorld::serve() {
     backoff.reset();
     const std::string payload = receive_payload(status);
     if (status.MPI_TAG == kStopTag) return 0;
-    send_payload(answer_request(payload), 0, kAnswerTag);
+    outbox_->post(0, 0, kAnswerTag, answer(payload));
   }
 }
 
@@ -137,7 +210,7 @@ class MpiExecutor::Batch {
   Batch(MpiExecutor& executor, const simcore::MatchConfig& config, std::span<const MatchTask> tasks)
       : executor_(executor),
         world_(executor.world_),
-        config_json_(config.to_json()),
+        request_writer_(config),
         tasks_(tasks),
         timeout_(std::chrono::duration_cast<Clock::duration>(
             std::chrono::duration<double>(executor.options_.match_timeout_seconds))),
@@ -156,7 +229,7 @@ class MpiExecutor::Batch {
 
   MpiExecutor& executor_;
   MpiWorld& world_;
-  const nlohmann::json config_json_;
+  RequestWriter request_writer_;
   std::span<const MatchTask> tasks_;
   const Clock::duration timeout_;
   Dispatch dispatch_;
@@ -198,7 +271,7 @@ void MpiExecutor::Batch::assign_idle() {
     dispatch_.assign(slot, *task);
     deadlines_[slot] = Clock::now() + timeout_;
     world_.in_flight_[slot] = id;
-    send_payload(encode_request(id, config_json_, tasks_[*task]), static_cast<int>(slot) + 1, kTaskTag);
+    world_.outbox_->post(slot, static_cast<int>(slot) + 1, kTaskTag, request_writer_.line(id, tasks_[*task]));
   }
 }
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tuner/match_executor.h"
+#include "tuner/worker.h"
 
 namespace teamtune::tuner {
 
@@ -27,9 +28,16 @@ std::optional<int> launcher_rank();
 class MpiWorld {
  public:
   // Starts MPI. `option` names what asked for it in errors (e.g. "--executor mpi").
-  // @throws std::invalid_argument when the process was not started by mpirun or srun, or
-  //   when the job has a single rank (nobody to play the matches).
-  static std::unique_ptr<MpiWorld> join(const std::string& option);
+  // Every rank tells the others its host and `fingerprint`: ranks that would not play the
+  // same matches bit for bit (another build, another ODE) must not play in one run.
+  // @throws std::invalid_argument on every rank when the process was not started by
+  //   mpirun or srun, when the job has a single rank (nobody to play the matches), or when
+  //   a rank's fingerprint differs from rank 0's.
+  static std::unique_ptr<MpiWorld> join(const std::string& option, const std::string& fingerprint = build_fingerprint());
+
+  // This build's git commit and the state hash of a short match it plays: equal on two
+  // machines when they play the same matches (docs/CLUSTER.md, "One build").
+  static std::string build_fingerprint();
   // On rank 0: tells every player to stop and waits for them in MPI_Finalize; when a
   // player is still busy with a match the coordinator abandoned, ends the job with
   // MPI_Abort and the exit code of finish() (1 if it was not called) instead.
@@ -43,8 +51,9 @@ class MpiWorld {
 
   // A player (rank > 0): plays the matches rank 0 sends until it says stop; returns the
   // exit code. SIGINT and SIGTERM are ignored: the coordinator decides when to stop, and
-  // the launcher kills what is left when the job ends.
-  int serve();
+  // the launcher kills what is left when the job ends. `answer` turns a request line into
+  // its response line (the dispatch benchmark answers without playing).
+  int serve(const std::function<std::string(const std::string&)>& answer = answer_request);
 
   // On rank 0: the exit code the job ends with if it has to be aborted.
   void finish(int exit_code) { exit_code_ = exit_code; }
@@ -53,11 +62,16 @@ class MpiWorld {
   friend class MpiExecutor;
   MpiWorld(int rank, int size);
 
+  // Messages sent without waiting for their receiver (MPI_Isend), each kept until sent.
+  class Outbox;
+
   int rank_ = 0;
   int size_ = 1;
   int exit_code_ = 1;
+  bool serving_ = true;  // whether the players wait for rank 0's stop
   // by player slot (rank - 1), on rank 0: the request it plays, 0 when idle
   std::vector<long> in_flight_;
+  std::unique_ptr<Outbox> outbox_;
 };
 
 struct MpiExecutorOptions {

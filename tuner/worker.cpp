@@ -12,13 +12,18 @@
 
 namespace teamtune::tuner {
 
-std::string encode_request(long id, const nlohmann::json& config, const MatchTask& task) {
-  const nlohmann::json request{{"id", id},
-                               {"seed", task.seed},
-                               {"config", config},
-                               {"left", team_to_json(task.left)},
-                               {"right", team_to_json(task.right)}};
-  return request.dump() + "\n";
+RequestWriter::RequestWriter(const simcore::MatchConfig& config) : config_(config.to_json().dump()) {}
+
+std::string RequestWriter::line(long id, const MatchTask& task) {
+  return "{\"id\":" + std::to_string(id) + ",\"seed\":" + std::to_string(task.seed) + ",\"config\":" + config_ +
+         ",\"left\":" + team_text(task.left) + ",\"right\":" + team_text(task.right) + "}\n";
+}
+
+const std::string& RequestWriter::team_text(const agent::TeamSpec& team) {
+  for (const auto& [known, text] : teams_) {
+    if (known.name == team.name && known.decision_layer == team.decision_layer && known.weights == team.weights) return text;
+  }
+  return teams_.emplace_back(team, team_to_json(team).dump()).second;
 }
 
 void prepare_worker_process(pid_t parent) {

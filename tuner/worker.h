@@ -14,12 +14,26 @@
 #include <optional>
 #include <string>
 #include <sys/types.h>
+#include <utility>
+#include <vector>
 
 #include "tuner/match_executor.h"
 
 namespace teamtune::tuner {
 
-std::string encode_request(long id, const nlohmann::json& config, const MatchTask& task);
+// Writes the request lines of one batch, each with its newline. A coordinator that feeds
+// many ranks writes many requests: the config's JSON text is written once, and each
+// team's once (a batch plays a few teams many times).
+class RequestWriter {
+ public:
+  explicit RequestWriter(const simcore::MatchConfig& config);
+  std::string line(long id, const MatchTask& task);
+
+ private:
+  const std::string& team_text(const agent::TeamSpec& team);
+  std::string config_;
+  std::vector<std::pair<agent::TeamSpec, std::string>> teams_;
+};
 
 // Makes this process a well-behaved worker of `parent` (0: unknown): it dies with its
 // coordinator (PR_SET_PDEATHSIG), and ignores SIGINT, which the terminal sends to the

@@ -187,7 +187,7 @@ class WorkerPool::Batch {
  public:
   Batch(WorkerPool& pool, const simcore::MatchConfig& config, std::span<const MatchTask> tasks)
       : pool_(pool),
-        config_json_(config.to_json()),
+        request_writer_(config),
         tasks_(tasks),
         timeout_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(pool.options_.match_timeout_seconds))),
         dispatch_(tasks, pool.workers_.size()),
@@ -212,7 +212,7 @@ class WorkerPool::Batch {
   void check_deadlines();
 
   WorkerPool& pool_;
-  const nlohmann::json config_json_;
+  RequestWriter request_writer_;
   std::span<const MatchTask> tasks_;
   const Clock::duration timeout_;
   Dispatch dispatch_;
@@ -243,7 +243,7 @@ void WorkerPool::Batch::send(std::size_t slot, std::size_t task) {
     dispatch_.assign(slot, *next);
     requests_[slot] = {pool_.next_id_++, Clock::now() + timeout_};
     try {
-      send_all(pool_.workers_[slot].fd, encode_request(requests_[slot].id, config_json_, tasks_[*next]));
+      send_all(pool_.workers_[slot].fd, request_writer_.line(requests_[slot].id, tasks_[*next]));
       return;
     } catch (const std::runtime_error& e) {
       const pid_t pid = pool_.workers_[slot].pid;

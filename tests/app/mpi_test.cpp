@@ -266,6 +266,15 @@ TEST(MpiRun, BadUseOfTheMpiExecutorIsOneLineAndExitTwo) {
   ASSERT_EQ(teamtune_lines(both.err).size(), 1u) << both.err;
   EXPECT_NE(both.err.find("not with --executor mpi"), std::string::npos) << both.err;
 
+  // a rank of another build (MPMD: two ranks of teamtune, one of mpi_other_build)
+  std::vector<std::string> mixed = mpi_tune(2, file);
+  mixed.insert(mixed.end(), {":", "-np", "1", OTHER_BUILD});
+  const auto other = run(mixed);
+  EXPECT_EQ(other.exit_code, 2) << other.err;
+  ASSERT_EQ(teamtune_lines(other.err).size(), 1u) << other.err;
+  EXPECT_NE(other.err.find("rank 2 on "), std::string::npos) << other.err;
+  EXPECT_NE(other.err.find("(another build) would not play the matches of rank 0"), std::string::npos) << other.err;
+
   const auto unknown = teamtune(shell(tune_arguments(file, "1")) + " --executor cluster");
   EXPECT_EQ(unknown.exit_code, 2) << unknown.err;
   EXPECT_EQ(unknown.err_lines(), 1) << unknown.err;
