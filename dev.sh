@@ -17,8 +17,9 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libsqlite3-dev libsqlitecpp-dev sqlite3 python3-pandas
   libnlopt-cxx-dev libpagmo-dev
-  # the cluster executor: Open MPI's library, and mpirun for its tests
-  libopenmpi-dev openmpi-bin
+  # the cluster executor: Open MPI's library, mpirun, and a one-node Slurm cluster
+  # (with munge, and ss of iproute2 in its start script) for its tests
+  libopenmpi-dev openmpi-bin slurm-wlm munge iproute2
   # reports/: node runs npm ci (the pinned Vega packages the report inlines) and the
   # browser tests, which drive Debian's chromium headless
   nodejs chromium

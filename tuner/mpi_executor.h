@@ -36,7 +36,7 @@ class MpiWorld {
   static std::unique_ptr<MpiWorld> join(const std::string& option, const std::string& fingerprint = build_fingerprint());
 
   // This build's git commit and the state hash of a short match it plays: equal on two
-  // machines when they play the same matches (docs/CLUSTER.md, "One build").
+  // machines when they play the same matches (docs/CLUSTER.md, "How it works").
   static std::string build_fingerprint();
   // On rank 0: tells every player to stop and waits for them in MPI_Finalize; when a
   // player is still busy with a match the coordinator abandoned, ends the job with

@@ -9,13 +9,13 @@
 // TEAM is team_to_json() of run_config.h. The worker never opens the database.
 #pragma once
 
+#include <deque>
 #include <iosfwd>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <sys/types.h>
 #include <utility>
-#include <vector>
 
 #include "tuner/match_executor.h"
 
@@ -32,7 +32,8 @@ class RequestWriter {
  private:
   const std::string& team_text(const agent::TeamSpec& team);
   std::string config_;
-  std::vector<std::pair<agent::TeamSpec, std::string>> teams_;
+  // a deque: a line holds references to two texts while the second may be added
+  std::deque<std::pair<agent::TeamSpec, std::string>> teams_;
 };
 
 // Makes this process a well-behaved worker of `parent` (0: unknown): it dies with its

@@ -28,5 +28,5 @@ add_executable(mpi_other_build mpi_other_build.cpp)
 target_link_libraries(mpi_other_build PRIVATE teamtune_tuner teamtune_options)
 teamtune_test(app_mpi_test SOURCES mpi_test.cpp LIBS teamtune_db nlohmann_json::nlohmann_json LABELS slow TIMEOUT 600)
 target_compile_definitions(app_mpi_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>" MPIRUN="${MPIEXEC_EXECUTABLE}"
-  OTHER_BUILD="$<TARGET_FILE:mpi_other_build>")
+  OTHER_BUILD="$<TARGET_FILE:mpi_other_build>" SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(app_mpi_test teamtune mpi_other_build)

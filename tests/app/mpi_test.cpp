@@ -5,6 +5,7 @@
 // coordinator finishes the trial in flight, Ctrl-C on mpirun stops at once.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -117,6 +118,75 @@ TEST_P(MpiSearch, TwoThreeAndFiveRanksStoreTheTrialsOfOneWorker) {
     const nlohmann::json started = nlohmann::json::parse(reader.events(reader.find_run("small")->id).front().detail_json);
     EXPECT_EQ(started["workers"], ranks - 1);  // every rank but the coordinator plays
   }
+}
+
+// docs/cluster/teamtune.sbatch, with mpirun for srun: the trials of one worker.
+TEST(MpiRun, TheSlurmScriptStoresTheTrialsOfOneWorker) {
+  const TempDir dir;
+  const std::filesystem::path reference = dir / "one-worker.db";
+  const auto one = teamtune(shell(tune_arguments(reference, "1")) + " --quiet");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const std::filesystem::path file = dir / "slurm.db";
+  // the script is given the database and the run, then the other options
+  std::vector<std::string> options = tune_arguments(file, "1");
+  for (const char* flag : {"--db", "--run", "--workers"}) {
+    const auto at = std::find(options.begin(), options.end(), flag);
+    options.erase(at, at + 2);
+  }
+  std::string launcher;
+  for (const std::string& part : mpirun(3)) launcher += part + " ";
+  std::vector<std::string> script{"env", "TEAMTUNE=" TEAMTUNE_BINARY, "TEAMTUNE_LAUNCH=" + launcher, "bash",
+                                  SOURCE_DIR "/docs/cluster/teamtune.sbatch", file.string(), "small"};
+  script.insert(script.end(), options.begin() + 2, options.end());  // without the binary and "tune"
+  const auto job = run(script);
+  ASSERT_EQ(job.exit_code, 0) << job.out << job.err;
+  EXPECT_EQ(stored_trials(file), stored_trials(reference));
+
+  // a database in a directory that is not there: one line, exit 2
+  script[5] = (dir / "missing" / "x.db").string();
+  const auto missing = run(script);
+  EXPECT_EQ(missing.exit_code, 2) << missing.err;
+  EXPECT_NE(missing.err.find("does not exist"), std::string::npos) << missing.err;
+}
+
+// The same script submitted with sbatch to a real one-node Slurm cluster, which the test
+// starts on loopback (tests/app/slurm/start-cluster.sh) and stops again; srun starts
+// the ranks (PMIx).
+TEST(MpiRun, TheSlurmScriptRunsAsASlurmJob) {
+  if (::geteuid() != 0) GTEST_SKIP() << "a Slurm cluster of its own needs root (slurmd runs the job steps)";
+  const TempDir dir;
+  const std::filesystem::path reference = dir / "one-worker.db";
+  const auto one = teamtune(shell(tune_arguments(reference, "1")) + " --quiet");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+
+  const std::string cluster = (dir / "cluster").string();
+  // ports of their own, so that the test never meets another cluster of this machine
+  const int port = 20000 + static_cast<int>(::getpid() % 20000) * 2;
+  const std::string slurm = SOURCE_DIR "/tests/app/slurm/";
+  const auto started = run({"env", "SLURM_TEST_CTLD_PORT=" + std::to_string(port),
+                            "SLURM_TEST_SLURMD_PORT=" + std::to_string(port + 1), "bash", slurm + "start-cluster.sh", cluster});
+  ASSERT_EQ(started.exit_code, 0) << started.out << started.err;
+  struct Stop {
+    std::string script, cluster;
+    ~Stop() { (void)std::system(("bash '" + script + "' '" + cluster + "' > /dev/null 2>&1").c_str()); }
+  } stop{slurm + "stop-cluster.sh", cluster};
+
+  const std::filesystem::path file = dir / "slurm-job.db";
+  std::vector<std::string> options = tune_arguments(file, "1");
+  for (const char* flag : {"--db", "--run", "--workers"}) {
+    const auto at = std::find(options.begin(), options.end(), flag);
+    options.erase(at, at + 2);
+  }
+  std::vector<std::string> submit{"env", "SLURM_CONF=" + cluster + "/etc/slurm.conf", "TEAMTUNE=" TEAMTUNE_BINARY,
+                                  "sbatch", "--wait", "--ntasks=3", "--output=" + (dir / "job.out").string(),
+                                  SOURCE_DIR "/docs/cluster/teamtune.sbatch", file.string(), "small"};
+  submit.insert(submit.end(), options.begin() + 2, options.end());
+  const auto job = run(submit);
+  ASSERT_EQ(job.exit_code, 0) << job.out << job.err << testing::read_file((dir / "job.out").string());
+  const std::string output = testing::read_file((dir / "job.out").string());
+  EXPECT_NE(output.find("MPI job of 3 ranks"), std::string::npos) << output;
+  EXPECT_EQ(stored_trials(file), stored_trials(reference));
+  EXPECT_EQ(stored_validations(file), stored_validations(reference));
 }
 
 TEST(MpiRun, ReproduceAndValidateRunOnTheRanksToo) {

@@ -12,6 +12,7 @@ teamtune_test(tuner_race_test SOURCES race_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_tune_race_test SOURCES tune_race_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_progress_test SOURCES progress_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_dispatch_test SOURCES dispatch_test.cpp LIBS ${tuner_test_libs})
+teamtune_test(tuner_worker_protocol_test SOURCES worker_protocol_test.cpp LIBS ${tuner_test_libs})
 
 # A worker that misbehaves on request (crash, hang, error) for the pool's failure tests.
 add_executable(tuner_fault_worker fault_worker.cpp)

@@ -1,0 +1,67 @@
+// The worker protocol's lines (tuner/worker.h): the request lines a batch is written as,
+// and what a response line says.
+#include "tuner/worker.h"
+
+#include <gtest/gtest.h>
+
+#include "measure/play_match.h"
+#include "tuner/objective.h"
+#include "tuner/run_config.h"
+
+namespace teamtune::tuner {
+namespace {
+
+// Tasks between six different teams, each met several times: every new team is written
+// while the line already holds the text of its other team.
+std::vector<MatchTask> tasks_between_many_teams() {
+  std::vector<agent::TeamSpec> teams;
+  for (int i = 0; i < 6; ++i) {
+    agent::TeamSpec team = agent::parse_team_spec("mrb");
+    team.weights.set(static_cast<evaluator::TacticalSituation>(0), static_cast<evaluator::GoalId>(0), 1.0 + i);
+    team.name = "team " + std::to_string(i);
+    teams.push_back(team);
+  }
+  std::vector<MatchTask> tasks;
+  for (int round = 0; round < 3; ++round) {
+    for (std::size_t i = 0; i < teams.size(); ++i) {
+      tasks.push_back({static_cast<std::uint64_t>(100 * round + i), teams[i], teams[(i + 1) % teams.size()], "", 0});
+    }
+  }
+  return tasks;
+}
+
+TEST(RequestWriter, WritesEachTasksSeedConfigAndTeams) {
+  simcore::MatchConfig config;
+  config.referee.half_seconds = 7;
+  RequestWriter writer(config);
+  const std::vector<MatchTask> tasks = tasks_between_many_teams();
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    const std::string line = writer.line(static_cast<long>(i) + 5, tasks[i]);
+    ASSERT_EQ(line.back(), '\n');
+    const nlohmann::json request = nlohmann::json::parse(line);
+    EXPECT_EQ(request.at("id"), static_cast<long>(i) + 5);
+    EXPECT_EQ(request.at("seed"), tasks[i].seed);
+    EXPECT_EQ(request.at("config"), config.to_json());
+    EXPECT_EQ(request.at("left"), team_to_json(tasks[i].left)) << "task " << i;
+    EXPECT_EQ(request.at("right"), team_to_json(tasks[i].right)) << "task " << i;
+  }
+}
+
+TEST(ReadAnswer, TellsAPlayedMatchFromEveryKindOfFailure) {
+  simcore::MatchConfig config;
+  config.referee.half_seconds = 1;
+  const agent::TeamSpec mrb = agent::parse_team_spec("mrb");
+  const simcore::MatchResult result = measure::play_match(config, 3, mrb, mrb).result;
+  const std::string good = nlohmann::json{{"id", 9}, {"result", result.to_json()}}.dump();
+
+  const Answer played = read_answer(good, 9);
+  ASSERT_TRUE(played.played.has_value()) << played.failure;
+  EXPECT_EQ(played.played->hash, result.hash);
+  EXPECT_EQ(read_answer(good, 8).failure, "answered another request");
+  EXPECT_EQ(read_answer("{\"id\": 9, \"error\": \"boom\"}", 9).failure, "reported: boom");
+  EXPECT_EQ(read_answer("not json", 9).failure, "sent a line that is not JSON");
+  EXPECT_EQ(read_answer("{\"id\": 9, \"result\": {}}", 9).failure.rfind("sent a bad result (", 0), 0u);
+}
+
+}  // namespace
+}  // namespace teamtune::tuner
