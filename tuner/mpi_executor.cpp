@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <deque>
+#include <exception>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <thread>
@@ -172,7 +173,7 @@ MpiWorld::~MpiWorld() {
   if (rank_ == 0) {
     // a player still in an abandoned match would not read its stop before the match ends
     if (std::any_of(in_flight_.begin(), in_flight_.end(), [](long id) { return id != 0; })) {
-      MPI_Abort(MPI_COMM_WORLD, exit_code_);
+      MPI_Abort(MPI_COMM_WORLD, std::uncaught_exceptions() > 0 ? 1 : exit_code_);
     }
     outbox_->flush();
     if (serving_) {

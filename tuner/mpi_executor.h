@@ -38,9 +38,10 @@ class MpiWorld {
   // This build's git commit and the state hash of a short match it plays: equal on two
   // machines when they play the same matches (docs/CLUSTER.md, "How it works").
   static std::string build_fingerprint();
-  // On rank 0: tells every player to stop and waits for them in MPI_Finalize; when a
-  // player is still busy with a match the coordinator abandoned, ends the job with
-  // MPI_Abort and the exit code of finish() (1 if it was not called) instead.
+  // On rank 0: tells every player to stop and waits for them in MPI_Finalize. When a
+  // player is still busy with a match the coordinator abandoned (a second signal) or
+  // gave up on (silent beyond the match timeout), ends the job with MPI_Abort instead:
+  // with the exit code of finish(), 0 if it was not called, 1 while an exception leaves.
   ~MpiWorld();
   MpiWorld(const MpiWorld&) = delete;
   MpiWorld& operator=(const MpiWorld&) = delete;
@@ -67,7 +68,7 @@ class MpiWorld {
 
   int rank_ = 0;
   int size_ = 1;
-  int exit_code_ = 1;
+  int exit_code_ = 0;
   bool serving_ = true;  // whether the players wait for rank 0's stop
   // by player slot (rank - 1), on rank 0: the request it plays, 0 when idle
   std::vector<long> in_flight_;

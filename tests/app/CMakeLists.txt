@@ -23,10 +23,14 @@ foreach(test app_tuner_commands_test app_tune_command_test)
 endforeach()
 
 # The tuner's commands as an MPI job under the real mpirun, on loopback (docs/CLUSTER.md).
-# mpi_other_build is a rank of another build (another fingerprint), which the job refuses.
+# mpi_other_build is a rank of another build (another fingerprint), which the job refuses;
+# mpi_silent_player a rank that takes a match and never answers.
 add_executable(mpi_other_build mpi_other_build.cpp)
 target_link_libraries(mpi_other_build PRIVATE teamtune_tuner teamtune_options)
+add_executable(mpi_silent_player mpi_silent_player.cpp)
+target_link_libraries(mpi_silent_player PRIVATE teamtune_tuner teamtune_options)
 teamtune_test(app_mpi_test SOURCES mpi_test.cpp LIBS teamtune_db nlohmann_json::nlohmann_json LABELS slow TIMEOUT 600)
 target_compile_definitions(app_mpi_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>" MPIRUN="${MPIEXEC_EXECUTABLE}"
-  OTHER_BUILD="$<TARGET_FILE:mpi_other_build>" SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(app_mpi_test teamtune mpi_other_build)
+  OTHER_BUILD="$<TARGET_FILE:mpi_other_build>" SILENT_PLAYER="$<TARGET_FILE:mpi_silent_player>"
+  SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(app_mpi_test teamtune mpi_other_build mpi_silent_player)

@@ -249,6 +249,32 @@ TEST(MpiRun, APlayerOrTheCoordinatorKilledEndsTheJobAndTheSameCommandResumesToTh
   EXPECT_EQ(stored_validations(file), stored_validations(reference));
 }
 
+TEST(MpiRun, ASilentPlayerHasItsMatchPlayedElsewhereAndTheRunStoresTheTrialsOfOneWorker) {
+  const TempDir dir;
+  const std::filesystem::path reference = dir / "one-worker.db";
+  const auto one = teamtune(shell(tune_arguments(reference, "1")) + " --quiet");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const std::filesystem::path file = dir / "silent.db";
+  // ranks 0 and 1 are teamtune, rank 2 takes its first match and never answers
+  std::vector<std::string> job = mpi_tune(2, file);
+  job.insert(job.end(), {"--match-timeout", "3s", ":", "-np", "1", SILENT_PLAYER});
+  const auto ended = run(job);
+  // the run ends as it should, and then the job is ended for the rank still silent
+  EXPECT_EQ(ended.exit_code, 0) << ended.out << ended.err;
+  EXPECT_NE(ended.out.find("finished (MAXEVAL_REACHED)"), std::string::npos) << ended.out;
+  EXPECT_EQ(stored_trials(file), stored_trials(reference));
+  EXPECT_EQ(stored_validations(file), stored_validations(reference));
+  const db::Reader reader(file);
+  int silent = 0;
+  for (const db::StoredEvent& e : reader.events(reader.find_run("small")->id)) {
+    if (e.kind == "worker_failed" && e.detail_json.find("rank 2 did not answer within the match timeout of 3 s") !=
+                                         std::string::npos) {
+      ++silent;
+    }
+  }
+  EXPECT_EQ(silent, 1);  // its one match; it got no other
+}
+
 TEST(MpiRun, SigintToTheCoordinatorFinishesTheTrialInFlightAndTheSameCommandResumes) {
   const TempDir dir;
   const std::filesystem::path reference = reference_run(dir, "15");
