@@ -175,7 +175,6 @@ MpiWorld::~MpiWorld() {
     if (std::any_of(in_flight_.begin(), in_flight_.end(), [](long id) { return id != 0; })) {
       MPI_Abort(MPI_COMM_WORLD, std::uncaught_exceptions() > 0 ? 1 : exit_code_);
     }
-    outbox_->flush();
     if (serving_) {
       for (int player = 1; player < size_; ++player) send_payload("", player, kStopTag);
     }

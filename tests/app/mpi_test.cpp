@@ -93,6 +93,25 @@ pid_t wait_for_rank(pid_t launcher, int rank) {
   return pid;
 }
 
+// The small run on one worker process, which every MPI run is compared with.
+std::filesystem::path one_worker_run(const TempDir& dir, const std::vector<std::string>& search = {}) {
+  const std::filesystem::path reference = dir / "one-worker.db";
+  const auto one = teamtune(shell(tune_arguments(reference, "1", "5", search)) + " --quiet");
+  EXPECT_EQ(one.exit_code, 0) << one.err;
+  return reference;
+}
+
+// The small run's options after the database and the run, which the Slurm script takes first.
+std::vector<std::string> script_options() {
+  std::vector<std::string> options = tune_arguments("unused.db", "1");
+  options.erase(options.begin(), options.begin() + 2);  // the binary and "tune"
+  for (const char* flag : {"--db", "--run", "--workers"}) {
+    const auto at = std::find(options.begin(), options.end(), flag);
+    options.erase(at, at + 2);
+  }
+  return options;
+}
+
 class MpiSearch : public ::testing::TestWithParam<std::vector<std::string>> {};
 
 INSTANTIATE_TEST_SUITE_P(Searches, MpiSearch, ::testing::Values(std::vector<std::string>{}, kCmaesWithRace),
@@ -101,9 +120,7 @@ INSTANTIATE_TEST_SUITE_P(Searches, MpiSearch, ::testing::Values(std::vector<std:
 TEST_P(MpiSearch, TwoThreeAndFiveRanksStoreTheTrialsOfOneWorker) {
   const std::vector<std::string>& search = GetParam();
   const TempDir dir;
-  const std::filesystem::path reference = dir / "one-worker.db";
-  const auto one = teamtune(shell(tune_arguments(reference, "1", "5", search)) + " --quiet");
-  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const std::filesystem::path reference = one_worker_run(dir, search);
   const std::vector<StoredTrial> expected = stored_trials(reference);
   ASSERT_EQ(expected.size(), static_cast<std::size_t>(kTrials));
   for (const int ranks : {2, 3, 5}) {
@@ -123,21 +140,15 @@ TEST_P(MpiSearch, TwoThreeAndFiveRanksStoreTheTrialsOfOneWorker) {
 // docs/cluster/teamtune.sbatch, with mpirun for srun: the trials of one worker.
 TEST(MpiRun, TheSlurmScriptStoresTheTrialsOfOneWorker) {
   const TempDir dir;
-  const std::filesystem::path reference = dir / "one-worker.db";
-  const auto one = teamtune(shell(tune_arguments(reference, "1")) + " --quiet");
-  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const std::filesystem::path reference = one_worker_run(dir);
   const std::filesystem::path file = dir / "slurm.db";
   // the script is given the database and the run, then the other options
-  std::vector<std::string> options = tune_arguments(file, "1");
-  for (const char* flag : {"--db", "--run", "--workers"}) {
-    const auto at = std::find(options.begin(), options.end(), flag);
-    options.erase(at, at + 2);
-  }
+  const std::vector<std::string> options = script_options();
   std::string launcher;
   for (const std::string& part : mpirun(3)) launcher += part + " ";
   std::vector<std::string> script{"env", "TEAMTUNE=" TEAMTUNE_BINARY, "TEAMTUNE_LAUNCH=" + launcher, "bash",
                                   SOURCE_DIR "/docs/cluster/teamtune.sbatch", file.string(), "small"};
-  script.insert(script.end(), options.begin() + 2, options.end());  // without the binary and "tune"
+  script.insert(script.end(), options.begin(), options.end());
   const auto job = run(script);
   ASSERT_EQ(job.exit_code, 0) << job.out << job.err;
   EXPECT_EQ(stored_trials(file), stored_trials(reference));
@@ -155,9 +166,7 @@ TEST(MpiRun, TheSlurmScriptStoresTheTrialsOfOneWorker) {
 TEST(MpiRun, TheSlurmScriptRunsAsASlurmJob) {
   if (::geteuid() != 0) GTEST_SKIP() << "a Slurm cluster of its own needs root (slurmd runs the job steps)";
   const TempDir dir;
-  const std::filesystem::path reference = dir / "one-worker.db";
-  const auto one = teamtune(shell(tune_arguments(reference, "1")) + " --quiet");
-  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const std::filesystem::path reference = one_worker_run(dir);
 
   const std::string cluster = (dir / "cluster").string();
   // ports of their own, so that the test never meets another cluster of this machine
@@ -172,15 +181,11 @@ TEST(MpiRun, TheSlurmScriptRunsAsASlurmJob) {
   } stop{slurm + "stop-cluster.sh", cluster};
 
   const std::filesystem::path file = dir / "slurm-job.db";
-  std::vector<std::string> options = tune_arguments(file, "1");
-  for (const char* flag : {"--db", "--run", "--workers"}) {
-    const auto at = std::find(options.begin(), options.end(), flag);
-    options.erase(at, at + 2);
-  }
+  const std::vector<std::string> options = script_options();
   std::vector<std::string> submit{"env", "SLURM_CONF=" + cluster + "/etc/slurm.conf", "TEAMTUNE=" TEAMTUNE_BINARY,
                                   "sbatch", "--wait", "--ntasks=3", "--output=" + (dir / "job.out").string(),
                                   SOURCE_DIR "/docs/cluster/teamtune.sbatch", file.string(), "small"};
-  submit.insert(submit.end(), options.begin() + 2, options.end());
+  submit.insert(submit.end(), options.begin(), options.end());
   const auto job = run(submit);
   ASSERT_EQ(job.exit_code, 0) << job.out << job.err << testing::read_file((dir / "job.out").string());
   const std::string output = testing::read_file((dir / "job.out").string());
@@ -251,9 +256,7 @@ TEST(MpiRun, APlayerOrTheCoordinatorKilledEndsTheJobAndTheSameCommandResumesToTh
 
 TEST(MpiRun, ASilentPlayerHasItsMatchPlayedElsewhereAndTheRunStoresTheTrialsOfOneWorker) {
   const TempDir dir;
-  const std::filesystem::path reference = dir / "one-worker.db";
-  const auto one = teamtune(shell(tune_arguments(reference, "1")) + " --quiet");
-  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const std::filesystem::path reference = one_worker_run(dir);
   const std::filesystem::path file = dir / "silent.db";
   // ranks 0 and 1 are teamtune, rank 2 takes its first match and never answers
   std::vector<std::string> job = mpi_tune(2, file);
