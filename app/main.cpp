@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
     }
   }
   // started by mpirun, every rank meets the same bad input: rank 0 alone says so
-  std::ostream& errors = teamtune::tuner::launcher_rank().value_or(0) == 0 ? std::cerr : quiet_stream();
+  std::ostream& bad_input = teamtune::tuner::launcher_rank().value_or(0) == 0 ? std::cerr : quiet_stream();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -53,16 +53,19 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    errors << "teamtune: " << e.what() << " (see teamtune --help)\n";
+    bad_input << "teamtune: " << e.what() << " (see teamtune --help)\n";
     return kExitBadInput;
   }
   try {
     return run ? run() : kExitBadInput;
   } catch (const std::invalid_argument& e) {
-    errors << "teamtune: " << e.what() << '\n';
+    bad_input << "teamtune: " << e.what() << '\n';
     return kExitBadInput;
   } catch (const std::exception& e) {
-    errors << "teamtune: internal error: " << e.what() << '\n';
+    // not bad input: this rank's own trouble, so every rank tells its own
+    const int rank = teamtune::tuner::launcher_rank().value_or(0);
+    std::cerr << "teamtune: " << (rank > 0 ? "rank " + std::to_string(rank) + ": " : "") << "internal error: " << e.what()
+              << '\n';
     return 3;
   }
 }
