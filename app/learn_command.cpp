@@ -12,6 +12,7 @@
 #include <string>
 
 #include "app/command.h"
+#include "app/options.h"
 #include "base/text.h"
 #include "learning/learning_run.h"
 
@@ -140,7 +141,9 @@ int run_evaluate(const EvaluateOptions& options) {
 void setup_approach(CLI::App& sub, ApproachOptions& all) {
   learning::TrainOptions& options = all.train;
   sub.add_option("--episodes", options.episodes, "Training episodes")->capture_default_str()->check(CLI::Range(1, 100000000));
-  sub.add_option("--seed", options.seed, "Run seed (the same seed gives a bit-identical policy)")->capture_default_str();
+  sub.add_option("--seed", options.seed, "Run seed (the same seed gives a bit-identical policy)")
+      ->check(kSeed)
+      ->capture_default_str();
   sub.add_option("--noise", options.noise, "Observation and wheel noise level: 0 exact, 1 a 2005 world model's")
       ->capture_default_str();
   sub.add_option("--config", options.config_path,
@@ -162,6 +165,7 @@ void setup_evaluate(CLI::App& sub, EvaluateOptions& all) {
   sub.add_option("--policy", options.policy_path, "Policy file from `learn approach` (without it: only the hand-coded controller)");
   sub.add_option("--episodes", options.episodes, "Held-out episodes")->capture_default_str()->check(CLI::Range(1, 100000000));
   sub.add_option("--seed", options.seed, "Seed of the held-out episodes (a stream training never uses)")
+      ->check(kSeed)
       ->capture_default_str();
   sub.add_option("--noise", options.noise, "Observation and wheel noise level: 0 exact, 1 a 2005 world model's")
       ->capture_default_str();

@@ -40,6 +40,10 @@ int run_match(const MatchOptions& options) {
   const simcore::MatchConfig config = options.config.load();
   const agent::TeamSpec left = parse_team_option("--left", options.left);
   const agent::TeamSpec right = parse_team_option("--right", options.right);
+  const std::vector<base::InputFile> inputs{
+      {options.config.config_path, "given as --config"}, {options.left, "given as --left"}, {options.right, "given as --right"}};
+  if (!options.record_path.empty()) base::check_output_is_not_input(options.record_path, "--record", inputs);
+  if (!options.replay_path.empty()) base::check_output_is_not_input(options.replay_path, "--replay", inputs);
   simcore::RecordOptions record;
   record.record = !options.record_path.empty() || !options.replay_path.empty();
   const measure::MatchOutput played = measure::play_match(config, options.seed, left, right, record);
@@ -65,6 +69,7 @@ Command match_command() {
           [](CLI::App& sub) -> std::function<int()> {
             auto options = std::make_shared<MatchOptions>();
             sub.add_option("--seed", options->seed, "Match seed (the same seed gives the same match)")
+                ->check(kSeed)
                 ->capture_default_str();
             sub.add_option("--left", options->left, "Left team: idle | chaser | simple | mrb | a weights file (*.json) played by the mrb agent")->capture_default_str();
             sub.add_option("--right", options->right, "Right team, as --left")->capture_default_str();

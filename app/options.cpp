@@ -1,6 +1,9 @@
 #include "app/options.h"
 
+#include <charconv>
+#include <cstdint>
 #include <nlohmann/json.hpp>
+#include <system_error>
 
 namespace teamtune::app {
 
@@ -22,5 +25,18 @@ simcore::MatchConfig MatchConfigOptions::load() const {
   if (noise) apply("--noise", "vision", "noise", *noise);
   return config;
 }
+
+const CLI::Validator kSeed(
+    [](std::string& text) -> std::string {
+      std::uint64_t value = 0;
+      const char* end = text.data() + text.size();
+      const auto [stop, error] = std::from_chars(text.data(), end, value);
+      if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
+        return "'" + text.substr(0, 40) + "' is not a seed: decimal digits only, 0 to 2^64 - 1";
+      }
+      if (error != std::errc() || stop != end) return text.substr(0, 40) + " does not fit in 64 bits (at most 2^64 - 1)";
+      return "";
+    },
+    "SEED");
 
 }  // namespace teamtune::app

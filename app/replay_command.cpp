@@ -1,5 +1,6 @@
 // teamtune replay: the replay viewer (HTML, canvas) of a match record (docs/REPORTS.md).
 #include "app/command.h"
+#include "base/files.h"
 #include "reports/support.h"
 
 #if TEAMTUNE_REPORTS
@@ -25,6 +26,7 @@ struct ReplayOptions {
 };
 
 int run_replay(const ReplayOptions& options) {
+  base::check_output_is_not_input(options.output, "-o", {{options.record_path, "given as --record"}});
   const nlohmann::json record = reports::read_match_record(options.record_path);
   const std::filesystem::path record_path(options.record_path);
   reports::write_replay(record, record_path.filename().string(), options.output);

@@ -1,5 +1,6 @@
 // teamtune report: one self-contained HTML report of a trial database (docs/REPORTS.md).
 #include "app/command.h"
+#include "base/files.h"
 #include "reports/support.h"
 
 #if TEAMTUNE_REPORTS
@@ -64,6 +65,7 @@ reports::ReportOptions report_options(const ReportCommandOptions& options) {
 }
 
 int run_report(const ReportCommandOptions& options) {
+  base::check_output_is_not_input(options.output, "-o", base::database_inputs(options.db_path, "--db"));
   const db::Reader reader(options.db_path);
   const reports::WrittenReport written = reports::write_report(reader, report_options(options), options.output);
   std::cout << options.output << ": " << written.runs << (written.runs == 1 ? " run, " : " runs, ") << written.trials

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command.h"
+#include "app/options.h"
 #include "measure/skills_lab.h"
 #include "base/files.h"
 #include "simcore/match_record.h"
@@ -104,7 +105,9 @@ Command skills_command() {
             sub.add_option("--intercept-trials", options->intercept_trials, "Scenes for the intercept measurement")
                 ->capture_default_str()
                 ->check(CLI::Range(1, 100000));
-            sub.add_option("--seed", options->seed, "Seed of the random scenes")->capture_default_str();
+            sub.add_option("--seed", options->seed, "Seed of the random scenes")
+                ->check(kSeed)
+                ->capture_default_str();
             sub.add_option("--calibrate-kick", options->calibrate_path,
                            "Instead: measure the kick table and write it (agent/data/kick_calibration.json)");
             sub.add_option("--calibration-seeds", options->calibration_seeds, "Kicks per table entry")

@@ -231,7 +231,9 @@ Command tune_command() {
             sub.add_option("--local-algorithm", options->local_algorithm,
                            "The local algorithm inside MLSL and AUGLAG")
                 ->capture_default_str();
-            sub.add_option("--seed", options->seed, "Run seed: the search's (nlopt_srand, CMA-ES)")->capture_default_str();
+            sub.add_option("--seed", options->seed, "Run seed: the search's (nlopt_srand, CMA-ES)")
+                ->check(kSeed)
+                ->capture_default_str();
             sub.add_option("--start", options->start_path, "Weights file to start from (default: the default weights)");
             sub.add_option("--situations", options->situations, "Situations to tune, comma-separated (default: all)")
                 ->delimiter(',');
@@ -252,9 +254,11 @@ Command tune_command() {
                 ->delimiter(',')
                 ->capture_default_str();
             sub.add_option("--first-seed", options->first_seed, "First training match seed (then +1, +2, ...)")
+                ->check(kSeed)
                 ->capture_default_str();
             sub.add_option("--validation-first-seed", options->validation_first_seed,
                            "First held-out match seed (must not meet the training seeds)")
+                ->check(kSeed)
                 ->capture_default_str();
             sub.add_option("--validation-matches", options->validation_matches,
                            "Held-out matches for best and default weights at the end (0: none)")
@@ -277,6 +281,7 @@ Command tune_command() {
                 ->capture_default_str();
             sub.add_option("--final-first-seed", options->race_rules.first_seed,
                            "With --race: first seed of the final race's blocks")
+                ->check(kSeed)
                 ->needs(race)
                 ->capture_default_str();
             sub.add_option("--max-evals", options->max_evals,

@@ -111,6 +111,34 @@ void check_writable(const std::filesystem::path& path, std::string_view what) {
   std::filesystem::remove(probe_path, ignored);
 }
 
+void check_output_is_not_input(const std::filesystem::path& output, std::string_view output_option,
+                               const std::vector<InputFile>& inputs) {
+  for (const InputFile& input : inputs) {
+    // by identity where both exist; otherwise by name (a database's -wal may be absent now
+    // and come back)
+    std::error_code error;
+    const bool both_exist = std::filesystem::exists(output, error) && std::filesystem::exists(input.path, error);
+    const bool same = both_exist ? std::filesystem::equivalent(output, input.path, error)
+                                 : std::filesystem::weakly_canonical(output, error) ==
+                                       std::filesystem::weakly_canonical(input.path, error);
+    if (same && !error) {
+      throw std::invalid_argument(std::string(output_option) + " = '" + output.string() + "': the same file as " +
+                                  input.path.string() + " (" + input.role + "): writing it would replace that file; "
+                                  "choose another output file");
+    }
+  }
+}
+
+std::vector<InputFile> database_inputs(const std::filesystem::path& path, std::string_view option) {
+  std::filesystem::path wal = path;
+  wal += "-wal";
+  std::filesystem::path shm = path;
+  shm += "-shm";
+  return {{path, "given as " + std::string(option)},
+          {wal, "the write-ahead log of " + std::string(option)},
+          {shm, "the shared-memory index of " + std::string(option)}};
+}
+
 void write_file_atomically(const std::filesystem::path& path, std::string_view text) {
   std::filesystem::path temporary = path;
   temporary += ".tmp";

@@ -7,6 +7,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace teamtune::base {
 
@@ -25,5 +26,20 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view t
 // Whether write_file_atomically could write `path` now (its temporary can be created):
 // long work checks its outputs first. @throws std::invalid_argument naming `what`.
 void check_writable(const std::filesystem::path& path, std::string_view what);
+
+// A file a command reads, and what it is to the command ("given as --db").
+struct InputFile {
+  std::filesystem::path path;
+  std::string role;
+};
+// Refuses an output that is one of the command's inputs, before anything is written: the
+// output would replace it. Files are compared by identity (device and inode), so another
+// name for the same file (a link, ./x, ../dir/x) is caught too; a trial database counts
+// with its write-ahead log and shared-memory files.
+// @throws std::invalid_argument naming `output_option`, the file and the input it is.
+void check_output_is_not_input(const std::filesystem::path& output, std::string_view output_option,
+                               const std::vector<InputFile>& inputs);
+// The database at `path`, named by `option`, as inputs: the file, its -wal and its -shm.
+std::vector<InputFile> database_inputs(const std::filesystem::path& path, std::string_view option);
 
 }  // namespace teamtune::base

@@ -36,6 +36,31 @@ TEST(CliTest, BadUsageIsOneLineAndExitTwo) {
   EXPECT_NE(teamtune("match --noise -1").err.find("vision.noise = -1"), std::string::npos);
 }
 
+// Seeds as typed: "-1", "", a sign or a value beyond 64 bits are refused, never wrapped.
+TEST(CliTest, SeedsAreDecimalDigitsWithinSixtyFourBits) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"match --seed -1", "'-1' is not a seed"},
+      {"match --seed ''", "'' is not a seed"},
+      {"match --seed +5", "'+5' is not a seed"},
+      {"match --seed 0x10", "'0x10' is not a seed"},
+      {"match --seed 18446744073709551616", "18446744073709551616 does not fit in 64 bits"},
+      {"match --seed 18446744073709551621", "18446744073709551621 does not fit in 64 bits"},
+      {"tune --db /nonexistent/x.db --run r --seed -1", "'-1' is not a seed"},
+      {"tune --db /nonexistent/x.db --run r --first-seed ''", "'' is not a seed"},
+      {"learn approach -o /nonexistent/p.json --seed -3", "'-3' is not a seed"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    const auto run = teamtune(arguments);
+    EXPECT_EQ(run.exit_code, 2) << arguments;
+    EXPECT_EQ(run.err_lines(), 1) << arguments << ": " << run.err;
+    EXPECT_NE(run.err.find(message), std::string::npos) << arguments << ": " << run.err;
+  }
+  // the largest seed is a seed, and played as itself
+  const auto largest = teamtune("match --seed 18446744073709551615 --half-seconds 0.1 --json");
+  ASSERT_EQ(largest.exit_code, 0) << largest.err;
+  EXPECT_EQ(nlohmann::json::parse(largest.out)["seed"].get<std::uint64_t>(), 18446744073709551615ull);
+}
+
 TEST(CliTest, BadConfigFileNamesTheFileKeyAndValue) {
   const std::string path = ::testing::TempDir() + "/bad-match.json";
   std::ofstream(path) << R"({"ball": {"mass": 0.43, "colour": "red"}})";

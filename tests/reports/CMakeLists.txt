@@ -24,7 +24,8 @@ target_compile_definitions(reports_test PRIVATE TEAMTUNE_SOURCE_DIR="${PROJECT_S
 
 # teamtune report, replay and match --replay: the real binary, bad input included
 teamtune_test(reports_commands_test SOURCES commands_test.cpp LIBS ${reports_test_libs})
-target_compile_definitions(reports_commands_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
+target_compile_definitions(reports_commands_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>"
+  TEAMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(reports_commands_test teamtune)
 
 # Browser tests: labelled "slow" (a Chromium start and real matches: ~15 s each, left out by

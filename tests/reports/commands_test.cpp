@@ -85,6 +85,27 @@ TEST_F(ReportCommandTest, BadInputExitsWith2InOneLineAndWritesNothing) {
   expect_database_unchanged();
 }
 
+TEST_F(ReportCommandTest, AnOutputOntoTheDatabaseIsRefusedAndTheDatabaseKept) {
+  const std::string db = database().string();
+  const std::filesystem::path link = directory_ / "another-name.db";
+  std::filesystem::create_hard_link(database(), link);
+  const std::string same_by_path = (directory_ / "." / "trials.db").string();
+  for (const std::string& arguments :
+       {"report --db " + db + " -o " + db, "report --db " + db + " -o " + same_by_path,
+        "report --db " + db + " -o " + link.string(), "report --db " + db + " -o " + db + "-wal",
+        "best --db " + db + " --run overnight -o " + db, "best --db " + db + " --run overnight -o " + link.string(),
+        "best --db " + db + " --run overnight -o " + db + "-shm"}) {
+    const auto result = teamtune(arguments);
+    EXPECT_EQ(result.exit_code, 2) << arguments;
+    EXPECT_EQ(result.err_lines(), 1) << result.err;
+    EXPECT_NE(result.err.find("the same file as"), std::string::npos) << result.err;
+    EXPECT_FALSE(std::filesystem::exists(db + "-wal")) << arguments;
+    expect_database_unchanged();
+  }
+  // and the database still reads
+  EXPECT_EQ(teamtune("runs --db " + db).exit_code, 0);
+}
+
 class ReplayCommandTest : public ::testing::Test {
  protected:
   std::string path(const char* name) const { return (directory_ / name).string(); }
@@ -107,6 +128,23 @@ TEST_F(ReplayCommandTest, MatchAndReplayWriteTheSameViewerOfTheRecord) {
     EXPECT_NE(html.find("<title>teamtune replay · mrb – chaser · seed 4</title>"), std::string::npos) << page;
     EXPECT_NE(html.find("\"hash\":\"" + record["result"]["hash"].get<std::string>() + "\""), std::string::npos) << page;
   }
+}
+
+TEST_F(ReplayCommandTest, AViewerOntoItsRecordOrARecordOntoAnInputIsRefused) {
+  const auto match = teamtune("match --seed 4 --half-seconds 1 --record " + path("r.json"));
+  ASSERT_EQ(match.exit_code, 0) << match.err;
+  const std::string record = read_file(path("r.json"));
+  const auto replay = teamtune("replay --record " + path("r.json") + " -o " + path("r.json"));
+  EXPECT_EQ(replay.exit_code, 2);
+  EXPECT_NE(replay.err.find("the same file as"), std::string::npos) << replay.err;
+  EXPECT_EQ(read_file(path("r.json")), record);
+  // a weights file played as --left, then overwritten by the record of the match
+  std::ofstream(path("w.json")) << read_file(TEAMTUNE_SOURCE_DIR "/evaluator/data/default_weights.json");
+  const std::string weights = read_file(path("w.json"));
+  const auto onto = teamtune("match --left " + path("w.json") + " --half-seconds 1 --record " + path("w.json"));
+  EXPECT_EQ(onto.exit_code, 2);
+  EXPECT_NE(onto.err.find("(given as --left)"), std::string::npos) << onto.err;
+  EXPECT_EQ(read_file(path("w.json")), weights);
 }
 
 TEST_F(ReplayCommandTest, BadRecordsExitWith2InOneLineNamingFileAndKey) {
