@@ -40,8 +40,11 @@ int run_match(const MatchOptions& options) {
   const simcore::MatchConfig config = options.config.load();
   const agent::TeamSpec left = parse_team_option("--left", options.left);
   const agent::TeamSpec right = parse_team_option("--right", options.right);
-  const std::vector<base::InputFile> inputs{
-      {options.config.config_path, "given as --config"}, {options.left, "given as --left"}, {options.right, "given as --right"}};
+  // a team is a file only as a weights file (agent::parse_team_spec)
+  const auto team_file = [](const std::string& team) { return team.ends_with(".json") ? team : std::string(); };
+  const std::vector<base::InputFile> inputs{{options.config.config_path, "given as --config"},
+                                            {team_file(options.left), "given as --left"},
+                                            {team_file(options.right), "given as --right"}};
   if (!options.record_path.empty()) base::check_output_is_not_input(options.record_path, "--record", inputs);
   if (!options.replay_path.empty()) base::check_output_is_not_input(options.replay_path, "--replay", inputs);
   simcore::RecordOptions record;

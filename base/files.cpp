@@ -114,6 +114,7 @@ void check_writable(const std::filesystem::path& path, std::string_view what) {
 void check_output_is_not_input(const std::filesystem::path& output, std::string_view output_option,
                                const std::vector<InputFile>& inputs) {
   for (const InputFile& input : inputs) {
+    if (input.path.empty()) continue;  // an input the command was not given
     // by identity where both exist; otherwise by name (a database's -wal may be absent now
     // and come back)
     std::error_code error;
