@@ -165,6 +165,10 @@ TEST(MpiRun, TheSlurmScriptStoresTheTrialsOfOneWorker) {
 // the ranks (PMIx).
 TEST(MpiRun, TheSlurmScriptRunsAsASlurmJob) {
   if (::geteuid() != 0) GTEST_SKIP() << "a Slurm cluster of its own needs root (slurmd runs the job steps)";
+  // the cluster's one node is this host by its short name, which must resolve (to 127.0.0.1 here)
+  if (std::system("getent hosts \"$(hostname -s)\" > /dev/null") != 0) {
+    GTEST_SKIP() << "this host's short name does not resolve; a one-node Slurm cluster names its node by it";
+  }
   const TempDir dir;
   const std::filesystem::path reference = one_worker_run(dir);
 
