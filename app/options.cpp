@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <system_error>
 
+#include "base/text.h"
+
 namespace teamtune::app {
 
 void MatchConfigOptions::add_to(CLI::App& sub) {
@@ -32,9 +34,11 @@ const CLI::Validator kSeed(
       const char* end = text.data() + text.size();
       const auto [stop, error] = std::from_chars(text.data(), end, value);
       if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
-        return "'" + text.substr(0, 40) + "' is not a seed: decimal digits only, 0 to 2^64 - 1";
+        return "'" + base::shortened(text, 40) + "' is not a seed: decimal digits only, 0 to 2^64 - 1";
       }
-      if (error != std::errc() || stop != end) return text.substr(0, 40) + " does not fit in 64 bits (at most 2^64 - 1)";
+      if (error != std::errc() || stop != end) {
+        return base::shortened(text, 40) + " does not fit in 64 bits (at most 2^64 - 1)";
+      }
       return "";
     },
     "SEED");

@@ -7,12 +7,10 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <exception>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <thread>
 
@@ -64,12 +62,6 @@ std::string receive_payload(const MPI_Status& status) {
 
 void send_payload(const std::string& payload, int rank, int tag) {
   MPI_Send(payload.data(), static_cast<int>(payload.size()), MPI_CHAR, rank, tag, MPI_COMM_WORLD);
-}
-
-std::string seconds_text(double seconds) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", seconds);
-  return text;
 }
 
 }  // namespace
@@ -244,7 +236,7 @@ std::vector<MatchOutcome> MpiExecutor::Batch::run() {
     if (!dispatch_.any_busy()) {
       if (retries_.empty()) break;
       throw std::runtime_error("every player rank is silent beyond its match timeout of " +
-                               seconds_text(executor_.options_.match_timeout_seconds) + " s: no rank is left to play");
+                               base::exact_text(executor_.options_.match_timeout_seconds) + " s: no rank is left to play");
     }
     if (receive()) {
       backoff.reset();
@@ -311,7 +303,7 @@ void MpiExecutor::Batch::check_deadlines() {
   for (std::size_t slot = 0; slot < executor_.silent_.size(); ++slot) {
     if (!dispatch_.busy(slot) || now < deadlines_[slot]) continue;
     executor_.silent_[slot] = true;
-    fail(slot, "did not answer within the match timeout of " + seconds_text(executor_.options_.match_timeout_seconds) +
+    fail(slot, "did not answer within the match timeout of " + base::exact_text(executor_.options_.match_timeout_seconds) +
                    " s (it gets no further match until it does)");
   }
 }

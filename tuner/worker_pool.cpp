@@ -11,13 +11,13 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
-#include <cstdio>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 
 #include "base/field_error.h"
+#include "base/text.h"
 #include "tuner/dispatch.h"
 #include "tuner/worker.h"
 
@@ -330,9 +330,8 @@ void WorkerPool::Batch::check_deadlines() {
   const auto now = Clock::now();
   for (std::size_t slot = 0; slot < pool_.workers_.size(); ++slot) {
     if (dispatch_.busy(slot) && now >= requests_[slot].deadline) {
-      char seconds[32];
-      std::snprintf(seconds, sizeof seconds, "%g", pool_.options_.match_timeout_seconds);
-      fail_and_retry(slot, std::string("did not finish it within the match timeout of ") + seconds + " s (killed)");
+      fail_and_retry(slot, "did not finish it within the match timeout of " +
+                               base::exact_text(pool_.options_.match_timeout_seconds) + " s (killed)");
     }
   }
 }
