@@ -299,14 +299,9 @@ TEST(MpiRun, SigintToTheCoordinatorFinishesTheTrialInFlightAndTheSameCommandResu
   EXPECT_LE(trials.size(), static_cast<std::size_t>(before + 2));
   const std::vector<StoredTrial> expected = stored_trials(reference);
   EXPECT_TRUE(std::equal(trials.begin(), trials.end(), expected.begin()));
-  {
-    const db::Reader reader(file);
-    const db::StoredEvent event = reader.events(reader.find_run("small")->id).back();
-    EXPECT_EQ(event.kind, "interrupted");
-    const nlohmann::json detail = nlohmann::json::parse(event.detail_json);
-    EXPECT_EQ(detail["signal"], "SIGINT");
-    EXPECT_EQ(detail["in_flight_trial_stored"], true);
-  }
+  const nlohmann::json detail = interruption(file);
+  EXPECT_EQ(detail["signal"], "SIGINT");
+  EXPECT_EQ(detail["in_flight_trial_stored"], true);
   const auto resumed = run(mpi_tune(3, file, "15"));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(stored_trials(file), expected);
@@ -324,17 +319,10 @@ TEST(MpiRun, CtrlCOnMpirunStopsAtOnceAndTheSameCommandResumes) {
   ::kill(job.pid(), SIGINT);
   const int status = job.wait();
   EXPECT_NE(exit_code(status), 0) << job.output();
-  {
-    const db::Reader reader(file);
-    EXPECT_TRUE(reader.check().ok());
-    const auto run_summary = reader.find_run("small");
-    EXPECT_EQ(run_summary->status, db::RunStatus::kInterrupted);
-    const db::StoredEvent event = reader.events(run_summary->id).back();
-    EXPECT_EQ(event.kind, "interrupted");
-    const nlohmann::json detail = nlohmann::json::parse(event.detail_json);
-    EXPECT_EQ(detail["signal"], "SIGTERM");
-    EXPECT_EQ(detail["in_flight_trial_stored"], false);
-  }
+  EXPECT_TRUE(db::Reader(file).check().ok());
+  const nlohmann::json detail = interruption(file);
+  EXPECT_EQ(detail["signal"], "SIGTERM");
+  EXPECT_EQ(detail["in_flight_trial_stored"], false);
   const std::vector<StoredTrial> expected = stored_trials(reference);
   const std::vector<StoredTrial> trials = stored_trials(file);
   EXPECT_TRUE(std::equal(trials.begin(), trials.end(), expected.begin()));

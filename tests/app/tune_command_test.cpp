@@ -31,7 +31,7 @@ using namespace testing::tuning;
 class TuneSearch : public ::testing::TestWithParam<std::vector<std::string>> {};
 
 INSTANTIATE_TEST_SUITE_P(Searches, TuneSearch, ::testing::Values(std::vector<std::string>{}, kCmaesWithRace),
-                         [](const auto& info) { return info.param.empty() ? "Nlopt" : "CmaesWithRace"; });
+                         [](const auto& case_info) { return case_info.param.empty() ? "Nlopt" : "CmaesWithRace"; });
 
 TEST_P(TuneSearch, TheSameCommandGivesIdenticalTrialsForAnyNumberOfWorkers) {
   const std::vector<std::string>& search = GetParam();
@@ -156,16 +156,12 @@ TEST(TuneCommand, SigintFinishesTheTrialInFlightAndTheSameCommandResumes) {
   EXPECT_LE(trials.size(), static_cast<std::size_t>(before + 2));
   const std::vector<StoredTrial> expected = stored_trials(reference);
   EXPECT_TRUE(std::equal(trials.begin(), trials.end(), expected.begin()));
+  const nlohmann::json detail = interruption(file);
+  EXPECT_EQ(detail["signal"], "SIGINT");
+  EXPECT_EQ(detail["in_flight_trial_stored"], true);
   {
     const db::Reader reader(file);
-    const auto run = reader.find_run("small");
-    EXPECT_EQ(run->status, db::RunStatus::kInterrupted);
-    const db::StoredEvent event = reader.events(run->id).back();
-    EXPECT_EQ(event.kind, "interrupted");
-    const nlohmann::json detail = nlohmann::json::parse(event.detail_json);
-    EXPECT_EQ(detail["signal"], "SIGINT");
-    EXPECT_EQ(detail["in_flight_trial_stored"], true);
-    EXPECT_TRUE(reader.validations(run->id).empty());
+    EXPECT_TRUE(reader.validations(reader.find_run("small")->id).empty());
   }
   const auto resumed = teamtune(shell(tune_arguments(file, "2", "15")));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
@@ -191,10 +187,7 @@ TEST(TuneCommand, ASecondSigintStopsAtOnceWithoutTheTrialInFlight) {
   // at most the trial that was committed just when we looked
   EXPECT_GE(run->trial_count, before);
   EXPECT_LE(run->trial_count, before + 1);
-  EXPECT_EQ(run->status, db::RunStatus::kInterrupted);
-  const db::StoredEvent event = reader.events(run->id).back();
-  EXPECT_EQ(event.kind, "interrupted");
-  const nlohmann::json detail = nlohmann::json::parse(event.detail_json);
+  const nlohmann::json detail = interruption(file);
   EXPECT_EQ(detail["in_flight_trial_stored"], false);
   EXPECT_EQ(detail["dropped_trial"], run->trial_count + 1);
   EXPECT_TRUE(reader.check().ok());

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <thread>
@@ -108,6 +109,17 @@ inline std::pair<std::vector<std::string>, std::optional<std::int64_t>> race_out
     if (e.kind.rfind("race_", 0) == 0) decisions.push_back(e.kind + " " + e.detail_json);
   }
   return {decisions, run->chosen ? run->best_trial_id : std::nullopt};
+}
+
+// The detail of the run's last event, which for a run stopped by a signal must be
+// `interrupted`, the run marked so.
+inline nlohmann::json interruption(const std::filesystem::path& file) {
+  const db::Reader reader(file);
+  const auto run = reader.find_run("small");
+  EXPECT_EQ(run->status, db::RunStatus::kInterrupted);
+  const db::StoredEvent event = reader.events(run->id).back();
+  EXPECT_EQ(event.kind, "interrupted");
+  return nlohmann::json::parse(event.detail_json);
 }
 
 inline std::vector<std::string> event_kinds(const std::filesystem::path& file) {
