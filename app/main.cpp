@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/command.h"
+#include "base/field_error.h"
 #include "tuner/mpi_executor.h"
 
 namespace {
@@ -61,6 +62,9 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     bad_input << "teamtune: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const teamtune::base::Failure& e) {
+    std::cerr << "teamtune: " << e.what() << '\n';
+    return kExitCheckFailed;
   } catch (const std::exception& e) {
     // not bad input: this rank's own trouble, so every rank tells its own
     const int rank = teamtune::tuner::launcher_rank().value_or(0);

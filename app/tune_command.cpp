@@ -195,13 +195,20 @@ int run_tune(const TuneOptions& options) {
                      std::to_string(cluster->size() - 1) + " play; kill -INT " + std::to_string(::getpid()) +
                      " there stops the run after the trial in flight");
   }
+  // the stored trials are not this build's, or the first trials all failed
+  const auto failed = [&](const std::exception& e) {
+    progress.finish();
+    std::cerr << "teamtune: " << e.what() << '\n';
+    if (cluster) cluster->finish(kExitCheckFailed);
+    return kExitCheckFailed;
+  };
   tuner::TuneOutcome outcome;
   try {
     outcome = tuner::tune(request, *pool, progress, &signals);
   } catch (const tuner::ReplayMismatch& e) {
-    progress.finish();
-    std::cerr << "teamtune: " << e.what() << '\n';
-    return kExitCheckFailed;
+    return failed(e);
+  } catch (const tuner::EveryTrialFailed& e) {
+    return failed(e);
   }
   progress.finish();
   if (!options.quiet) print_summary(request, outcome);

@@ -12,6 +12,14 @@
 
 namespace teamtune::base {
 
+// Work that could not be done for a reason outside the code — matches that failed, a
+// search whose every trial failed — rather than bad input (std::invalid_argument) or a
+// bug (any other exception). The command line prints it as one line, exit status 1.
+class Failure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // "<source>: <key> = <value>: <reason>" (an empty source or key is left out).
 std::invalid_argument field_error(std::string_view source, std::string_view key, std::string_view value,
                                   std::string_view reason);

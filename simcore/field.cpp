@@ -14,7 +14,7 @@ Field Field::draw(const MatchConfig& config, Random& random) {
     field.length = std::floor(random.uniform(100.0, 110.9));
     field.width = std::floor(random.uniform(64.0, 75.9));
   }
-  if (config.ball.random_mass) field.ball_mass = random.uniform(0.41, 0.45);
+  if (config.ball.random_mass) field.ball_mass = random.uniform(kLightestRandomBall, kHeaviestRandomBall);
   return field;
 }
 

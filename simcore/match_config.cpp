@@ -1,8 +1,10 @@
 #include "simcore/match_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "base/field_error.h"
 #include "base/files.h"
@@ -101,6 +103,48 @@ void bind(Fields& f, Config& c) {
   });
 }
 
+// A sphere's drag, and how its mass is named in messages.
+struct SphereDrag {
+  std::string key;  // "ball", "player" (with the caller's prefix)
+  double drag = 0;
+  double angular_drag = 0;
+  double mass = 0;
+  double radius = 0;
+  std::string mass_named;
+};
+
+// `limit` to four significant digits, rounded down, so that the value named is within it.
+std::string limit_text(double limit) {
+  const int digits = std::max(0, 3 - static_cast<int>(std::floor(std::log10(limit))));
+  const double scale = std::pow(10.0, digits);
+  std::string text = base::fixed_text(std::floor(limit * scale) / scale, digits);
+  if (digits > 0) text.erase(text.find_last_not_of('0') + 1);
+  if (text.back() == '.') text.pop_back();
+  return text;
+}
+
+// Drag is an explicit force, -c v (torque -k w), applied before each step: the step
+// changes v by -c dt / m times v. Beyond 1 that reverses the motion within one step,
+// and beyond 2 it grows every step until ODE aborts, so the limit is 1.
+void check_drag(const SphereDrag& sphere, double step, const std::string& source) {
+  const std::string step_named = "physics.step " + base::exact_text(step) + " s";
+  if (sphere.drag * step > sphere.mass) {
+    throw base::field_error(source, sphere.key + ".drag", base::exact_text(sphere.drag),
+                            "must be at most " + limit_text(sphere.mass / step) + " with " + sphere.mass_named +
+                                " and " + step_named +
+                                " (mass / step): stronger drag reverses the motion within one step and the "
+                                "integration diverges");
+  }
+  const double inertia = 0.4 * sphere.mass * sphere.radius * sphere.radius;  // a solid sphere's
+  if (sphere.angular_drag * step > inertia) {
+    throw base::field_error(source, sphere.key + ".angular_drag", base::exact_text(sphere.angular_drag),
+                            "must be at most " + limit_text(inertia / step) + " with " + sphere.mass_named + ", " +
+                                sphere.key + ".radius " + base::exact_text(sphere.radius) + " m and " + step_named +
+                                " (0.4 mass radius^2 / step): stronger drag reverses the spin within one step and "
+                                "the integration diverges");
+  }
+}
+
 }  // namespace
 
 void bind_fields(base::JsonReader& fields, MatchConfig& config) { bind(fields, config); }
@@ -154,6 +198,19 @@ void MatchConfig::check(const std::string& source, std::string_view prefix) cons
   if (field.penalty_area_depth >= field.length / 2) {
     throw fail("field.penalty_area_depth", field.penalty_area_depth, "must be less than half of field.length");
   }
+  const std::string key_prefix(prefix);
+  if (ball.random_mass) {
+    check_drag({key_prefix + "ball", ball.drag, ball.angular_drag, kLightestRandomBall, ball.radius,
+                "the lightest ball of ball.random_mass, " + base::exact_text(kLightestRandomBall) + " kg"},
+               physics.step, source);
+  } else {
+    check_drag({key_prefix + "ball", ball.drag, ball.angular_drag, ball.mass, ball.radius,
+                "ball.mass " + base::exact_text(ball.mass) + " kg"},
+               physics.step, source);
+  }
+  check_drag({key_prefix + "player", player.drag, player.angular_drag, player.mass, player.radius,
+              "player.mass " + base::exact_text(player.mass) + " kg"},
+             physics.step, source);
 }
 
 }  // namespace teamtune::simcore

@@ -32,10 +32,14 @@ struct FieldConfig {
   double height = 40;           // m, the field box that decides whether the ball is in play
 };
 
+// The range of ball.random_mass, kg.
+inline constexpr double kLightestRandomBall = 0.41;
+inline constexpr double kHeaviestRandomBall = 0.45;
+
 struct BallConfig {
   double radius = base::kStandardField.ball_radius;  // m
   double mass = 0.43;           // kg
-  bool random_mass = false;     // draw U(0.41, 0.45) kg per seed, as the server did per run
+  bool random_mass = false;     // draw U(kLightestRandomBall, kHeaviestRandomBall) kg per seed, as the server did per run
   double drag = 0.3;            // N per m/s, linear drag force -drag * v
   double angular_drag = 0.0;    // N m per rad/s
 };
@@ -124,7 +128,8 @@ struct MatchConfig {
   static MatchConfig from_json(const nlohmann::json& overrides, const std::string& source);
   static MatchConfig from_file(const std::string& path);
   nlohmann::json to_json() const;
-  // Checks the invariants between fields (e.g. timing is a whole number of steps);
+  // Checks the invariants between fields (e.g. timing is a whole number of steps, drag
+  // the integration can follow: docs/FILE-FORMATS.md, "Limits of the physics");
   // `prefix` goes before the keys in messages (e.g. "match_config." in a run config).
   void check(const std::string& source, std::string_view prefix = "") const;
 };

@@ -10,7 +10,10 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <vector>
+
+#include "base/field_error.h"
 
 #include "simcore/field.h"
 #include "simcore/match_config.h"
@@ -36,6 +39,19 @@ struct PhysicsState {
   // of the contacts, and so the bits of the solution
   std::vector<int> collision_order;
 };
+
+// The integration ran away: a body moves or spins faster than anything in a match can
+// (a config whose drag or masses slipped past MatchConfig::check's limits). The match
+// stops with this error instead of an assertion inside ODE.
+class PhysicsDiverged : public base::Failure {
+ public:
+  using base::Failure::Failure;
+};
+// Beyond these a step is refused: a kicked ball flies at some 20 m/s and spins at some
+// hundred rad/s, while a diverging integration grows by a constant factor per step and
+// reaches ODE's overflow only hundreds of steps after passing them.
+inline constexpr double kMaxBodySpeed = 1e4;  // m/s
+inline constexpr double kMaxBodySpin = 1e5;   // rad/s
 
 class Physics {
  public:
@@ -64,6 +80,8 @@ class Physics {
 
   // One step of dt seconds: drag, collisions, integration, the speed cap.
   // Returns a bit mask of the players (bit i = player i) whose sphere touched the ball.
+  // @throws PhysicsDiverged when a body is faster than kMaxBodySpeed or kMaxBodySpin,
+  // or not finite, before the step.
   std::uint32_t step(double dt);
 
   // Whether the ball touches the goal-box sensor behind the goal line of `side`'s goal.

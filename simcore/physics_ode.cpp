@@ -4,10 +4,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "base/text.h"
 #include "simcore/physics.h"
 
 namespace teamtune::simcore {
@@ -220,9 +223,32 @@ void Physics::set_ball_held(bool held) {
 
 bool Physics::ball_held() const { return impl_->ball_held; }
 
+namespace {
+
+std::string body_name(int body) { return body == kBallBody ? "the ball" : "player " + std::to_string(body - 1); }
+
+// |v|, or infinity when a component is not finite (NaN compares false)
+double magnitude(const dReal* v) {
+  const double square = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  return square >= 0 && std::isfinite(square) ? std::sqrt(square) : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
 std::uint32_t Physics::step(double dt) {
   Impl& m = *impl_;
   const int n = body_count();
+  for (int i = 0; i < n; ++i) {
+    const double speed = magnitude(dBodyGetLinearVel(m.bodies[i]));
+    const double spin = magnitude(dBodyGetAngularVel(m.bodies[i]));
+    if (speed > kMaxBodySpeed || spin > kMaxBodySpin) {
+      throw PhysicsDiverged("the physics diverged: " + body_name(i) + (speed > kMaxBodySpeed ? " moves at " : " spins at ") +
+                            base::exact_text(speed > kMaxBodySpeed ? speed : spin) +
+                            (speed > kMaxBodySpeed ? " m/s" : " rad/s") +
+                            "; the match config asks for more than the integration can follow "
+                            "(docs/FILE-FORMATS.md, \"Limits of the physics\")");
+    }
+  }
   // drag (the server's DragController): -c v and -k w, every step
   for (int i = m.ball_held ? 1 : 0; i < n; ++i) {
     const dBodyID b = m.bodies[i];

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "agent/team.h"
+#include "base/field_error.h"
 #include "base/text.h"
 #include "measure/play_match.h"
 #include "tuner/dispatch.h"
@@ -235,7 +236,7 @@ std::vector<MatchOutcome> MpiExecutor::Batch::run() {
     assign_idle();
     if (!dispatch_.any_busy()) {
       if (retries_.empty()) break;
-      throw std::runtime_error("every player rank is silent beyond its match timeout of " +
+      throw base::Failure("every player rank is silent beyond its match timeout of " +
                                base::exact_text(executor_.options_.match_timeout_seconds) + " s: no rank is left to play");
     }
     if (receive()) {

@@ -103,6 +103,7 @@ class TuneSession final : public BlockSource {
   std::optional<std::vector<double>> evaluate(int first, const std::vector<std::vector<double>>& points);
   double replay(int number, const evaluator::Weights& weights);
   bool budget_used(int last_number, int trials);
+  void give_up_if_every_trial_failed() const;
   std::vector<double> play_trials(int first, const std::vector<evaluator::Weights>& weights);
   double store_trial(int number, const evaluator::Weights& weights, const std::vector<MatchOutcome>& outcomes,
                      double wall);
@@ -110,7 +111,7 @@ class TuneSession final : public BlockSource {
   db::TrialRecord trial_record(int number, const evaluator::Weights& weights, const std::vector<MatchOutcome>& outcomes,
                                double wall, std::string& failure);
   void record_worker_failures(int number, const std::vector<MatchOutcome>& outcomes);
-  void report_trial(int number, const db::TrialRecord& record, const std::string& failure, int matches, double wall);
+  void report_trial(int number, const db::TrialRecord& record, const std::string& failure, double wall);
   // the race
   void race(int first, int count);
   Candidate candidate(const db::TrialDetail& trial) const;
@@ -157,6 +158,7 @@ class TuneSession final : public BlockSource {
   int in_flight_ = 0;  // the trial being played, 0 between trials
   bool said_idle_ = false;  // whether the progress said that a batch leaves workers idle
   std::string stop_reason_;
+  std::string last_failure_;  // why the last trial of this session that failed did
   std::optional<Racing> racing_;
   // matches of trials and race blocks so far, counted as the run goes (replay too), so
   // that --max-matches decides alike in every session
@@ -290,6 +292,7 @@ std::optional<std::vector<double>> TuneSession::evaluate(int first, const std::v
     }
     const std::vector<double> played = play_trials(first_fresh, fresh);
     values.insert(values.end(), played.begin(), played.end());
+    give_up_if_every_trial_failed();
   }
   if (racing_) {
     try {
@@ -316,6 +319,14 @@ double TuneSession::replay(int number, const evaluator::Weights& weights) {
   ++outcome_.replayed;
   progress_.replayed(outcome_.replayed, run_.trial_count);
   return trial->summary.objective ? *trial->summary.objective : failed_trial_value(best_.lowest);
+}
+
+void TuneSession::give_up_if_every_trial_failed() const {
+  const int stored = run_.trial_count + session_trials_;
+  if (stored < kTrialsBeforeGivingUp || outcome_.failed < stored) return;
+  throw EveryTrialFailed("run '" + request_.run_name + "' in " + file_ + ": its first " + std::to_string(stored) +
+                         " trials all failed, so it stops here" +
+                         (last_failure_.empty() ? "" : " (the last: " + base::shortened(last_failure_, 300) + ")"));
 }
 
 // whether the budget stops the search before trials ..last_number (`trials` of them)
@@ -378,6 +389,7 @@ double TuneSession::store_trial(int number, const evaluator::Weights& weights, c
   matches_used_ += config_.matches;
   if (!failure.empty()) {
     ++outcome_.failed;
+    last_failure_ = failure;
     writer_.record_event(run_.id, "trial_failed", nlohmann::json{{"trial", number}, {"reason", failure}}.dump());
   }
   best_.add(number, id, record.objective, record.standard_error);
@@ -385,7 +397,7 @@ double TuneSession::store_trial(int number, const evaluator::Weights& weights, c
   session_trial_seconds_ += wall;
   ++session_trials_;
   session_matches_ += static_cast<int>(record.matches.size());
-  report_trial(number, record, failure, static_cast<int>(outcomes.size()), wall);
+  report_trial(number, record, failure, wall);
   return record.objective ? *record.objective : failed_trial_value(best_.lowest);
 }
 
@@ -439,8 +451,7 @@ void TuneSession::record_worker_failures(int number, const std::vector<MatchOutc
   }
 }
 
-void TuneSession::report_trial(int number, const db::TrialRecord& record, const std::string& failure, int matches,
-                               double wall) {
+void TuneSession::report_trial(int number, const db::TrialRecord& record, const std::string& failure, double wall) {
   TrialProgress report;
   report.number = number;
   report.budget = config_.stopping.max_evals;
@@ -449,7 +460,7 @@ void TuneSession::report_trial(int number, const db::TrialRecord& record, const 
   report.failure = failure;
   report.best = best_.objective;
   report.best_number = best_.number;
-  report.matches = matches;
+  report.matches = static_cast<int>(record.matches.size());
   report.wall_seconds = wall;
   const double elapsed = seconds_since(session_start_);
   report.matches_per_second = elapsed > 0 ? session_matches_ / elapsed : 0;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "base/field_error.h"
 #include "tuner/match_executor.h"
 #include "tuner/progress.h"
 #include "tuner/run_config.h"
@@ -56,6 +57,15 @@ class ReplayMismatch : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A run whose first kTrialsBeforeGivingUp trials all failed stops there rather than spend
+// its whole budget on failures (a match config the physics cannot integrate, a timeout
+// shorter than a match): the run is marked failed, and the command exits 1.
+inline constexpr int kTrialsBeforeGivingUp = 3;
+class EveryTrialFailed : public base::Failure {
+ public:
+  using base::Failure::Failure;
+};
+
 // The value NLopt is given for a failed trial: 1 below the lowest objective of the ok
 // trials before it (-1 when there is none), so a failure never looks good and never
 // puts a far-off value into a local model.
@@ -65,6 +75,7 @@ double failed_trial_value(const std::optional<double>& lowest_objective);
 // @throws std::invalid_argument for bad settings, a run of that name with other
 // settings (naming them), or a database another process is tuning.
 // @throws ReplayMismatch when a stored trial differs from the point asked for.
+// @throws EveryTrialFailed when the run's first trials all failed.
 TuneOutcome tune(const TuneRequest& request, MatchExecutor& executor, Progress& progress, const StopRequests* stops);
 
 }  // namespace teamtune::tuner

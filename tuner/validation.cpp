@@ -31,7 +31,7 @@ ValidationResult validate(db::Writer& writer, std::int64_t run_id, const RunConf
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     if (!outcomes[i].played) {
       const std::string reason = outcomes[i].failures.empty() ? tasks[i].label + ": not played" : outcomes[i].failures.back();
-      throw std::runtime_error("validation '" + request.label + "' failed: " + reason);
+      throw base::Failure("validation '" + request.label + "' failed: " + reason);
     }
     record.matches.push_back(match_row(plan[i], config.opponents[static_cast<std::size_t>(plan[i].opponent)].name,
                                        *outcomes[i].played));

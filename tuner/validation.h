@@ -33,7 +33,7 @@ struct ValidationResult {
 
 // Plays the weights on the run's held-out seeds (disjoint from its training seeds), the
 // same opponents, sides and match config, and stores the validation with its matches.
-// @throws std::runtime_error naming the match when one failed twice (nothing stored).
+// @throws base::Failure naming the match when one failed twice (nothing stored).
 ValidationResult validate(db::Writer& writer, std::int64_t run_id, const RunConfig& config,
                           const ValidationRequest& request, MatchExecutor& executor);
 

@@ -1,7 +1,8 @@
 // teamtune tune with the real binary, real worker processes, the real simulator (short
 // matches) and real SQLite files: identical trials for the same command and any
 // --workers, resume after SIGKILL at random moments, SIGINT once (the trial in flight is
-// finished) and twice (it is dropped), and a worker killed in the middle of a match.
+// finished) and twice (it is dropped), a worker killed in the middle of a match, and a
+// run whose first trials all fail.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -234,6 +235,29 @@ TEST(TuneCommand, AWorkerKilledMidMatchIsReplacedTheMatchRetriedAndTheEventStore
     ++retried;
   }
   EXPECT_EQ(retried, 1);
+}
+
+// Matches that cannot finish (a timeout far shorter than a match) fail every trial: the
+// run stops after its first three instead of spending its budget, exits 1, says why
+// and is marked failed with its three failed trials stored.
+TEST(TuneCommand, ARunWhoseFirstTrialsAllFailStopsThereAndExits1) {
+  const TempDir dir;
+  const std::filesystem::path file = dir / "failing.db";
+  const auto out = teamtune("tune --db " + file.string() +
+                            " --run failing --max-evals 50 --matches 2 --half-seconds 30 --opponents chaser "
+                            "--validation-matches 2 --workers 1 --match-timeout 0.05s");
+  EXPECT_EQ(out.exit_code, 1) << out.err;
+  EXPECT_NE(out.err.find("run 'failing' in " + file.string() + ": its first 3 trials all failed, so it stops here"),
+            std::string::npos)
+      << out.err;
+  EXPECT_NE(out.err.find("within the match timeout of 0.05 s"), std::string::npos) << out.err;
+  EXPECT_NE(out.out.find("trial 1/50: failed after"), std::string::npos) << out.out;
+  const db::Reader reader(file);
+  const auto run = reader.find_run("failing");
+  ASSERT_TRUE(run);
+  EXPECT_EQ(run->trial_count, 3);
+  EXPECT_EQ(run->failed_count, 3);
+  EXPECT_EQ(run->status, db::RunStatus::kFailed);
 }
 
 }  // namespace

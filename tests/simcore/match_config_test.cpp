@@ -68,5 +68,25 @@ TEST(MatchConfigTest, MalformedFileNamesTheFile) {
   EXPECT_THROW(MatchConfig::from_file(::testing::TempDir() + "/absent.json"), std::invalid_argument);
 }
 
+// Drag the integration cannot follow (docs/FILE-FORMATS.md, "Limits of the physics"):
+// the cases that made ODE abort, refused with the limit; the limit itself accepted.
+TEST(MatchConfigTest, DragBeyondWhatTheIntegrationFollowsIsRefusedWithItsLimit) {
+  EXPECT_EQ(error_of({{"ball", {{"angular_drag", 5}}}}),
+            "match.json: ball.angular_drag = 5: must be at most 0.2119 with ball.mass 0.43 kg, ball.radius 0.111 m "
+            "and physics.step 0.01 s (0.4 mass radius^2 / step): stronger drag reverses the spin within one step "
+            "and the integration diverges");
+  EXPECT_NE(error_of({{"player", {{"mass", 1}}}}).find("player.angular_drag = 12: must be at most 1.936 with player.mass 1 kg"),
+            std::string::npos);
+  EXPECT_NE(error_of({{"player", {{"angular_drag", 500}}}}).find("must be at most 145.2"), std::string::npos);
+  EXPECT_NE(error_of({{"ball", {{"drag", 100}}}}).find("ball.drag = 100: must be at most 43 with ball.mass 0.43 kg"),
+            std::string::npos);
+  EXPECT_NE(error_of({{"ball", {{"random_mass", true}, {"drag", 41.5}}}}).find("must be at most 41 with the lightest"),
+            std::string::npos);
+  EXPECT_NE(error_of({{"physics", {{"step", 0.1}}}, {"player", {{"angular_drag", 15}}}})
+                .find("player.angular_drag = 15: must be at most 14.52"),
+            std::string::npos);
+  EXPECT_EQ(error_of({{"player", {{"angular_drag", 145.2}}}, {"ball", {{"drag", 43}, {"angular_drag", 0.2119}}}}), "");
+}
+
 }  // namespace
 }  // namespace teamtune::simcore

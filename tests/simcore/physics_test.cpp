@@ -191,5 +191,34 @@ TEST_F(PhysicsTest, BatteryDrainsWithDriveForce) {
   EXPECT_LT(drained, 10.0 * per_second * 1.02);
 }
 
+// Drag beyond MatchConfig::check's limit (set here without the check) grows the spin
+// every step; the step refuses to go on long before ODE's own assertion would abort.
+TEST_F(PhysicsTest, DivergingSpinStopsTheStepWithAnErrorInsteadOfAnAbort) {
+  config_.ball.angular_drag = 5;  // 24 times the limit of the default ball
+  Physics physics(config_, field_, 1);
+  physics.set_position(kBallBody, {0, 0, 5});
+  physics.set_velocity(kBallBody, {0, 0, 0}, {0, 10, 0});
+  int steps = 0;
+  try {
+    for (; steps < 1000; ++steps) physics.step(config_.physics.step);
+    FAIL() << "1000 steps without an error; spin " << physics.angular_velocity(kBallBody).norm();
+  } catch (const PhysicsDiverged& e) {
+    EXPECT_NE(std::string(e.what()).find("the ball spins at"), std::string::npos) << e.what();
+    EXPECT_LT(steps, 10);  // |1 - 23.6|^4 times 10 rad/s passes 1e5
+  }
+}
+
+// At the limit the drag stops the spin within one step and the ball stays finite.
+TEST_F(PhysicsTest, DragAtTheLimitOfTheConfigCheckStopsTheSpinAndStaysFinite) {
+  const double inertia = 0.4 * field_.ball_mass * config_.ball.radius * config_.ball.radius;
+  config_.ball.angular_drag = inertia / config_.physics.step;
+  config_.check("test");
+  Physics physics(config_, field_, 1);
+  physics.set_position(kBallBody, {0, 0, 5});
+  physics.set_velocity(kBallBody, {0, 0, 0}, {0, 10, 0});
+  for (int step = 0; step < 1000; ++step) physics.step(config_.physics.step);
+  EXPECT_LT(physics.angular_velocity(kBallBody).norm(), 1e-9);
+}
+
 }  // namespace
 }  // namespace teamtune::simcore

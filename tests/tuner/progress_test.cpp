@@ -51,7 +51,7 @@ TEST(Progress, OtherwiseOneLinePerTrial) {
   EXPECT_EQ(out.str(),
             "trial 7/60: objective 0.1875 ± 0.0312 (16 matches, 12.5 s); best 0.2500 (trial 3); 1.28 matches/s; "
             "ETA 1h30m\n"
-            "trial 8/60: objective failed (16 matches, 12.5 s) [trial 8 match 2: worker 1 (pid 9) was killed by signal "
+            "trial 8/60: failed after 12.5 s, no match stored [trial 8 match 2: worker 1 (pid 9) was killed by signal "
             "9 (Killed) while playing it]; best 0.2500 (trial 3); 1.28 matches/s; ETA -\n");
 }
 
