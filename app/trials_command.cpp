@@ -7,6 +7,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "base/files.h"
 #include "base/text.h"
 #include "app/command.h"
 #include "app/tabular.h"
@@ -73,7 +74,8 @@ Tabular trial_list(const std::vector<db::TrialSummary>& trials, OutputFormat for
 }
 
 // The blocks of one trial, training first; `terms` (JSON only) is the block's terms object.
-Tabular block_rows(const std::vector<db::StoredBlock>& blocks) {
+// `source` names the trial in messages about damaged stored JSON ("x.db: trial 3").
+Tabular block_rows(const std::vector<db::StoredBlock>& blocks, const std::string& source) {
   Tabular table;
   table.columns = {{"kind"},        {"block"},           {"objective", 4},
                    {"se", 4},       {"match_count"},     {"wall_seconds", 1},
@@ -81,7 +83,9 @@ Tabular block_rows(const std::vector<db::StoredBlock>& blocks) {
   for (const db::StoredBlock& block : blocks) {
     table.rows.push_back({std::string(db::to_string(block.kind)), block.block, block.objective,
                           cell(block.standard_error), block.match_count, block.wall_seconds, block.finished_at,
-                          nlohmann::ordered_json::parse(block.terms_json)});
+                          base::parse_ordered_json_text(block.terms_json, source + ": " + std::string(db::to_string(block.kind)) +
+                                                                               " block " + std::to_string(block.block) +
+                                                                               ": trial_blocks.terms_json")});
   }
   return table;
 }
@@ -119,15 +123,18 @@ Tabular weight_matrix(const db::TrialDetail& trial) {
   return table;
 }
 
-Tabular match_rows(const std::vector<db::MatchRow>& matches, bool with_stats) {
+// With `with_stats` the statistics as JSON (else their text); `source` as for block_rows.
+Tabular match_rows(const std::vector<db::MatchRow>& matches, bool with_stats, const std::string& source) {
   Tabular table;
   table.columns = {{"position"},      {"seed"},       {"opponent"},          {"side"},
                    {"goals_for"},     {"goals_against"}, {"goal_difference"}, {"state_hash"},
                    {"wall_seconds", 3}, {"stats", -1, 0, false}};
   int position = 0;
   for (const db::MatchRow& match : matches) {
-    nlohmann::ordered_json stats = with_stats ? nlohmann::ordered_json::parse(match.stats_json)
-                                              : nlohmann::ordered_json(match.stats_json);
+    nlohmann::ordered_json stats =
+        with_stats ? base::parse_ordered_json_text(match.stats_json, source + ": match of seed " + std::to_string(match.seed) +
+                                                                         " against " + match.opponent + ": matches.stats_json")
+                   : nlohmann::ordered_json(match.stats_json);
     table.rows.push_back({++position, match.seed, match.opponent, std::string(db::to_string(match.side)),
                           match.goals_for, match.goals_against, match.goals_for - match.goals_against,
                           base::hash_hex(match.state_hash), match.wall_seconds, std::move(stats)});
@@ -157,20 +164,21 @@ std::string headline(const db::TrialDetail& trial) {
 // The headline, the blocks when the trial raced (its training block 0 alone is what the
 // headline says already), the weights, and with `matches` its own matches, then each
 // further block's under the block's name.
-void print_trial_table(const db::TrialDetail& trial, const std::vector<db::StoredBlock>& blocks, bool matches) {
+void print_trial_table(const db::TrialDetail& trial, const std::vector<db::StoredBlock>& blocks, bool matches,
+                       const std::string& source) {
   std::cout << headline(trial) << "\n\n";
   if (raced(trial.summary)) {
-    print_tabular(std::cout, block_rows(blocks), OutputFormat::kTable);
+    print_tabular(std::cout, block_rows(blocks, source), OutputFormat::kTable);
     std::cout << '\n';
   }
   print_tabular(std::cout, weight_matrix(trial), OutputFormat::kTable);
   if (!matches) return;
   std::cout << '\n';
-  print_tabular(std::cout, match_rows(trial.matches, false), OutputFormat::kTable);
+  print_tabular(std::cout, match_rows(trial.matches, false, source), OutputFormat::kTable);
   for (const db::StoredBlock& block : blocks) {
     if (block.kind == db::BlockKind::kTraining && block.block == 0) continue;  // shown just above
     std::cout << '\n' << db::to_string(block.kind) << " block " << block.block << ":\n";
-    print_tabular(std::cout, match_rows(block.matches, false), OutputFormat::kTable);
+    print_tabular(std::cout, match_rows(block.matches, false, source), OutputFormat::kTable);
   }
 }
 
@@ -183,27 +191,28 @@ int show_trial(const db::Reader& reader, const TrialsOptions& options) {
   // a trial's own matches are those of its training block 0; the other blocks' matches
   // are shown with --matches in a table or JSON (CSV keeps the one table of before)
   const std::vector<db::StoredBlock> blocks = reader.blocks(trial->summary.id, options.matches);
+  const std::string source = reader.file().string() + ": trial " + std::to_string(trial->summary.id);
   switch (format) {
     case OutputFormat::kTable:
-      print_trial_table(*trial, blocks, options.matches);
+      print_trial_table(*trial, blocks, options.matches, source);
       break;
     case OutputFormat::kCsv:
       // CSV holds one table: the matches when asked for, otherwise the weights
-      print_tabular(std::cout, options.matches ? match_rows(trial->matches, false) : weight_rows(*trial),
+      print_tabular(std::cout, options.matches ? match_rows(trial->matches, false, source) : weight_rows(*trial),
                     OutputFormat::kCsv);
       break;
     case OutputFormat::kJson: {
       nlohmann::ordered_json document = tabular_json(trial_list({trial->summary}, format))[0];
       document["run"] = trial->run_name;
-      nlohmann::ordered_json block_list = tabular_json(block_rows(blocks));
+      nlohmann::ordered_json block_list = tabular_json(block_rows(blocks, source));
       if (options.matches) {
         for (std::size_t i = 0; i < blocks.size(); ++i) {
-          block_list[i]["matches"] = tabular_json(match_rows(blocks[i].matches, true));
+          block_list[i]["matches"] = tabular_json(match_rows(blocks[i].matches, true, source));
         }
       }
       document["blocks"] = std::move(block_list);
       document["weights"] = tabular_json(weight_rows(*trial));
-      if (options.matches) document["matches"] = tabular_json(match_rows(trial->matches, true));
+      if (options.matches) document["matches"] = tabular_json(match_rows(trial->matches, true, source));
       std::cout << document.dump(2) << '\n';
       break;
     }

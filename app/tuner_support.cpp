@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "base/files.h"
 #include "tuner/duration.h"
 
 namespace teamtune::app {
@@ -58,13 +59,7 @@ tuner::RunConfig stored_run_config(const db::Reader& reader, std::int64_t run_id
   const auto detail = reader.run_detail(run_id);
   const std::string source = reader.file().string() + ": run " + std::to_string(run_id) + " config";
   if (!detail) throw std::invalid_argument(reader.file().string() + ": no run with id " + std::to_string(run_id));
-  nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(detail->config_json);
-  } catch (const nlohmann::json::exception&) {
-    throw std::invalid_argument(source + ": not valid JSON");
-  }
-  return tuner::RunConfig::from_json(document, source);
+  return tuner::RunConfig::from_json(base::parse_json_text(detail->config_json, source), source);
 }
 
 }  // namespace teamtune::app

@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <string>
 #include <vector>
+
+#include "base/text.h"
 
 namespace teamtune::base {
 namespace {
@@ -56,14 +60,99 @@ std::string key_path_at(std::string_view text, std::size_t end) {
   return path;
 }
 
-// Whether the text around byte `at` (where the parser gave up) spells a number JSON
-// cannot hold: NaN, nan, Infinity, -inf, ...
+// Whether the word at byte `at` (where the parser gave up) spells a number JSON cannot
+// hold: NaN, nan, Infinity, -inf, ...
 bool non_finite_number_at(std::string_view text, std::size_t at) {
-  const std::size_t from = at > 4 ? at - 4 : 0;
-  if (from >= text.size()) return false;
-  std::string near(text.substr(from, 12));
-  std::transform(near.begin(), near.end(), near.begin(), [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; });
-  return near.find("nan") != std::string::npos || near.find("inf") != std::string::npos;
+  const auto letter = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); };
+  std::size_t begin = std::min(at, text.size());
+  while (begin > 0 && letter(text[begin - 1])) --begin;
+  std::size_t end = begin;
+  while (end < text.size() && letter(text[end])) ++end;
+  std::string word(text.substr(begin, end - begin));
+  std::transform(word.begin(), word.end(), word.begin(), [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; });
+  return word == "nan" || word == "inf" || word == "infinity";
+}
+
+// Deeper documents are refused: no teamtune format nests beyond ten levels, and the
+// library's recursive copies and comparisons of a value would overflow the stack on a
+// hostile file of some 100 000 levels.
+constexpr std::size_t kMaxJsonDepth = 100;
+
+// The checks nlohmann's parser leaves to its caller, made while it parses: the nesting
+// depth, and keys given twice in one object (the library keeps the last, silently).
+class ParseGuard {
+ public:
+  explicit ParseGuard(std::string_view source) : source_(source) {}
+
+  template <class Json>
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, Json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        if (open_.size() >= kMaxJsonDepth) {
+          throw std::invalid_argument(prefix() + "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+        }
+        open_.push_back({});
+        break;
+      case Event::object_end:
+      case Event::array_end:
+        open_.pop_back();
+        break;
+      case Event::key: {
+        Open& object = open_.back();
+        object.key = parsed.template get<std::string>();
+        if (!object.keys.insert(object.key).second) {
+          throw std::invalid_argument(prefix() + "the key is given twice in one object");
+        }
+        break;
+      }
+      case Event::value:
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Open {
+    std::set<std::string> keys;
+    std::string key;  // the last key (empty in an array)
+  };
+
+  // "<source>: <dotted key>: "
+  std::string prefix() const {
+    std::string path;
+    for (const Open& object : open_) {
+      if (!object.key.empty()) path += (path.empty() ? "" : ".") + object.key;
+    }
+    return std::string(source_) + ": " + (path.empty() ? "" : shortened(path, 200) + ": ");
+  }
+
+  std::string_view source_;
+  std::vector<Open> open_;
+};
+
+template <class Json>
+Json parse_guarded(std::string_view text, std::string_view source) {
+  // the library's lexer takes a NUL byte for the end of the text, and would ignore what follows
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
+    const std::string key = key_path_at(text, nul);
+    throw std::invalid_argument(std::string(source) + ": " + (key.empty() ? "" : shortened(key, 200) + ": ") +
+                                "not valid JSON (byte " + std::to_string(nul + 1) + ": a NUL byte)");
+  }
+  try {
+    return Json::parse(text, ParseGuard(source));
+  } catch (const nlohmann::json::parse_error& e) {
+    const std::string key = key_path_at(text, e.byte);
+    std::string message = std::string(source) + ": " + (key.empty() ? "" : shortened(key, 200) + ": ") +
+                          "not valid JSON (byte " + std::to_string(e.byte);
+    if (e.byte > text.size()) {
+      message += text.empty() ? ": there is no text" : ": the text ends before the document does";
+    } else if (non_finite_number_at(text, e.byte - 1)) {
+      message += "; numbers must be finite, JSON has no NaN or Infinity";
+    }
+    throw std::invalid_argument(message + ")");
+  }
 }
 
 }  // namespace
@@ -83,15 +172,11 @@ std::string read_text_file(const std::filesystem::path& path, std::string_view w
 }
 
 nlohmann::json parse_json_text(std::string_view text, std::string_view source) {
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    const std::string key = key_path_at(text, e.byte);
-    std::string message = std::string(source) + ": " + (key.empty() ? "" : key + ": ") + "not valid JSON (byte " +
-                          std::to_string(e.byte);
-    if (non_finite_number_at(text, e.byte)) message += "; numbers must be finite, JSON has no NaN or Infinity";
-    throw std::invalid_argument(message + ")");
-  }
+  return parse_guarded<nlohmann::json>(text, source);
+}
+
+nlohmann::ordered_json parse_ordered_json_text(std::string_view text, std::string_view source) {
+  return parse_guarded<nlohmann::ordered_json>(text, source);
 }
 
 nlohmann::json read_json_file(const std::filesystem::path& path, std::string_view what) {

@@ -16,10 +16,16 @@ namespace teamtune::base {
 std::string read_text_file(const std::filesystem::path& path, std::string_view what);
 
 // `path` parsed as JSON. A syntax error names the byte and the key it was found under;
-// where the text there is NaN or Infinity, it says that JSON has no such numbers.
+// where the text there is NaN or Infinity, it says that JSON has no such numbers, and
+// where the text ends first, that.
 nlohmann::json read_json_file(const std::filesystem::path& path, std::string_view what);
-// The same for text that came from elsewhere (`source` names it).
+// The same for text that came from elsewhere (`source` names it, e.g. "x.db: trial 3:
+// matches.stats_json"). Every parse of JSON teamtune did not just make goes through
+// here: besides syntax, it refuses a NUL byte, a key given twice in one object and
+// nesting deeper than 100 levels, all as std::invalid_argument.
 nlohmann::json parse_json_text(std::string_view text, std::string_view source);
+// The same, keeping the members in the order of the text (output that shows them).
+nlohmann::ordered_json parse_ordered_json_text(std::string_view text, std::string_view source);
 
 // Writes `text` to `path`.tmp and renames it onto `path`.
 void write_file_atomically(const std::filesystem::path& path, std::string_view text);

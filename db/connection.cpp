@@ -13,6 +13,7 @@
 #include <system_error>
 #include <vector>
 
+#include "base/text.h"
 #include "db/schema.h"
 
 namespace teamtune::db::detail {
@@ -49,6 +50,11 @@ std::string newer_schema(int version) {
 std::string foreign_application(std::uint32_t application_id) {
   return "a SQLite database of another application (application_id " + hex32(application_id) +
          ", teamtune's is " + hex32(kApplicationId) + "); not opened";
+}
+
+std::string version_zero() {
+  return "teamtune's application_id but schema version 0: not a database teamtune wrote (its user_version was "
+         "changed); not opened";
 }
 
 // The directory must exist and be writable for the database, its -wal and its -shm.
@@ -104,6 +110,8 @@ Contents check_header(const fs::path& file) {
   const fs::file_status status = fs::status(file, error);
   if (!fs::exists(status)) return Contents::kMissing;
   if (fs::is_directory(status)) refuse(file, "a directory, not a database file");
+  // a FIFO would block the read below, a device (/dev/null) reads as blank
+  if (!fs::is_regular_file(status)) refuse(file, "not a regular file, so not a database file");
   std::array<unsigned char, kHeaderSize> header{};
   const std::size_t length = read_header(file, header);
   if (length == 0) return Contents::kBlank;
@@ -114,6 +122,8 @@ Contents check_header(const fs::path& file) {
   const auto user_version = static_cast<int>(big_endian_32(header.data() + kUserVersionOffset));
   if (application_id != 0 && application_id != kApplicationId) refuse(file, foreign_application(application_id));
   if (application_id == kApplicationId && user_version > schema_version()) refuse(file, newer_schema(user_version));
+  // teamtune sets both in one transaction: its id with version 0 was never written by it
+  if (application_id == kApplicationId && user_version == 0) refuse(file, version_zero());
   return Contents::kSqlite;
 }
 
@@ -133,9 +143,24 @@ void check_through_sqlite(const fs::path& file, OpenMode mode, SQLite::Database&
   }
   if (application_id != kApplicationId) refuse(file, foreign_application(application_id));
   if (user_version > schema_version()) refuse(file, newer_schema(user_version));
+  // (as in check_header, for a change still in the WAL)
+  if (user_version == 0) refuse(file, version_zero());
   if (mode == OpenMode::kRead && user_version < schema_version()) {
     refuse(file, "schema version " + std::to_string(user_version) + " is older than this teamtune's " +
                      std::to_string(schema_version()) + "; opening it with a writing command upgrades it");
+  }
+}
+
+// Writing into a damaged file can spread the damage, so a writer checks the whole file
+// first (some seconds per GB, before hours of tuning); readers meet damage only on the
+// pages they read (rethrow_sqlite_error).
+void check_not_damaged(const fs::path& file, SQLite::Database& database) {
+  std::string verdict = database.execAndGet("PRAGMA integrity_check(1)").getString();
+  if (verdict != "ok") {
+    // its first problem, e.g. "*** in database main ***\nOn tree page 3 cell 0: ...", on one line
+    std::replace(verdict.begin(), verdict.end(), '\n', ' ');
+    refuse(file, "the database is damaged (PRAGMA integrity_check: " + base::shortened(verdict, 200) +
+                     "); nothing was written to it; `sqlite3 " + file.string() + " .recover` saves what it can");
   }
 }
 
@@ -187,7 +212,14 @@ void check_writable(const fs::path& file, Contents contents) {
 
 [[noreturn]] void rethrow_sqlite_error(const SQLite::Exception& error, const fs::path& file, const std::string& what) {
   const std::string message = file.string() + ": " + what + ": " + error.what();
-  if ((error.getErrorCode() & 0xff) == SQLITE_CONSTRAINT) throw std::invalid_argument(message);
+  const int primary = error.getErrorCode() & 0xff;
+  if (primary == SQLITE_CONSTRAINT) throw std::invalid_argument(message);
+  // a damaged file is bad input, like any other unreadable one; SQLite has not changed it
+  if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB) {
+    throw std::invalid_argument(file.string() + ": the database is damaged (" + what + ": " + error.what() +
+                                "); `sqlite3 " + file.string() +
+                                " 'PRAGMA integrity_check'` lists the damage, `.recover` saves what it can");
+  }
   throw std::runtime_error(message);
 }
 
@@ -207,6 +239,7 @@ SQLite::Database open_database(const fs::path& file, OpenMode mode) {
     try {
       SQLite::Database probe = open_read_only(file);
       check_through_sqlite(file, mode, probe);
+      if (mode == OpenMode::kWrite) check_not_damaged(file, probe);
       if (mode == OpenMode::kRead) {
         set_connection_pragmas(probe);
         // belt and braces: the connection is read-only, and SQL cannot write through it either
@@ -227,7 +260,10 @@ SQLite::Database open_database(const fs::path& file, OpenMode mode) {
     SQLite::Database database(file, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE, kBusyTimeoutMs);
     set_connection_pragmas(database);
     // the first read rolls the cut-off write back; then the same checks as above
-    if (unfinished_write) check_through_sqlite(file, mode, database);
+    if (unfinished_write) {
+      check_through_sqlite(file, mode, database);
+      check_not_damaged(file, database);
+    }
     // WAL lets readers query while the tuner commits (the writer sets synchronous)
     const std::string journal = database.execAndGet("PRAGMA journal_mode = WAL").getString();
     if (journal != "wal") refuse(file, "SQLite cannot use WAL mode here (journal_mode stays " + journal + ")");

@@ -29,7 +29,8 @@ inline constexpr int kBusyTimeoutMs = 10000;
 SQLite::Database open_database(const std::filesystem::path& file, OpenMode mode);
 
 // Turns a SQLite failure during `what` into an exception naming the file: constraint
-// violations become std::invalid_argument (bad input), anything else std::runtime_error.
+// violations and a damaged file (SQLITE_CORRUPT, SQLITE_NOTADB) become
+// std::invalid_argument (bad input), anything else std::runtime_error.
 [[noreturn]] void rethrow_sqlite_error(const SQLite::Exception& error, const std::filesystem::path& file,
                                        const std::string& what);
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "base/field_error.h"
+#include "base/files.h"
 #include "base/text.h"
 #include "db/connection.h"
 #include "db/statement_use.h"
@@ -350,7 +351,13 @@ std::optional<RunDetail> Reader::run_detail(std::int64_t run_id) const {
     query->bind(1, run_id);
     query->executeStep();
     detail.config_json = query->getColumn(0).getString();
-    detail.seeds = nlohmann::json::parse(query->getColumn(1).getString()).get<std::vector<std::uint64_t>>();
+    const std::string source = r.file.string() + ": run " + std::to_string(run_id) + ": runs.seeds_json";
+    const nlohmann::json seeds = base::parse_json_text(query->getColumn(1).getString(), source);
+    try {
+      detail.seeds = seeds.get<std::vector<std::uint64_t>>();
+    } catch (const nlohmann::json::exception&) {
+      throw base::field_error(source, "", base::shown_json(seeds), "must be an array of seeds");
+    }
     return detail;
   });
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "base/field_error.h"
+#include "base/files.h"
 #include "base/text.h"
 #include "db/connection.h"
 #include "db/statement_use.h"
@@ -37,6 +38,7 @@ class Place {
   Place(const fs::path& file, std::string record)
       : record_(std::move(record)), source_(file.string() + ": " + record_) {}
   const std::string& record() const { return record_; }
+  const std::string& source() const { return source_; }
 
   [[noreturn]] void fail(std::string_view field, std::string_view value, std::string_view problem) const {
     throw base::field_error(source_, field, value, problem);
@@ -222,7 +224,7 @@ void check_run_key(const Place& place, const RunKey& key) {
 void check_same_run(const Place& place, const RunKey& key, SQLite::Statement& stored) {
   const std::string stored_algorithm = stored.getColumn(1).getString();
   const auto stored_seed = static_cast<std::uint64_t>(stored.getColumn(2).getInt64());
-  const auto stored_config = nlohmann::json::parse(stored.getColumn(3).getString());
+  const auto stored_config = base::parse_json_text(stored.getColumn(3).getString(), place.source() + ": config_json");
   const std::string advice = "; a different " + std::string(key.kind) + " needs a new name";
   if (stored_algorithm != key.algorithm) {
     place.fail("algorithm", shown(key.algorithm), "the stored run has " + shown(stored_algorithm) + advice);
@@ -231,7 +233,7 @@ void check_same_run(const Place& place, const RunKey& key, SQLite::Statement& st
     place.fail("seed", std::to_string(key.seed), "the stored run has " + std::to_string(stored_seed) + advice);
   }
   if (key.seeds) {
-    const auto stored_seeds = nlohmann::json::parse(stored.getColumn(5).getString());
+    const auto stored_seeds = base::parse_json_text(stored.getColumn(5).getString(), place.source() + ": seeds_json");
     if (stored_seeds != nlohmann::json(*key.seeds)) {
       place.fail("seeds", seeds_json(*key.seeds), "the stored run has " + stored_seeds.dump() + advice);
     }

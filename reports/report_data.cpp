@@ -3,11 +3,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
 
+#include "base/files.h"
 #include "base/text.h"
 #include "evaluator/goal_functions.h"
 #include "evaluator/situation.h"
@@ -22,6 +24,12 @@ namespace {
 using json = nlohmann::json;
 
 json optional_number(const std::optional<double>& value) { return value ? json(*value) : json(nullptr); }
+
+// A JSON column as stored, read as strictly as any input: a damaged value stops the
+// report with one line naming the file, the row and the column (exit 2).
+json stored_json(const std::string& text, const std::filesystem::path& file, const std::string& where) {
+  return base::parse_json_text(text, file.string() + ": " + where);
+}
 
 // s since the epoch of a time as SQLite writes it, 2026-12-14T17:21:04.123Z
 std::optional<double> parse_time(const std::string& text) {
@@ -48,17 +56,11 @@ struct StoredConfig {
   std::string error;                      // ... and why, in one line
 };
 
-StoredConfig read_config(const db::RunDetail& detail) {
+StoredConfig read_config(const db::RunDetail& detail, const std::filesystem::path& file) {
   const std::string source = "run " + std::to_string(detail.summary.id) + ": runs.config_json";
   StoredConfig config;
-  // the schema's CHECK (json_valid(config_json)) keeps this from failing in a teamtune database
-  try {
-    config.document = json::parse(detail.config_json);
-  } catch (const json::parse_error& e) {
-    config.document = detail.config_json;
-    config.error = source + ": not valid JSON (" + e.what() + ")";
-    return config;
-  }
+  // the schema's CHECK (json_valid(config_json)) keeps this from failing but in a damaged file
+  config.document = stored_json(detail.config_json, file, source);
   try {
     config.typed = tuner::RunConfig::from_json(config.document, source);
   } catch (const std::exception& e) {
@@ -117,7 +119,7 @@ std::vector<std::string> ordered_names(const std::vector<std::string>& catalogue
 }
 
 // one match from the tuned team's side, with its statistics (docs/FILE-FORMATS.md, MatchResult)
-json match_stats_row(const db::MatchRow& match) {
+json match_stats_row(const db::MatchRow& match, const std::filesystem::path& file) {
   const std::string side(db::to_string(match.side));
   json row{{"opponent", match.opponent},
            {"side", side},
@@ -125,7 +127,9 @@ json match_stats_row(const db::MatchRow& match) {
            {"goals_for", match.goals_for},
            {"goals_against", match.goals_against},
            {"goal_difference", match.goals_for - match.goals_against}};
-  const json stats = json::parse(match.stats_json, nullptr, false);
+  const json stats = stored_json(match.stats_json, file,
+                                 "match of seed " + std::to_string(match.seed) + " against " + match.opponent + " (" +
+                                     side + "): matches.stats_json");
   const json* team = nullptr;
   if (stats.is_object()) {
     const auto found = stats.find(side);
@@ -143,16 +147,16 @@ json match_stats_row(const db::MatchRow& match) {
   return row;
 }
 
-json match_group(const std::string& name, const std::string& kind, const std::vector<db::MatchRow>& matches) {
+json match_group(const std::string& name, const std::string& kind, const std::vector<db::MatchRow>& matches,
+                 const std::filesystem::path& file) {
   json rows = json::array();
-  for (const db::MatchRow& match : matches) rows.push_back(match_stats_row(match));
+  for (const db::MatchRow& match : matches) rows.push_back(match_stats_row(match, file));
   return {{"name", name}, {"kind", kind}, {"matches", std::move(rows)}};
 }
 
 // the 'weights' object of a weights file (docs/FILE-FORMATS.md), or the object itself
-std::vector<db::TrialParam> weights_from_json(const std::string& text) {
+std::vector<db::TrialParam> weights_from_json(const json& document) {
   std::vector<db::TrialParam> values;
-  const json document = json::parse(text, nullptr, false);
   if (!document.is_object()) return values;
   const auto inner = document.find("weights");
   const json& table = inner != document.end() && inner->is_object() ? *inner : document;
@@ -291,7 +295,8 @@ std::optional<ReferenceWeights> default_weights(const db::Reader& reader,
   for (const db::StoredValidation& validation : validations) {
     if (validation.label != "default") continue;
     if (!validation.weights_json.empty()) {
-      std::vector<db::TrialParam> values = weights_from_json(validation.weights_json);
+      std::vector<db::TrialParam> values = weights_from_json(
+          stored_json(validation.weights_json, reader.file(), "validation '" + validation.label + "': validations.weights_json"));
       if (!values.empty()) found = ReferenceWeights{std::move(values), "the weights of the run's 'default' validation"};
     } else if (validation.trial_id) {
       const std::string trial = std::to_string(*validation.trial_id);
@@ -469,11 +474,12 @@ json match_stats_section(const db::Reader& reader, const RunTrials& trials,
   if (const db::TrialSummary* best = trials.best()) {
     const std::optional<db::TrialDetail> detail = reader.trial(best->id);
     if (detail) {
-      groups.push_back(match_group("best trial #" + std::to_string(best->number) + " · training", "training", detail->matches));
+      groups.push_back(match_group("best trial #" + std::to_string(best->number) + " · training", "training",
+                                   detail->matches, reader.file()));
     }
   }
   for (const db::StoredValidation& validation : validations) {
-    groups.push_back(match_group(validation.label + " · held-out", "held-out", validation.matches));
+    groups.push_back(match_group(validation.label + " · held-out", "held-out", validation.matches, reader.file()));
   }
   return groups;
 }
@@ -504,7 +510,10 @@ json objective_section(const db::Reader& reader, const RunTrials& trials, const 
     const db::TrialSummary& trial = *trials.ranked[k];
     json means = json::object();
     for (const db::StoredBlock& block : reader.blocks(trial.id)) {
-      if (block.kind == db::BlockKind::kTraining && block.block == 0) means = json::parse(block.terms_json, nullptr, false);
+      if (block.kind == db::BlockKind::kTraining && block.block == 0) {
+        means = stored_json(block.terms_json, reader.file(),
+                            "trial " + std::to_string(trial.number) + ": trial_blocks.terms_json");
+      }
     }
     rows.push_back({{"number", trial.number}, {"objective", optional_number(trial.objective)}, {"terms", means}});
   }
@@ -523,7 +532,7 @@ json race_section(const db::Reader& reader, std::int64_t run_id, const RunTrials
   std::map<int, json> last;  // trial number -> the last decision about it
   for (const db::StoredEvent& event : reader.events(run_id)) {
     if (event.kind.rfind("race_", 0) != 0) continue;
-    json detail = json::parse(event.detail_json, nullptr, false);
+    json detail = stored_json(event.detail_json, reader.file(), "event " + std::to_string(event.id) + ": events.detail_json");
     decisions.push_back({{"kind", event.kind}, {"at", event.at}, {"detail", detail}});
     if (detail.is_object() && detail.contains("trial") && detail["trial"].is_number_integer()) {
       last[detail["trial"].get<int>()] = {{"kind", event.kind}, {"detail", detail}};
@@ -582,7 +591,7 @@ json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions
   const std::vector<db::StoredValidation> validations = reader.validations(run_id);
   const std::optional<ReferenceWeights> defaults = default_weights(reader, validations, options);
   const WeightAxes axes = weight_axes(trials.weights, defaults, options);
-  const StoredConfig config = read_config(*detail);
+  const StoredConfig config = read_config(*detail, reader.file());
   json data{{"id", run.id},
           {"name", run.name},
           {"algorithm", run.algorithm},

@@ -3,7 +3,11 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <string>
 #include <tuple>
+
+#include "base/field_error.h"
+#include "base/files.h"
 
 namespace teamtune::tuner {
 
@@ -72,13 +76,14 @@ MatchTerms match_terms(const MatchSlot& slot, const PlayedMatch& played, int mat
   return terms;
 }
 
-MatchTerms stored_match_terms(const db::MatchRow& match, int matches_in_trial) {
+MatchTerms stored_match_terms(const db::MatchRow& match, int matches_in_trial, const std::string& file) {
   PlayedMatch played;
   const std::size_t ours = match.side == db::Side::kLeft ? 0 : 1;
   played.score[ours] = match.goals_for;
   played.score[1 - ours] = match.goals_against;
+  const std::string source = file + ": match of seed " + std::to_string(match.seed) + " against " + match.opponent;
+  const nlohmann::json stats = base::parse_json_text(match.stats_json, source + ": matches.stats_json");
   try {
-    const nlohmann::json stats = nlohmann::json::parse(match.stats_json);
     const auto both = [&stats](const char* key) {
       return std::array<double, 2>{stats.at("left").at(key).get<double>(), stats.at("right").at(key).get<double>()};
     };
@@ -87,8 +92,10 @@ MatchTerms stored_match_terms(const db::MatchRow& match, int matches_in_trial) {
     played.attacking_third = both("attacking_third");
     played.shots_on_target = {stats.at("left").at("shots_on_target").get<int>(),
                               stats.at("right").at("shots_on_target").get<int>()};
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument("match of seed " + std::to_string(match.seed) + ": stats_json: " + e.what());
+  } catch (const nlohmann::json::exception&) {
+    throw base::field_error(source, "matches.stats_json", base::shown_json(stats),
+                            "must give left and right their possession, expected_goals, attacking_third and "
+                            "shots_on_target as numbers");
   }
   return match_terms({match.seed, 0, match.side}, played, matches_in_trial);
 }

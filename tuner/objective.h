@@ -42,8 +42,9 @@ double possession_difference(const MatchSlot& slot, const PlayedMatch& played);
 // Its terms, from the tuned team's side; the tie-break needs the trial's match count K.
 MatchTerms match_terms(const MatchSlot& slot, const PlayedMatch& played, int matches_in_trial);
 // The same of a stored match (its goals and statistics), bit for bit what match_terms
-// gave when it was played. @throws std::invalid_argument when its statistics lack a term.
-MatchTerms stored_match_terms(const db::MatchRow& match, int matches_in_trial);
+// gave when it was played; `file` is the database, for messages.
+// @throws std::invalid_argument when its statistics are not JSON or lack a term.
+MatchTerms stored_match_terms(const db::MatchRow& match, int matches_in_trial, const std::string& file);
 // {"goals": ..., "xg": ..., ...}: every term by name
 nlohmann::json terms_json(const MatchTerms& terms);
 

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "base/files.h"
+#include "base/text.h"
 #include "db/reader.h"
 #include "db/writer.h"
 #include "tuner/database_lock.h"
@@ -14,7 +16,6 @@
 #include "tuner/objective.h"
 #include "tuner/racing.h"
 #include "tuner/search.h"
-#include "base/text.h"
 
 namespace teamtune::tuner {
 namespace {
@@ -220,9 +221,8 @@ std::optional<std::string> TuneSession::stored_config() const {
   const auto existing = reader_.find_run(request_.run_name);
   if (!existing || existing->name != request_.run_name) return std::nullopt;
   const auto detail = reader_.run_detail(existing->id);
-  const nlohmann::json stored = RunConfig::from_json(nlohmann::json::parse(detail->config_json),
-                                                     file_ + ": run '" + request_.run_name + "': runs.config_json")
-                                    .to_json();
+  const std::string source = file_ + ": run '" + request_.run_name + "': runs.config_json";
+  const nlohmann::json stored = RunConfig::from_json(base::parse_json_text(detail->config_json, source), source).to_json();
   const std::vector<std::string> differences = config_differences(stored, config_json_);
   if (differences.empty()) return detail->config_json;
   std::string list;
@@ -501,7 +501,7 @@ Candidate TuneSession::candidate(const db::TrialDetail& trial) const {
 std::vector<double> TuneSession::values_of(const std::vector<db::MatchRow>& matches) const {
   std::vector<double> values;
   values.reserve(matches.size());
-  for (const db::MatchRow& match : matches) values.push_back(config_.objective.value(stored_match_terms(match, config_.matches)));
+  for (const db::MatchRow& match : matches) values.push_back(config_.objective.value(stored_match_terms(match, config_.matches, file_)));
   return values;
 }
 

@@ -1,6 +1,7 @@
 // teamtune runs and teamtune trials against a real database: the three formats, the
 // orders, one trial with its blocks and matches, a run whose best a race chose, and
-// one-line errors with exit 2 that leave files as they were.
+// one-line errors with exit 2 that leave files as they were (damaged stored JSON too).
+#include <SQLiteCpp/Database.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -339,6 +340,35 @@ TEST_F(DbCommandsTest, BadUsageAndBadFilesAreOneLineAndExitTwo) {
   }
   EXPECT_FALSE(std::filesystem::exists(missing));
   EXPECT_EQ(testing::read_file(text), "not a database\n");
+}
+
+// Stored JSON the schema's CHECKs would have kept out, put in past them (as a flipped
+// byte on disk would): reading it names the file, the row and the column, exit 2.
+TEST_F(DbCommandsTest, DamagedStoredJsonIsNamedWithItsRowAndExitsTwo) {
+  const std::string copy = (*dir_ / "damaged-json.db").string();
+  std::filesystem::copy_file(*file_, copy, std::filesystem::copy_options::overwrite_existing);
+  std::int64_t trial_id = 0;
+  {
+    SQLite::Database raw(copy, SQLite::OPEN_READWRITE);
+    raw.exec("PRAGMA ignore_check_constraints = ON");
+    trial_id = raw.execAndGet("SELECT trial_id FROM trials WHERE number = 3").getInt64();
+    raw.exec("UPDATE matches SET stats_json = '{\"left\": {\"possession\": 0.5,, }' WHERE trial_id = " +
+             std::to_string(trial_id));
+    raw.exec("UPDATE trial_blocks SET terms_json = '{\"goals\": [[[' WHERE trial_id = " + std::to_string(chosen_));
+  }
+  const auto matches = teamtune("trials --db " + copy + " --trial " + std::to_string(trial_id) + " --matches --format json");
+  EXPECT_EQ(matches.exit_code, 2) << matches.err;
+  EXPECT_EQ(matches.err_lines(), 1) << matches.err;
+  EXPECT_NE(matches.err.find(copy + ": trial " + std::to_string(trial_id) + ": match of seed "), std::string::npos)
+      << matches.err;
+  EXPECT_NE(matches.err.find(": matches.stats_json: left: not valid JSON (byte "), std::string::npos) << matches.err;
+  const auto blocks = teamtune("trials --db " + copy + " --trial " + std::to_string(chosen_) + " --format json");
+  EXPECT_EQ(blocks.exit_code, 2) << blocks.err;
+  EXPECT_NE(blocks.err.find(": training block 0: trial_blocks.terms_json: goals: not valid JSON (byte 14: the text ends"),
+            std::string::npos)
+      << blocks.err;
+  // the table shows the stored text as it is, without reading it as JSON
+  EXPECT_EQ(teamtune("trials --db " + copy + " --trial " + std::to_string(trial_id) + " --matches").exit_code, 0);
 }
 
 }  // namespace

@@ -49,6 +49,32 @@ TEST_F(FilesTest, ATruncatedFileIsNotToldAboutNaN) {
   EXPECT_EQ(message.find("JSON has no NaN"), std::string::npos) << message;
 }
 
+TEST_F(FilesTest, TruncatedAndEmptyTextSaySoAndOnlyANaNWordGetsTheNaNHint) {
+  EXPECT_EQ(error_of(file("cut.json", R"({"weights": {"info)")),
+            (dir_ / "cut.json").string() + ": weights: not valid JSON (byte 19: the text ends before the document does)");
+  EXPECT_EQ(error_of(file("empty.json", "")), (dir_ / "empty.json").string() + ": not valid JSON (byte 1: there is no text)");
+  EXPECT_EQ(error_of(file("word.json", R"({"a": infant})")).find("JSON has no NaN"), std::string::npos);
+  EXPECT_NE(error_of(file("inf.json", R"({"a": -Infinity})")).find("JSON has no NaN or Infinity"), std::string::npos);
+}
+
+// The library stops at a NUL byte and keeps the last of two equal keys; both are refused.
+TEST_F(FilesTest, ANulByteAndAKeyGivenTwiceAreRefused) {
+  std::ofstream(dir_ / "nul.json", std::ios::binary) << std::string("{\"a\": {\"b\": 1}}\0junk", 17);
+  EXPECT_EQ(error_of(dir_ / "nul.json"), (dir_ / "nul.json").string() + ": not valid JSON (byte 16: a NUL byte)");
+  EXPECT_EQ(error_of(file("twice.json", R"({"a": {"b": 1, "b": 2}})")),
+            (dir_ / "twice.json").string() + ": a.b: the key is given twice in one object");
+  EXPECT_EQ(error_of(file("apart.json", R"({"a": {"b": 1}, "c": {"b": 2}})")), "(no error)");
+}
+
+// 100 000 levels overflowed the stack (a segmentation fault); the limit is 100.
+TEST_F(FilesTest, NestingDeeperThanAHundredLevelsIsRefused) {
+  EXPECT_EQ(error_of(file("deep.json", std::string(100000, '[') + std::string(100000, ']'))),
+            (dir_ / "deep.json").string() + ": nested deeper than 100 levels");
+  EXPECT_EQ(error_of(file("objects.json", "{\"a\": " + std::string(150, '[') + std::string(150, ']') + "}")),
+            (dir_ / "objects.json").string() + ": a: nested deeper than 100 levels");
+  EXPECT_EQ(error_of(file("hundred.json", std::string(100, '[') + std::string(100, ']'))), "(no error)");
+}
+
 TEST_F(FilesTest, MissingFilesAndDirectoriesAreNamed) {
   EXPECT_EQ(error_of(dir_ / "none.json"), (dir_ / "none.json").string() + ": cannot open the test file");
   EXPECT_EQ(error_of(dir_), dir_.string() + ": cannot read the test file from it: it is a directory");

@@ -2,6 +2,7 @@
 // refused file is left exactly as it was (docs/SCHEMA.md, issue 5 "Must show").
 #include <SQLiteCpp/Database.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -215,6 +216,65 @@ TEST_F(OpenTest, ADirectoryIsNotADatabase) {
   std::filesystem::create_directory(dir_ / "folder.db");
   const std::string message = refusal([&] { Writer writer(dir_ / "folder.db"); });
   EXPECT_NE(message.find("folder.db: a directory, not a database file"), std::string::npos) << message;
+}
+
+// A FIFO would block the header read forever, /dev/null read as a blank database and fail
+// with "disk I/O error"; both are refused by name.
+TEST_F(OpenTest, AFileThatIsNotARegularFileIsRefused) {
+  const auto fifo = dir_ / "pipe.db";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::filesystem::path& file : {fifo, std::filesystem::path("/dev/null")}) {
+    EXPECT_EQ(refusal([&] { Writer writer(file); }), file.string() + ": not a regular file, so not a database file");
+    EXPECT_EQ(refusal([&] { Reader reader(file); }), file.string() + ": not a regular file, so not a database file");
+  }
+}
+
+// teamtune's application id with user_version 0 (tables or not): migrating would create
+// them again ("table runs already exists", an internal error).
+TEST_F(OpenTest, TeamtunesApplicationIdWithSchemaVersionZeroIsRefused) {
+  const auto file = dir_ / "zero.db";
+  { Writer writer(file); }
+  {
+    SQLite::Database raw(file.string(), SQLite::OPEN_READWRITE);
+    raw.exec("PRAGMA user_version = 0");
+  }
+  expect_refused(file, "teamtune's application_id but schema version 0: not a database teamtune wrote");
+}
+
+// A damaged page: the writer checks the whole file before it writes and leaves it as it
+// was; a reader that meets the damage names the file (bad input, not an internal error).
+TEST_F(OpenTest, ADamagedDatabaseIsRefusedByTheWriterAndNamedByTheReader) {
+  const auto file = dir_ / "damaged.db";
+  std::int64_t run_id = 0;
+  {
+    Writer writer(file);
+    run_id = writer.create_or_find_run(sample::run("damaged", 2)).id;
+    for (int number = 1; number <= 40; ++number) writer.record_trial(run_id, sample::trial(number, 2));
+  }
+  std::size_t page = 0;  // the root page of the matches table: every read of a trial's matches passes it
+  std::size_t page_size = 0;
+  {
+    SQLite::Database raw(file.string(), SQLite::OPEN_READWRITE);
+    raw.exec("PRAGMA wal_checkpoint(TRUNCATE)");
+    page = static_cast<std::size_t>(raw.execAndGet("SELECT rootpage FROM sqlite_schema WHERE name = 'matches'").getInt64());
+    page_size = static_cast<std::size_t>(raw.execAndGet("PRAGMA page_size").getInt64());
+  }
+  std::string bytes = file_bytes(file);
+  ASSERT_GE(bytes.size(), page * page_size);
+  const std::size_t start = (page - 1) * page_size;
+  for (std::size_t i = start + 8; i < start + 400; ++i) bytes[i] = static_cast<char>(bytes[i] ^ 0x5a);
+  write_bytes(file, bytes);
+  const std::string writer_refusal = refusal([&] { Writer writer(file); });
+  EXPECT_EQ(writer_refusal.rfind(file.string() + ": the database is damaged (PRAGMA integrity_check: ", 0), 0U)
+      << writer_refusal;
+  EXPECT_EQ(writer_refusal.find('\n'), std::string::npos) << writer_refusal;
+  EXPECT_TRUE(file_bytes(file) == bytes);
+  // every trial read back: the damage is met on the way (invalid_argument, not runtime_error)
+  const std::string reader_refusal = refusal([&] {
+    Reader reader(file);
+    for (const TrialSummary& trial : reader.trials(run_id, TrialOrder::kNumber)) reader.trial(trial.id);
+  });
+  EXPECT_NE(reader_refusal.find(file.string() + ": the database is damaged ("), std::string::npos) << reader_refusal;
 }
 
 // Runs `body` in a child process as an unprivileged user (root may write anywhere) and
