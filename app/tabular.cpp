@@ -3,13 +3,16 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "base/text.h"
+
 namespace teamtune::app {
 namespace {
 
 std::string table_cell(const nlohmann::ordered_json& cell, const Column& column) {
   if (cell.is_null()) return "-";
   if (cell.is_string()) {
-    const auto& text = cell.get_ref<const std::string&>();
+    // a name can hold anything: a line break would split the row, an escape drive the terminal
+    const std::string text = base::terminal_text(cell.get_ref<const std::string&>());
     return column.cut > 0 && text.size() > column.cut ? text.substr(0, column.cut) : text;
   }
   if (cell.is_number_float() && column.decimals >= 0) {
@@ -40,13 +43,13 @@ void print_table(std::ostream& out, const Tabular& table) {
   // a column of numbers (and absent values) is right-aligned; all absent is not numbers
   std::vector<bool> right(shown.size(), true);
   std::vector<bool> any_number(shown.size(), false);
-  for (std::size_t c : shown) widths.push_back(table.columns[c].name.size());
+  for (std::size_t c : shown) widths.push_back(base::display_width(table.columns[c].name));
   for (const auto& row : table.rows) {
     std::vector<std::string> line;
     for (std::size_t i = 0; i < shown.size(); ++i) {
       const nlohmann::ordered_json& cell = row[shown[i]];
       line.push_back(table_cell(cell, table.columns[shown[i]]));
-      widths[i] = std::max(widths[i], line.back().size());
+      widths[i] = std::max(widths[i], base::display_width(line.back()));
       if (!cell.is_null() && !cell.is_number()) right[i] = false;
       if (cell.is_number()) any_number[i] = true;
     }
@@ -56,7 +59,7 @@ void print_table(std::ostream& out, const Tabular& table) {
   auto print_line = [&](const std::vector<std::string>& line) {
     std::string text;
     for (std::size_t i = 0; i < line.size(); ++i) {
-      const std::string pad(widths[i] - line[i].size(), ' ');
+      const std::string pad(widths[i] - base::display_width(line[i]), ' ');
       text += (i == 0 ? "" : "  ") + (right[i] ? pad + line[i] : line[i] + pad);
     }
     text.erase(text.find_last_not_of(' ') + 1);
@@ -109,7 +112,8 @@ void print_tabular(std::ostream& out, const Tabular& table, OutputFormat format)
       return;
     }
     case OutputFormat::kJson:
-      out << tabular_json(table).dump(2) << '\n';
+      // stored text need not be UTF-8 (a damaged file, an older teamtune): shown as U+FFFD
+      out << tabular_json(table).dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << '\n';
       return;
   }
 }

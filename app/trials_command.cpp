@@ -152,12 +152,13 @@ std::string headline(const db::TrialDetail& trial) {
       std::snprintf(objective, sizeof objective, "objective %.4f", *s.objective);
     }
   }
-  std::string line = "trial " + std::to_string(s.id) + ": run '" + trial.run_name + "' number " +
+  // stored text as tables show it: escaped, so that it cannot break the line
+  std::string line = "trial " + std::to_string(s.id) + ": run '" + base::terminal_text(trial.run_name) + "' number " +
                      std::to_string(s.number) + ", " + objective + ", " + std::string(db::to_string(s.status)) +
                      ", " + std::to_string(s.match_count) + " matches (" + std::to_string(s.wins) + " won, " +
                      std::to_string(s.draws) + " drawn, " + std::to_string(s.losses) + " lost), params_hash " +
                      base::hash_hex(s.params_hash) + ", finished " + s.finished_at.substr(0, kSeconds);
-  if (!s.failure_reason.empty()) line += ", failed: " + s.failure_reason;
+  if (!s.failure_reason.empty()) line += ", failed: " + base::terminal_text(s.failure_reason);
   return line;
 }
 
@@ -213,7 +214,7 @@ int show_trial(const db::Reader& reader, const TrialsOptions& options) {
       document["blocks"] = std::move(block_list);
       document["weights"] = tabular_json(weight_rows(*trial));
       if (options.matches) document["matches"] = tabular_json(match_rows(trial->matches, true, source));
-      std::cout << document.dump(2) << '\n';
+      std::cout << document.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << '\n';
       break;
     }
   }

@@ -37,7 +37,10 @@ std::invalid_argument field_error(std::string_view source, std::string_view key,
 
 std::string shown_json(const nlohmann::json& value) {
   // a long string is cut before it is quoted, not after: dump() would copy all of it
-  if (value.is_string()) return shortened(nlohmann::json(shortened(value.get_ref<const std::string&>(), 80)).dump());
+  if (value.is_string()) {
+    return shortened(nlohmann::json(shortened(value.get_ref<const std::string&>(), 80))
+                         .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  }
   return shortened(value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
 }
 

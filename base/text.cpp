@@ -1,8 +1,12 @@
 #include "base/text.h"
 
+#include <locale.h>
+#include <wchar.h>
+
 #include <array>
 #include <charconv>
 #include <cstdio>
+#include <cwchar>
 #include <stdexcept>
 
 namespace teamtune::base {
@@ -42,8 +46,92 @@ std::uint64_t parse_hash_hex(std::string_view text, std::string_view field) {
 
 std::string shortened(std::string_view text, std::size_t limit) {
   if (text.size() <= limit) return std::string(text);
-  const std::size_t keep = limit > 3 ? limit - 3 : 0;
+  std::size_t keep = limit > 3 ? limit - 3 : 0;
+  // not inside a UTF-8 character: continuation bytes are 10xxxxxx
+  while (keep > 0 && (static_cast<unsigned char>(text[keep]) & 0xC0) == 0x80) --keep;
   return std::string(text.substr(0, keep)) + "...";
+}
+
+namespace {
+
+// The thread's character type switched to UTF-8 for as long as it lives, whatever locale
+// the process runs in: mbrtowc and wcwidth read the thread's locale (glibc builds C.UTF-8 in).
+class Utf8Locale {
+ public:
+  Utf8Locale() : utf8_(::newlocale(LC_CTYPE_MASK, "C.UTF-8", nullptr)) {
+    if (utf8_ != nullptr) previous_ = ::uselocale(utf8_);
+  }
+  ~Utf8Locale() {
+    if (utf8_ == nullptr) return;
+    ::uselocale(previous_);
+    ::freelocale(utf8_);
+  }
+  Utf8Locale(const Utf8Locale&) = delete;
+  Utf8Locale& operator=(const Utf8Locale&) = delete;
+
+ private:
+  locale_t utf8_;
+  locale_t previous_ = nullptr;
+};
+
+// Calls `character(text, width)` for each printable character of `text` (its bytes and
+// its terminal width) and `escape(text)` for each control character or byte that is not
+// UTF-8, with the escape that shows it.
+template <class Character, class Escape>
+void each_character(std::string_view text, Character character, Escape escape) {
+  const Utf8Locale utf8;
+  std::mbstate_t state{};
+  for (std::size_t i = 0; i < text.size();) {
+    wchar_t wide = 0;
+    const std::size_t length = std::mbrtowc(&wide, text.data() + i, text.size() - i, &state);
+    if (length == static_cast<std::size_t>(-1) || length == static_cast<std::size_t>(-2) || length == 0) {
+      // not UTF-8 (or a NUL): the byte as \xNN, and decoding starts afresh after it
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", static_cast<unsigned char>(text[i]));
+      escape(std::string(hex));
+      state = std::mbstate_t{};
+      ++i;
+      continue;
+    }
+    const int width = ::wcwidth(wide);
+    if (width < 0) {  // a control character: C0, DEL, C1
+      switch (wide) {
+        case L'\n': escape("\\n"); break;
+        case L'\r': escape("\\r"); break;
+        case L'\t': escape("\\t"); break;
+        default: {
+          char hex[12];
+          std::snprintf(hex, sizeof hex, wide < 0x100 ? "\\x%02x" : "\\u%04x", static_cast<unsigned>(wide));
+          escape(std::string(hex));
+        }
+      }
+    } else {
+      character(text.substr(i, length), static_cast<std::size_t>(width));
+    }
+    i += length;
+  }
+}
+
+}  // namespace
+
+std::string terminal_text(std::string_view text) {
+  std::string shown;
+  each_character(text, [&](std::string_view character, std::size_t) { shown += character; },
+                 [&](const std::string& escaped) { shown += escaped; });
+  return shown;
+}
+
+bool is_plain_text(std::string_view text) {
+  bool plain = true;
+  each_character(text, [](std::string_view, std::size_t) {}, [&](const std::string&) { plain = false; });
+  return plain;
+}
+
+std::size_t display_width(std::string_view text) {
+  std::size_t width = 0;
+  each_character(text, [&](std::string_view, std::size_t columns) { width += columns; },
+                 [&](const std::string& escaped) { width += escaped.size(); });
+  return width;
 }
 
 }  // namespace teamtune::base

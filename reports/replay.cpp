@@ -1,6 +1,7 @@
 #include "reports/replay.h"
 
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 
 #include "base/files.h"
@@ -20,6 +21,34 @@ const json& member(const json& record, const std::string& source, const char* ke
   const auto found = record.find(key);
   if (found == record.end()) fail(source, key, "missing (not a teamtune match record?)");
   return *found;
+}
+
+// The codes of one frame (whose shape is checked) name what the record lists: a play
+// mode of `modes`, a side, scores >= 0, and per player a situation of `situations` and
+// a team action of `team_actions`, or -1 for none.
+void check_frame_codes(const json& frame, const json& record, const std::string& source, const std::string& key) {
+  const auto code = [&](std::size_t column) { return frame[column].get<long long>(); };
+  const auto within = [&](std::size_t column, long long lo, long long hi, const std::string& what) {
+    if (code(column) < lo || code(column) > hi) {
+      fail(source, key + "[" + std::to_string(column) + "] = " + std::to_string(code(column)),
+           "must be " + what + " (" + std::to_string(lo) + ".." + std::to_string(hi) + ")");
+    }
+  };
+  const auto last_of = [](const json& names) { return static_cast<long long>(names.size()) - 1; };
+  within(2, 0, last_of(record["modes"]), "a play mode of 'modes'");
+  within(3, 0, 1, "a side, 0 left or 1 right");
+  within(4, 0, std::numeric_limits<int>::max(), "a score");
+  within(5, 0, std::numeric_limits<int>::max(), "a score");
+  const std::size_t players = 2 * record["players_per_team"].get<std::size_t>();
+  const std::size_t decisions = 9 + 2 * players;
+  for (std::size_t p = 0; p < players; ++p) {
+    within(decisions + 2 * p, -1, last_of(record["situations"]), "a situation of 'situations', or -1");
+    const std::size_t column = decisions + 2 * p + 1;
+    if (code(column) != -1 && !record["team_actions"].contains(std::to_string(code(column)))) {
+      fail(source, key + "[" + std::to_string(column) + "] = " + std::to_string(code(column)),
+           "must be a team action of 'team_actions', or -1");
+    }
+  }
 }
 
 }  // namespace
@@ -72,6 +101,7 @@ void check_match_record(const json& record, const std::string& source) {
     for (const json& value : frame) {
       if (!value.is_number_integer()) fail(source, "frames[" + std::to_string(i) + "]", "must hold integers only");
     }
+    check_frame_codes(frame, record, source, "frames[" + std::to_string(i) + "]");
   }
 }
 

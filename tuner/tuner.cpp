@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "base/field_error.h"
 #include "base/files.h"
 #include "base/text.h"
 #include "db/reader.h"
@@ -181,6 +182,10 @@ const RunConfig& checked(const TuneRequest& request) {
   if (needs_local_algorithm(config.algorithm)) check_local_algorithm(config.local_algorithm, "--local-algorithm");
   check_stopping_rules(config.algorithm, config.stopping);
   if (request.run_name.empty()) throw std::invalid_argument("--run: the run needs a name");
+  if (!base::is_plain_text(request.run_name)) {
+    throw base::field_error("", "--run", "\"" + base::shortened(base::terminal_text(request.run_name)) + "\"",
+                            "a run name must be UTF-8 text without control characters (line breaks, tabs, escapes)");
+  }
   return config;
 }
 

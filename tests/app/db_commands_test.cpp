@@ -342,6 +342,33 @@ TEST_F(DbCommandsTest, BadUsageAndBadFilesAreOneLineAndExitTwo) {
   EXPECT_EQ(testing::read_file(text), "not a database\n");
 }
 
+// Names stored by an older teamtune (or written in past it) may hold anything: the table
+// keeps one row per run, sends the terminal no control character, and pads by columns.
+TEST_F(DbCommandsTest, ControlCharactersAndWideCharactersInNamesKeepTheTableAligned) {
+  const std::string file = (*dir_ / "names.db").string();
+  {
+    db::Writer writer(file);
+    for (const char* name : {"evil\n\x1b[31mred\tx\r", "\xff\xfe", "\u65e5\u672c\u8a9e \u00e4", "plain"}) {
+      writer.create_or_find_run(db::sample::run(name, 2));
+    }
+  }
+  const auto out = teamtune("runs --db " + file);
+  ASSERT_EQ(out.exit_code, 0) << out.err;
+  const std::vector<std::string> rows = lines(out.out);
+  ASSERT_EQ(rows.size(), 5U) << out.out;
+  for (const char c : out.out) EXPECT_TRUE(c == '\n' || static_cast<unsigned char>(c) >= 0x20) << out.out;
+  EXPECT_NE(out.out.find("evil\\n\\x1b[31mred\\tx\\r"), std::string::npos) << out.out;
+  EXPECT_NE(out.out.find("\\xff\\xfe"), std::string::npos) << out.out;
+  // the algorithm column starts at the same terminal column in every row
+  const std::size_t column = base::display_width(rows[0].substr(0, rows[0].find("algorithm")));
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_EQ(base::display_width(rows[i].substr(0, rows[i].find("LN_SBPLX"))), column) << rows[i];
+  }
+  const auto json_out = teamtune("runs --db " + file + " --format json");
+  EXPECT_EQ(json_out.exit_code, 0) << json_out.err;  // not UTF-8: shown as U+FFFD, not an internal error
+  EXPECT_EQ(nlohmann::json::parse(json_out.out).size(), 4U);
+}
+
 // Stored JSON the schema's CHECKs would have kept out, put in past them (as a flipped
 // byte on disk would): reading it names the file, the row and the column, exit 2.
 TEST_F(DbCommandsTest, DamagedStoredJsonIsNamedWithItsRowAndExitsTwo) {

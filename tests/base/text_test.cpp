@@ -33,5 +33,28 @@ TEST(Text, ShortenedCutsLongTextOnly) {
   EXPECT_EQ(shortened(std::string(100, 'a')).size(), 60U);
 }
 
+TEST(Text, ShortenedNeverCutsInsideAUtf8Character) {
+  // "ä" is two bytes: a cut after 7 bytes would split the fourth one
+  EXPECT_EQ(shortened("\u00e4\u00e4\u00e4\u00e4\u00e4\u00e4", 10), "\u00e4\u00e4\u00e4...");
+}
+
+TEST(Text, TerminalTextEscapesControlCharactersAndBytesThatAreNotUtf8) {
+  EXPECT_EQ(terminal_text("evil\n\x1b[31mred\tx\r"), "evil\\n\\x1b[31mred\\tx\\r");
+  EXPECT_EQ(terminal_text("\xff\xfe ok"), "\\xff\\xfe ok");
+  EXPECT_EQ(terminal_text("del\x7f c1\u0085"), "del\\x7f c1\\x85");
+  EXPECT_EQ(terminal_text("\u00dcn\u00efc\u00f6d\u00e9 \u65e5\u672c"), "\u00dcn\u00efc\u00f6d\u00e9 \u65e5\u672c");
+  EXPECT_TRUE(is_plain_text("\u00dcn\u00efc\u00f6d\u00e9 \u65e5\u672c a\\b"));
+  EXPECT_FALSE(is_plain_text("a\nb"));
+  EXPECT_FALSE(is_plain_text("\xc3"));  // a character cut off
+}
+
+TEST(Text, DisplayWidthCountsColumnsNotBytes) {
+  EXPECT_EQ(display_width("abc"), 3U);
+  EXPECT_EQ(display_width("\u00e4\u00f6\u00fc"), 3U);    // 6 bytes
+  EXPECT_EQ(display_width("\u65e5\u672c\u8a9e"), 6U);    // wide: 9 bytes, 6 columns
+  EXPECT_EQ(display_width("e\u0301"), 1U);                 // a combining accent takes none
+  EXPECT_EQ(display_width(terminal_text("a\tb")), 4U);     // "a\tb" as shown
+}
+
 }  // namespace
 }  // namespace teamtune::base

@@ -556,6 +556,21 @@ TEST(Replay, RefusesWhatItCannotPlay) {
   record = small_record();
   record.erase("situations");
   expect_refused(record, "situations: missing");
+  // codes that name nothing the record lists (a play mode of 999 or -5 was accepted)
+  for (const int mode : {999, -5, 3}) {
+    record = small_record();
+    record["frames"][1][2] = mode;
+    expect_refused(record, "frames[1][2] = " + std::to_string(mode) + ": must be a play mode of 'modes' (0..2)");
+  }
+  record = small_record();
+  record["frames"][0][5] = -1;
+  expect_refused(record, "frames[0][5] = -1: must be a score");
+  record = small_record();
+  record["frames"][2][13] = 1;
+  expect_refused(record, "frames[2][13] = 1: must be a situation of 'situations', or -1 (-1..0)");
+  record = small_record();
+  record["frames"][2][14] = 7;
+  expect_refused(record, "frames[2][14] = 7: must be a team action of 'team_actions', or -1");
   expect_refused(json::array(), "must be a JSON object");
 }
 
