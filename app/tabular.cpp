@@ -13,7 +13,9 @@ std::string table_cell(const nlohmann::ordered_json& cell, const Column& column)
   if (cell.is_string()) {
     // a name can hold anything: a line break would split the row, an escape drive the terminal
     const std::string text = base::terminal_text(cell.get_ref<const std::string&>());
-    return column.cut > 0 && text.size() > column.cut ? text.substr(0, column.cut) : text;
+    if (column.cut == 0 || text.size() <= column.cut) return text;
+    // a time cut to the second keeps its UTC marker: 2026-12-14T17:21:04.123Z -> ...:04Z
+    return text.substr(0, column.cut) + (text.back() == 'Z' ? "Z" : "");
   }
   if (cell.is_number_float() && column.decimals >= 0) {
     char text[64];

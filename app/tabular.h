@@ -16,7 +16,7 @@ enum class OutputFormat { kTable, kCsv, kJson };
 struct Column {
   std::string name;
   int decimals = -1;         // table: digits after the point for non-integers; -1 keeps JSON's shortest form
-  std::size_t cut = 0;       // table: strings longer than this are cut (e.g. times to the second); 0 keeps all
+  std::size_t cut = 0;       // table: strings longer than this are cut (times to the second, keeping a final Z); 0 keeps all
   bool in_table = true;      // false: only in CSV and JSON, where width does not matter
 };
 

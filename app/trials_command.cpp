@@ -157,7 +157,7 @@ std::string headline(const db::TrialDetail& trial) {
                      std::to_string(s.number) + ", " + objective + ", " + std::string(db::to_string(s.status)) +
                      ", " + std::to_string(s.match_count) + " matches (" + std::to_string(s.wins) + " won, " +
                      std::to_string(s.draws) + " drawn, " + std::to_string(s.losses) + " lost), params_hash " +
-                     base::hash_hex(s.params_hash) + ", finished " + s.finished_at.substr(0, kSeconds);
+                     base::hash_hex(s.params_hash) + ", finished " + s.finished_at.substr(0, kSeconds) + "Z";
   if (!s.failure_reason.empty()) line += ", failed: " + base::terminal_text(s.failure_reason);
   return line;
 }

@@ -49,6 +49,7 @@ struct TuneOptions {
   std::optional<double> xtol_abs;
   ExecutorOptions executor;
   bool quiet = false;
+  bool extend = false;
 };
 
 constexpr int kDefaultMaxEvals = 100;
@@ -173,6 +174,7 @@ int run_tune(const TuneOptions& options) {
   request.database = options.db_path;
   request.run_name = options.run;
   request.config = run_config(options);
+  request.extend = options.extend;
 
   tuner::SignalWatch signals;
   // A second signal stops at once. Under MPI so does SIGTERM: that is what mpirun sends
@@ -303,6 +305,10 @@ Command tune_command() {
             sub.add_option("--ftol-abs", options->ftol_abs, "NLopt absolute tolerance on the objective");
             sub.add_option("--xtol-rel", options->xtol_rel, "NLopt relative tolerance on the weights");
             sub.add_option("--xtol-abs", options->xtol_abs, "NLopt absolute tolerance on the weights");
+            sub.add_flag("--extend", options->extend,
+                         "Give the stored run (finished or not) this command's --max-evals, --max-matches and "
+                         "--max-time, every other setting as stored: it replays its trials and goes on (not with "
+                         "--race; docs/TUNING.md, \"Extending a run\")");
             options->executor.add_to(sub);
             sub.add_flag("--quiet", options->quiet, "Print nothing but errors");
             return [options] { return run_tune(*options); };

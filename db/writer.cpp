@@ -337,6 +337,7 @@ struct Writer::Impl {
                    "SELECT t.run_id, t.number, t.status, r.name FROM trials AS t JOIN runs AS r ON r.run_id = t.run_id "
                    "WHERE t.trial_id = ?"),
         set_chosen(database, "UPDATE runs SET chosen_trial_id = ?2 WHERE run_id = ?1"),
+        set_config(database, "UPDATE runs SET config_json = ?2 WHERE run_id = ?1"),
         insert_event(database, "INSERT INTO events (run_id, kind, detail_json) VALUES (?, ?, ?)"),
         trial_run(database, "SELECT run_id FROM trials WHERE trial_id = ?"),
         insert_validation(database,
@@ -458,6 +459,7 @@ struct Writer::Impl {
   SQLite::Statement has_block;
   SQLite::Statement find_trial;
   SQLite::Statement set_chosen;
+  SQLite::Statement set_config;
   SQLite::Statement insert_event;
   SQLite::Statement trial_run;
   SQLite::Statement insert_validation;
@@ -501,6 +503,20 @@ void Writer::set_run_status(std::int64_t run_id, RunStatus status) {
     update->exec();
   } catch (const SQLite::Exception& error) {
     rethrow_sqlite_error(error, w.file, "setting the status of " + run);
+  }
+}
+
+void Writer::set_run_config(std::int64_t run_id, const std::string& config_json) {
+  Impl& w = *impl_;
+  const Place place(w.file, "the config of " + w.run_label(run_id));
+  place.json("config_json", config_json);
+  try {
+    Use update(w.set_config);
+    update->bind(1, run_id);
+    update->bind(2, config_json);
+    update->exec();
+  } catch (const SQLite::Exception& error) {
+    rethrow_sqlite_error(error, w.file, "setting " + place.record());
   }
 }
 

@@ -51,6 +51,9 @@ class Writer {
   // Sets the status; a final status ('interrupted', 'finished', 'failed') also sets
   // ended_at, 'running' clears it.
   void set_run_status(std::int64_t run_id, RunStatus status);
+  // Replaces the run's stored config (a run extended to a new budget; the tuner decides
+  // what may change). config_json must be valid JSON.
+  void set_run_config(std::int64_t run_id, const std::string& config_json);
 
   // Stores the trial with its params and all its matches; returns its trial_id.
   // trial.number must be the run's stored trial count + 1. An ok trial's matches are its

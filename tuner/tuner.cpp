@@ -1,9 +1,11 @@
 #include "tuner/tuner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -97,7 +99,8 @@ class TuneSession final : public BlockSource {
  private:
   // open or resume
   // The stored config of a run of this name (as stored), after checking it has these settings.
-  std::optional<std::string> stored_config() const;
+  std::optional<std::string> stored_config();
+  void extend_budget();
   void load_stored_trials();
   TuneOutcome already_finished() const;
   void announce();
@@ -161,6 +164,7 @@ class TuneSession final : public BlockSource {
   bool said_idle_ = false;  // whether the progress said that a batch leaves workers idle
   std::string stop_reason_;
   std::string last_failure_;  // why the last trial of this session that failed did
+  std::vector<std::string> budget_changes_;  // --extend: the budget's differences from the stored run
   std::optional<Racing> racing_;
   // matches of trials and race blocks so far, counted as the run goes (replay too), so
   // that --max-matches decides alike in every session
@@ -213,6 +217,7 @@ TuneSession::TuneSession(const TuneRequest& request, MatchExecutor& executor, Pr
   run_ = writer_.create_or_find_run(spec);
   outcome_.run_id = run_.id;
   load_stored_trials();
+  if (!budget_changes_.empty()) extend_budget();
   plan_ = match_plan(config_.training_seeds(), static_cast<int>(config_.opponents.size()), config_.matches);
   if (config_.race) {
     racing_.emplace(*config_.race, *this);
@@ -220,20 +225,63 @@ TuneSession::TuneSession(const TuneRequest& request, MatchExecutor& executor, Pr
   }
 }
 
-// The same name with other settings is refused, naming them. The stored config is read
-// as this teamtune reads it (an earlier version's too) and compared in today's form.
-std::optional<std::string> TuneSession::stored_config() const {
+// The budget: what --extend may change in a stored run's config.
+bool is_budget_difference(const std::string& difference) {
+  for (const char* key : {"stopping.max_evals:", "stopping.max_matches:", "stopping.max_time_seconds:"}) {
+    if (difference.rfind(key, 0) == 0) return true;
+  }
+  return false;
+}
+
+// The same name with other settings is refused, naming them; with --extend the budget
+// may differ (budget_changes_). The stored config is read as this teamtune reads it (an
+// earlier version's too) and compared in today's form.
+std::optional<std::string> TuneSession::stored_config() {
   const auto existing = reader_.find_run(request_.run_name);
-  if (!existing || existing->name != request_.run_name) return std::nullopt;
+  if (!existing || existing->name != request_.run_name) {
+    if (request_.extend) throw std::invalid_argument(file_ + ": --extend: there is no run '" + request_.run_name + "' to extend");
+    return std::nullopt;
+  }
   const auto detail = reader_.run_detail(existing->id);
   const std::string source = file_ + ": run '" + request_.run_name + "': runs.config_json";
   const nlohmann::json stored = RunConfig::from_json(base::parse_json_text(detail->config_json, source), source).to_json();
-  const std::vector<std::string> differences = config_differences(stored, config_json_);
+  std::vector<std::string> differences = config_differences(stored, config_json_, std::numeric_limits<std::size_t>::max());
+  const auto budget_end = std::stable_partition(differences.begin(), differences.end(), is_budget_difference);
+  const bool budget_only = budget_end == differences.end();
   if (differences.empty()) return detail->config_json;
+  if (budget_only && request_.extend) {
+    budget_changes_ = differences;
+    return detail->config_json;
+  }
+  const auto shown_from = budget_only ? differences.begin() : budget_end;
   std::string list;
-  for (const std::string& difference : differences) list += (list.empty() ? "" : "; ") + difference;
+  for (auto it = shown_from; it != differences.end() && it - shown_from < 6; ++it) list += (list.empty() ? "" : "; ") + *it;
+  if (differences.end() - shown_from > 6) list += "; and " + std::to_string(differences.end() - shown_from - 6) + " more";
   throw std::invalid_argument(file_ + ": run '" + request_.run_name + "' was started with other settings (" + list +
-                              "); give the same settings to resume it, or another --run name");
+                              "); give the same settings to resume it" +
+                              (budget_only ? ", or add --extend to give it this budget" : "") + ", or another --run name");
+}
+
+// --extend: the new budget must leave room for what the run has stored, and a raced
+// run's final race has already chosen among its trials.
+void TuneSession::extend_budget() {
+  std::string changes;
+  for (const std::string& change : budget_changes_) changes += (changes.empty() ? "" : "; ") + change;
+  const auto refuse = [&](const std::string& why) {
+    throw std::invalid_argument(file_ + ": run '" + request_.run_name + "': --extend (" + changes + "): " + why);
+  };
+  if (config_.race) refuse("a raced run cannot be extended: its final race has chosen among the trials it had");
+  const StoppingRules& stopping = config_.stopping;
+  if (stopping.max_evals && *stopping.max_evals < run_.trial_count) {
+    refuse("the run has " + std::to_string(run_.trial_count) + " trials stored, more than --max-evals");
+  }
+  const std::int64_t matches = static_cast<std::int64_t>(run_.trial_count) * config_.matches;
+  if (stopping.max_matches && *stopping.max_matches < matches) {
+    refuse("the run has played " + std::to_string(matches) + " trial matches, more than --max-matches");
+  }
+  writer_.set_run_config(run_.id, config_json_.dump());
+  writer_.record_event(run_.id, "extended", nlohmann::json{{"changes", budget_changes_}}.dump());
+  progress_.message("run '" + request_.run_name + "' extended: " + changes);
 }
 
 void TuneSession::load_stored_trials() {
@@ -768,7 +816,7 @@ void TuneSession::mark_failed(const std::exception& error) {
 }
 
 TuneOutcome TuneSession::run() {
-  if (!run_.created && run_.status == db::RunStatus::kFinished) return already_finished();
+  if (!run_.created && run_.status == db::RunStatus::kFinished && budget_changes_.empty()) return already_finished();
   announce();
   try {
     const SearchEnd end = search();

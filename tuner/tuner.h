@@ -26,6 +26,10 @@ struct TuneRequest {
   std::filesystem::path database;
   std::string run_name;
   RunConfig config;
+  // The stored run may have another budget (max_evals, max_matches, max_time_seconds),
+  // not below what it has used: it is given this one and goes on, finished or not
+  // (docs/TUNING.md, "Extending a run").
+  bool extend = false;
 };
 
 enum class TuneEnd {

@@ -60,7 +60,9 @@ WorkerPool::WorkerPool(WorkerPoolOptions options) : options_(std::move(options))
   if (options_.workers < 1) throw base::field_error("", "--workers", std::to_string(options_.workers), "must be >= 1");
   if (options_.command.empty()) throw std::invalid_argument("worker pool: no worker command");
   workers_.resize(static_cast<std::size_t>(options_.workers));
-  for (std::size_t slot = 0; slot < workers_.size(); ++slot) start(slot);
+  // one worker at once, so that a worker that cannot start is known before any work;
+  // the others when a batch needs them (--workers 1000 with 4-match trials starts 4)
+  start(0);
 }
 
 WorkerPool::~WorkerPool() { stop_all(); }
@@ -240,6 +242,7 @@ void WorkerPool::Batch::assign_idle() {
 // that attempt fails too, and the retry goes to the worker's replacement.
 void WorkerPool::Batch::send(std::size_t slot, std::size_t task) {
   for (std::optional<std::size_t> next = task; next;) {
+    if (pool_.workers_[slot].pid <= 0) pool_.start(slot);
     dispatch_.assign(slot, *next);
     requests_[slot] = {pool_.next_id_++, Clock::now() + timeout_};
     try {
@@ -259,8 +262,8 @@ std::optional<std::size_t> WorkerPool::Batch::fail(std::size_t slot, const std::
   if (pid == 0) pid = pool_.workers_[slot].pid;
   const std::optional<std::size_t> retry =
       dispatch_.fail(slot, "worker " + std::to_string(slot + 1) + " (pid " + std::to_string(pid) + ") " + reason);
+  // the retry (or the next match) goes to a fresh worker, started when it is sent
   if (pool_.workers_[slot].pid > 0) pool_.stop(slot, true);
-  pool_.start(slot);
   return retry;
 }
 
@@ -337,11 +340,9 @@ void WorkerPool::Batch::check_deadlines() {
 }
 
 std::vector<MatchOutcome> WorkerPool::play(const simcore::MatchConfig& config, std::span<const MatchTask> tasks) {
+  // an empty slot (never needed, or its worker killed by an abort or a failure) gets a
+  // worker when the batch sends it a match
   Batch batch(*this, config, tasks);
-  // workers killed by an abort, or not restarted after a failure, in an earlier batch
-  for (std::size_t slot = 0; slot < workers_.size(); ++slot) {
-    if (workers_[slot].pid <= 0) start(slot);
-  }
   return batch.run();
 }
 

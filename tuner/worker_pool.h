@@ -33,7 +33,8 @@ struct WorkerPoolOptions {
 
 class WorkerPool final : public MatchExecutor {
  public:
-  // Starts the workers and waits until each is ready.
+  // Starts the first worker and waits until it is ready; the others start when a batch
+  // first has work for them, a replacement when its slot's next match is sent.
   // @throws std::runtime_error when a worker cannot be started.
   explicit WorkerPool(WorkerPoolOptions options);
   ~WorkerPool() override;

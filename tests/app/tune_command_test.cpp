@@ -237,6 +237,51 @@ TEST(TuneCommand, AWorkerKilledMidMatchIsReplacedTheMatchRetriedAndTheEventStore
   EXPECT_EQ(retried, 1);
 }
 
+// A finished run given a larger budget with --extend replays its trials and goes on:
+// the same trials, validations included, as a run given that budget from the start; for
+// NLopt and CMA-ES (generations of 5: trials 2-6, 7-10). Without --extend the new budget
+// is refused with the hint, as are another setting and a budget below what is stored.
+TEST(TuneCommand, AFinishedRunExtendedWithALargerBudgetEndsAsARunGivenItFromTheStart) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> searches{
+      {{}, "4"}, {{"--algorithm", "CMAES", "--population", "5"}, "6"}};
+  for (const auto& [search, first_budget] : searches) {
+    const TempDir dir;
+    const std::filesystem::path reference = reference_run(dir, "5", search);
+    const std::filesystem::path file = dir / "extended.db";
+    std::vector<std::string> first = tune_arguments(file, "2", "5", search);
+    const auto budget = std::find(first.begin(), first.end(), "--max-evals") + 1;
+    *budget = first_budget;
+    ASSERT_EQ(teamtune(shell(first) + " --quiet").exit_code, 0);
+    ASSERT_EQ(trial_count(file), std::stoi(first_budget));
+
+    const std::string larger = shell(tune_arguments(file, "2", "5", search));
+    const auto refused = teamtune(larger + " --quiet");
+    EXPECT_EQ(refused.exit_code, 2);
+    EXPECT_NE(refused.err.find("(stopping.max_evals: stored " + first_budget +
+                               ", given 10); give the same settings to resume it, or add --extend"),
+              std::string::npos)
+        << refused.err;
+    EXPECT_EQ(teamtune(larger + " --quiet --extend --matches 2").exit_code, 2);
+    const auto extended = teamtune(larger + " --extend");
+    ASSERT_EQ(extended.exit_code, 0) << extended.err;
+    EXPECT_NE(extended.out.find("run 'small' extended: stopping.max_evals: stored " + first_budget + ", given 10"),
+              std::string::npos)
+        << extended.out;
+    EXPECT_EQ(stored_trials(file), stored_trials(reference));
+    // beside the first session's validations, the extension's best and the default are
+    // those of the reference run
+    const auto validations = stored_validations(file);
+    for (const auto& validation : stored_validations(reference)) {
+      EXPECT_NE(std::find(validations.begin(), validations.end(), validation), validations.end()) << std::get<0>(validation);
+    }
+    EXPECT_EQ(event_kinds(file),
+              (std::vector<std::string>{"started", "finished", "extended", "resumed", "finished"}));
+    const auto smaller = teamtune(shell(first) + " --quiet --extend");
+    EXPECT_EQ(smaller.exit_code, 2);
+    EXPECT_NE(smaller.err.find("the run has 10 trials stored, more than --max-evals"), std::string::npos) << smaller.err;
+  }
+}
+
 // Matches that cannot finish (a timeout far shorter than a match) fail every trial: the
 // run stops after its first three instead of spending its budget, exits 1, says why
 // and is marked failed with its three failed trials stored.

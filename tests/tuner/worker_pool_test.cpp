@@ -68,6 +68,19 @@ TEST(WorkerPool, GivesTheInProcessResultsInTaskOrderForAnyNumberOfWorkers) {
   EXPECT_EQ(three.started(), 3);
 }
 
+// --workers far beyond the batch: only as many workers as it has matches start (1 000
+// workers for a 4-match trial took 21.5 s to start instead of about 1 s of matches).
+TEST(WorkerPool, OnlyTheWorkersABatchNeedsAreStarted) {
+  WorkerPool pool(pool_options(50));
+  EXPECT_EQ(pool.started(), 1);
+  const simcore::MatchConfig config = short_matches(1);
+  const std::vector<MatchTask> batch = tasks(4);
+  InProcessExecutor local;
+  expect_same(pool.play(config, batch), local.play(config, batch));
+  EXPECT_LE(pool.started(), 4);
+  EXPECT_EQ(pool.parallelism(), 50);
+}
+
 TEST(WorkerPool, AWorkerKilledMidMatchIsReplacedAndTheMatchRetried) {
   // matches of a few tenths of a second each, so that the kill lands in one of them
   // however fast or loaded the machine is; which one does not matter
@@ -150,7 +163,11 @@ TEST(WorkerPool, ASecondSignalAbortsAtOnce) {
   options.cancel_fd = ends[0];
   options.abort_now = [] { return true; };
   WorkerPool pool(options);
+  const std::vector<MatchTask> warm_up = tasks(2);  // both workers start (the second on first need)
+  ASSERT_EQ(pool.play(short_matches(1), warm_up).size(), 2U);
   const std::vector<pid_t> before = pool.pids();
+  ASSERT_EQ(before.size(), 2U);
+  for (const pid_t pid : before) ASSERT_GT(pid, 0);
   std::thread signaller([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     const char byte = 1;
