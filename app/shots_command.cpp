@@ -88,7 +88,8 @@ Shots play_shots(tuner::MatchExecutor& executor, const simcore::MatchConfig& con
     const std::vector<tuner::MatchOutcome> outcomes = executor.play(config, chunk);
     for (std::size_t i = 0; i < outcomes.size(); ++i) {
       if (!outcomes[i].played) {
-        throw base::Failure(outcomes[i].failures.empty() ? chunk[i].label + ": not played" : outcomes[i].failures.back());
+        throw base::Failure(outcomes[i].failures.empty() ? chunk[i].label + ": not played"
+                                                         : outcomes[i].failures.back());
       }
       const nlohmann::json stats = nlohmann::json::parse(outcomes[i].played->stats_json);
       for (const simcore::ShotAttempt& shot : measure::shot_attempts_from_stats(stats, chunk[i].label)) {

@@ -81,11 +81,11 @@ Tabular block_rows(const std::vector<db::StoredBlock>& blocks, const std::string
                    {"se", 4},       {"match_count"},     {"wall_seconds", 1},
                    {"finished_at", -1, kSeconds}, {"terms", -1, 0, false}};
   for (const db::StoredBlock& block : blocks) {
+    const std::string where = source + ": " + std::string(db::to_string(block.kind)) + " block " +
+                              std::to_string(block.block) + ": trial_blocks.terms_json";
     table.rows.push_back({std::string(db::to_string(block.kind)), block.block, block.objective,
                           cell(block.standard_error), block.match_count, block.wall_seconds, block.finished_at,
-                          base::parse_ordered_json_text(block.terms_json, source + ": " + std::string(db::to_string(block.kind)) +
-                                                                               " block " + std::to_string(block.block) +
-                                                                               ": trial_blocks.terms_json")});
+                          base::parse_ordered_json_text(block.terms_json, where)});
   }
   return table;
 }
@@ -131,10 +131,10 @@ Tabular match_rows(const std::vector<db::MatchRow>& matches, bool with_stats, co
                    {"wall_seconds", 3}, {"stats", -1, 0, false}};
   int position = 0;
   for (const db::MatchRow& match : matches) {
-    nlohmann::ordered_json stats =
-        with_stats ? base::parse_ordered_json_text(match.stats_json, source + ": match of seed " + std::to_string(match.seed) +
-                                                                         " against " + match.opponent + ": matches.stats_json")
-                   : nlohmann::ordered_json(match.stats_json);
+    const std::string where =
+        source + ": match of seed " + std::to_string(match.seed) + " against " + match.opponent + ": matches.stats_json";
+    nlohmann::ordered_json stats = with_stats ? base::parse_ordered_json_text(match.stats_json, where)
+                                              : nlohmann::ordered_json(match.stats_json);
     table.rows.push_back({++position, match.seed, match.opponent, std::string(db::to_string(match.side)),
                           match.goals_for, match.goals_against, match.goals_for - match.goals_against,
                           base::hash_hex(match.state_hash), match.wall_seconds, std::move(stats)});

@@ -69,7 +69,8 @@ bool non_finite_number_at(std::string_view text, std::size_t at) {
   std::size_t end = begin;
   while (end < text.size() && letter(text[end])) ++end;
   std::string word(text.substr(begin, end - begin));
-  std::transform(word.begin(), word.end(), word.begin(), [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; });
+  std::transform(word.begin(), word.end(), word.begin(),
+                 [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; });
   return word == "nan" || word == "inf" || word == "infinity";
 }
 
@@ -152,6 +153,13 @@ Json parse_guarded(std::string_view text, std::string_view source) {
       message += "; numbers must be finite, JSON has no NaN or Infinity";
     }
     throw std::invalid_argument(message + ")");
+  } catch (const nlohmann::json::out_of_range& e) {
+    // the one other error of the parser: a number beyond a double's range, e.g. 1e999
+    const std::string what = e.what();
+    const std::size_t quote = what.find('\'');
+    const std::string number = quote == std::string::npos ? what : what.substr(quote + 1, what.rfind('\'') - quote - 1);
+    throw std::invalid_argument(std::string(source) + ": the number " + shortened(number, 40) +
+                                " is beyond the range of a double (about 1.8e308)");
   }
 }
 

@@ -295,8 +295,8 @@ std::optional<ReferenceWeights> default_weights(const db::Reader& reader,
   for (const db::StoredValidation& validation : validations) {
     if (validation.label != "default") continue;
     if (!validation.weights_json.empty()) {
-      std::vector<db::TrialParam> values = weights_from_json(
-          stored_json(validation.weights_json, reader.file(), "validation '" + validation.label + "': validations.weights_json"));
+      const std::string where = "validation '" + validation.label + "': validations.weights_json";
+      std::vector<db::TrialParam> values = weights_from_json(stored_json(validation.weights_json, reader.file(), where));
       if (!values.empty()) found = ReferenceWeights{std::move(values), "the weights of the run's 'default' validation"};
     } else if (validation.trial_id) {
       const std::string trial = std::to_string(*validation.trial_id);
@@ -532,7 +532,8 @@ json race_section(const db::Reader& reader, std::int64_t run_id, const RunTrials
   std::map<int, json> last;  // trial number -> the last decision about it
   for (const db::StoredEvent& event : reader.events(run_id)) {
     if (event.kind.rfind("race_", 0) != 0) continue;
-    json detail = stored_json(event.detail_json, reader.file(), "event " + std::to_string(event.id) + ": events.detail_json");
+    json detail =
+        stored_json(event.detail_json, reader.file(), "event " + std::to_string(event.id) + ": events.detail_json");
     decisions.push_back({{"kind", event.kind}, {"at", event.at}, {"detail", detail}});
     if (detail.is_object() && detail.contains("trial") && detail["trial"].is_number_integer()) {
       last[detail["trial"].get<int>()] = {{"kind", event.kind}, {"detail", detail}};

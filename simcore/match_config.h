@@ -39,7 +39,8 @@ inline constexpr double kHeaviestRandomBall = 0.45;
 struct BallConfig {
   double radius = base::kStandardField.ball_radius;  // m
   double mass = 0.43;           // kg
-  bool random_mass = false;     // draw U(kLightestRandomBall, kHeaviestRandomBall) kg per seed, as the server did per run
+  // draw U(kLightestRandomBall, kHeaviestRandomBall) kg per seed, as the server did per run
+  bool random_mass = false;
   double drag = 0.3;            // N per m/s, linear drag force -drag * v
   double angular_drag = 0.0;    // N m per rad/s
 };

@@ -242,9 +242,9 @@ std::uint32_t Physics::step(double dt) {
     const double speed = magnitude(dBodyGetLinearVel(m.bodies[i]));
     const double spin = magnitude(dBodyGetAngularVel(m.bodies[i]));
     if (speed > kMaxBodySpeed || spin > kMaxBodySpin) {
-      throw PhysicsDiverged("the physics diverged: " + body_name(i) + (speed > kMaxBodySpeed ? " moves at " : " spins at ") +
-                            base::exact_text(speed > kMaxBodySpeed ? speed : spin) +
-                            (speed > kMaxBodySpeed ? " m/s" : " rad/s") +
+      const std::string how = speed > kMaxBodySpeed ? " moves at " + base::exact_text(speed) + " m/s"
+                                                    : " spins at " + base::exact_text(spin) + " rad/s";
+      throw PhysicsDiverged("the physics diverged: " + body_name(i) + how +
                             "; the match config asks for more than the integration can follow "
                             "(docs/FILE-FORMATS.md, \"Limits of the physics\")");
     }

@@ -51,9 +51,11 @@ void Progress::trial(const TrialProgress& trial) {
   char seconds[32];
   std::snprintf(seconds, sizeof seconds, "%.1f s", trial.wall_seconds);
   // a failed trial stores none of its matches (which ones finished depends on timing)
-  const std::string line = trial.objective ? number + ": objective " + objective_text(trial.objective, trial.standard_error) +
-                                                 " (" + std::to_string(trial.matches) + " matches, " + seconds + ")"
-                                           : number + ": failed after " + seconds + ", no match stored [" + trial.failure + "]";
+  const std::string line =
+      trial.objective
+          ? number + ": objective " + objective_text(trial.objective, trial.standard_error) + " (" +
+                std::to_string(trial.matches) + " matches, " + seconds + ")"
+          : number + ": failed after " + seconds + ", no match stored [" + trial.failure + "]";
   out_ << line << "; " << best << "; " << rate << "; " << eta << '\n' << std::flush;
 }
 

@@ -6,6 +6,7 @@
 
 #include <iostream>
 
+#include "base/files.h"
 #include "measure/play_match.h"
 #include "simcore/match.h"
 #include "tuner/run_config.h"
@@ -36,7 +37,7 @@ void prepare_worker_process(pid_t parent) {
 std::string answer_request(const std::string& request_line) {
   nlohmann::json response;
   try {
-    const nlohmann::json request = nlohmann::json::parse(request_line);
+    const nlohmann::json request = base::parse_json_text(request_line, "the request");
     response["id"] = request.at("id");
     const simcore::MatchConfig config = simcore::MatchConfig::from_json(request.at("config"), "request config");
     const agent::TeamSpec left = team_from_json(request.at("left"), "request left");
@@ -45,14 +46,15 @@ std::string answer_request(const std::string& request_line) {
   } catch (const std::exception& e) {
     response["error"] = e.what();
   }
-  return response.dump();
+  // a message may quote text that is not UTF-8; dump() would throw on it
+  return response.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 Answer read_answer(const std::string& response_line, long id) {
   nlohmann::json response;
   try {
-    response = nlohmann::json::parse(response_line);
-  } catch (const nlohmann::json::exception&) {
+    response = base::parse_json_text(response_line, "the response");
+  } catch (const std::invalid_argument&) {
     return {std::nullopt, "sent a line that is not JSON"};
   }
   if (!response.contains("id") || response["id"] != id) return {std::nullopt, "answered another request"};

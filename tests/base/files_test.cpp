@@ -66,6 +66,13 @@ TEST_F(FilesTest, ANulByteAndAKeyGivenTwiceAreRefused) {
   EXPECT_EQ(error_of(file("apart.json", R"({"a": {"b": 1}, "c": {"b": 2}})")), "(no error)");
 }
 
+// The parser throws out_of_range, not parse_error, for a number beyond a double: it was an
+// internal error (found by the match_config fuzz target).
+TEST_F(FilesTest, ANumberBeyondADoubleIsRefused) {
+  EXPECT_EQ(error_of(file("huge.json", R"({"ball": {"mass": 1e999}})")),
+            (dir_ / "huge.json").string() + ": the number 1e999 is beyond the range of a double (about 1.8e308)");
+}
+
 // 100 000 levels overflowed the stack (a segmentation fault); the limit is 100.
 TEST_F(FilesTest, NestingDeeperThanAHundredLevelsIsRefused) {
   EXPECT_EQ(error_of(file("deep.json", std::string(100000, '[') + std::string(100000, ']'))),
