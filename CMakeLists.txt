@@ -7,6 +7,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(TEAMTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The fuzz preset: clang, every library instrumented for libFuzzer (and ASan + UBSan), and
+# the fuzz targets of tests/fuzz/ (docs/RELIABILITY.md, "Fuzzing").
+option(TEAMTUNE_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(TEAMTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TEAMTUNE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 # reports/ inlines the Vega packages pinned in package-lock.json, so configuring it needs
@@ -37,4 +40,7 @@ if(TEAMTUNE_BUILD_TESTS)
 endif()
 if(TEAMTUNE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(TEAMTUNE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -4,6 +4,8 @@
 #   ./dev.sh demo          build, then a short tuning run, its validation and its report
 #   ./dev.sh test          build, then run the whole test suite (ctest)
 #   ./dev.sh test --quick  ... without the tests labelled slow
+#   ./dev.sh test --asan   the quick suite built with AddressSanitizer + UBSan (build/asan)
+#   ./dev.sh fuzz [SECONDS] every libFuzzer target for SECONDS (default 60) each (build/fuzz)
 #   ./dev.sh build         configure and build the release preset only
 #   ./dev.sh bench         build, then run `teamtune bench`
 set -euo pipefail
@@ -25,13 +27,16 @@ PACKAGES=(
   nodejs chromium
 )
 
+# ./dev.sh fuzz only: clang and its libFuzzer runtime
+FUZZ_PACKAGES=(clang libclang-rt-14-dev)
+
 usage() {
-  sed -n '2,8p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,10p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 install_packages() {
   local missing=()
-  for package in "${PACKAGES[@]}"; do
+  for package in "${PACKAGES[@]}" "$@"; do
     if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
       missing+=("$package")
     fi
@@ -58,6 +63,40 @@ build() {
 
 TEAMTUNE=build/release/app/teamtune
 
+# Each fuzz target for $seconds, its corpus in build/fuzz/corpus/NAME (kept between runs)
+# seeded from tests/corpus/files and the real files; a crash leaves its input in
+# build/fuzz/crashes and makes this fail. Prints each target's executions.
+run_fuzz_targets() {
+  local failed=0
+  declare -A seeds=(
+    [match_config]="tests/corpus/files/config"
+    [weights]="tests/corpus/files/weights evaluator/data/default_weights.json"
+    [run_config]="tests/corpus/files/run_config"
+    [match_record]="tests/corpus/files/record"
+    [approach_policy]="tests/corpus/files/policy tests/corpus/files/learning"
+    [worker_line]="tests/corpus/files/worker"
+    [flags]="tests/corpus/files/flags"
+  )
+  mkdir -p build/fuzz/crashes
+  for target in build/fuzz/tests/fuzz/*_fuzz; do
+    local name
+    name=$(basename "$target" _fuzz)
+    local corpus=build/fuzz/corpus/$name
+    mkdir -p "$corpus"
+    for seed in ${seeds[$name]}; do
+      if [ -d "$seed" ]; then cp -n "$seed"/* "$corpus"/; else cp -n "$seed" "$corpus"/; fi
+    done
+    echo "== $name: ${seconds} s =="
+    if ! "$target" -max_total_time="$seconds" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 \
+        -artifact_prefix="build/fuzz/crashes/$name-" "$corpus" 2> "build/fuzz/$name.log"; then
+      failed=1
+      echo "$name: FAILED, input in build/fuzz/crashes/ (log build/fuzz/$name.log)"
+    fi
+    grep -E "^(Done|stat::number_of_executed_units|#[0-9]+ +DONE)" "build/fuzz/$name.log" | tail -2 || true
+  done
+  return $failed
+}
+
 case "${1:-}" in
   demo)
     build
@@ -81,12 +120,29 @@ case "${1:-}" in
     grep -E "^(held-out '|best - default)" demo/tune.log
     ;;
   test)
+    if [ "${2:-}" = "--asan" ]; then
+      install_packages
+      cmake --preset asan >/dev/null
+      cmake --build --preset asan
+      ctest --preset asan
+      exit
+    fi
     build
     if [ "${2:-}" = "--quick" ]; then
       ctest --preset quick
     else
       ctest --preset release
     fi
+    ;;
+  fuzz)
+    seconds=${2:-60}
+    case "$seconds" in
+      ''|*[!0-9]*) echo "dev.sh fuzz: SECONDS = '$seconds': a whole number of seconds per target" >&2; exit 2 ;;
+    esac
+    install_packages "${FUZZ_PACKAGES[@]}"
+    cmake --preset fuzz >/dev/null
+    cmake --build --preset fuzz --target fuzz_targets
+    run_fuzz_targets
     ;;
   build) build ;;
   bench)

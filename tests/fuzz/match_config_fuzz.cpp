@@ -1,0 +1,12 @@
+// The match config (docs/FILE-FORMATS.md, "Match config").
+#include <nlohmann/json.hpp>
+
+#include "base/files.h"
+#include "simcore/match_config.h"
+#include "tests/fuzz/fuzz.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return teamtune::fuzz::parse_or_refuse(data, size, [](std::string_view text) {
+    teamtune::simcore::MatchConfig::from_json(teamtune::base::parse_json_text(text, "fuzz"), "fuzz");
+  });
+}
