@@ -40,35 +40,46 @@ void print_table(std::ostream& out, const Tabular& table) {
   for (std::size_t c = 0; c < table.columns.size(); ++c) {
     if (table.columns[c].in_table) shown.push_back(c);
   }
-  std::vector<std::vector<std::string>> cells;
+  // each cell as shown, with its display width (measured once: padding needs it again)
+  struct Shown {
+    std::string text;
+    std::size_t width = 0;
+  };
+  const auto shown_as = [](std::string text) {
+    const std::size_t width = base::display_width(text);
+    return Shown{std::move(text), width};
+  };
+  std::vector<std::vector<Shown>> cells;
   std::vector<std::size_t> widths;
   // a column of numbers (and absent values) is right-aligned; all absent is not numbers
   std::vector<bool> right(shown.size(), true);
   std::vector<bool> any_number(shown.size(), false);
-  for (std::size_t c : shown) widths.push_back(base::display_width(table.columns[c].name));
+  std::vector<Shown> header;
+  for (std::size_t c : shown) {
+    header.push_back(shown_as(table.columns[c].name));
+    widths.push_back(header.back().width);
+  }
   for (const auto& row : table.rows) {
-    std::vector<std::string> line;
+    std::vector<Shown> line;
     for (std::size_t i = 0; i < shown.size(); ++i) {
       const nlohmann::ordered_json& cell = row[shown[i]];
-      line.push_back(table_cell(cell, table.columns[shown[i]]));
-      widths[i] = std::max(widths[i], base::display_width(line.back()));
+      line.push_back(shown_as(table_cell(cell, table.columns[shown[i]])));
+      widths[i] = std::max(widths[i], line.back().width);
       if (!cell.is_null() && !cell.is_number()) right[i] = false;
       if (cell.is_number()) any_number[i] = true;
     }
     cells.push_back(std::move(line));
   }
   for (std::size_t i = 0; i < shown.size(); ++i) right[i] = right[i] && any_number[i];
-  auto print_line = [&](const std::vector<std::string>& line) {
+  auto print_line = [&](const std::vector<Shown>& line) {
     std::string text;
     for (std::size_t i = 0; i < line.size(); ++i) {
-      const std::string pad(widths[i] - base::display_width(line[i]), ' ');
-      text += (i == 0 ? "" : "  ") + (right[i] ? pad + line[i] : line[i] + pad);
+      const std::string pad(widths[i] - line[i].width, ' ');
+      text += (i == 0 ? "" : "  ") + (right[i] ? pad + line[i].text : line[i].text + pad);
     }
     text.erase(text.find_last_not_of(' ') + 1);
     out << text << '\n';
   };
-  std::vector<std::string> header;
-  for (std::size_t c : shown) header.push_back(table.columns[c].name);
   print_line(header);
   for (const auto& line : cells) print_line(line);
 }

@@ -233,27 +233,29 @@ double magnitude(const dReal* v) {
   return square >= 0 && std::isfinite(square) ? std::sqrt(square) : std::numeric_limits<double>::infinity();
 }
 
+// @throws PhysicsDiverged when `body` moves or spins faster than a match can.
+void check_motion(int body, const dReal* velocity, const dReal* angular_velocity) {
+  const double speed = magnitude(velocity);
+  const double spin = magnitude(angular_velocity);
+  if (speed <= kMaxBodySpeed && spin <= kMaxBodySpin) return;
+  const std::string how = speed > kMaxBodySpeed ? " moves at " + base::exact_text(speed) + " m/s"
+                                                : " spins at " + base::exact_text(spin) + " rad/s";
+  throw PhysicsDiverged("the physics diverged: " + body_name(body) + how +
+                        "; the match config asks for more than the integration can follow "
+                        "(docs/FILE-FORMATS.md, \"Limits of the physics\")");
+}
+
 }  // namespace
 
 std::uint32_t Physics::step(double dt) {
   Impl& m = *impl_;
   const int n = body_count();
-  for (int i = 0; i < n; ++i) {
-    const double speed = magnitude(dBodyGetLinearVel(m.bodies[i]));
-    const double spin = magnitude(dBodyGetAngularVel(m.bodies[i]));
-    if (speed > kMaxBodySpeed || spin > kMaxBodySpin) {
-      const std::string how = speed > kMaxBodySpeed ? " moves at " + base::exact_text(speed) + " m/s"
-                                                    : " spins at " + base::exact_text(spin) + " rad/s";
-      throw PhysicsDiverged("the physics diverged: " + body_name(i) + how +
-                            "; the match config asks for more than the integration can follow "
-                            "(docs/FILE-FORMATS.md, \"Limits of the physics\")");
-    }
-  }
-  // drag (the server's DragController): -c v and -k w, every step
+  // drag (the server's DragController): -c v and -k w, every step; a held ball is at rest
   for (int i = m.ball_held ? 1 : 0; i < n; ++i) {
     const dBodyID b = m.bodies[i];
     const dReal* v = dBodyGetLinearVel(b);
     const dReal* w = dBodyGetAngularVel(b);
+    check_motion(i, v, w);
     dBodyAddForce(b, -m.drag[i] * v[0], -m.drag[i] * v[1], -m.drag[i] * v[2]);
     dBodyAddTorque(b, -m.angular_drag[i] * w[0], -m.angular_drag[i] * w[1], -m.angular_drag[i] * w[2]);
   }

@@ -31,10 +31,8 @@ def sha256(path):
 
 def make_inputs(teamtune, work):
     """The generated inputs of the corpus."""
-    deep = "[" * 100000 + "]" * 100000
-    for name in ("deep.json",):
-        with open(os.path.join(work, name), "w") as f:
-            f.write(deep)
+    with open(os.path.join(work, "deep.json"), "w") as f:
+        f.write("[" * 100000 + "]" * 100000)
     with open(os.path.join(work, "long_value.json"), "w") as f:
         json.dump({"ball": {"zzz": "x" * 1_000_000}}, f)
     os.mkdir(os.path.join(work, "dir.json"))
