@@ -6,7 +6,6 @@
 #include "app/command.h"
 #include "app/tuner_support.h"
 #include "base/field_error.h"
-#include "base/text.h"
 #include "db/reader.h"
 #include "db/writer.h"
 #include "tuner/database_lock.h"
@@ -64,11 +63,7 @@ int run_validate(const ValidateOptions& options) {
     }
   }
   if (!options.label.empty()) request.label = options.label;
-  if (!base::is_plain_text(request.label)) {
-    throw base::field_error("", options.label.empty() ? "--weights" : "--label",
-                            "\"" + base::shortened(base::terminal_text(request.label)) + "\"",
-                            "a validation label must be UTF-8 text without control characters (give another --label)");
-  }
+  base::check_plain_name(options.label.empty() ? "--weights" : "--label", request.label, "validation label");
   (void)config.validation_seeds(options.matches);
 
   // the lock is released last: closing its descriptor drops the writer's POSIX locks

@@ -46,4 +46,11 @@ std::string shown_json(const nlohmann::json& value) {
 
 std::string shown_number(double value) { return exact_text(value); }
 
+void check_plain_name(std::string_view flag, std::string_view name, std::string_view what) {
+  if (is_plain_text(name)) return;
+  throw field_error("", flag, "\"" + shortened(terminal_text(name)) + "\"",
+                    "a " + std::string(what) + " must be UTF-8 text without control characters (line breaks, tabs, "
+                    "escapes)");
+}
+
 }  // namespace teamtune::base

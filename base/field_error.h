@@ -26,6 +26,11 @@ std::invalid_argument field_error(std::string_view source, std::string_view key,
 // "<source>: <key>: <reason>", for a field that is missing or has no single value.
 std::invalid_argument field_error(std::string_view source, std::string_view key, std::string_view reason);
 
+// Refuses a name teamtune stores and prints (a run name, a validation label) unless it is
+// UTF-8 text without control characters (base::is_plain_text), quoting it escaped.
+// @throws std::invalid_argument "<flag> = \"<escaped>\": a <what> must be UTF-8 text ...".
+void check_plain_name(std::string_view flag, std::string_view name, std::string_view what);
+
 // A JSON value as it is quoted in messages: its compact text, shortened.
 std::string shown_json(const nlohmann::json& value);
 // A number as it is quoted in messages: exactly (base::exact_text).

@@ -186,10 +186,7 @@ const RunConfig& checked(const TuneRequest& request) {
   if (needs_local_algorithm(config.algorithm)) check_local_algorithm(config.local_algorithm, "--local-algorithm");
   check_stopping_rules(config.algorithm, config.stopping);
   if (request.run_name.empty()) throw std::invalid_argument("--run: the run needs a name");
-  if (!base::is_plain_text(request.run_name)) {
-    throw base::field_error("", "--run", "\"" + base::shortened(base::terminal_text(request.run_name)) + "\"",
-                            "a run name must be UTF-8 text without control characters (line breaks, tabs, escapes)");
-  }
+  base::check_plain_name("--run", request.run_name, "run name");
   return config;
 }
 
