@@ -1,6 +1,7 @@
 # Command-line tests run the real binary.
 teamtune_test(app_match_command_test SOURCES match_command_test.cpp LIBS nlohmann_json::nlohmann_json)
-target_compile_definitions(app_match_command_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
+target_compile_definitions(app_match_command_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>"
+  TEAMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(app_match_command_test teamtune)
 
 teamtune_test(app_db_commands_test SOURCES db_commands_test.cpp LIBS teamtune_db nlohmann_json::nlohmann_json)

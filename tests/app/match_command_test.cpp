@@ -76,9 +76,9 @@ TEST(CliTest, BadConfigFileNamesTheFileKeyAndValue) {
 }
 
 TEST(CliTest, BadWeightsFileIsExitTwoNamingTheKey) {
-  const std::string here = __FILE__;  // <source>/tests/app/match_command_test.cpp
-  std::ifstream in(here.substr(0, here.rfind("/tests/")) + "/evaluator/data/default_weights.json");
-  ASSERT_TRUE(in) << here;
+  const std::string defaults_file = std::string(TEAMTUNE_SOURCE_DIR) + "/evaluator/data/default_weights.json";
+  std::ifstream in(defaults_file);
+  ASSERT_TRUE(in) << defaults_file;
   const nlohmann::json defaults = nlohmann::json::parse(in);
   const std::string path = ::testing::TempDir() + "/bad-weights.json";
   auto expect_error = [&](const nlohmann::json& document, const std::string& key) {
