@@ -125,6 +125,7 @@ def table(path):
     runs = db.execute("SELECT run_id, name FROM runs ORDER BY run_id").fetchall()
     columns = []
     rho = {}
+    ceilings = []
     for run_id, name in runs:
         validations = db.execute(
             "SELECT validation_id FROM validations WHERE run_id = ? ORDER BY validation_id", (run_id,)).fetchall()
@@ -136,10 +137,10 @@ def table(path):
             per_vector.append(rows)
         if len(per_vector) < 3:
             continue
+        held_out = [sum(r[1] - r[2] for r in rows[32:32 + HELD_OUT]) / HELD_OUT for rows in per_vector]
         for k in (16, 32):
-            column = f"{name}, K = {k}"
+            column = f"{name} ({len(per_vector)}), K = {k}"
             columns.append(column)
-            held_out = [sum(r[1] - r[2] for r in rows[32:32 + HELD_OUT]) / HELD_OUT for rows in per_vector]
             for objective, weights in OBJECTIVES.items():
                 training = []
                 for rows in per_vector:
@@ -149,13 +150,30 @@ def table(path):
                         values.append(sum(w * terms[t] for t, w in weights.items()))
                     training.append(sum(values) / k)
                 rho[(objective, column)] = spearman(training, held_out)
-        count = len(per_vector)
-    print(f"Spearman's rho of the K-match training objective with the {HELD_OUT}-match held-out goal difference, "
-          f"over {count} weight vectors:\n")
+        # how much there is to predict: the spread of the held-out values across vectors
+        # against the noise of one vector's held-out mean
+        per_match_sd = [math.sqrt(sum((r[1] - r[2] - h) ** 2 for r in rows[32:32 + HELD_OUT]) / (HELD_OUT - 1))
+                        for rows, h in zip(per_vector, held_out)]
+        noise = sum(per_match_sd) / len(per_match_sd) / math.sqrt(HELD_OUT)
+        mean = sum(held_out) / len(held_out)
+        spread = math.sqrt(sum((h - mean) ** 2 for h in held_out) / (len(held_out) - 1))
+        goalless = sum(1 for rows in per_vector for r in rows if r[1] == 0 and r[2] == 0)
+        matches = sum(len(rows) for rows in per_vector)
+        ceilings.append((name, len(per_vector), mean, spread, noise, math.sqrt(max(0.0, spread ** 2 - noise ** 2)),
+                         goalless / matches))
+    print(f"Spearman's rho of the K-match training objective with the {HELD_OUT}-match held-out goal difference "
+          "(weight vectors in brackets):\n")
     print("| objective | " + " | ".join(columns) + " |")
     print("|---|" + "---|" * len(columns))
     for objective in OBJECTIVES:
         print(f"| {objective} | " + " | ".join(f"{rho[(objective, c)]:+.2f}" for c in columns) + " |")
+    print(f"\nThe held-out goal difference per match ({HELD_OUT} matches per vector): its mean over the vectors, "
+          "its spread across them (SD), the standard error of one vector's mean, the spread left once that "
+          "noise is taken out, and the share of matches that ended 0:0:\n")
+    print("| opponent | vectors | mean | spread | SE of one vector | true spread | 0:0 |")
+    print("|---|---|---|---|---|---|---|")
+    for name, count, mean, spread, noise, true, goalless in ceilings:
+        print(f"| {name} | {count} | {mean:+.3f} | {spread:.3f} | {noise:.3f} | {true:.3f} | {100 * goalless:.0f} % |")
 
 
 def main(argv):
