@@ -16,6 +16,8 @@ PACKAGES=(
   cmake ninja-build g++ pkg-config
   libode-dev libeigen3-dev libboost-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libxxhash-dev
   libcairo2-dev
+  # teamtune serve: the HTTP server
+  libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libsqlite3-dev libsqlitecpp-dev sqlite3 python3-pandas
   libnlopt-cxx-dev libpagmo-dev
@@ -118,6 +120,9 @@ case "${1:-}" in
     echo
     echo "== held-out: the best trial against the default weights, paired by match =="
     grep -E "^(held-out '|best - default)" demo/tune.log
+    echo
+    echo "== to look at it live in a browser (the runs, each run's report, its trials; read-only) =="
+    echo "  $TEAMTUNE serve --db teamtune.db      # then open http://127.0.0.1:8080/"
     ;;
   test)
     if [ "${2:-}" = "--asan" ]; then

@@ -7,6 +7,7 @@ add_library(teamtune_app_commands STATIC
   replay_command.cpp
   report_command.cpp
   runs_command.cpp
+  serve_command.cpp
   shots_command.cpp
   skills_command.cpp
   tabular.cpp
@@ -25,7 +26,8 @@ target_link_libraries(teamtune_app_commands
 # (reports/support.h). Only this target sees the definition, so toggling the option
 # recompiles app/ and leaves every library's objects (and their ccache entries) alone.
 if(TEAMTUNE_REPORTS)
-  target_link_libraries(teamtune_app_commands PUBLIC teamtune_reports)
+  target_sources(teamtune_app_commands PRIVATE report_settings.cpp)
+  target_link_libraries(teamtune_app_commands PUBLIC teamtune_reports teamtune_serve)
 endif()
 target_compile_definitions(teamtune_app_commands PRIVATE TEAMTUNE_REPORTS=$<BOOL:${TEAMTUNE_REPORTS}>)
 

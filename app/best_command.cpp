@@ -3,10 +3,10 @@
 #include <iostream>
 
 #include "app/command.h"
-#include "app/tuner_support.h"
 #include "base/files.h"
 #include "db/reader.h"
 #include "tuner/progress.h"
+#include "tuner/run_config.h"
 
 namespace teamtune::app {
 namespace {
@@ -27,7 +27,7 @@ int run_best(const BestOptions& options) {
   if (!run->best_trial_id) {
     throw std::invalid_argument(reader.file().string() + ": run '" + run->name + "' has no successful trial yet");
   }
-  const tuner::RunConfig config = stored_run_config(reader, run->id);
+  const tuner::RunConfig config = tuner::stored_run_config(reader, run->id);
   const auto trial = reader.trial(*run->best_trial_id);
   const evaluator::Weights weights =
       tuner::weights_of(trial->params, config, reader.file().string() + ": trial " + std::to_string(trial->summary.id));

@@ -38,6 +38,7 @@ Command reproduce_command();
 Command worker_command();
 Command report_command();
 Command replay_command();
+Command serve_command();
 Command shots_command();
 
 }  // namespace teamtune::app

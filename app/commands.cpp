@@ -18,6 +18,7 @@ const std::vector<Command>& command_table() {
       worker_command(),
       report_command(),
       replay_command(),
+      serve_command(),
   };
   return kCommands;
 }

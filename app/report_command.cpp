@@ -8,10 +8,8 @@
 #include <iostream>
 #include <limits>
 
+#include "app/report_settings.h"
 #include "db/reader.h"
-#include "evaluator/goal_functions.h"
-#include "evaluator/situation.h"
-#include "evaluator/weights.h"
 #include "reports/report.h"
 #endif
 
@@ -42,32 +40,14 @@ std::string utc_now() {
   return text;
 }
 
-// the evaluator's catalogue order and default weights, which the report takes as options
-reports::ReportOptions report_options(const ReportCommandOptions& options) {
-  reports::ReportOptions report;
-  report.runs = options.runs;
-  report.top_trials = options.top;
-  report.generated_at = utc_now();
-  reports::ReferenceWeights defaults;
-  defaults.source = "the built-in default weights (team mrb, evaluator/data/default_weights.json)";
-  for (int s = 0; s < evaluator::kSituationCount; ++s) {
-    const auto situation = static_cast<evaluator::TacticalSituation>(s);
-    report.situation_order.emplace_back(evaluator::situation_name(situation));
-    for (int g = 0; g < evaluator::kGoalCount; ++g) {
-      const auto goal = static_cast<evaluator::GoalId>(g);
-      if (s == 0) report.goal_order.emplace_back(evaluator::goal_name(goal));
-      defaults.values.push_back(
-          {evaluator::situation_name(situation), evaluator::goal_name(goal), evaluator::Weights::defaults().get(situation, goal)});
-    }
-  }
-  report.default_weights = std::move(defaults);
-  return report;
-}
-
 int run_report(const ReportCommandOptions& options) {
   base::check_output_is_not_input(options.output, "-o", base::database_inputs(options.db_path, "--db"));
   const db::Reader reader(options.db_path);
-  const reports::WrittenReport written = reports::write_report(reader, report_options(options), options.output);
+  reports::ReportOptions report = catalogue_report_options();
+  report.runs = options.runs;
+  report.top_trials = options.top;
+  report.generated_at = utc_now();
+  const reports::WrittenReport written = reports::write_report(reader, report, options.output);
   std::cout << options.output << ": " << written.runs << (written.runs == 1 ? " run, " : " runs, ") << written.trials
             << (written.trials == 1 ? " trial, " : " trials, ") << (written.bytes + 512) / 1024 << " KiB\n";
   return kExitOk;

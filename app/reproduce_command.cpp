@@ -24,7 +24,7 @@ int run_reproduce(const ReproduceOptions& options) {
   if (!trial) {
     throw std::invalid_argument(reader.file().string() + ": no trial with id " + std::to_string(options.trial_id));
   }
-  const tuner::RunConfig config = stored_run_config(reader, trial->summary.run_id);
+  const tuner::RunConfig config = tuner::stored_run_config(reader, trial->summary.run_id);
   auto pool = options.executor.make_executor(config.match_config, cluster.get());
   const tuner::ReproduceReport report = tuner::reproduce(*trial, config, *pool);
   const std::string name = "trial " + std::to_string(trial->summary.id) + " (run '" + trial->run_name + "' number " +

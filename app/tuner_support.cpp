@@ -55,11 +55,4 @@ std::unique_ptr<tuner::MatchExecutor> ExecutorOptions::make_executor(const simco
   return std::make_unique<tuner::WorkerPool>(std::move(options));
 }
 
-tuner::RunConfig stored_run_config(const db::Reader& reader, std::int64_t run_id) {
-  const auto detail = reader.run_detail(run_id);
-  const std::string source = reader.file().string() + ": run " + std::to_string(run_id) + " config";
-  if (!detail) throw std::invalid_argument(reader.file().string() + ": no run with id " + std::to_string(run_id));
-  return tuner::RunConfig::from_json(base::parse_json_text(detail->config_json, source), source);
-}
-
 }  // namespace teamtune::app

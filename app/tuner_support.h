@@ -1,6 +1,5 @@
-// What the tuner's subcommands (tune, validate, best, reproduce, shots, worker) share: the
-// match executor's options (worker processes or the ranks of an MPI job) and reading a
-// stored run's config.
+// What the tuner's subcommands (tune, validate, reproduce, shots, worker) share: the
+// match executor's options (worker processes or the ranks of an MPI job).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -31,8 +30,5 @@ struct ExecutorOptions {
   std::unique_ptr<tuner::MatchExecutor> make_executor(const simcore::MatchConfig& config, tuner::MpiWorld* cluster,
                                                       int cancel_fd = -1, std::function<bool()> abort_now = {}) const;
 };
-
-// The run's stored config; throws std::invalid_argument naming the file and run.
-tuner::RunConfig stored_run_config(const db::Reader& reader, std::int64_t run_id);
 
 }  // namespace teamtune::app

@@ -46,7 +46,7 @@ int run_validate(const ValidateOptions& options) {
       }
       run_id = trial->summary.run_id;
       run_name = trial->run_name;
-      config = stored_run_config(reader, run_id);
+      config = tuner::stored_run_config(reader, run_id);
       request.weights = tuner::weights_of(trial->params, config, "trial " + std::to_string(trial->summary.id));
       request.trial_id = trial->summary.id;
       request.label = "trial " + std::to_string(trial->summary.number);
@@ -55,7 +55,7 @@ int run_validate(const ValidateOptions& options) {
       if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + options.run + "'");
       run_id = run->id;
       run_name = run->name;
-      config = stored_run_config(reader, run_id);
+      config = tuner::stored_run_config(reader, run_id);
       const agent::TeamSpec team = agent::parse_team_spec(options.weights);
       if (!team.decision_layer) throw std::invalid_argument("--weights = '" + options.weights + "': not a weights file (or mrb)");
       request.weights = team.weights;

@@ -4,6 +4,7 @@
 #include <wchar.h>
 
 #include <array>
+#include <chrono>
 #include <charconv>
 #include <cstdio>
 #include <cwchar>
@@ -132,6 +133,41 @@ std::size_t display_width(std::string_view text) {
   each_character(text, [&](std::string_view, std::size_t columns) { width += columns; },
                  [&](const std::string& escaped) { width += escaped.size(); });
   return width;
+}
+
+std::optional<double> utc_epoch_seconds(std::string_view text) {
+  // YYYY-MM-DDThh:mm:ss, then an optional fraction, then Z, and nothing else
+  const auto digits = [text](std::size_t from, std::size_t count) -> std::optional<int> {
+    int value = 0;
+    for (std::size_t i = from; i < from + count; ++i) {
+      if (i >= text.size() || text[i] < '0' || text[i] > '9') return std::nullopt;
+      value = value * 10 + (text[i] - '0');
+    }
+    return value;
+  };
+  const auto separated = [text](std::size_t at, char c) { return at < text.size() && text[at] == c; };
+  const auto year = digits(0, 4);
+  const auto month = digits(5, 2);
+  const auto day = digits(8, 2);
+  const auto hour = digits(11, 2);
+  const auto minute = digits(14, 2);
+  const auto second = digits(17, 2);
+  if (!year || !month || !day || !hour || !minute || !second || !separated(4, '-') || !separated(7, '-') ||
+      !separated(10, 'T') || !separated(13, ':') || !separated(16, ':')) {
+    return std::nullopt;
+  }
+  std::size_t at = 19;
+  double fraction = 0;
+  if (separated(at, '.')) {
+    double scale = 0.1;
+    for (++at; at < text.size() && text[at] >= '0' && text[at] <= '9'; ++at, scale /= 10) fraction += (text[at] - '0') * scale;
+  }
+  if (at + 1 != text.size() || text[at] != 'Z') return std::nullopt;
+  const std::chrono::year_month_day date{std::chrono::year{*year}, std::chrono::month{static_cast<unsigned>(*month)},
+                                         std::chrono::day{static_cast<unsigned>(*day)}};
+  if (!date.ok() || *hour > 23 || *minute > 59 || *second > 60) return std::nullopt;
+  const auto days = std::chrono::sys_days(date).time_since_epoch().count();
+  return static_cast<double>(days) * 86400.0 + *hour * 3600.0 + *minute * 60.0 + *second + fraction;
 }
 
 }  // namespace teamtune::base

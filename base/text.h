@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -33,5 +34,9 @@ bool is_plain_text(std::string_view text);
 // The columns a terminal gives terminal_text(text): a wide (East Asian) character 2, a
 // combining mark 0, an escape its length. Tables pad by it, not by bytes.
 std::size_t display_width(std::string_view text);
+
+// Seconds since the epoch of a UTC time as SQLite writes it ("2026-12-14T17:21:04.123Z",
+// the fraction optional); nullopt for any other text.
+std::optional<double> utc_epoch_seconds(std::string_view text);
 
 }  // namespace teamtune::base

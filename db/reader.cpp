@@ -1,6 +1,7 @@
 #include "db/reader.h"
 
 #include <SQLiteCpp/Statement.h>
+#include <algorithm>
 #include <charconv>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -181,6 +182,20 @@ struct Reader::Impl {
                     "SELECT number, objective, standard_error, best_objective FROM best_so_far WHERE run_id = ? "
                     "ORDER BY number"),
         events(database, "SELECT event_id, kind, at, detail_json FROM events WHERE run_id = ? ORDER BY event_id"),
+        activity_totals(database,
+                        "SELECT (SELECT count(*) FROM trials WHERE run_id = ?1), "
+                        // from the block rows (a failed trial has none: its own row), not the matches
+                        "(SELECT total(b.match_count) FROM trial_blocks AS b JOIN trials AS t USING (trial_id) "
+                        "WHERE t.run_id = ?1) + "
+                        "(SELECT total(match_count) FROM trials WHERE run_id = ?1 AND objective IS NULL), "
+                        "(SELECT total(b.wall_seconds) FROM trial_blocks AS b JOIN trials AS t USING (trial_id) "
+                        "WHERE t.run_id = ?1) + "
+                        "(SELECT total(wall_seconds) FROM trials WHERE run_id = ?1 AND objective IS NULL)"),
+        activity_latest(database,
+                        "SELECT number, finished_at FROM trials WHERE run_id = ? "
+                        "ORDER BY number DESC LIMIT ?"),
+        session_starts(database,
+                       "SELECT at FROM events WHERE run_id = ? AND kind IN ('started', 'resumed') ORDER BY event_id"),
         validations(database,
                     "SELECT validation_id, label, trial_id, weights_json, objective, standard_error, wall_seconds, "
                     "finished_at FROM validations WHERE run_id = ? ORDER BY validation_id"),
@@ -288,6 +303,9 @@ struct Reader::Impl {
   SQLite::Statement validation_matches;
   SQLite::Statement best_so_far;
   SQLite::Statement events;
+  SQLite::Statement activity_totals;
+  SQLite::Statement activity_latest;
+  SQLite::Statement session_starts;
   SQLite::Statement validations;
   SQLite::Statement learning_runs;
   SQLite::Statement learning_episodes;
@@ -452,6 +470,35 @@ std::vector<BestSoFarPoint> Reader::best_so_far(std::int64_t run_id) const {
                         optional_double(query->getColumn(2)), optional_double(query->getColumn(3))});
     }
     return points;
+  });
+}
+
+RunActivity Reader::activity(std::int64_t run_id) const {
+  Impl& r = *impl_;
+  return r.guarded("reading the activity of run " + std::to_string(run_id), [&r, run_id] {
+    Snapshot snapshot(r.database);
+    RunActivity activity;
+    {
+      Use query(r.activity_totals);
+      query->bind(1, run_id);
+      query->executeStep();
+      activity.trials = query->getColumn(0).getInt();
+      activity.matches = static_cast<std::int64_t>(query->getColumn(1).getDouble());
+      activity.trial_seconds = query->getColumn(2).getDouble();
+    }
+    {
+      Use query(r.activity_latest);
+      query->bind(1, run_id);
+      query->bind(2, RunActivity::kLatestTrials);
+      while (query->executeStep()) {
+        activity.latest.push_back({query->getColumn(0).getInt(), query->getColumn(1).getString()});
+      }
+      std::reverse(activity.latest.begin(), activity.latest.end());
+    }
+    Use query(r.session_starts);
+    query->bind(1, run_id);
+    while (query->executeStep()) activity.session_starts.push_back(query->getColumn(0).getString());
+    return activity;
   });
 }
 

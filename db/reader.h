@@ -50,6 +50,8 @@ class Reader {
   std::vector<StoredBlock> blocks(std::int64_t trial_id, bool with_matches = false) const;
 
   std::vector<BestSoFarPoint> best_so_far(std::int64_t run_id) const;
+  // Its counters and latest trials, read in one snapshot.
+  RunActivity activity(std::int64_t run_id) const;
   std::vector<StoredEvent> events(std::int64_t run_id) const;
   std::vector<StoredValidation> validations(std::int64_t run_id) const;
 

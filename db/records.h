@@ -183,6 +183,21 @@ struct RunDetail {
   std::vector<std::uint64_t> seeds;
 };
 
+// How far a run has got and how fast it goes (what `teamtune serve` shows beside a run):
+// the stopping rules' counters and the finishing times of its latest trials.
+struct RunActivity {
+  int trials = 0;                // stored trials, failed ones included
+  std::int64_t matches = 0;      // every stored match of its trials, race blocks included
+  double trial_seconds = 0;      // wall time of its trials and race blocks, as --max-time counts it
+  struct Finish {
+    int number = 0;
+    std::string finished_at;     // ISO 8601 UTC with milliseconds
+  };
+  std::vector<Finish> latest;    // the last trials by number (at most kLatestTrials), oldest first
+  std::vector<std::string> session_starts;  // when the run was started and each time resumed
+  static constexpr int kLatestTrials = 50;
+};
+
 struct TrialSummary {
   std::int64_t id = 0;
   std::int64_t run_id = 0;

@@ -1,31 +1,8 @@
-// The files are placed into .rodata by the assembler's .incbin (GNU as, as used by GCC
-// and Clang on Linux): no generated megabyte-long C++ arrays to compile, and CMake's
-// OBJECT_DEPENDS rebuilds this file when one of them changes. Each file gets a begin
-// and an end symbol; the paths come from reports/CMakeLists.txt.
+// The page assets, embedded by TEAMTUNE_EMBED (reports/embed.h); the paths come from
+// reports/CMakeLists.txt.
 #include "reports/assets.h"
 
-#include <cstddef>
-
-#define TEAMTUNE_EMBED(name, path)                                  \
-  asm(".section .rodata\n"                                          \
-      ".balign 16\n"                                                \
-      ".hidden teamtune_asset_" #name "_begin\n"                    \
-      ".hidden teamtune_asset_" #name "_end\n"                      \
-      ".globl teamtune_asset_" #name "_begin\n"                     \
-      ".globl teamtune_asset_" #name "_end\n"                       \
-      "teamtune_asset_" #name "_begin:\n"                           \
-      ".incbin \"" path "\"\n"                                      \
-      "teamtune_asset_" #name "_end:\n"                             \
-      ".previous\n");                                               \
-  extern "C" const char teamtune_asset_##name##_begin[];            \
-  extern "C" const char teamtune_asset_##name##_end[];              \
-  namespace {                                                       \
-  std::string_view asset_##name() {                                 \
-    return {teamtune_asset_##name##_begin,                          \
-            static_cast<std::size_t>(teamtune_asset_##name##_end -  \
-                                     teamtune_asset_##name##_begin)}; \
-  }                                                                 \
-  }
+#include "reports/embed.h"
 
 TEAMTUNE_EMBED(vega, TEAMTUNE_VEGA_JS)
 TEAMTUNE_EMBED(vega_lite, TEAMTUNE_VEGA_LITE_JS)

@@ -538,16 +538,18 @@ std::string compare_section(const json& runs) {
 
 }  // namespace
 
-std::string render_report(const json& data) {
+std::string render_report(const json& data, const ServedPage* served) {
   const json& runs = data["runs"];
   std::string names;
   for (const json& run : runs) names += (names.empty() ? "" : ", ") + run["name"].get<std::string>();
   std::string html;
   html.reserve(2 << 20);
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
-  // nothing may leave the page: no fetches, no images, fonts or frames from anywhere
-  html += "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src 'unsafe-inline' "
-          "'unsafe-eval'; style-src 'unsafe-inline'; img-src data: blob:\">\n";
+  // nothing may leave the page: no fetches (a served page's to its own server only), no
+  // images, fonts or frames from anywhere
+  html += std::string("<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; ") +
+          (served != nullptr ? "connect-src 'self'; " : "") +
+          "script-src 'unsafe-inline' 'unsafe-eval'; style-src 'unsafe-inline'; img-src data: blob:\">\n";
   html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
   html += "<title>teamtune report" + (names.empty() ? std::string() : " · " + escape_html(names)) + "</title>\n";
   html += "<style>\n" + std::string(assets::report_css()) + "</style>\n</head>\n<body>\n";
@@ -560,18 +562,23 @@ std::string render_report(const json& data) {
     html += "<a href=\"#" + run_anchor(run) + "\">" + text(run["name"]) + "</a>";
   }
   html += "</nav>\n</header>\n<main>\n";
+  if (served != nullptr) html += served->status_html;
   if (runs.empty()) html += empty_note("The database has no tuning run yet.");
   if (runs.size() > 1) html += compare_section(runs);
   for (std::size_t i = 0; i < runs.size(); ++i) html += run_section(runs[i], i);
   html += "</main>\n<footer>teamtune · charts by Vega " + std::string(assets::vega_version()) + ", Vega-Lite " +
           std::string(assets::vega_lite_version()) + ", vega-embed " + std::string(assets::vega_embed_version()) +
-          " (BSD-3-Clause), inlined · this page makes no network requests</footer>\n";
+          " (BSD-3-Clause), inlined · " +
+          (served != nullptr ? "served by teamtune serve · this page asks that server alone for updates"
+                             : "this page makes no network requests") +
+          "</footer>\n";
   html += "<noscript><p class=\"empty\">The charts need JavaScript; the tables above are complete without it.</p></noscript>\n";
   html += "<script type=\"application/json\" id=\"report-data\">" + script_json(data) + "</script>\n";
   html += "<script>" + inline_script(assets::vega_js()) + "</script>\n";
   html += "<script>" + inline_script(assets::vega_lite_js()) + "</script>\n";
   html += "<script>" + inline_script(assets::vega_embed_js()) + "</script>\n";
   html += "<script>" + inline_script(assets::report_js()) + "</script>\n";
+  if (served != nullptr) html += "<script>" + inline_script(served->script) + "</script>\n";
   html += "</body>\n</html>\n";
   return html;
 }

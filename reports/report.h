@@ -44,8 +44,17 @@ struct ReportOptions {
 // @throws std::invalid_argument naming the database and the run when a run is not found.
 nlohmann::json report_data(const db::Reader& reader, const ReportOptions& options);
 
-// The page for report_data()'s object.
-std::string render_report(const nlohmann::json& data);
+// What a page served by `teamtune serve` adds to the report: a script of its own, which
+// may fetch from the server that served the page (its only requests, all to that origin),
+// and a status line at the top.
+struct ServedPage {
+  std::string script;       // inlined after the report's own script
+  std::string status_html;  // the top of <main>, escaped by the caller
+};
+
+// The page for report_data()'s object; `served` null: the self-contained file, which
+// makes no requests at all.
+std::string render_report(const nlohmann::json& data, const ServedPage* served = nullptr);
 
 struct WrittenReport {
   int runs = 0;

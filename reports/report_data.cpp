@@ -1,8 +1,6 @@
 // report_data(): reads the runs of a trial database into the JSON object the page embeds.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -29,22 +27,6 @@ json optional_number(const std::optional<double>& value) { return value ? json(*
 // report with one line naming the file, the row and the column (exit 2).
 json stored_json(const std::string& text, const std::filesystem::path& file, const std::string& where) {
   return base::parse_json_text(text, file.string() + ": " + where);
-}
-
-// s since the epoch of a time as SQLite writes it, 2026-12-14T17:21:04.123Z
-std::optional<double> parse_time(const std::string& text) {
-  int year = 0;
-  int month = 0;
-  int day = 0;
-  int hour = 0;
-  int minute = 0;
-  double second = 0;
-  if (std::sscanf(text.c_str(), "%d-%d-%dT%d:%d:%lfZ", &year, &month, &day, &hour, &minute, &second) != 6) {
-    return std::nullopt;
-  }
-  const std::chrono::sys_days date = std::chrono::year{year} / std::chrono::month{static_cast<unsigned>(month)} /
-                                     std::chrono::day{static_cast<unsigned>(day)};
-  return static_cast<double>(date.time_since_epoch().count()) * 86400.0 + hour * 3600.0 + minute * 60.0 + second;
 }
 
 // The stored run config, read by the tuner's own parser (tuner::RunConfig::from_json), so a
@@ -330,8 +312,8 @@ std::optional<double> elapsed_seconds(const db::RunSummary& run, const RunTrials
                                          : trials.all.empty() ? std::nullopt
                                                               : std::optional<std::string>(trials.all.back().finished_at);
   if (!end) return std::nullopt;
-  const auto from = parse_time(run.started_at);
-  const auto to = parse_time(*end);
+  const auto from = base::utc_epoch_seconds(run.started_at);
+  const auto to = base::utc_epoch_seconds(*end);
   if (!from || !to) return std::nullopt;
   return std::max(0.0, *to - *from);
 }

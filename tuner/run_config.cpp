@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "base/field_error.h"
+#include "base/files.h"
 #include "base/json_fields.h"
 #include "base/text.h"
 #include "measure/shot_quality.h"
@@ -400,6 +401,13 @@ std::vector<MatchSlot> match_plan(const std::vector<std::uint64_t>& seeds, int o
     plan.push_back({seeds[round], (i / 2) % opponents, i % 2 == 0 ? db::Side::kLeft : db::Side::kRight});
   }
   return plan;
+}
+
+RunConfig stored_run_config(const db::Reader& reader, std::int64_t run_id) {
+  const auto detail = reader.run_detail(run_id);
+  const std::string source = reader.file().string() + ": run " + std::to_string(run_id) + " config";
+  if (!detail) throw std::invalid_argument(reader.file().string() + ": no run with id " + std::to_string(run_id));
+  return RunConfig::from_json(base::parse_json_text(detail->config_json, source), source);
 }
 
 evaluator::Weights weights_of(const std::vector<db::TrialParam>& params, const RunConfig& config,

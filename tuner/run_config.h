@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "agent/team.h"
+#include "db/reader.h"
 #include "db/records.h"
 #include "evaluator/weights.h"
 #include "simcore/match_config.h"
@@ -119,6 +120,10 @@ struct MatchSlot {
   db::Side side = db::Side::kLeft;
 };
 std::vector<MatchSlot> match_plan(const std::vector<std::uint64_t>& seeds, int opponents, int matches);
+
+// The run's stored config, read by RunConfig::from_json.
+// @throws std::invalid_argument naming the file and run: no such run, or a config it cannot read.
+RunConfig stored_run_config(const db::Reader& reader, std::int64_t run_id);
 
 // The weights a trial stored, with the settings (expected utility) of the run's start.
 evaluator::Weights weights_of(const std::vector<db::TrialParam>& params, const RunConfig& config,

@@ -5,7 +5,8 @@
   'use strict';
 
   const scriptMs = performance.now();
-  const data = JSON.parse(document.getElementById('report-data').textContent);
+  // `let`: a served page's live script hands in newer data (state.redraw)
+  let data = JSON.parse(document.getElementById('report-data').textContent);
   // renderMs: from navigation start until every chart is drawn; scriptMs: when this script began
   const state = { data: data, specs: {}, views: {}, timings: {}, errors: [], scriptMs: scriptMs, renderMs: null, ready: null };
   window.teamtuneReport = state;
@@ -506,31 +507,49 @@
   window.addEventListener('hashchange', openLinkedDetails);
   openLinkedDetails();
 
-  const jobs = Array.from(document.querySelectorAll('[data-chart]')).map((element) => {
-    const kind = element.dataset.chart;
-    const run = data.runs[Number(element.dataset.run)];
-    let built;
-    try {
-      built = BUILDERS[kind](run);
-    } catch (error) {
-      state.errors.push(kind + ': ' + error);
-      console.error('teamtune report: cannot build the ' + kind + ' chart:', error);
-      return Promise.resolve();
-    }
-    state.specs[element.id] = built.spec;
-    const start = performance.now();
-    return vegaEmbed(element, built.spec, { mode: 'vega-lite', actions: false, renderer: built.renderer, tooltip: { theme: 'light' } })
-      .then((result) => {
-        state.views[element.id] = result.view;
-        state.timings[element.id] = performance.now() - start;
-      })
-      .catch((error) => {
+  // Draws every chart of the page from `data`; resolves once all are drawn.
+  function drawCharts() {
+    state.errors = [];
+    const jobs = Array.from(document.querySelectorAll('[data-chart]')).map((element) => {
+      const kind = element.dataset.chart;
+      const run = data.runs[Number(element.dataset.run)];
+      let built;
+      try {
+        built = BUILDERS[kind](run);
+      } catch (error) {
         state.errors.push(kind + ': ' + error);
-        console.error('teamtune report: cannot draw the ' + kind + ' chart:', error);
-      });
-  });
-  state.ready = Promise.all(jobs).then(() => {
-    state.renderMs = performance.now();
-    document.documentElement.dataset.rendered = state.errors.length ? 'with-errors' : 'yes';
-  });
+        console.error('teamtune report: cannot build the ' + kind + ' chart:', error);
+        return Promise.resolve();
+      }
+      state.specs[element.id] = built.spec;
+      const start = performance.now();
+      return vegaEmbed(element, built.spec, { mode: 'vega-lite', actions: false, renderer: built.renderer, tooltip: { theme: 'light' } })
+        .then((result) => {
+          state.views[element.id] = result.view;
+          state.timings[element.id] = performance.now() - start;
+        })
+        .catch((error) => {
+          state.errors.push(kind + ': ' + error);
+          console.error('teamtune report: cannot draw the ' + kind + ' chart:', error);
+        });
+    });
+    return Promise.all(jobs).then(() => {
+      state.renderMs = performance.now();
+      document.documentElement.dataset.rendered = state.errors.length ? 'with-errors' : 'yes';
+    });
+  }
+
+  state.ready = drawCharts();
+  // A served page's live script swaps in the newer page's charts' elements and data, then
+  // calls this: the old views are finalised (their listeners and timers go) and every
+  // chart is drawn again from `newData`.
+  state.redraw = function (newData) {
+    Object.values(state.views).forEach((view) => view.finalize());
+    state.views = {};
+    state.specs = {};
+    data = newData;
+    state.data = newData;
+    state.ready = drawCharts();
+    return state.ready;
+  };
 })();

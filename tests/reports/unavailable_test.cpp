@@ -1,7 +1,7 @@
 // A build without reports/ (TEAMTUNE_REPORTS=OFF, registered only there): teamtune report,
-// replay and match --replay say in one line that this build cannot, naming the option, exit
-// 2 and write nothing, whatever else the command line holds; the match record, which
-// simcore writes, is written as in every build.
+// serve, replay and match --replay say in one line that this build cannot, naming the
+// option, exit 2 and write nothing, whatever else the command line holds; the match
+// record, which simcore writes, is written as in every build.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -35,6 +35,8 @@ TEST(WithoutReports, ReportAndReplaySaySoAndWriteNothing) {
   expect_refused("report", "report");  // not "--db is required": the command itself is missing
   expect_refused("replay --record " + (directory / "r.json").string() + " -o " + page, "replay");
   expect_refused("replay", "replay");
+  expect_refused("serve --db " + database + " --port 0", "serve");
+  expect_refused("serve", "serve");
   EXPECT_FALSE(std::filesystem::exists(page));
   EXPECT_FALSE(std::filesystem::exists(database));
   // --help still describes the command, and says it is not in this build

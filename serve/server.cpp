@@ -1,0 +1,352 @@
+// The routes of teamtune serve (docs/SERVE.md has the table). Each request opens its own
+// read-only db::Reader: a Reader serves one thread at a time, a fresh one reads the newest
+// commit, and a database replaced by another file is noticed at the next request.
+#include "serve/server.h"
+
+#include <arpa/inet.h>
+#include <sys/socket.h>
+
+#include <chrono>
+#include <cstdint>
+#include <exception>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "base/text.h"
+#include "db/reader.h"
+#include "reports/assets.h"
+#include "reports/html.h"
+#include "serve/assets.h"
+#include "serve/live.h"
+#include "tuner/run_config.h"
+
+// last: it brings <resolv.h>, whose _res macro would rename a parameter of Eigen's
+#include <httplib.h>
+
+namespace teamtune::serve {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+// An answer other than 200 with its one-line reason.
+struct HttpError : std::runtime_error {
+  HttpError(int http_status, const std::string& message) : std::runtime_error(message), status(http_status) {}
+  int status;
+};
+
+// The pages allow requests to their own server alone (a run page polls it); nothing else.
+constexpr const char* kPagePolicy =
+    "default-src 'none'; connect-src 'self'; script-src 'unsafe-inline' 'unsafe-eval'; "
+    "style-src 'unsafe-inline'; img-src data: blob:";
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// The id of a route's (\d{1,18}) group: at most 18 digits, so it always fits.
+std::int64_t id_of(const httplib::Request& request) { return std::stoll(request.matches[1].str()); }
+
+db::RunSummary run_with_id(const db::Reader& reader, std::int64_t id) {
+  for (const db::RunSummary& run : reader.runs()) {
+    if (run.id == id) return run;
+  }
+  throw HttpError(404, "no run with id " + std::to_string(id));
+}
+
+json run_json(const db::Reader& reader, const db::RunSummary& run, double now) {
+  const db::RunActivity activity = reader.activity(run.id);
+  std::optional<tuner::RunConfig> config;
+  try {
+    config = tuner::stored_run_config(reader, run.id);
+  } catch (const std::invalid_argument&) {
+    // a config this build cannot read: the run is listed, without an ETA
+  }
+  return run_row(run, activity, live_figures(run, activity, config ? &*config : nullptr, now));
+}
+
+json runs_json(const db::Reader& reader) {
+  const double now = now_seconds();
+  json rows = json::array();
+  for (const db::RunSummary& run : reader.runs()) rows.push_back(run_json(reader, run, now));
+  return {{"database", reader.file().string()}, {"now", now}, {"runs", std::move(rows)}};
+}
+
+db::TrialDetail trial_with_id(const db::Reader& reader, std::int64_t id) {
+  std::optional<db::TrialDetail> trial = reader.trial(id);
+  if (!trial) throw HttpError(404, "no trial with id " + std::to_string(id));
+  return *std::move(trial);
+}
+
+json trial_json(const db::TrialDetail& trial) {
+  const db::TrialSummary& s = trial.summary;
+  json params = json::array();
+  for (const db::TrialParam& p : trial.params) params.push_back({{"situation", p.situation}, {"goal", p.goal}, {"value", p.value}});
+  json matches = json::array();
+  int position = 0;
+  for (const db::MatchRow& m : trial.matches) {
+    matches.push_back({{"position", ++position},
+                       {"seed", m.seed},
+                       {"opponent", m.opponent},
+                       {"side", db::to_string(m.side)},
+                       {"goals_for", m.goals_for},
+                       {"goals_against", m.goals_against},
+                       {"state_hash", base::hash_hex(m.state_hash)},
+                       {"wall_seconds", m.wall_seconds},
+                       {"stats", json::parse(m.stats_json, nullptr, false)}});
+  }
+  return {{"id", s.id},
+          {"run_id", s.run_id},
+          {"run_name", trial.run_name},
+          {"number", s.number},
+          {"status", db::to_string(s.status)},
+          {"failure_reason", s.failure_reason.empty() ? json(nullptr) : json(s.failure_reason)},
+          {"objective", s.objective ? json(*s.objective) : json(nullptr)},
+          {"standard_error", s.standard_error ? json(*s.standard_error) : json(nullptr)},
+          {"match_count", s.match_count},
+          {"wall_seconds", s.wall_seconds},
+          {"finished_at", s.finished_at},
+          {"training_blocks", s.training_blocks},
+          {"final_blocks", s.final_blocks},
+          {"params", std::move(params)},
+          {"matches", std::move(matches)}};
+}
+
+std::string page_head(const std::string& title) {
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+         "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" +
+         reports::escape_html(title) + "</title>\n<style>\n" + std::string(reports::assets::report_css()) +
+         std::string(assets::serve_css()) + "</style>\n</head>\n<body>\n";
+}
+
+std::string runs_page(const std::string& database) {
+  std::string html = page_head("teamtune serve · " + database);
+  html += "<header class=\"page\">\n<h1>teamtune serve</h1>\n<p class=\"meta\">database <code id=\"database\">" +
+          reports::escape_html(database) + "</code> · read-only · refreshed every 2 s</p>\n</header>\n<main>\n";
+  html += "<section class=\"run\">\n<h2>Runs</h2>\n<p class=\"warning\" id=\"problem\" hidden></p>\n";
+  html += "<table class=\"runs\">\n<thead><tr><th class=\"num\">id</th><th>name</th><th>algorithm</th><th>state</th>"
+          "<th class=\"num\">trials</th><th class=\"num\">failed</th><th class=\"num\">best ± SE</th>"
+          "<th class=\"num\">matches/s</th><th class=\"num\">ends in</th><th class=\"num\">latest trial</th></tr></thead>\n"
+          "<tbody id=\"runs-body\"></tbody>\n</table>\n";
+  html += "<p class=\"empty\" id=\"runs-empty\" hidden>The database has no tuning run yet.</p>\n";
+  html += "<noscript><p class=\"empty\">This page needs JavaScript; <code>/api/runs</code> has the same as JSON.</p>"
+          "</noscript>\n</section>\n</main>\n";
+  html += "<script>" + reports::inline_script(assets::runs_js()) + "</script>\n</body>\n</html>\n";
+  return html;
+}
+
+std::string status_line(const json& row) {
+  return "<p class=\"live live-" + reports::escape_html(row["state"].get<std::string>()) +
+         "\" id=\"live\" data-run=\"" + std::to_string(row["id"].get<std::int64_t>()) + "\" data-trials=\"" +
+         std::to_string(row["trials"].get<int>()) + "\" data-status=\"" +
+         reports::escape_html(row["status"].get<std::string>()) + "\">" +
+         reports::escape_html(row["state"].get<std::string>()) + " · " + std::to_string(row["trials"].get<int>()) +
+         " trials</p>\n<p><a href=\"/\">all runs</a></p>\n";
+}
+
+std::string trial_page(const db::TrialDetail& trial) {
+  const db::TrialSummary& s = trial.summary;
+  const std::string title = "trial " + std::to_string(s.number) + " of run " + trial.run_name;
+  std::string html = page_head("teamtune serve · " + title);
+  html += "<header class=\"page\">\n<h1>" + reports::escape_html(title) + "</h1>\n<p class=\"meta\">id " +
+          std::to_string(s.id) + " · " + std::string(db::to_string(s.status)) + " · objective " +
+          (s.objective ? base::fixed_text(*s.objective, 4) : std::string("–")) +
+          (s.standard_error ? " ± " + base::fixed_text(*s.standard_error, 4) : std::string()) + " · " +
+          std::to_string(s.match_count) + " matches</p>\n</header>\n<main>\n<section class=\"run\">\n";
+  html += "<p><a href=\"/runs/" + std::to_string(s.run_id) + "\">the run</a> · <a href=\"/trials/" +
+          std::to_string(s.id) + "/weights.json\" download>weights file</a></p>\n";
+  if (!s.failure_reason.empty()) html += "<p class=\"warning\">" + reports::escape_html(s.failure_reason) + "</p>\n";
+  html += "<h3>Matches</h3>\n<table class=\"runs\"><thead><tr><th class=\"num\">#</th><th class=\"num\">seed</th>"
+          "<th>opponent</th><th>side</th><th class=\"num\">score</th><th>state hash</th>"
+          "<th class=\"num\">wall s</th></tr></thead><tbody>\n";
+  int position = 0;
+  for (const db::MatchRow& m : trial.matches) {
+    html += "<tr><td class=\"num\">" + std::to_string(++position) + "</td><td class=\"num\">" +
+            std::to_string(m.seed) + "</td><td>" + reports::escape_html(m.opponent) + "</td><td>" +
+            std::string(db::to_string(m.side)) + "</td><td class=\"num\">" + std::to_string(m.goals_for) + ":" +
+            std::to_string(m.goals_against) + "</td><td><code>" + base::hash_hex(m.state_hash) +
+            "</code></td><td class=\"num\">" + base::fixed_text(m.wall_seconds, 2) + "</td></tr>\n";
+  }
+  html += "</tbody></table>\n<h3>Weights</h3>\n<table class=\"runs\"><thead><tr><th>situation</th><th>goal</th>"
+          "<th class=\"num\">weight</th></tr></thead><tbody>\n";
+  for (const db::TrialParam& p : trial.params) {
+    html += "<tr><td>" + reports::escape_html(p.situation) + "</td><td>" + reports::escape_html(p.goal) +
+            "</td><td class=\"num\">" + base::exact_text(p.value) + "</td></tr>\n";
+  }
+  html += "</tbody></table>\n</section>\n</main>\n</body>\n</html>\n";
+  return html;
+}
+
+void send_json(httplib::Response& response, const json& body) {
+  response.set_header("Cache-Control", "no-store");
+  response.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
+}
+
+void send_page(httplib::Response& response, const std::string& html) {
+  response.set_header("Cache-Control", "no-store");
+  response.set_header("Content-Security-Policy", kPagePolicy);
+  response.set_content(html, "text/html; charset=utf-8");
+}
+
+// what httplib's own refusals say
+std::string status_reason(int status) {
+  switch (status) {
+    case 400: return "bad request";
+    case 405: return "method not allowed: the server only reads";
+    case 413: return "request too large";
+    case 414: return "request URI too long";
+    default: return "HTTP status " + std::to_string(status);
+  }
+}
+
+bool is_api(const httplib::Request& request) { return request.path.rfind("/api/", 0) == 0; }
+
+void send_error(const httplib::Request& request, httplib::Response& response, int status, const std::string& message) {
+  response.status = status;
+  const std::string shown = base::shortened(message, 300);
+  if (is_api(request)) {
+    send_json(response, {{"error", shown}});
+  } else {
+    response.set_header("Cache-Control", "no-store");
+    response.set_content(shown + "\n", "text/plain; charset=utf-8");
+  }
+}
+
+}  // namespace
+
+bool is_loopback(const std::string& host) {
+  if (host == "localhost" || host == "::1") return true;
+  in_addr address{};
+  return inet_pton(AF_INET, host.c_str(), &address) == 1 && (ntohl(address.s_addr) >> 24) == 127;
+}
+
+struct Server::Impl {
+  explicit Impl(ServeOptions given) : options(std::move(given)) {}
+
+  db::Reader reader() const { return db::Reader(options.db); }
+
+  // the routes; every handler may throw HttpError, std::invalid_argument (the database
+  // cannot be read as teamtune's: 503) or anything else (500), see the exception handler
+  void add_routes() {
+    http.Get("/", [this](const httplib::Request&, httplib::Response& response) {
+      send_page(response, runs_page(options.db.string()));
+    });
+    http.Get("/api/runs", [this](const httplib::Request&, httplib::Response& response) {
+      send_json(response, runs_json(reader()));
+    });
+    http.Get(R"(/api/runs/(\d{1,18})/activity)", [this](const httplib::Request& request, httplib::Response& response) {
+      const db::Reader db = reader();
+      send_json(response, run_json(db, run_with_id(db, id_of(request)), now_seconds()));
+    });
+    http.Get(R"(/api/runs/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
+      const db::Reader db = reader();
+      reports::ReportOptions report = options.report;
+      report.runs = {run_with_id(db, id_of(request)).name};
+      send_json(response, reports::report_data(db, report));
+    });
+    http.Get(R"(/runs/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
+      const db::Reader db = reader();
+      const db::RunSummary run = run_with_id(db, id_of(request));
+      // the status line first, so the page never shows more trials than its data holds
+      const json row = run_json(db, run, now_seconds());
+      reports::ReportOptions report = options.report;
+      report.runs = {run.name};
+      const reports::ServedPage served{std::string(assets::live_js()), status_line(row)};
+      send_page(response, reports::render_report(reports::report_data(db, report), &served));
+    });
+    http.Get(R"(/api/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
+      send_json(response, trial_json(trial_with_id(reader(), id_of(request))));
+    });
+    http.Get(R"(/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
+      send_page(response, trial_page(trial_with_id(reader(), id_of(request))));
+    });
+    http.Get(R"(/trials/(\d{1,18})/weights\.json)", [this](const httplib::Request& request, httplib::Response& response) {
+      const db::Reader db = reader();
+      const db::TrialDetail trial = trial_with_id(db, id_of(request));
+      const tuner::RunConfig config = tuner::stored_run_config(db, trial.summary.run_id);
+      const evaluator::Weights weights =
+          tuner::weights_of(trial.params, config, db.file().string() + ": trial " + std::to_string(trial.summary.id));
+      response.set_header("Content-Disposition",
+                          "attachment; filename=\"trial-" + std::to_string(trial.summary.id) + ".json\"");
+      response.set_header("Cache-Control", "no-store");
+      response.set_content(weights.to_json().dump(2) + "\n", "application/json");
+    });
+
+    http.set_exception_handler([](const httplib::Request& request, httplib::Response& response, std::exception_ptr error) {
+      try {
+        std::rethrow_exception(error);
+      } catch (const HttpError& e) {
+        send_error(request, response, e.status, e.what());
+      } catch (const std::invalid_argument& e) {
+        send_error(request, response, 503, std::string("the database cannot be read: ") + e.what());
+      } catch (const std::exception& e) {
+        send_error(request, response, 500, std::string("internal error: ") + e.what());
+      } catch (...) {
+        send_error(request, response, 500, "internal error");
+      }
+    });
+    // statuses httplib sets itself (no route, URI too long, bad request): a short reason
+    http.set_error_handler(httplib::Server::HandlerWithResponse(
+        [](const httplib::Request& request, httplib::Response& response) {
+          if (!response.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+          send_error(request, response, response.status,
+                     response.status == 404 ? "no such page: " + base::shortened(request.path, 100)
+                                            : status_reason(response.status));
+          return httplib::Server::HandlerResponse::Handled;
+        }));
+    // nothing writes: every other method is refused on every path
+    const auto refuse = [](const httplib::Request& request, httplib::Response& response) {
+      send_error(request, response, 405, status_reason(405));
+    };
+    http.Post(".*", refuse);
+    http.Put(".*", refuse);
+    http.Patch(".*", refuse);
+    http.Delete(".*", refuse);
+    http.set_default_headers({{"X-Content-Type-Options", "nosniff"}, {"Referrer-Policy", "no-referrer"}});
+  }
+
+  ServeOptions options;
+  httplib::Server http;
+};
+
+Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
+  impl_->reader();  // the file must open as a trial database before anything is served
+  if (impl_->options.threads < 1) {
+    throw std::invalid_argument("--threads " + std::to_string(impl_->options.threads) + ": must be >= 1");
+  }
+  const int threads = impl_->options.threads;
+  impl_->http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+  // one request per connection: a browser polling every 2 s must not hold a thread between polls
+  impl_->http.set_keep_alive_max_count(1);
+  impl_->http.set_payload_max_length(64 * 1024);
+  // SO_REUSEADDR alone: httplib's default adds SO_REUSEPORT, with which a second server on
+  // the same port would share it silently instead of being refused
+  impl_->http.set_socket_options([](socket_t socket) {
+    const int yes = 1;
+    ::setsockopt(socket, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
+  impl_->http.set_read_timeout(5);
+  impl_->http.set_write_timeout(5);
+  impl_->add_routes();
+}
+
+Server::~Server() = default;
+
+int Server::bind() {
+  const ServeOptions& o = impl_->options;
+  const std::string address = o.host + ":" + std::to_string(o.port);
+  if (o.port < 0 || o.port > 65535) throw std::invalid_argument("--port " + std::to_string(o.port) + ": must be 0..65535");
+  const int port = o.port == 0 ? impl_->http.bind_to_any_port(o.host) : (impl_->http.bind_to_port(o.host, o.port) ? o.port : -1);
+  if (port < 0) {
+    throw std::invalid_argument("--host " + o.host + " --port " + std::to_string(o.port) + ": cannot listen on " +
+                                address + " (an address of this machine? a port in use?)");
+  }
+  return port;
+}
+
+void Server::run() { impl_->http.listen_after_bind(); }
+
+void Server::stop() { impl_->http.stop(); }
+
+}  // namespace teamtune::serve

@@ -1,0 +1,344 @@
+// teamtune serve: the live figures, and the real server on loopback answering a real
+// trial database (the report's fixture runs, one of them named like an XSS attempt) while
+// a writer adds trials to it.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "base/text.h"
+#include "db/reader.h"
+#include "db/writer.h"
+#include "evaluator/weights.h"
+#include "serve/live.h"
+#include "serve/server.h"
+#include "tests/reports/fixture_database.h"
+
+// last: it brings <resolv.h>, whose _res macro would rename a parameter of Eigen's
+#include <httplib.h>
+
+namespace teamtune::serve {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// ---- live figures ----
+
+db::RunSummary running_run(const std::string& started_at) {
+  db::RunSummary run;
+  run.id = 1;
+  run.name = "r";
+  run.status = db::RunStatus::kRunning;
+  run.started_at = started_at;
+  return run;
+}
+
+TEST(LiveFigures, ReadsTheStoredTimes) {
+  EXPECT_DOUBLE_EQ(epoch_seconds("2026-12-14T17:21:04Z"), 1797268864.0);
+  EXPECT_DOUBLE_EQ(epoch_seconds("2026-12-14T17:21:04.250Z"), 1797268864.25);
+  for (const char* bad : {"", "2026-12-14 17:21:04Z", "2026-12-14T17:21:04", "2026-02-30T00:00:00Z",
+                          "2026-12-14T25:00:00Z", "2026-12-14T17:21:04.5Zx"}) {
+    EXPECT_THROW(epoch_seconds(bad), std::invalid_argument) << bad;
+  }
+}
+
+TEST(LiveFigures, ARunningRunWithoutATrialForLongIsStale) {
+  const double start = epoch_seconds("2026-12-14T10:00:00Z");
+  db::RunActivity activity;
+  activity.session_starts = {"2026-12-14T10:00:00Z"};
+  // no trial 9 minutes after the start: running; 11 minutes: stale (the floor is 10)
+  EXPECT_EQ(live_figures(running_run("2026-12-14T10:00:00Z"), activity, nullptr, start + 540).state, "running");
+  EXPECT_EQ(live_figures(running_run("2026-12-14T10:00:00Z"), activity, nullptr, start + 660).state, "stale");
+  // trials 5 minutes apart (a slow run): stale only after 3 x 5 minutes without one
+  activity.trials = 2;
+  activity.latest = {{1, "2026-12-14T10:05:00Z"}, {2, "2026-12-14T10:10:00Z"}};
+  const LiveFigures slow = live_figures(running_run("2026-12-14T10:00:00Z"), activity, nullptr, start + 600 + 840);
+  EXPECT_EQ(slow.state, "running");
+  EXPECT_DOUBLE_EQ(slow.stale_after_seconds, 900);
+  EXPECT_DOUBLE_EQ(slow.age_seconds, 840);
+  EXPECT_EQ(live_figures(running_run("2026-12-14T10:00:00Z"), activity, nullptr, start + 600 + 960).state, "stale");
+  // a resume starts a new session: its age counts from the resume, not the last trial
+  activity.session_starts.push_back("2026-12-14T12:00:00Z");
+  EXPECT_EQ(live_figures(running_run("2026-12-14T10:00:00Z"), activity, nullptr, start + 7200 + 60).state, "running");
+}
+
+TEST(LiveFigures, TheEtaIsTheFirstStoppingRuleToBeMet) {
+  db::RunActivity activity;
+  activity.session_starts = {"2026-12-14T10:00:00Z"};
+  activity.trials = 10;
+  activity.matches = 160;
+  activity.trial_seconds = 100;  // 1.6 matches/s, 10 s per trial
+  activity.latest = {{10, "2026-12-14T10:01:40Z"}};
+  tuner::RunConfig config;
+  config.stopping.max_evals = 50;        // 40 trials more: 400 s
+  config.stopping.max_matches = 640;     // 480 matches more: 300 s
+  config.stopping.max_time_seconds = 3600;
+  const double now = epoch_seconds("2026-12-14T10:02:00Z");
+  LiveFigures live = live_figures(running_run("2026-12-14T10:00:00Z"), activity, &config, now);
+  EXPECT_EQ(live.state, "running");
+  ASSERT_TRUE(live.matches_per_second);
+  EXPECT_DOUBLE_EQ(*live.matches_per_second, 1.6);
+  ASSERT_TRUE(live.eta_seconds);
+  EXPECT_DOUBLE_EQ(*live.eta_seconds, 300);
+  EXPECT_EQ(*live.eta_rule, "max_matches");
+  config.stopping.max_time_seconds = 200;  // 100 s of trial time left
+  live = live_figures(running_run("2026-12-14T10:00:00Z"), activity, &config, now);
+  EXPECT_DOUBLE_EQ(*live.eta_seconds, 100);
+  EXPECT_EQ(*live.eta_rule, "max_time");
+  // a run that is not running has no ETA, and a config that could not be read gives none
+  db::RunSummary finished = running_run("2026-12-14T10:00:00Z");
+  finished.status = db::RunStatus::kFinished;
+  EXPECT_FALSE(live_figures(finished, activity, &config, now).eta_seconds);
+  EXPECT_EQ(live_figures(finished, activity, &config, now).state, "finished");
+  EXPECT_FALSE(live_figures(running_run("2026-12-14T10:00:00Z"), activity, nullptr, now).eta_seconds);
+}
+
+// ---- the server ----
+
+class ServeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ = fs::path(::testing::TempDir()) / ("serve_test_" + std::to_string(::getpid()));
+    fs::remove_all(directory_);
+    fs::create_directories(directory_);
+    db_ = directory_ / "fixture.db";
+    reports::testing::FixtureOptions fixture;
+    fixture.trials = 40;
+    fixture.second_trials = 10;
+    reports::testing::write_fixture_database(db_, fixture);
+    ServeOptions options;
+    options.db = db_;
+    options.port = 0;
+    server_ = std::make_unique<Server>(options);
+    port_ = server_->bind();
+    thread_ = std::thread([this] { server_->run(); });
+  }
+  void TearDown() override {
+    server_->stop();
+    thread_.join();
+    fs::remove_all(directory_);
+  }
+
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_connection_timeout(5);
+    c.set_read_timeout(20);
+    return c;
+  }
+  json get_json(const std::string& path, int expected_status = 200) const {
+    const httplib::Result result = client().Get(path);
+    EXPECT_TRUE(result) << path;
+    if (!result) return nullptr;
+    EXPECT_EQ(result->status, expected_status) << path << ": " << result->body;
+    EXPECT_EQ(result->get_header_value("Content-Type"), "application/json") << path;
+    return json::parse(result->body);
+  }
+  std::int64_t run_id(const std::string& name) const {
+    const json list = get_json("/api/runs");
+    for (const json& run : list["runs"]) {
+      if (run["name"] == name) return run["id"].get<std::int64_t>();
+    }
+    ADD_FAILURE() << "no run " << name;
+    return 0;
+  }
+
+  fs::path directory_;
+  fs::path db_;
+  std::unique_ptr<Server> server_;
+  int port_ = 0;
+  std::thread thread_;
+};
+
+TEST_F(ServeTest, ListsTheRunsAsStored) {
+  const json list = get_json("/api/runs");
+  ASSERT_EQ(list["runs"].size(), 2U);
+  const db::Reader reader(db_);
+  const std::vector<db::RunSummary> stored = reader.runs();
+  for (std::size_t i = 0; i < stored.size(); ++i) {
+    const json& run = list["runs"][i];
+    EXPECT_EQ(run["id"], stored[i].id);
+    EXPECT_EQ(run["name"], stored[i].name);
+    EXPECT_EQ(run["trials"], stored[i].trial_count);
+    EXPECT_EQ(run["failed"], stored[i].failed_count);
+    EXPECT_EQ(run["best_trial_id"], *stored[i].best_trial_id);
+    EXPECT_EQ(run["matches"], reader.activity(stored[i].id).matches);
+  }
+  // the fixture's first run is finished, the second interrupted
+  EXPECT_EQ(list["runs"][0]["state"], "finished");
+  EXPECT_EQ(list["runs"][1]["name"], reports::testing::kXssRunName);
+  EXPECT_EQ(list["runs"][1]["status"], "interrupted");
+  // a run's own row is its row of the list (but for the age, a moment later)
+  json row = get_json("/api/runs/" + std::to_string(stored[0].id) + "/activity");
+  json listed = list["runs"][0];
+  EXPECT_GE(row["age_seconds"].get<double>(), listed["age_seconds"].get<double>());
+  row.erase("age_seconds");
+  listed.erase("age_seconds");
+  EXPECT_EQ(row, listed);
+}
+
+TEST_F(ServeTest, ServesARunsReportWithItsLiveScript) {
+  const std::int64_t id = run_id("overnight");
+  const httplib::Result page = client().Get("/runs/" + std::to_string(id));
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  EXPECT_NE(page->body.find("id=\"report-data\""), std::string::npos);
+  EXPECT_NE(page->body.find("id=\"live\" data-run=\"" + std::to_string(id) + "\""), std::string::npos);
+  EXPECT_NE(page->body.find("teamtuneLive"), std::string::npos);
+  // its policy allows requests to this server alone
+  EXPECT_NE(page->get_header_value("Content-Security-Policy").find("connect-src 'self'"), std::string::npos);
+  EXPECT_NE(page->body.find("connect-src 'self'"), std::string::npos);
+  const json data = get_json("/api/runs/" + std::to_string(id));
+  ASSERT_EQ(data["runs"].size(), 1U);
+  EXPECT_EQ(data["runs"][0]["name"], "overnight");
+}
+
+TEST_F(ServeTest, ARunNameIsTextEverywhere) {
+  const std::int64_t id = run_id(reports::testing::kXssRunName);
+  // the pages never hold it as markup; the runs page sets it as text from the JSON
+  for (const std::string& path : std::vector<std::string>{"/", "/runs/" + std::to_string(id)}) {
+    const httplib::Result result = client().Get(path);
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->status, 200) << path;
+    EXPECT_EQ(result->body.find(reports::testing::kXssRunName), std::string::npos) << path;
+  }
+  const httplib::Result page = client().Get("/runs/" + std::to_string(id));
+  EXPECT_NE(page->body.find("&lt;script&gt;alert(1)&lt;/script&gt;"), std::string::npos);
+  // the JSON gives it back exactly, as JSON (never sniffed as a page)
+  EXPECT_EQ(get_json("/api/runs/" + std::to_string(id) + "/activity")["name"], reports::testing::kXssRunName);
+  EXPECT_EQ(get_json("/api/runs/" + std::to_string(id))["runs"][0]["name"], reports::testing::kXssRunName);
+  EXPECT_EQ(client().Get("/api/runs")->get_header_value("X-Content-Type-Options"), "nosniff");
+}
+
+TEST_F(ServeTest, ATrialItsMatchesAndItsWeightsFile) {
+  const db::Reader reader(db_);
+  const db::RunSummary run = *reader.find_run("overnight");
+  const db::TrialDetail stored = *reader.trial(*run.best_trial_id);
+  const json trial = get_json("/api/trials/" + std::to_string(stored.summary.id));
+  EXPECT_EQ(trial["number"], stored.summary.number);
+  EXPECT_EQ(trial["objective"], *stored.summary.objective);
+  ASSERT_EQ(trial["matches"].size(), stored.matches.size());
+  EXPECT_EQ(trial["matches"][0]["seed"], stored.matches[0].seed);
+  EXPECT_EQ(trial["matches"][0]["state_hash"], base::hash_hex(stored.matches[0].state_hash));
+  EXPECT_EQ(trial["params"].size(), stored.params.size());
+  const httplib::Result page = client().Get("/trials/" + std::to_string(stored.summary.id));
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  EXPECT_NE(page->body.find(base::hash_hex(stored.matches[0].state_hash)), std::string::npos);
+  // the weights file is one `match --left` and `tune --start` read, with the stored weights
+  const httplib::Result file = client().Get("/trials/" + std::to_string(stored.summary.id) + "/weights.json");
+  ASSERT_TRUE(file);
+  EXPECT_EQ(file->status, 200);
+  EXPECT_NE(file->get_header_value("Content-Disposition").find("attachment"), std::string::npos);
+  const evaluator::Weights weights = evaluator::Weights::from_json(json::parse(file->body), "served file");
+  for (const db::TrialParam& p : stored.params) {
+    EXPECT_DOUBLE_EQ(weights.get(*evaluator::situation_from_name(p.situation), *evaluator::goal_from_name(p.goal)), p.value)
+        << p.situation << "." << p.goal;
+  }
+}
+
+TEST_F(ServeTest, RefusesWhatItDoesNotServe) {
+  EXPECT_EQ(get_json("/api/runs/999", 404)["error"], "no run with id 999");
+  EXPECT_EQ(get_json("/api/trials/0", 404)["error"], "no trial with id 0");
+  get_json("/api/trials/123456789012345678", 404);
+  get_json("/api/nothing", 404);
+  for (const char* path : {"/nothing", "/runs/abc", "/runs/1234567890123456789012", "/runs/-1", "/runs/1x",
+                                 "/trials/1/weights.json/..", "/../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd",
+                                 "/runs/1/../../../etc/passwd", "/web/report.js", "/..%2f..%2fetc%2fpasswd"}) {
+    const httplib::Result result = client().Get(path);
+    ASSERT_TRUE(result) << path;
+    EXPECT_GE(result->status, 400) << path;
+    EXPECT_LT(result->status, 500) << path;
+    EXPECT_EQ(result->body.find("root:"), std::string::npos) << path;
+  }
+  const httplib::Result long_query = client().Get("/api/runs?" + std::string(10000, 'x'));
+  ASSERT_TRUE(long_query);
+  EXPECT_EQ(long_query->status, 414);
+  for (const char* method : {"POST", "PUT", "PATCH", "DELETE"}) {
+    httplib::Request request;
+    request.method = method;
+    request.path = "/api/runs";
+    const httplib::Result result = client().send(request);
+    ASSERT_TRUE(result) << method;
+    EXPECT_EQ(result->status, 405) << method;
+  }
+}
+
+TEST_F(ServeTest, NeverWritesTheDatabase) {
+  const auto bytes = [this] {
+    std::ifstream in(db_, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string before = bytes();
+  const json list = get_json("/api/runs");
+  for (const json& run : list["runs"]) {
+    const std::string id = std::to_string(run["id"].get<std::int64_t>());
+    for (const std::string& path : std::vector<std::string>{"/runs/" + id, "/api/runs/" + id, "/api/runs/" + id + "/activity"}) {
+      EXPECT_EQ(client().Get(path)->status, 200) << path;
+    }
+  }
+  EXPECT_EQ(bytes(), before);
+}
+
+TEST_F(ServeTest, SaysSoWhenTheDatabaseIsReplacedAndRecovers) {
+  const fs::path kept = directory_ / "kept.db";
+  fs::rename(db_, kept);
+  { std::ofstream(db_) << "not a database\n"; }
+  const json error = get_json("/api/runs", 503);
+  EXPECT_NE(error["error"].get<std::string>().find(db_.string()), std::string::npos) << error;
+  EXPECT_EQ(client().Get("/")->status, 200);  // the page itself, which then shows the error
+  fs::remove(db_);
+  fs::rename(kept, db_);
+  EXPECT_EQ(get_json("/api/runs")["runs"].size(), 2U);
+}
+
+// Many clients at once while a writer stores trials: every request answered, the writer
+// never sees a lock error, and the new trials appear.
+TEST_F(ServeTest, AFloodOfRequestsWhileAWriterStoresTrials) {
+  std::atomic<bool> writing{true};
+  std::string writer_error;
+  int written = 0;
+  std::thread writer([&] {
+    try {
+      db::Writer w(db_, db::Durability::kProcessCrashSafe);
+      while (writing && written < 40) {
+        reports::testing::write_run(w, "live-" + std::to_string(written), "LN_COBYLA", 5, 4, 0, 100 + written);
+        ++written;
+      }
+    } catch (const std::exception& e) {
+      writer_error = e.what();
+    }
+  });
+  std::atomic<int> answered{0};
+  std::atomic<int> failed{0};
+  std::vector<std::thread> clients;
+  for (int c = 0; c < 32; ++c) {
+    clients.emplace_back([&, c] {
+      for (int r = 0; r < 12; ++r) {
+        const httplib::Result result = client().Get(r % 3 == 0 ? "/" : (c % 2 == 0 ? "/api/runs" : "/api/runs/1/activity"));
+        (result && result->status == 200 ? answered : failed) += 1;
+      }
+    });
+  }
+  for (std::thread& t : clients) t.join();
+  writing = false;
+  writer.join();
+  EXPECT_EQ(writer_error, "");
+  EXPECT_EQ(failed, 0);
+  EXPECT_EQ(answered, 32 * 12);
+  EXPECT_EQ(get_json("/api/runs")["runs"].size(), 2U + static_cast<std::size_t>(written));
+}
+
+TEST(ServeAddress, LoopbackOnly) {
+  for (const char* host : {"127.0.0.1", "127.1.2.3", "::1", "localhost"}) EXPECT_TRUE(is_loopback(host)) << host;
+  for (const char* host : {"0.0.0.0", "192.168.1.4", "::", "128.0.0.1", "example.org"}) EXPECT_FALSE(is_loopback(host)) << host;
+}
+
+}  // namespace
+}  // namespace teamtune::serve
