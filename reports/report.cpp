@@ -578,7 +578,7 @@ std::string render_report(const json& data, const ServedPage* served) {
   html += "<script>" + inline_script(assets::vega_lite_js()) + "</script>\n";
   html += "<script>" + inline_script(assets::vega_embed_js()) + "</script>\n";
   html += "<script>" + inline_script(assets::report_js()) + "</script>\n";
-  if (served != nullptr) html += "<script>" + inline_script(served->script) + "</script>\n";
+  if (served != nullptr && !served->script.empty()) html += "<script>" + inline_script(served->script) + "</script>\n";
   html += "</body>\n</html>\n";
   return html;
 }

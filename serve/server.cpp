@@ -6,6 +6,7 @@
 #include <arpa/inet.h>
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <exception>
@@ -13,6 +14,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "base/text.h"
 #include "db/reader.h"
@@ -53,6 +55,30 @@ db::RunSummary run_with_id(const db::Reader& reader, std::int64_t id) {
     if (run.id == id) return run;
   }
   throw HttpError(404, "no run with id " + std::to_string(id));
+}
+
+// The runs of /compare?runs=ID,ID,...: 2 to kMostCompared known ids, each once.
+constexpr std::size_t kMostCompared = 12;
+std::vector<std::string> compared_run_names(const db::Reader& reader, const httplib::Request& request) {
+  const std::string list = request.get_param_value("runs");
+  std::vector<std::int64_t> ids;
+  for (std::size_t from = 0; from <= list.size();) {
+    const std::size_t comma = std::min(list.find(',', from), list.size());
+    const std::string id = list.substr(from, comma - from);
+    if (id.empty() || id.size() > 18 || id.find_first_not_of("0123456789") != std::string::npos) {
+      throw HttpError(400, "runs=" + base::shortened(list, 100) + ": a comma-separated list of run ids");
+    }
+    if (std::find(ids.begin(), ids.end(), std::stoll(id)) != ids.end()) throw HttpError(400, "runs: run " + id + " twice");
+    ids.push_back(std::stoll(id));
+    from = comma + 1;
+  }
+  if (ids.size() < 2 || ids.size() > kMostCompared) {
+    throw HttpError(400, "runs: 2 to " + std::to_string(kMostCompared) + " runs to compare, not " +
+                             std::to_string(ids.size()));
+  }
+  std::vector<std::string> names;
+  for (const std::int64_t id : ids) names.push_back(run_with_id(reader, id).name);
+  return names;
 }
 
 json run_json(const db::Reader& reader, const db::RunSummary& run, double now) {
@@ -125,7 +151,8 @@ std::string runs_page(const std::string& database) {
   html += "<header class=\"page\">\n<h1>teamtune serve</h1>\n<p class=\"meta\">database <code id=\"database\">" +
           reports::escape_html(database) + "</code> · read-only · refreshed every 2 s</p>\n</header>\n<main>\n";
   html += "<section class=\"run\">\n<h2>Runs</h2>\n<p class=\"warning\" id=\"problem\" hidden></p>\n";
-  html += "<table class=\"runs\">\n<thead><tr><th class=\"num\">id</th><th>name</th><th>algorithm</th><th>state</th>"
+  html += "<p class=\"note\">Tick two runs or more to see them side by side.</p>\n<p><a id=\"compare\" hidden></a></p>\n";
+  html += "<table class=\"runs\">\n<thead><tr><th></th><th class=\"num\">id</th><th>name</th><th>algorithm</th><th>state</th>"
           "<th class=\"num\">trials</th><th class=\"num\">failed</th><th class=\"num\">best ± SE</th>"
           "<th class=\"num\">matches/s</th><th class=\"num\">ends in</th><th class=\"num\">latest trial</th></tr></thead>\n"
           "<tbody id=\"runs-body\"></tbody>\n</table>\n";
@@ -253,6 +280,15 @@ struct Server::Impl {
       reports::ReportOptions report = options.report;
       report.runs = {run.name};
       const reports::ServedPage served{std::string(assets::live_js()), status_line(row)};
+      send_page(response, reports::render_report(reports::report_data(db, report), &served));
+    });
+    // several runs side by side: the report's own comparison (best-so-far curves overlaid,
+    // best values side by side) above each run's section
+    http.Get("/compare", [this](const httplib::Request& request, httplib::Response& response) {
+      const db::Reader db = reader();
+      reports::ReportOptions report = options.report;
+      report.runs = compared_run_names(db, request);
+      const reports::ServedPage served{"", "<p><a href=\"/\">all runs</a></p>\n"};
       send_page(response, reports::render_report(reports::report_data(db, report), &served));
     });
     http.Get(R"(/api/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {

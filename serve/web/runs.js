@@ -5,7 +5,8 @@
   'use strict';
 
   const POLL_MS = 2000;
-  const state = { polls: 0, errors: 0, runs: null };
+  // the runs ticked for comparison, kept across the table's redraws
+  const state = { polls: 0, errors: 0, runs: null, selected: new Set() };
   window.teamtuneRuns = state;
 
   function seconds(s) {
@@ -31,6 +32,15 @@
     list.runs.forEach((run) => {
       const row = body.insertRow();
       row.dataset.run = run.id;
+      const tick = document.createElement('input');
+      tick.type = 'checkbox';
+      tick.checked = state.selected.has(run.id);
+      tick.title = 'compare';
+      tick.addEventListener('change', () => {
+        if (tick.checked) state.selected.add(run.id); else state.selected.delete(run.id);
+        showCompare();
+      });
+      row.insertCell().appendChild(tick);
       cell(row, String(run.id), 'num');
       const name = row.insertCell();
       const link = document.createElement('a');
@@ -50,7 +60,19 @@
       cell(row, seconds(run.age_seconds), 'num');
     });
     document.getElementById('runs-empty').hidden = list.runs.length > 0;
+    const known = new Set(list.runs.map((run) => run.id));
+    state.selected.forEach((id) => { if (!known.has(id)) state.selected.delete(id); });
+    showCompare();
     document.getElementById('problem').hidden = true;
+  }
+
+  // the link to the selected runs side by side, shown from two ticked runs on
+  function showCompare() {
+    const link = document.getElementById('compare');
+    const ids = Array.from(state.selected).sort((a, b) => a - b);
+    link.hidden = ids.length < 2;
+    link.href = '/compare?runs=' + ids.join(',');
+    link.textContent = 'compare runs ' + ids.join(', ');
   }
 
   function poll() {

@@ -199,6 +199,25 @@ TEST_F(ServeTest, ServesARunsReportWithItsLiveScript) {
   EXPECT_EQ(data["runs"][0]["name"], "overnight");
 }
 
+TEST_F(ServeTest, ComparesRunsSideBySide) {
+  const std::string both = std::to_string(run_id("overnight")) + "," + std::to_string(run_id(reports::testing::kXssRunName));
+  const httplib::Result page = client().Get("/compare?runs=" + both);
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  EXPECT_NE(page->body.find("id=\"compare\""), std::string::npos);  // the report's comparison section
+  EXPECT_EQ(page->body.find(reports::testing::kXssRunName), std::string::npos);
+  const struct {
+    std::string query;
+    int status;
+  } bad[] = {{"", 400}, {"?runs=", 400}, {"?runs=1", 400}, {"?runs=1,1", 400}, {"?runs=1,x", 400},
+             {"?runs=1,,2", 400}, {"?runs=1,999", 404}, {"?runs=1,2,3,4,5,6,7,8,9,10,11,12,13", 400}};
+  for (const auto& b : bad) {
+    const httplib::Result result = client().Get("/compare" + b.query);
+    ASSERT_TRUE(result) << b.query;
+    EXPECT_EQ(result->status, b.status) << b.query << ": " << result->body;
+  }
+}
+
 TEST_F(ServeTest, ARunNameIsTextEverywhere) {
   const std::int64_t id = run_id(reports::testing::kXssRunName);
   // the pages never hold it as markup; the runs page sets it as text from the JSON
