@@ -98,6 +98,8 @@ std::string budget_text(const json& budget) {
     if (!parts.empty()) parts += ", ";
     if (key == "max_evals") {
       parts += text(value) + " evaluations";
+    } else if (key == "max_matches") {
+      parts += text(value) + " matches";
     } else if (key == "max_time_seconds") {
       parts += duration(value) + " of trials";
     } else {

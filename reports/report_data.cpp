@@ -60,6 +60,7 @@ json budget_of(const tuner::StoppingRules& stopping) {
     if (value) budget[key] = *value;
   };
   add("max_evals", stopping.max_evals);
+  add("max_matches", stopping.max_matches);
   add("max_time_seconds", stopping.max_time_seconds);
   add("stopval", stopping.stopval);
   add("ftol_rel", stopping.ftol_rel);

@@ -390,6 +390,7 @@ TEST_F(ReportTest, ARacedRunShowsTheRaceAndTheObjectivesComponents) {
   config.validation_matches = 0;
   config.race = tuner::RaceRules{.level = 0.1, .max_blocks = 3, .final_candidates = 3, .final_blocks = 2};
   config.stopping.max_evals = 20;
+  config.stopping.max_matches = 100000;  // never reached: here for the summary's budget
   const tuner::ParameterSpace space = config.space();
   tuner::NoisyFunction f;
   f.optimum.assign(static_cast<std::size_t>(space.dimension()), 0.9);
@@ -404,6 +405,9 @@ TEST_F(ReportTest, ARacedRunShowsTheRaceAndTheObjectivesComponents) {
   const db::Reader reader(file);
   const json run = report_data(reader, options())["runs"][0];
   EXPECT_EQ(run["summary"]["best"]["trial_id"], *outcome.best_trial_id);
+  EXPECT_EQ(run["summary"]["budget"], json({{"max_evals", 20}, {"max_matches", 100000}}));
+  EXPECT_NE(render_report(report_data(reader, options())).find("<dt>budget</dt><dd>20 evaluations, 100000 matches</dd>"),
+            std::string::npos);
   const json& race = run["race"];
   ASSERT_TRUE(race.is_object());
   EXPECT_GT(race["dropped"].get<int>(), 0);
