@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "base/files.h"
 #include "base/text.h"
 #include "db/reader.h"
 #include "reports/assets.h"
@@ -105,7 +106,7 @@ db::TrialDetail trial_with_id(const db::Reader& reader, std::int64_t id) {
   return *std::move(trial);
 }
 
-json trial_json(const db::TrialDetail& trial) {
+json trial_json(const db::Reader& reader, const db::TrialDetail& trial) {
   const db::TrialSummary& s = trial.summary;
   json params = json::array();
   for (const db::TrialParam& p : trial.params) params.push_back({{"situation", p.situation}, {"goal", p.goal}, {"value", p.value}});
@@ -120,7 +121,10 @@ json trial_json(const db::TrialDetail& trial) {
                        {"goals_against", m.goals_against},
                        {"state_hash", base::hash_hex(m.state_hash)},
                        {"wall_seconds", m.wall_seconds},
-                       {"stats", json::parse(m.stats_json, nullptr, false)}});
+                       // read as strictly as any stored JSON: damaged, it is a 503 naming the row
+                       {"stats", base::parse_ordered_json_text(
+                                     m.stats_json, reader.file().string() + ": trial " + std::to_string(s.id) +
+                                                       " match " + std::to_string(position) + " stats_json")}});
   }
   return {{"id", s.id},
           {"run_id", s.run_id},
@@ -292,7 +296,8 @@ struct Server::Impl {
       send_page(response, reports::render_report(reports::report_data(db, report), &served));
     });
     http.Get(R"(/api/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
-      send_json(response, trial_json(trial_with_id(reader(), id_of(request))));
+      const db::Reader db = reader();
+      send_json(response, trial_json(db, trial_with_id(db, id_of(request))));
     });
     http.Get(R"(/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
       send_page(response, trial_page(trial_with_id(reader(), id_of(request))));

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -287,6 +288,19 @@ TEST_F(ServeTest, RefusesWhatItDoesNotServe) {
     ASSERT_TRUE(result) << method;
     EXPECT_EQ(result->status, 405) << method;
   }
+}
+
+TEST_F(ServeTest, DamagedStoredStatisticsAreNamedNotServed) {
+  const db::Reader reader(db_);
+  const std::int64_t trial = *reader.find_run("overnight")->best_trial_id;
+  // valid JSON to SQLite (its CHECK), refused by teamtune's one parser: a key given twice
+  const std::string update = "sqlite3 " + db_.string() + " \"UPDATE matches SET stats_json = '{\\\"a\\\": 1, \\\"a\\\": 2}' "
+                             "WHERE trial_id = " + std::to_string(trial) + " AND position = 2\"";
+  ASSERT_EQ(std::system(update.c_str()), 0) << update;
+  const json error = get_json("/api/trials/" + std::to_string(trial), 503);
+  EXPECT_NE(error["error"].get<std::string>().find("trial " + std::to_string(trial) + " match 2 stats_json"),
+            std::string::npos) << error;
+  EXPECT_EQ(get_json("/api/runs")["runs"].size(), 2U);  // the rest is served as before
 }
 
 TEST_F(ServeTest, NeverWritesTheDatabase) {
