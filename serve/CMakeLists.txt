@@ -14,5 +14,5 @@ target_link_libraries(teamtune_serve
   PUBLIC teamtune_reports teamtune_tuner teamtune_db nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::CPP_HTTPLIB Threads::Threads teamtune_options)
 set_source_files_properties(assets.cpp PROPERTIES
-  COMPILE_DEFINITIONS "TEAMTUNE_SERVE_RUNS_JS=\"${web}/runs.js\";TEAMTUNE_SERVE_LIVE_JS=\"${web}/live.js\";TEAMTUNE_SERVE_CSS=\"${web}/serve.css\""
-  OBJECT_DEPENDS "${web}/runs.js;${web}/live.js;${web}/serve.css")
+  COMPILE_DEFINITIONS "TEAMTUNE_SERVE_FORMAT_JS=\"${web}/format.js\";TEAMTUNE_SERVE_RUNS_JS=\"${web}/runs.js\";TEAMTUNE_SERVE_LIVE_JS=\"${web}/live.js\";TEAMTUNE_SERVE_CSS=\"${web}/serve.css\""
+  OBJECT_DEPENDS "${web}/format.js;${web}/runs.js;${web}/live.js;${web}/serve.css")

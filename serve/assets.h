@@ -6,6 +6,7 @@
 
 namespace teamtune::serve::assets {
 
+std::string_view format_js(); // what both scripts print alike; inlined before each
 std::string_view runs_js();   // the runs page: polls /api/runs
 std::string_view live_js();   // a run page: follows the run while it is written
 std::string_view serve_css(); // what the pages add to the report's style

@@ -163,6 +163,7 @@ std::string runs_page(const std::string& database) {
   html += "<p class=\"empty\" id=\"runs-empty\" hidden>The database has no tuning run yet.</p>\n";
   html += "<noscript><p class=\"empty\">This page needs JavaScript; <code>/api/runs</code> has the same as JSON.</p>"
           "</noscript>\n</section>\n</main>\n";
+  html += "<script>" + reports::inline_script(assets::format_js()) + "</script>\n";
   html += "<script>" + reports::inline_script(assets::runs_js()) + "</script>\n</body>\n</html>\n";
   return html;
 }
@@ -283,7 +284,8 @@ struct Server::Impl {
       const json row = run_json(db, run, now_seconds());
       reports::ReportOptions report = options.report;
       report.runs = {run.name};
-      const reports::ServedPage served{std::string(assets::live_js()), status_line(row)};
+      const reports::ServedPage served{std::string(assets::format_js()) + std::string(assets::live_js()),
+                                       status_line(row)};
       send_page(response, reports::render_report(reports::report_data(db, report), &served));
     });
     // several runs side by side: the report's own comparison (best-so-far curves overlaid,

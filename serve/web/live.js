@@ -12,12 +12,7 @@
   const state = { polls: 0, updates: 0, errors: 0, trials: Number(status.dataset.trials), status: status.dataset.status };
   window.teamtuneLive = state;
 
-  function seconds(s) {
-    if (s === null || s === undefined) return '–';
-    if (s < 90) return Math.round(s) + ' s';
-    if (s < 5400) return Math.round(s / 60) + ' min';
-    return (s / 3600).toFixed(1) + ' h';
-  }
+  const seconds = window.teamtuneFormat.seconds;
 
   // the status line, from /api/runs/ID/activity; text only, never markup
   function showActivity(row) {

@@ -9,12 +9,7 @@
   const state = { polls: 0, errors: 0, runs: null, selected: new Set() };
   window.teamtuneRuns = state;
 
-  function seconds(s) {
-    if (s === null || s === undefined) return '–';
-    if (s < 90) return Math.round(s) + ' s';
-    if (s < 5400) return Math.round(s / 60) + ' min';
-    return (s / 3600).toFixed(1) + ' h';
-  }
+  const seconds = window.teamtuneFormat.seconds;
   function fixed(x, decimals) { return x === null || x === undefined ? '–' : x.toFixed(decimals); }
 
   function cell(row, text, className) {
