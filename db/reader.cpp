@@ -194,8 +194,9 @@ struct Reader::Impl {
         activity_latest(database,
                         "SELECT number, finished_at FROM trials WHERE run_id = ? "
                         "ORDER BY number DESC LIMIT ?"),
-        session_starts(database,
-                       "SELECT at FROM events WHERE run_id = ? AND kind IN ('started', 'resumed') ORDER BY event_id"),
+        session_start(database,
+                       "SELECT at FROM events WHERE run_id = ? AND kind IN ('started', 'resumed') "
+                       "ORDER BY event_id DESC LIMIT 1"),
         validations(database,
                     "SELECT validation_id, label, trial_id, weights_json, objective, standard_error, wall_seconds, "
                     "finished_at FROM validations WHERE run_id = ? ORDER BY validation_id"),
@@ -305,7 +306,7 @@ struct Reader::Impl {
   SQLite::Statement events;
   SQLite::Statement activity_totals;
   SQLite::Statement activity_latest;
-  SQLite::Statement session_starts;
+  SQLite::Statement session_start;
   SQLite::Statement validations;
   SQLite::Statement learning_runs;
   SQLite::Statement learning_episodes;
@@ -495,9 +496,9 @@ RunActivity Reader::activity(std::int64_t run_id) const {
       }
       std::reverse(activity.latest.begin(), activity.latest.end());
     }
-    Use query(r.session_starts);
+    Use query(r.session_start);
     query->bind(1, run_id);
-    while (query->executeStep()) activity.session_starts.push_back(query->getColumn(0).getString());
+    if (query->executeStep()) activity.session_start = query->getColumn(0).getString();
     return activity;
   });
 }

@@ -194,7 +194,7 @@ struct RunActivity {
     std::string finished_at;     // ISO 8601 UTC with milliseconds
   };
   std::vector<Finish> latest;    // the last trials by number (at most kLatestTrials), oldest first
-  std::vector<std::string> session_starts;  // when the run was started and each time resumed
+  std::optional<std::string> session_start;  // the latest start or resume event (none: an older run)
   static constexpr int kLatestTrials = 50;
 };
 

@@ -30,7 +30,7 @@ LiveFigures live_figures(const db::RunSummary& run, const db::RunActivity& activ
   live.state = std::string(db::to_string(run.status));
   // the current session: from the latest start or resume event (the run's start without one)
   const double session_start =
-      epoch_seconds(activity.session_starts.empty() ? run.started_at : activity.session_starts.back());
+      epoch_seconds(activity.session_start.value_or(run.started_at));
   std::vector<double> times;  // finishing times of the latest trials of this session, oldest first
   for (const db::RunActivity::Finish& finish : activity.latest) {
     const double at = epoch_seconds(finish.finished_at);

@@ -53,7 +53,7 @@ TEST(LiveFigures, ReadsTheStoredTimes) {
 TEST(LiveFigures, ARunningRunWithoutATrialForLongIsStale) {
   const double start = epoch_seconds("2026-12-14T10:00:00Z");
   db::RunActivity activity;
-  activity.session_starts = {"2026-12-14T10:00:00Z"};
+  activity.session_start = "2026-12-14T10:00:00Z";
   // no trial 9 minutes after the start: running; 11 minutes: stale (the floor is 10)
   EXPECT_EQ(live_figures(running_run("2026-12-14T10:00:00Z"), activity, nullptr, start + 540).state, "running");
   EXPECT_EQ(live_figures(running_run("2026-12-14T10:00:00Z"), activity, nullptr, start + 660).state, "stale");
@@ -66,13 +66,13 @@ TEST(LiveFigures, ARunningRunWithoutATrialForLongIsStale) {
   EXPECT_DOUBLE_EQ(slow.age_seconds, 840);
   EXPECT_EQ(live_figures(running_run("2026-12-14T10:00:00Z"), activity, nullptr, start + 600 + 960).state, "stale");
   // a resume starts a new session: its age counts from the resume, not the last trial
-  activity.session_starts.push_back("2026-12-14T12:00:00Z");
+  activity.session_start = "2026-12-14T12:00:00Z";
   EXPECT_EQ(live_figures(running_run("2026-12-14T10:00:00Z"), activity, nullptr, start + 7200 + 60).state, "running");
 }
 
 TEST(LiveFigures, TheEtaIsTheFirstStoppingRuleToBeMet) {
   db::RunActivity activity;
-  activity.session_starts = {"2026-12-14T10:00:00Z"};
+  activity.session_start = "2026-12-14T10:00:00Z";
   activity.trials = 10;
   activity.matches = 160;
   activity.trial_seconds = 100;  // 1.6 matches/s, 10 s per trial
