@@ -14,7 +14,8 @@ namespace teamtune::app {
 namespace {
 
 constexpr const char* kSummary =
-    "Serve a live dashboard of a trial database over HTTP (read-only; the runs, each run's report, its trials)";
+    "Serve a live dashboard of a trial database over HTTP (read-only; the runs, each run's report, its trials, any "
+    "stored match played again in the replay viewer)";
 
 }  // namespace
 
@@ -54,6 +55,11 @@ Command serve_command() {
                 ->capture_default_str();
             sub.add_option("--threads", options->threads, "Requests answered at once (more wait their turn)")
                 ->check(CLI::Range(1, 256))
+                ->capture_default_str();
+            sub.add_option("--replays", options->replays.at_once,
+                           "Stored matches played again at the same time for the replay viewer, each in its own "
+                           "worker process (" + std::to_string(options->replays.waiting) + " more wait their turn)")
+                ->check(CLI::Range(1, 64))
                 ->capture_default_str();
             return [options] { return run_serve(*options); };
           }};

@@ -36,13 +36,8 @@ std::unique_ptr<tuner::MpiWorld> ExecutorOptions::join_cluster() const {
 std::unique_ptr<tuner::MatchExecutor> ExecutorOptions::make_executor(const simcore::MatchConfig& config,
                                                                      tuner::MpiWorld* cluster, int cancel_fd,
                                                                      std::function<bool()> abort_now) const {
-  double timeout_seconds = 0;
-  if (match_timeout.empty()) {
-    const double simulated = 2 * (config.referee.half_seconds + config.referee.wait_before_kick_off);
-    timeout_seconds = 60 + simulated / 2;
-  } else {
-    timeout_seconds = tuner::parse_duration(match_timeout, "--match-timeout");
-  }
+  const double timeout_seconds = match_timeout.empty() ? tuner::default_match_timeout_seconds(config)
+                                                       : tuner::parse_duration(match_timeout, "--match-timeout");
   if (cluster != nullptr) {
     return std::make_unique<tuner::MpiExecutor>(*cluster, tuner::MpiExecutorOptions{timeout_seconds, cancel_fd, std::move(abort_now)});
   }

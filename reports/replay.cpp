@@ -105,7 +105,8 @@ void check_match_record(const json& record, const std::string& source) {
   }
 }
 
-std::string render_replay(const json& record, const std::string& source) {
+std::string render_replay(const json& record, const std::string& source, const std::string& banner_html,
+                          bool banner_warns) {
   check_match_record(record, source);
   const std::string title = record["teams"]["left"].get<std::string>() + " – " +
                             record["teams"]["right"].get<std::string>() + " · seed " +
@@ -117,6 +118,9 @@ std::string render_replay(const json& record, const std::string& source) {
   html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
   html += "<title>teamtune replay · " + escape_html(title) + "</title>\n";
   html += "<style>\n" + std::string(assets::replay_css()) + "</style>\n</head>\n<body>\n";
+  if (!banner_html.empty()) {
+    html += std::string("<div class=\"banner") + (banner_warns ? " differs" : "") + "\" id=\"banner\">" + banner_html + "</div>\n";
+  }
   html += "<header class=\"bar\">\n"
           "<div class=\"team left\"><span class=\"swatch\"></span><span id=\"team-left\" class=\"name\"></span></div>\n"
           "<div class=\"centre\"><div id=\"score\" class=\"score\" aria-label=\"score\">0 : 0</div>"

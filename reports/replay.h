@@ -17,7 +17,10 @@ inline constexpr int kReplayRecordVersion = 1;
 void check_match_record(const nlohmann::json& record, const std::string& source);
 
 // The page playing `record`; `source` names it in the title (e.g. the record's file name).
-std::string render_replay(const nlohmann::json& record, const std::string& source);
+// `banner_html` (markup, already escaped) goes above the viewer: teamtune serve's line on
+// how the replay compares with the stored match, shown as a warning when `banner_warns`.
+std::string render_replay(const nlohmann::json& record, const std::string& source, const std::string& banner_html = "",
+                          bool banner_warns = false);
 
 // Reads a match record file (docs/FILE-FORMATS.md) and checks it (check_match_record).
 // @throws std::invalid_argument naming the file: missing, not JSON (with the position), not a

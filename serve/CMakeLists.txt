@@ -8,11 +8,12 @@ set(web ${CMAKE_CURRENT_SOURCE_DIR}/web)
 add_library(teamtune_serve
   assets.cpp
   live.cpp
+  replays.cpp
   server.cpp)
 target_include_directories(teamtune_serve PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_serve
   PUBLIC teamtune_reports teamtune_tuner teamtune_db nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::CPP_HTTPLIB Threads::Threads teamtune_options)
 set_source_files_properties(assets.cpp PROPERTIES
-  COMPILE_DEFINITIONS "TEAMTUNE_SERVE_FORMAT_JS=\"${web}/format.js\";TEAMTUNE_SERVE_RUNS_JS=\"${web}/runs.js\";TEAMTUNE_SERVE_LIVE_JS=\"${web}/live.js\";TEAMTUNE_SERVE_CSS=\"${web}/serve.css\""
-  OBJECT_DEPENDS "${web}/format.js;${web}/runs.js;${web}/live.js;${web}/serve.css")
+  COMPILE_DEFINITIONS "TEAMTUNE_SERVE_FORMAT_JS=\"${web}/format.js\";TEAMTUNE_SERVE_RUNS_JS=\"${web}/runs.js\";TEAMTUNE_SERVE_LIVE_JS=\"${web}/live.js\";TEAMTUNE_SERVE_WATCH_JS=\"${web}/watch.js\";TEAMTUNE_SERVE_CSS=\"${web}/serve.css\""
+  OBJECT_DEPENDS "${web}/format.js;${web}/runs.js;${web}/live.js;${web}/watch.js;${web}/serve.css")

@@ -23,7 +23,10 @@
 #include "reports/html.h"
 #include "serve/assets.h"
 #include "serve/live.h"
+#include "tuner/git_commit.h"
+#include "tuner/match_executor.h"
 #include "tuner/run_config.h"
+#include "tuner/validation.h"
 
 // last: it brings <resolv.h>, whose _res macro would rename a parameter of Eigen's
 #include <httplib.h>
@@ -143,6 +146,65 @@ json trial_json(const db::Reader& reader, const db::TrialDetail& trial) {
           {"matches", std::move(matches)}};
 }
 
+// A stored match of a trial: /trials/ID/matches/POSITION, the position from 1.
+ReplayKey replay_key(const httplib::Request& request) {
+  return {std::stoll(request.matches[1].str()), std::stoi(request.matches[2].str())};
+}
+
+std::string match_path(const ReplayKey& key) {
+  return "/trials/" + std::to_string(key.trial) + "/matches/" + std::to_string(key.match);
+}
+
+const db::MatchRow& stored_match(const db::TrialDetail& trial, int position) {
+  if (position < 1 || static_cast<std::size_t>(position) > trial.matches.size()) {
+    throw HttpError(404, "trial " + std::to_string(trial.summary.id) + " has " + std::to_string(trial.matches.size()) +
+                             " stored matches, no match " + std::to_string(position));
+  }
+  return trial.matches[static_cast<std::size_t>(position) - 1];
+}
+
+// What the replay of a stored match plays: the trial's weights against the stored
+// opponent, on the stored seed and side, with the run's match config.
+ReplayJob replay_job(const db::Reader& reader, const ReplayKey& key) {
+  const db::TrialDetail trial = trial_with_id(reader, key.trial);
+  const db::MatchRow& stored = stored_match(trial, key.match);
+  const tuner::RunConfig config = tuner::stored_run_config(reader, trial.summary.run_id);
+  tuner::ReplayPlan plan = tuner::replay_plan(trial, config);
+  const std::size_t index = static_cast<std::size_t>(key.match) - 1;
+  ReplayJob job;
+  job.config = config.match_config;
+  job.slot = plan.slots[index];
+  job.task = std::move(plan.tasks[index]);
+  job.task.record = true;
+  job.stored = stored;
+  job.timeout_seconds = tuner::default_match_timeout_seconds(config.match_config);
+  job.title = "trial " + std::to_string(trial.summary.number) + " of run " + trial.run_name + " · match " +
+              std::to_string(key.match);
+  return job;
+}
+
+json replay_json(const ReplayKey& key, const ReplayState& state) {
+  json body = {{"trial", key.trial}, {"match", key.match}, {"state", to_string(state.phase)}};
+  switch (state.phase) {
+    case ReplayState::Phase::kQueued: body["ahead"] = state.ahead; break;
+    case ReplayState::Phase::kRunning:
+      body["seconds"] = state.seconds;
+      body["stored_wall_seconds"] = state.stored.wall_seconds;
+      break;
+    case ReplayState::Phase::kDone:
+      body["seconds"] = state.seconds;
+      body["identical"] = !state.difference;
+      body["difference"] = state.difference ? json(*state.difference) : json(nullptr);
+      body["replayed"] = {{"goals_for", state.replayed->goals_for},
+                          {"goals_against", state.replayed->goals_against},
+                          {"state_hash", base::hash_hex(state.replayed->state_hash)}};
+      body["page"] = match_path(key) + "/replay";
+      break;
+    case ReplayState::Phase::kFailed: body["error"] = state.error; break;
+  }
+  return body;
+}
+
 std::string page_head(const std::string& title) {
   return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" +
@@ -191,14 +253,16 @@ std::string trial_page(const db::TrialDetail& trial) {
   if (!s.failure_reason.empty()) html += "<p class=\"warning\">" + reports::escape_html(s.failure_reason) + "</p>\n";
   html += "<h3>Matches</h3>\n<table class=\"runs\"><thead><tr><th class=\"num\">#</th><th class=\"num\">seed</th>"
           "<th>opponent</th><th>side</th><th class=\"num\">score</th><th>state hash</th>"
-          "<th class=\"num\">wall s</th></tr></thead><tbody>\n";
+          "<th class=\"num\">wall s</th><th></th></tr></thead><tbody>\n";
   int position = 0;
   for (const db::MatchRow& m : trial.matches) {
-    html += "<tr><td class=\"num\">" + std::to_string(++position) + "</td><td class=\"num\">" +
+    ++position;  // apart: the operands of + below are evaluated in no fixed order
+    html += "<tr><td class=\"num\">" + std::to_string(position) + "</td><td class=\"num\">" +
             std::to_string(m.seed) + "</td><td>" + reports::escape_html(m.opponent) + "</td><td>" +
             std::string(db::to_string(m.side)) + "</td><td class=\"num\">" + std::to_string(m.goals_for) + ":" +
             std::to_string(m.goals_against) + "</td><td><code>" + base::hash_hex(m.state_hash) +
-            "</code></td><td class=\"num\">" + base::fixed_text(m.wall_seconds, 2) + "</td></tr>\n";
+            "</code></td><td class=\"num\">" + base::fixed_text(m.wall_seconds, 2) + "</td><td><a class=\"watch\" href=\"" +
+            match_path({s.id, position}) + "\">watch</a></td></tr>\n";
   }
   html += "</tbody></table>\n<h3>Weights</h3>\n<table class=\"runs\"><thead><tr><th>situation</th><th>goal</th>"
           "<th class=\"num\">weight</th></tr></thead><tbody>\n";
@@ -207,6 +271,38 @@ std::string trial_page(const db::TrialDetail& trial) {
             "</td><td class=\"num\">" + base::exact_text(p.value) + "</td></tr>\n";
   }
   html += "</tbody></table>\n</section>\n</main>\n</body>\n</html>\n";
+  return html;
+}
+
+std::string watch_page(const db::TrialDetail& trial, const ReplayKey& key, const db::RunSummary& run,
+                       const ReplayOptions& replays) {
+  const db::MatchRow& m = stored_match(trial, key.match);
+  const std::string title = "match " + std::to_string(key.match) + " of trial " + std::to_string(trial.summary.number) +
+                            " of run " + trial.run_name;
+  std::string html = page_head("teamtune serve · " + title);
+  html += "<header class=\"page\">\n<h1>" + reports::escape_html(title) + "</h1>\n<p class=\"meta\">seed " +
+          std::to_string(m.seed) + " · against " + reports::escape_html(m.opponent) + " · tuned team " +
+          std::string(db::to_string(m.side)) + " · stored score " + std::to_string(m.goals_for) + ":" +
+          std::to_string(m.goals_against) + " · state hash <code>" + base::hash_hex(m.state_hash) +
+          "</code></p>\n</header>\n<main>\n<section class=\"run\">\n";
+  html += "<p><a href=\"/trials/" + std::to_string(key.trial) + "\">the trial</a></p>\n";
+  html += "<p class=\"live\" id=\"replay-state\" data-api=\"/api" + match_path(key) + "/replay\">asking the server "
+          "to play the match again</p>\n";
+  const std::string built = tuner::git_commit();
+  if (run.git_commit != built) {
+    html += "<p class=\"warning\">The run was stored by build <code>" +
+            reports::escape_html(run.git_commit.empty() ? "unknown" : run.git_commit) +
+            "</code>, this server is build <code>" + reports::escape_html(built.empty() ? "unknown" : built) +
+            "</code>: another build may play the match differently.</p>\n";
+  }
+  html += "<p class=\"note\">The database holds a match's seed, teams and state hash, not its frames: the server plays "
+          "it again in a worker process, with the run's match config, and compares score and state hash with the "
+          "stored ones. It plays " + std::to_string(replays.at_once) + " at a time; up to " +
+          std::to_string(replays.waiting) + " more wait their turn.</p>\n";
+  html += "<noscript><p class=\"empty\">This page needs JavaScript; <code>/api" + match_path(key) +
+          "/replay</code> has the replay's state as JSON.</p></noscript>\n</section>\n</main>\n";
+  html += "<script>" + reports::inline_script(assets::format_js()) + "</script>\n";
+  html += "<script>" + reports::inline_script(assets::watch_js()) + "</script>\n</body>\n</html>\n";
   return html;
 }
 
@@ -316,11 +412,36 @@ struct Server::Impl {
       response.set_content(weights.to_json().dump(2) + "\n", "application/json");
     });
 
+    // a stored match played again: its page follows the replay, the API queues it
+    http.Get(R"(/trials/(\d{1,18})/matches/(\d{1,6}))", [this](const httplib::Request& request, httplib::Response& response) {
+      const db::Reader db = reader();
+      const ReplayKey key = replay_key(request);
+      const db::TrialDetail trial = trial_with_id(db, key.trial);
+      send_page(response, watch_page(trial, key, run_with_id(db, trial.summary.run_id), replays->options()));
+    });
+    http.Get(R"(/api/trials/(\d{1,18})/matches/(\d{1,6})/replay)", [this](const httplib::Request& request,
+                                                                          httplib::Response& response) {
+      const ReplayKey key = replay_key(request);
+      send_json(response, replay_json(key, replays->state(key, [&] { return replay_job(reader(), key); })));
+    });
+    http.Get(R"(/trials/(\d{1,18})/matches/(\d{1,6})/replay)", [this](const httplib::Request& request, httplib::Response& response) {
+      const ReplayKey key = replay_key(request);
+      const std::shared_ptr<const std::string> page = replays->page(key);
+      if (!page) {
+        // not played (or no longer kept): its page plays it and comes back here
+        response.set_redirect(match_path(key), 303);
+        return;
+      }
+      send_page(response, *page);
+    });
+
     http.set_exception_handler([](const httplib::Request& request, httplib::Response& response, std::exception_ptr error) {
       try {
         std::rethrow_exception(error);
       } catch (const HttpError& e) {
         send_error(request, response, e.status, e.what());
+      } catch (const ReplaysBusy& e) {
+        send_error(request, response, 503, e.what());
       } catch (const std::invalid_argument& e) {
         send_error(request, response, 503, std::string("the database cannot be read: ") + e.what());
       } catch (const std::exception& e) {
@@ -350,6 +471,7 @@ struct Server::Impl {
   }
 
   ServeOptions options;
+  std::unique_ptr<ReplayQueue> replays;
   httplib::Server http;
 };
 
@@ -358,6 +480,7 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   if (impl_->options.threads < 1) {
     throw std::invalid_argument("--threads " + std::to_string(impl_->options.threads) + ": must be >= 1");
   }
+  impl_->replays = std::make_unique<ReplayQueue>(impl_->options.replays);
   const int threads = impl_->options.threads;
   impl_->http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
   // one request per connection: a browser polling every 2 s must not hold a thread between polls

@@ -1,6 +1,7 @@
 // teamtune serve: a read-only HTTP server of one trial database (docs/SERVE.md). Pages
-// (the runs, a run's report that follows the run live, a trial) and the JSON behind them;
-// it opens the database read-only for every request and never writes it.
+// (the runs, a run's report that follows the run live, a trial, any stored match played
+// again in the replay viewer) and the JSON behind them; it opens the database read-only
+// for every request and never writes it.
 #pragma once
 
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "reports/report.h"
+#include "serve/replays.h"
 
 namespace teamtune::serve {
 
@@ -17,6 +19,7 @@ struct ServeOptions {
   int port = 8080;                 // 0: a free port, which bind() returns
   int threads = 8;                 // requests answered at once; more wait in the queue
   reports::ReportOptions report;   // a run page's settings (catalogue order, default weights)
+  ReplayOptions replays;           // stored matches played again for the replay viewer
 };
 
 // The addresses only this machine reaches: 127.0.0.0/8, ::1 and localhost.

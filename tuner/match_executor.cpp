@@ -34,6 +34,11 @@ PlayedMatch played_match(const nlohmann::json& result) {
   }
 }
 
+double default_match_timeout_seconds(const simcore::MatchConfig& config) {
+  const double simulated = 2 * (config.referee.half_seconds + config.referee.wait_before_kick_off);
+  return 60 + simulated / 2;
+}
+
 PlayedMatch played_match(const simcore::MatchResult& result) { return played_match(result.to_json()); }
 
 std::vector<MatchOutcome> InProcessExecutor::play(const simcore::MatchConfig& config, std::span<const MatchTask> tasks) {
@@ -42,7 +47,10 @@ std::vector<MatchOutcome> InProcessExecutor::play(const simcore::MatchConfig& co
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     if (failed_groups.count(tasks[i].group) != 0) continue;
     try {
-      outcomes[i].played = played_match(measure::play_match(config, tasks[i].seed, tasks[i].left, tasks[i].right).result);
+      measure::MatchOutput output =
+          measure::play_match(config, tasks[i].seed, tasks[i].left, tasks[i].right, simcore::RecordOptions{tasks[i].record});
+      outcomes[i].played = played_match(output.result);
+      outcomes[i].played->record = std::move(output.record);
     } catch (const std::exception& e) {
       outcomes[i].failures.push_back(tasks[i].label + ": " + e.what());
       failed_groups.insert(tasks[i].group);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <nlohmann/json.hpp>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -24,6 +25,7 @@ struct MatchTask {
   agent::TeamSpec right;
   std::string label;  // names the match in failure reasons, e.g. "match 3 (seed 2, chaser, tuned right)"
   int group = 0;      // the trial (or block) of a batch it belongs to: a failure ends only its group
+  bool record = false;  // send back the match record too (PlayedMatch::record), for the replay viewer
 };
 
 // What a played match reports back: all the tuner stores and aggregates.
@@ -36,6 +38,9 @@ struct PlayedMatch {
   std::array<int, 2> shots_on_target{};
   std::array<double, 2> attacking_third{};  // share of play-on time with the ball in the third each attacks
   double wall_seconds = 0;             // s the match took where it ran
+  // The match record (docs/FILE-FORMATS.md) when the task asked for it. Recording does not
+  // change the match: score and hash are those of the same match unrecorded.
+  std::optional<nlohmann::json> record;
 };
 
 struct MatchOutcome {
@@ -65,6 +70,11 @@ class MatchExecutor {
   // How many matches run at the same time.
   virtual int parallelism() const = 0;
 };
+
+// How long a worker may take for one match when no timeout is given: 60 s plus half the
+// simulated seconds, generous on any machine this runs on (a match plays several times
+// faster than real time).
+double default_match_timeout_seconds(const simcore::MatchConfig& config);
 
 // The result of a finished match as a PlayedMatch.
 PlayedMatch played_match(const simcore::MatchResult& result);

@@ -104,13 +104,13 @@ std::vector<std::string> per_opponent_text(const db::StoredValidation& validatio
   return lines;
 }
 
-ReproduceReport reproduce(const db::TrialDetail& trial, const RunConfig& config, MatchExecutor& executor) {
+ReplayPlan replay_plan(const db::TrialDetail& trial, const RunConfig& config) {
   if (trial.matches.empty()) {
     throw std::invalid_argument("trial " + std::to_string(trial.summary.id) + " has no stored matches" +
                                 (trial.summary.failure_reason.empty() ? "" : " (it failed: " + trial.summary.failure_reason + ")"));
   }
   const evaluator::Weights weights = weights_of(trial.params, config, "trial " + std::to_string(trial.summary.id));
-  std::vector<MatchSlot> plan;
+  ReplayPlan replay;
   for (const db::MatchRow& row : trial.matches) {
     int opponent = -1;
     for (std::size_t i = 0; i < config.opponents.size(); ++i) {
@@ -120,27 +120,35 @@ ReproduceReport reproduce(const db::TrialDetail& trial, const RunConfig& config,
       }
     }
     if (opponent < 0) throw std::invalid_argument("trial " + std::to_string(trial.summary.id) + ": opponent '" + row.opponent + "' is not in its run's pool");
-    plan.push_back({row.seed, opponent, row.side});
+    replay.slots.push_back({row.seed, opponent, row.side});
   }
-  const std::vector<MatchTask> tasks =
-      plan_tasks(plan, config.opponents, weights, "trial " + std::to_string(trial.summary.number));
-  const std::vector<MatchOutcome> outcomes = executor.play(config.match_config, tasks);
+  replay.tasks = plan_tasks(replay.slots, config.opponents, weights, "trial " + std::to_string(trial.summary.number));
+  return replay;
+}
+
+std::optional<std::string> replay_difference(const MatchTask& task, const db::MatchRow& stored, const db::MatchRow& now) {
+  if (now.goals_for == stored.goals_for && now.goals_against == stored.goals_against && now.state_hash == stored.state_hash) {
+    return std::nullopt;
+  }
+  return task.label + ": stored " + std::to_string(stored.goals_for) + "-" + std::to_string(stored.goals_against) +
+         " hash " + base::hash_hex(stored.state_hash) + ", now " + std::to_string(now.goals_for) + "-" +
+         std::to_string(now.goals_against) + " hash " + base::hash_hex(now.state_hash);
+}
+
+ReproduceReport reproduce(const db::TrialDetail& trial, const RunConfig& config, MatchExecutor& executor) {
+  const ReplayPlan replay = replay_plan(trial, config);
+  const std::vector<MatchOutcome> outcomes = executor.play(config.match_config, replay.tasks);
   ReproduceReport report;
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    const db::MatchRow& stored = trial.matches[i];
+    const MatchTask& task = replay.tasks[i];
     if (!outcomes[i].played) {
-      report.difference = outcomes[i].failures.empty() ? tasks[i].label + ": not played" : outcomes[i].failures.back();
+      report.difference = outcomes[i].failures.empty() ? task.label + ": not played" : outcomes[i].failures.back();
       return report;
     }
-    const db::MatchRow now = match_row(plan[i], stored.opponent, *outcomes[i].played);
     ++report.matches;
-    if (now.goals_for != stored.goals_for || now.goals_against != stored.goals_against || now.state_hash != stored.state_hash) {
-      report.difference = tasks[i].label + ": stored " + std::to_string(stored.goals_for) + "-" +
-                          std::to_string(stored.goals_against) + " hash " + base::hash_hex(stored.state_hash) + ", now " +
-                          std::to_string(now.goals_for) + "-" + std::to_string(now.goals_against) + " hash " +
-                          base::hash_hex(now.state_hash);
-      return report;
-    }
+    const db::MatchRow& stored = trial.matches[i];
+    report.difference = replay_difference(task, stored, match_row(replay.slots[i], stored.opponent, *outcomes[i].played));
+    if (report.difference) return report;
   }
   return report;
 }

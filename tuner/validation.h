@@ -50,6 +50,19 @@ std::string comparison_text(const std::string& a, const std::string& b, const Pa
 // "chaser +1.20 ± 0.15 (50)".
 std::vector<std::string> per_opponent_text(const db::StoredValidation& validation, const RunConfig& config);
 
+// A stored trial's matches as tasks to play again, in stored order, with their slots.
+struct ReplayPlan {
+  std::vector<MatchSlot> slots;
+  std::vector<MatchTask> tasks;
+};
+// @throws std::invalid_argument when the trial has no matches (a failed trial) or names
+// an opponent its run does not have.
+ReplayPlan replay_plan(const db::TrialDetail& trial, const RunConfig& config);
+
+// How a match played again differs from the stored one, in score or state hash: "<task
+// label>: stored 1-0 hash …, now 0-0 hash …"; nothing when identical.
+std::optional<std::string> replay_difference(const MatchTask& task, const db::MatchRow& stored, const db::MatchRow& now);
+
 struct ReproduceReport {
   int matches = 0;                       // matches compared
   std::optional<std::string> difference; // the first, when one differs

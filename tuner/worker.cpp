@@ -17,7 +17,8 @@ RequestWriter::RequestWriter(const simcore::MatchConfig& config) : config_(confi
 
 std::string RequestWriter::line(long id, const MatchTask& task) {
   return "{\"id\":" + std::to_string(id) + ",\"seed\":" + std::to_string(task.seed) + ",\"config\":" + config_ +
-         ",\"left\":" + team_text(task.left) + ",\"right\":" + team_text(task.right) + "}\n";
+         ",\"left\":" + team_text(task.left) + ",\"right\":" + team_text(task.right) +
+         (task.record ? ",\"record\":true}\n" : "}\n");
 }
 
 const std::string& RequestWriter::team_text(const agent::TeamSpec& team) {
@@ -42,7 +43,11 @@ std::string answer_request(const std::string& request_line) {
     const simcore::MatchConfig config = simcore::MatchConfig::from_json(request.at("config"), "request config");
     const agent::TeamSpec left = team_from_json(request.at("left"), "request left");
     const agent::TeamSpec right = team_from_json(request.at("right"), "request right");
-    response["result"] = measure::play_match(config, request.at("seed").get<std::uint64_t>(), left, right).result.to_json();
+    const bool record = request.contains("record") && request["record"].get<bool>();
+    measure::MatchOutput output =
+        measure::play_match(config, request.at("seed").get<std::uint64_t>(), left, right, simcore::RecordOptions{record});
+    response["result"] = output.result.to_json();
+    if (output.record) response["record"] = std::move(*output.record);
   } catch (const std::exception& e) {
     response["error"] = e.what();
   }
@@ -63,7 +68,9 @@ Answer read_answer(const std::string& response_line, long id) {
     return {std::nullopt, "reported: " + (error.is_string() ? error.get<std::string>() : error.dump())};
   }
   try {
-    return {played_match(response.at("result")), ""};
+    PlayedMatch played = played_match(response.at("result"));
+    if (response.contains("record")) played.record = std::move(response["record"]);
+    return {std::move(played), ""};
   } catch (const std::exception& e) {
     return {std::nullopt, std::string("sent a bad result (") + e.what() + ")"};
   }

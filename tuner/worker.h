@@ -4,7 +4,9 @@
 //
 //   hello     worker -> {"ready": true, "pid": P}           once, at start
 //   request   coordinator -> {"id": N, "seed": S, "config": {...}, "left": TEAM, "right": TEAM}
+//             with "record": true when the match record is wanted too (MatchTask::record)
 //   response  worker -> {"id": N, "result": MatchResult JSON} or {"id": N, "error": "..."}
+//             with "record": the match record (docs/FILE-FORMATS.md) when asked for
 //
 // TEAM is team_to_json() of run_config.h. The worker never opens the database.
 #pragma once

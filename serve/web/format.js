@@ -1,4 +1,4 @@
-// teamtune serve: what both of its scripts (runs.js, live.js) print the same way; inlined
+// teamtune serve: what its scripts (runs.js, live.js, watch.js) print the same way; inlined
 // before each of them.
 window.teamtuneFormat = {
   // a duration in s as "42 s", "17 min" or "2.5 h"; absent as "–"

@@ -6,6 +6,10 @@ endif()
 teamtune_test(serve_test SOURCES serve_test.cpp
   LIBS teamtune_serve teamtune_tuner teamtune_db teamtune_evaluator PkgConfig::CPP_HTTPLIB nlohmann_json::nlohmann_json
   TIMEOUT 120)
+# replays are played by the real worker, or by a worker that hangs or fails on a seed
+target_compile_definitions(serve_test PRIVATE
+  TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>" TEAMTUNE_FAULT_WORKER="$<TARGET_FILE:tuner_fault_worker>")
+add_dependencies(serve_test teamtune tuner_fault_worker)
 
 # the real binary: its address line, the warning off loopback, bad input
 teamtune_test(serve_command_test SOURCES serve_command_test.cpp
@@ -13,8 +17,8 @@ teamtune_test(serve_command_test SOURCES serve_command_test.cpp
 target_compile_definitions(serve_command_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
 add_dependencies(serve_command_test teamtune)
 
-# In headless Chromium against a real tune writing trials (docs/SERVE.md): labelled "slow"
-# and "browser" like the report's browser tests. Screenshots go to test-artifacts/serve/.
+# In headless Chromium against a real tune writing trials, and watching a stored match
+# (docs/SERVE.md): labelled "slow" and "browser" like the report's browser tests. Screenshots go to test-artifacts/serve/.
 find_program(TEAMTUNE_NODE node)
 if(TEAMTUNE_NODE)
   add_test(NAME serve_browser_live
@@ -23,4 +27,10 @@ if(TEAMTUNE_NODE)
       --work ${CMAKE_CURRENT_BINARY_DIR}/browser-work
       --artifacts ${PROJECT_BINARY_DIR}/test-artifacts/serve)
   set_tests_properties(serve_browser_live PROPERTIES LABELS "slow;browser" TIMEOUT 240)
+  add_test(NAME serve_browser_watch
+    COMMAND ${TEAMTUNE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/watch.test.mjs
+      --teamtune $<TARGET_FILE:teamtune>
+      --work ${CMAKE_CURRENT_BINARY_DIR}/browser-work
+      --artifacts ${PROJECT_BINARY_DIR}/test-artifacts/serve)
+  set_tests_properties(serve_browser_watch PROPERTIES LABELS "slow;browser" TIMEOUT 240)
 endif()

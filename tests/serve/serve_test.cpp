@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -105,6 +106,7 @@ TEST(LiveFigures, TheEtaIsTheFirstStoppingRuleToBeMet) {
 
 class ServeTest : public ::testing::Test {
  protected:
+  ServeTest() { replays_.worker_command = {TEAMTUNE_BINARY, "worker"}; }
   void SetUp() override {
     directory_ = fs::path(::testing::TempDir()) / ("serve_test_" + std::to_string(::getpid()));
     fs::remove_all(directory_);
@@ -117,13 +119,16 @@ class ServeTest : public ::testing::Test {
     ServeOptions options;
     options.db = db_;
     options.port = 0;
+    options.replays = replays_;
     server_ = std::make_unique<Server>(options);
     port_ = server_->bind();
     thread_ = std::thread([this] { server_->run(); });
   }
   void TearDown() override {
-    server_->stop();
-    thread_.join();
+    if (server_) {
+      server_->stop();
+      thread_.join();
+    }
     fs::remove_all(directory_);
   }
 
@@ -150,6 +155,23 @@ class ServeTest : public ::testing::Test {
     return 0;
   }
 
+  // the trial whose matches the replay tests watch
+  std::int64_t best_trial() const { return *db::Reader(db_).find_run("overnight")->best_trial_id; }
+  std::string replay_api(int match) const {
+    return "/api/trials/" + std::to_string(best_trial()) + "/matches/" + std::to_string(match) + "/replay";
+  }
+  // asks for the replay until it is no longer queued or running
+  json replay_until_finished(int match) const {
+    for (int i = 0; i < 600; ++i) {
+      const json state = get_json(replay_api(match));
+      if (state["state"] != "queued" && state["state"] != "running") return state;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    ADD_FAILURE() << "the replay of match " << match << " did not finish within 60 s";
+    return nullptr;
+  }
+
+  ReplayOptions replays_;
   fs::path directory_;
   fs::path db_;
   std::unique_ptr<Server> server_;
@@ -366,6 +388,100 @@ TEST_F(ServeTest, AFloodOfRequestsWhileAWriterStoresTrials) {
   EXPECT_EQ(failed, 0);
   EXPECT_EQ(answered, 32 * 12);
   EXPECT_EQ(get_json("/api/runs")["runs"].size(), 2U + static_cast<std::size_t>(written));
+}
+
+// The fixture's stored matches were never played (their scores and hashes are made up):
+// played again, each differs, and the server says so instead of hiding it.
+TEST_F(ServeTest, AReplayIsPlayedAgainAndAMismatchIsShown) {
+  const db::TrialDetail stored = *db::Reader(db_).trial(best_trial());
+  const std::string match = "/trials/" + std::to_string(stored.summary.id) + "/matches/1";
+  // not played yet: the viewer's address sends to the match's page, which asks for it
+  const httplib::Result early = client().Get(match + "/replay");
+  ASSERT_TRUE(early);
+  EXPECT_EQ(early->status, 303);
+  EXPECT_EQ(early->get_header_value("Location"), match);
+  const httplib::Result watch = client().Get(match);
+  ASSERT_TRUE(watch);
+  EXPECT_EQ(watch->status, 200);
+  EXPECT_NE(watch->body.find("data-api=\"/api" + match + "/replay\""), std::string::npos);
+
+  const json done = replay_until_finished(1);
+  ASSERT_EQ(done["state"], "done") << done;
+  EXPECT_EQ(done["identical"], false);
+  const std::string difference = done["difference"].get<std::string>();
+  EXPECT_NE(difference.find("stored " + std::to_string(stored.matches[0].goals_for) + "-" +
+                            std::to_string(stored.matches[0].goals_against) + " hash " +
+                            base::hash_hex(stored.matches[0].state_hash)),
+            std::string::npos) << difference;
+  EXPECT_NE(difference.find("now " + std::to_string(done["replayed"]["goals_for"].get<int>()) + "-"), std::string::npos);
+  EXPECT_EQ(done["page"], match + "/replay");
+  const httplib::Result page = client().Get(match + "/replay");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  EXPECT_NE(page->body.find("<div class=\"banner differs\" id=\"banner\">"), std::string::npos);
+  EXPECT_NE(page->body.find("it differs from the stored match"), std::string::npos);
+  EXPECT_NE(page->body.find("id=\"record-data\""), std::string::npos);
+  // asked again, the kept replay answers at once with the same result
+  EXPECT_EQ(get_json(replay_api(1)), done);
+}
+
+TEST_F(ServeTest, RefusesMatchesThatAreNotStored) {
+  const std::string trial = "/trials/" + std::to_string(best_trial());
+  const std::size_t matches = db::Reader(db_).trial(best_trial())->matches.size();
+  EXPECT_EQ(get_json("/api" + trial + "/matches/" + std::to_string(matches + 1) + "/replay", 404)["error"],
+            "trial " + std::to_string(best_trial()) + " has " + std::to_string(matches) + " stored matches, no match " +
+                std::to_string(matches + 1));
+  get_json("/api" + trial + "/matches/0/replay", 404);
+  EXPECT_EQ(get_json("/api/trials/999999/matches/1/replay", 404)["error"], "no trial with id 999999");
+  for (const std::string& path : {trial + "/matches/0", trial + "/matches/1234567", trial + "/matches/x", trial + "/matches/-1",
+                                 trial + "/matches/1/replay/..", std::string("/trials/999999/matches/1")}) {
+    const httplib::Result result = client().Get(path);
+    ASSERT_TRUE(result) << path;
+    EXPECT_EQ(result->status, 404) << path;
+  }
+}
+
+// A worker that never answers the replay of seed 1000 (match 1 of the fixture's trials):
+// one replay plays at a time, one more waits, a third is refused without being queued,
+// and stopping the server abandons the one in flight.
+class ReplayQueueTest : public ServeTest {
+ protected:
+  ReplayQueueTest() {
+    replays_.worker_command = {TEAMTUNE_FAULT_WORKER, "--hang", "1000", "--error", "1001"};
+    replays_.waiting = 1;
+  }
+};
+
+TEST_F(ReplayQueueTest, PlaysAtMostNAtOnceQueuesAFewAndRefusesMore) {
+  const db::TrialDetail stored = *db::Reader(db_).trial(best_trial());
+  ASSERT_EQ(stored.matches[0].seed, 1000U);
+  ASSERT_EQ(stored.matches[4].seed, 1001U);
+  ASSERT_EQ(stored.matches[8].seed, 1002U);
+  EXPECT_EQ(get_json(replay_api(1))["state"], "queued");
+  for (int i = 0; i < 100 && get_json(replay_api(1))["state"] != "running"; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(get_json(replay_api(1))["state"], "running");
+  EXPECT_EQ(get_json(replay_api(5)), (json{{"trial", best_trial()}, {"match", 5}, {"state", "queued"}, {"ahead", 0}}));
+  const json refused = get_json(replay_api(9), 503);
+  EXPECT_EQ(refused["error"], "1 replays playing and 1 waiting, the most this server takes; ask again later");
+  EXPECT_EQ(get_json(replay_api(5))["state"], "queued");  // the refusal queued nothing
+  const auto started = std::chrono::steady_clock::now();
+  server_->stop();
+  thread_.join();
+  server_.reset();  // abandons the hanging replay: its worker is killed
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(10));
+}
+
+TEST_F(ReplayQueueTest, AFailedReplayIsReportedOnceThenTriedAgain) {
+  // seed 1001 (match 5): the worker answers with an error, twice (the retry on a fresh worker)
+  const json failed = replay_until_finished(5);
+  ASSERT_EQ(failed["state"], "failed") << failed;
+  EXPECT_NE(failed["error"].get<std::string>().find("injected error"), std::string::npos) << failed;
+  const httplib::Result page = client().Get("/trials/" + std::to_string(best_trial()) + "/matches/5/replay");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 303);  // no viewer of a failed replay
+  EXPECT_NE(get_json(replay_api(5))["state"], "failed");  // asked again: a new attempt
 }
 
 TEST(ServeAddress, LoopbackOnly) {

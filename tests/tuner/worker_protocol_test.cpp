@@ -44,7 +44,29 @@ TEST(RequestWriter, WritesEachTasksSeedConfigAndTeams) {
     EXPECT_EQ(request.at("config"), config.to_json());
     EXPECT_EQ(request.at("left"), team_to_json(tasks[i].left)) << "task " << i;
     EXPECT_EQ(request.at("right"), team_to_json(tasks[i].right)) << "task " << i;
+    EXPECT_FALSE(request.contains("record")) << "task " << i;
   }
+}
+
+// A task that asks for the record gets it back, through the worker's whole round trip,
+// and the match is the same as unrecorded: the score and the state hash.
+TEST(RequestWriter, ARecordedMatchComesBackWithItsRecordAndTheSameResult) {
+  simcore::MatchConfig config;
+  config.referee.half_seconds = 2;
+  RequestWriter writer(config);
+  MatchTask task{5, agent::parse_team_spec("mrb"), agent::parse_team_spec("chaser"), "", 0};
+  const Answer plain = read_answer(answer_request(writer.line(1, task)), 1);
+  task.record = true;
+  const std::string line = writer.line(2, task);
+  EXPECT_EQ(nlohmann::json::parse(line).at("record"), true);
+  const Answer recorded = read_answer(answer_request(line), 2);
+  ASSERT_TRUE(plain.played && recorded.played) << plain.failure << recorded.failure;
+  EXPECT_FALSE(plain.played->record);
+  ASSERT_TRUE(recorded.played->record);
+  EXPECT_EQ(recorded.played->record->at("seed"), 5);
+  EXPECT_GT(recorded.played->record->at("frames").size(), 10U);
+  EXPECT_EQ(recorded.played->hash, plain.played->hash);
+  EXPECT_EQ(recorded.played->score, plain.played->score);
 }
 
 TEST(ReadAnswer, TellsAPlayedMatchFromEveryKindOfFailure) {
