@@ -432,6 +432,44 @@ std::vector<TrialParam> Reader::weights(std::int64_t trial_id) const {
                    [&r, trial_id] { return r.load_params(trial_id); });
 }
 
+std::optional<std::string> Reader::run_version(std::int64_t run_id) const {
+  Impl& r = *impl_;
+  return r.guarded("reading the version of run " + std::to_string(run_id), [&r, run_id]() -> std::optional<std::string> {
+    // rows are only ever added, and a run's row changes in status, end, choice and config:
+    // the counts and largest ids of what is added, and the row, tell every change
+    SQLite::Statement query(
+        r.database,
+        "SELECT r.name || char(31) || r.started_at || char(31) || r.status || char(31) || coalesce(r.ended_at, '') || "
+        "char(31) || coalesce(r.chosen_trial_id, 0) || char(31) || r.git_commit || char(31) || r.config_json || char(31) || "
+        "(SELECT count(*) || '/' || coalesce(max(trial_id), 0) FROM trials WHERE run_id = r.run_id) || char(31) || "
+        "(SELECT count(*) FROM trial_blocks b JOIN trials t ON t.trial_id = b.trial_id WHERE t.run_id = r.run_id) || "
+        "char(31) || (SELECT coalesce(max(event_id), 0) FROM events WHERE run_id = r.run_id) || char(31) || "
+        "(SELECT count(*) || '/' || coalesce(max(validation_id), 0) FROM validations WHERE run_id = r.run_id) "
+        "FROM runs r WHERE r.run_id = ?");
+    query.bind(1, run_id);
+    if (!query.executeStep()) return std::nullopt;
+    return query.getColumn(0).getString();
+  });
+}
+
+void Reader::visit_run_weights(std::int64_t run_id, const WeightVisitor& visit) const {
+  Impl& r = *impl_;
+  r.guarded("reading the weights of run " + std::to_string(run_id), [&r, run_id, &visit] {
+    // prepared here, not with the others: one call per report
+    SQLite::Statement query(r.database,
+                            "SELECT p.trial_id, p.situation, p.goal, p.value FROM trials t "
+                            "JOIN trial_params p ON p.trial_id = t.trial_id WHERE t.run_id = ?");
+    query.bind(1, run_id);
+    while (query.executeStep()) {
+      const SQLite::Column situation = query.getColumn(1);
+      const SQLite::Column goal = query.getColumn(2);
+      visit(query.getColumn(0).getInt64(),
+            std::string_view(situation.getText(), static_cast<std::size_t>(situation.getBytes())),
+            std::string_view(goal.getText(), static_cast<std::size_t>(goal.getBytes())), query.getColumn(3).getDouble());
+    }
+  });
+}
+
 std::vector<StoredBlock> Reader::blocks(std::int64_t trial_id, bool with_matches) const {
   Impl& r = *impl_;
   return r.guarded("reading the blocks of trial " + std::to_string(trial_id), [&r, trial_id, with_matches] {

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string_view>
@@ -45,11 +46,21 @@ class Reader {
   std::optional<TrialDetail> trial_by_number(std::int64_t run_id, int number) const;
   // A trial's weights, ordered by situation, then goal.
   std::vector<TrialParam> weights(std::int64_t trial_id) const;
+  // Every stored weight of a run's trials in one read, as visit(trial_id, situation, goal,
+  // value), each trial's weights one after another (trials in no promised order). The
+  // views live during the call only. What a report of a long run reads instead of
+  // weights() once per trial: one query instead of thousands.
+  using WeightVisitor = std::function<void(std::int64_t, std::string_view, std::string_view, double)>;
+  void visit_run_weights(std::int64_t run_id, const WeightVisitor& visit) const;
   // The stored blocks of a trial, training blocks first, each by number; with their
   // matches when asked. Empty for a failed or unknown trial.
   std::vector<StoredBlock> blocks(std::int64_t trial_id, bool with_matches = false) const;
 
   std::vector<BestSoFarPoint> best_so_far(std::int64_t run_id) const;
+  // A text that changes whenever anything stored of the run changes (its row, trials,
+  // blocks, events, validations), read in one snapshot: what a cache of a run's report
+  // data compares. Nothing when there is no such run.
+  std::optional<std::string> run_version(std::int64_t run_id) const;
   // Its counters and latest trials, read in one snapshot.
   RunActivity activity(std::int64_t run_id) const;
   std::vector<StoredEvent> events(std::int64_t run_id) const;

@@ -6,6 +6,8 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <string_view>
+#include <unordered_set>
 
 #include "base/files.h"
 #include "base/text.h"
@@ -158,19 +160,34 @@ struct WeightTable {
   std::map<std::pair<std::string, std::string>, std::size_t> column;
   std::map<std::int64_t, std::vector<double>> rows;        // trial id -> values, NaN when absent
 
-  void add(std::int64_t trial_id, const std::vector<db::TrialParam>& params) {
-    std::vector<double>& row = rows[trial_id];
-    for (const db::TrialParam& param : params) {
-      const auto key = std::make_pair(param.situation, param.goal);
+  // One stored weight. A trial's weights come one after another, mostly in the columns'
+  // order (every trial of a run has the same weights): then the next column is the one
+  // after the previous value's, and no map is searched.
+  void add(std::int64_t trial_id, std::string_view situation, std::string_view goal, double value) {
+    if (row_ == nullptr || trial_id != row_id_) {
+      row_ = &rows[trial_id];
+      row_id_ = trial_id;
+      next_ = 0;
+    }
+    std::size_t c = next_;
+    if (c >= names.size() || names[c].first != situation || names[c].second != goal) {
+      auto key = std::make_pair(std::string(situation), std::string(goal));
       auto found = column.find(key);
       if (found == column.end()) {
         found = column.emplace(key, names.size()).first;
-        names.push_back(key);
+        names.push_back(std::move(key));
       }
-      if (row.size() <= found->second) row.resize(found->second + 1, std::numeric_limits<double>::quiet_NaN());
-      row[found->second] = param.value;
+      c = found->second;
     }
+    next_ = c + 1;
+    if (row_->size() <= c) row_->resize(c + 1, std::numeric_limits<double>::quiet_NaN());
+    (*row_)[c] = value;
   }
+
+ private:
+  std::vector<double>* row_ = nullptr;  // the row of the latest value's trial
+  std::int64_t row_id_ = 0;
+  std::size_t next_ = 0;                // the column after the latest value's
 };
 
 // situations x goals, null where a weight is absent
@@ -254,7 +271,11 @@ RunTrials read_trials(const db::Reader& reader, std::int64_t run_id) {
   trials.ranked = trials.ok;
   std::sort(trials.ranked.begin(), trials.ranked.end(),
             [](const db::TrialSummary* a, const db::TrialSummary* b) { return better(*a, *b); });
-  for (const db::TrialSummary* trial : trials.ok) trials.weights.add(trial->id, reader.weights(trial->id));
+  std::unordered_set<std::int64_t> ok;
+  for (const db::TrialSummary* trial : trials.ok) ok.insert(trial->id);
+  reader.visit_run_weights(run_id, [&](std::int64_t trial_id, std::string_view situation, std::string_view goal, double value) {
+    if (ok.count(trial_id) != 0) trials.weights.add(trial_id, situation, goal, value);
+  });
   const std::optional<db::RunSummary> run = reader.find_run(std::to_string(run_id));
   if (run && run->chosen && run->best_trial_id) {
     for (const db::TrialSummary* trial : trials.ok) {

@@ -8,7 +8,9 @@ set(web ${CMAKE_CURRENT_SOURCE_DIR}/web)
 add_library(teamtune_serve
   assets.cpp
   live.cpp
+  reader_pool.cpp
   replays.cpp
+  report_cache.cpp
   server.cpp)
 target_include_directories(teamtune_serve PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_serve

@@ -1,6 +1,7 @@
-// The routes of teamtune serve (docs/SERVE.md has the table). Each request opens its own
-// read-only db::Reader: a Reader serves one thread at a time, a fresh one reads the newest
-// commit, and a database replaced by another file is noticed at the next request.
+// The routes of teamtune serve (docs/SERVE.md has the table). Each request takes a
+// read-only db::Reader of its own from the pool (serve/reader_pool.h): a Reader serves one
+// thread at a time, each of its reads sees the newest commit, and a database replaced by
+// another file is noticed at the next request.
 #include "serve/server.h"
 
 #include <arpa/inet.h>
@@ -10,6 +11,9 @@
 #include <chrono>
 #include <cstdint>
 #include <exception>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -23,6 +27,8 @@
 #include "reports/html.h"
 #include "serve/assets.h"
 #include "serve/live.h"
+#include "serve/reader_pool.h"
+#include "serve/report_cache.h"
 #include "tuner/git_commit.h"
 #include "tuner/match_executor.h"
 #include "tuner/run_config.h"
@@ -85,21 +91,45 @@ std::vector<std::string> compared_run_names(const db::Reader& reader, const http
   return names;
 }
 
-json run_json(const db::Reader& reader, const db::RunSummary& run, double now) {
-  const db::RunActivity activity = reader.activity(run.id);
-  std::optional<tuner::RunConfig> config;
-  try {
-    config = tuner::stored_run_config(reader, run.id);
-  } catch (const std::invalid_argument&) {
-    // a config this build cannot read: the run is listed, without an ETA
+// The stored configs of runs, parsed once per stored text: every poll of a run's activity
+// needs its stopping rules, and parsing the config cost more than the rest of the answer.
+class ConfigCache {
+ public:
+  // null: a config this build cannot read
+  std::shared_ptr<const tuner::RunConfig> get(const db::Reader& reader, std::int64_t run_id) {
+    const std::optional<db::RunDetail> detail = reader.run_detail(run_id);
+    if (!detail) return nullptr;
+    {
+      const std::lock_guard lock(mutex_);
+      const auto found = parsed_.find(run_id);
+      if (found != parsed_.end() && found->second.first == detail->config_json) return found->second.second;
+    }
+    std::shared_ptr<const tuner::RunConfig> config;
+    try {
+      config = std::make_shared<const tuner::RunConfig>(tuner::stored_run_config(reader, run_id));
+    } catch (const std::invalid_argument&) {
+      // the run is listed, without an ETA
+    }
+    const std::lock_guard lock(mutex_);
+    parsed_[run_id] = {detail->config_json, config};
+    return config;
   }
-  return run_row(run, activity, live_figures(run, activity, config ? &*config : nullptr, now));
+
+ private:
+  std::mutex mutex_;
+  std::map<std::int64_t, std::pair<std::string, std::shared_ptr<const tuner::RunConfig>>> parsed_;
+};
+
+json run_json(const db::Reader& reader, const db::RunSummary& run, double now, ConfigCache& configs) {
+  const db::RunActivity activity = reader.activity(run.id);
+  const std::shared_ptr<const tuner::RunConfig> config = configs.get(reader, run.id);
+  return run_row(run, activity, live_figures(run, activity, config.get(), now));
 }
 
-json runs_json(const db::Reader& reader) {
+json runs_json(const db::Reader& reader, ConfigCache& configs) {
   const double now = now_seconds();
   json rows = json::array();
-  for (const db::RunSummary& run : reader.runs()) rows.push_back(run_json(reader, run, now));
+  for (const db::RunSummary& run : reader.runs()) rows.push_back(run_json(reader, run, now, configs));
   return {{"database", reader.file().string()}, {"now", now}, {"runs", std::move(rows)}};
 }
 
@@ -350,9 +380,12 @@ bool is_loopback(const std::string& host) {
 }
 
 struct Server::Impl {
-  explicit Impl(ServeOptions given) : options(std::move(given)) {}
+  explicit Impl(ServeOptions given)
+      : options(std::move(given)),
+        readers(options.db),
+        reports_cache(std::string(assets::format_js()) + std::string(assets::live_js())) {}
 
-  db::Reader reader() const { return db::Reader(options.db); }
+  std::shared_ptr<const db::Reader> reader() { return readers.take(); }
 
   // the routes; every handler may throw HttpError, std::invalid_argument (the database
   // cannot be read as teamtune's: 503) or anything else (500), see the exception handler
@@ -361,47 +394,49 @@ struct Server::Impl {
       send_page(response, runs_page(options.db.string()));
     });
     http.Get("/api/runs", [this](const httplib::Request&, httplib::Response& response) {
-      send_json(response, runs_json(reader()));
+      send_json(response, runs_json(*reader(), configs));
     });
     http.Get(R"(/api/runs/(\d{1,18})/activity)", [this](const httplib::Request& request, httplib::Response& response) {
-      const db::Reader db = reader();
-      send_json(response, run_json(db, run_with_id(db, id_of(request)), now_seconds()));
+      const auto lease = reader();
+      const db::Reader& db = *lease;
+      send_json(response, run_json(db, run_with_id(db, id_of(request)), now_seconds(), configs));
     });
     http.Get(R"(/api/runs/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
-      const db::Reader db = reader();
-      reports::ReportOptions report = options.report;
-      report.runs = {run_with_id(db, id_of(request)).name};
-      send_json(response, reports::report_data(db, report));
+      const auto lease = reader();
+      const db::Reader& db = *lease;
+      const std::shared_ptr<const RunReport> report = reports_cache.get(db, run_with_id(db, id_of(request)), options.report);
+      response.set_header("Cache-Control", "no-store");
+      response.set_content(report->text(), "application/json");
     });
     http.Get(R"(/runs/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
-      const db::Reader db = reader();
+      const auto lease = reader();
+      const db::Reader& db = *lease;
       const db::RunSummary run = run_with_id(db, id_of(request));
       // the status line first, so the page never shows more trials than its data holds
-      const json row = run_json(db, run, now_seconds());
-      reports::ReportOptions report = options.report;
-      report.runs = {run.name};
-      const reports::ServedPage served{std::string(assets::format_js()) + std::string(assets::live_js()),
-                                       status_line(row)};
-      send_page(response, reports::render_report(reports::report_data(db, report), &served));
+      const json row = run_json(db, run, now_seconds(), configs);
+      send_page(response, reports_cache.get(db, run, options.report)->page(status_line(row)));
     });
     // several runs side by side: the report's own comparison (best-so-far curves overlaid,
     // best values side by side) above each run's section
     http.Get("/compare", [this](const httplib::Request& request, httplib::Response& response) {
-      const db::Reader db = reader();
+      const auto lease = reader();
+      const db::Reader& db = *lease;
       reports::ReportOptions report = options.report;
       report.runs = compared_run_names(db, request);
       const reports::ServedPage served{"", "<p><a href=\"/\">all runs</a></p>\n"};
       send_page(response, reports::render_report(reports::report_data(db, report), &served));
     });
     http.Get(R"(/api/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
-      const db::Reader db = reader();
+      const auto lease = reader();
+      const db::Reader& db = *lease;
       send_json(response, trial_json(db, trial_with_id(db, id_of(request))));
     });
     http.Get(R"(/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
-      send_page(response, trial_page(trial_with_id(reader(), id_of(request))));
+      send_page(response, trial_page(trial_with_id(*reader(), id_of(request))));
     });
     http.Get(R"(/trials/(\d{1,18})/weights\.json)", [this](const httplib::Request& request, httplib::Response& response) {
-      const db::Reader db = reader();
+      const auto lease = reader();
+      const db::Reader& db = *lease;
       const db::TrialDetail trial = trial_with_id(db, id_of(request));
       const tuner::RunConfig config = tuner::stored_run_config(db, trial.summary.run_id);
       const evaluator::Weights weights =
@@ -414,7 +449,8 @@ struct Server::Impl {
 
     // a stored match played again: its page follows the replay, the API queues it
     http.Get(R"(/trials/(\d{1,18})/matches/(\d{1,6}))", [this](const httplib::Request& request, httplib::Response& response) {
-      const db::Reader db = reader();
+      const auto lease = reader();
+      const db::Reader& db = *lease;
       const ReplayKey key = replay_key(request);
       const db::TrialDetail trial = trial_with_id(db, key.trial);
       send_page(response, watch_page(trial, key, run_with_id(db, trial.summary.run_id), replays->options()));
@@ -422,7 +458,7 @@ struct Server::Impl {
     http.Get(R"(/api/trials/(\d{1,18})/matches/(\d{1,6})/replay)", [this](const httplib::Request& request,
                                                                           httplib::Response& response) {
       const ReplayKey key = replay_key(request);
-      send_json(response, replay_json(key, replays->state(key, [&] { return replay_job(reader(), key); })));
+      send_json(response, replay_json(key, replays->state(key, [&] { return replay_job(*reader(), key); })));
     });
     http.Get(R"(/trials/(\d{1,18})/matches/(\d{1,6})/replay)", [this](const httplib::Request& request, httplib::Response& response) {
       const ReplayKey key = replay_key(request);
@@ -471,6 +507,9 @@ struct Server::Impl {
   }
 
   ServeOptions options;
+  ReaderPool readers;
+  ConfigCache configs;
+  ReportCache reports_cache;
   std::unique_ptr<ReplayQueue> replays;
   httplib::Server http;
 };

@@ -4,6 +4,9 @@
 #include <SQLiteCpp/Statement.h>
 #include <gtest/gtest.h>
 
+#include <map>
+#include <tuple>
+
 #include <algorithm>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -309,6 +312,68 @@ TEST_F(ReaderTest, TheTrialsOwnMatchesAreOnlyThoseOfTrainingBlockZero) {
   EXPECT_EQ(listed[kFailed - 1].training_blocks, 0);  // a failed trial has none
   EXPECT_EQ(listed[kFailed - 1].final_blocks, 0);
   EXPECT_EQ(numbers(reader.trials(run_id_)), (std::vector<int>{5, 2, 6, 1, 3, 7, 4}));  // the order is the objective's
+}
+
+// One read of a run's weights gives what weights() gives trial by trial, and nothing of
+// another run's trials.
+TEST_F(ReaderTest, ARunsWeightsInOneReadAreEachTrialsWeights) {
+  {
+    Writer writer(file_);
+    const std::int64_t other = writer.create_or_find_run(sample::run("other", 4)).id;
+    writer.record_trial(other, sample::trial(1, 4));
+  }
+  const Reader reader(file_);
+  std::map<std::int64_t, std::vector<TrialParam>> visited;
+  reader.visit_run_weights(run_id_, [&](std::int64_t trial, std::string_view situation, std::string_view goal, double value) {
+    visited[trial].push_back({std::string(situation), std::string(goal), value});
+  });
+  ASSERT_EQ(visited.size(), trial_ids_.size());
+  for (const std::int64_t trial : trial_ids_) {
+    std::vector<TrialParam> one_read = visited[trial];
+    const auto order = [](const TrialParam& a, const TrialParam& b) {
+      return std::tie(a.situation, a.goal) < std::tie(b.situation, b.goal);
+    };
+    std::sort(one_read.begin(), one_read.end(), order);
+    const std::vector<TrialParam> each = reader.weights(trial);
+    ASSERT_EQ(one_read.size(), each.size()) << "trial " << trial;
+    for (std::size_t i = 0; i < each.size(); ++i) {
+      EXPECT_EQ(one_read[i].situation, each[i].situation);
+      EXPECT_EQ(one_read[i].goal, each[i].goal);
+      EXPECT_EQ(one_read[i].value, each[i].value);
+    }
+  }
+  int empty = 0;
+  reader.visit_run_weights(reader.find_run("empty")->id, [&](std::int64_t, std::string_view, std::string_view, double) { ++empty; });
+  EXPECT_EQ(empty, 0);
+}
+
+// A run's version changes with every kind of write to the run, and with none to another.
+TEST_F(ReaderTest, ARunsVersionChangesWithEveryWriteToIt) {
+  const auto version = [this] { return Reader(file_).run_version(run_id_); };
+  EXPECT_FALSE(Reader(file_).run_version(999));
+  std::vector<std::string> seen{*version()};
+  const auto changed = [&](const char* what) {
+    const std::string now = *version();
+    for (const std::string& before : seen) EXPECT_NE(now, before) << what;
+    seen.push_back(now);
+  };
+  Writer writer(file_);
+  const std::int64_t other = writer.create_or_find_run(sample::run("other", 4)).id;
+  writer.record_trial(other, sample::trial(1, 4));
+  writer.record_event(other, "started");
+  EXPECT_EQ(*version(), seen.back()) << "a write to another run";
+  writer.record_trial(run_id_, sample::trial(8, 4));
+  changed("a trial");
+  writer.record_block(trial_ids_[1], sample::block(2, BlockKind::kFinal, 0, 3));
+  changed("a block");
+  writer.record_event(run_id_, "interrupted");
+  changed("an event");
+  writer.set_chosen_trial(run_id_, trial_ids_[1]);
+  changed("the final race's choice");
+  writer.set_run_status(run_id_, RunStatus::kFinished);
+  changed("the status");
+  writer.set_run_config(run_id_, "{\"changed\": true}");
+  changed("the config");
 }
 
 TEST_F(ReaderTest, ReadingNeverChangesTheFile) {

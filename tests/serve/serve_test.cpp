@@ -222,6 +222,44 @@ TEST_F(ServeTest, ServesARunsReportWithItsLiveScript) {
   EXPECT_EQ(data["runs"][0]["name"], "overnight");
 }
 
+// A run's page data is computed once per change of the run and kept: asked again, it is
+// the same text (down to the time it was written); any change stored since — a trial, an
+// event, the status — is in the next answer.
+TEST_F(ServeTest, KeptRunDataFollowsEveryChangeOfTheRun) {
+  const std::int64_t id = run_id("overnight");
+  const std::string path = "/api/runs/" + std::to_string(id);
+  const httplib::Result first = client().Get(path);
+  ASSERT_TRUE(first);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // a later "written" if computed again
+  const httplib::Result again = client().Get(path);
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->body, first->body);
+  const json before = json::parse(first->body)["runs"][0];
+  const std::size_t events = before["events"].size();
+  {
+    db::Writer writer(db_, db::Durability::kProcessCrashSafe);
+    db::TrialRecord record;
+    record.number = static_cast<int>(db::Reader(db_).find_run("overnight")->trial_count) + 1;
+    record.params = db::Reader(db_).trial(best_trial())->params;
+    record.status = db::TrialStatus::kFailed;
+    record.failure_reason = "a trial stored while the page was kept";
+    writer.record_trial(id, record);
+  }
+  const json with_trial = get_json(path)["runs"][0];
+  EXPECT_EQ(with_trial["summary"]["trials"], before["summary"]["trials"].get<int>() + 1);
+  EXPECT_EQ(with_trial["summary"]["failed_trials"], before["summary"]["failed_trials"].get<int>() + 1);
+  {
+    db::Writer writer(db_, db::Durability::kProcessCrashSafe);
+    writer.record_event(id, "interrupted", "{}");
+  }
+  EXPECT_EQ(get_json(path)["runs"][0]["events"].size(), events + 1);
+  {
+    db::Writer writer(db_, db::Durability::kProcessCrashSafe);
+    writer.set_run_status(id, db::RunStatus::kFinished);
+  }
+  EXPECT_EQ(get_json(path)["runs"][0]["status"], "finished");
+}
+
 TEST_F(ServeTest, ComparesRunsSideBySide) {
   const std::string both = std::to_string(run_id("overnight")) + "," + std::to_string(run_id(reports::testing::kXssRunName));
   const httplib::Result page = client().Get("/compare?runs=" + both);

@@ -1,0 +1,70 @@
+#include "serve/report_cache.h"
+
+#include <stdexcept>
+#include <string_view>
+
+namespace teamtune::serve {
+
+namespace {
+// where the status line goes: no page holds it otherwise (its characters are not text)
+constexpr std::string_view kStatusMark = "\x01status\x01";
+}  // namespace
+
+RunReport::RunReport(nlohmann::json data, std::string script)
+    : data_(std::move(data)),
+      text_(data_.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)),
+      script_(std::move(script)) {}
+
+std::string RunReport::page(const std::string& status_line) const {
+  std::call_once(rendered_, [this] {
+    const reports::ServedPage served{script_, std::string(kStatusMark)};
+    const std::string page = reports::render_report(data_, &served);
+    const std::size_t mark = page.find(kStatusMark);
+    if (mark == std::string::npos) throw std::logic_error("the served report has no status line");
+    before_status_ = page.substr(0, mark);
+    after_status_ = page.substr(mark + kStatusMark.size());
+  });
+  return before_status_ + status_line + after_status_;
+}
+
+std::shared_ptr<const RunReport> ReportCache::get(const db::Reader& reader, const db::RunSummary& run,
+                                                  const reports::ReportOptions& options) {
+  const std::optional<std::string> version = reader.run_version(run.id);
+  if (!version) throw std::invalid_argument(reader.file().string() + ": run " + std::to_string(run.id) + " vanished");
+  std::promise<std::shared_ptr<const RunReport>> computing;
+  std::shared_future<std::shared_ptr<const RunReport>> kept;
+  {
+    const std::lock_guard lock(mutex_);
+    const auto found = entries_.find(run.id);
+    if (found != entries_.end() && found->second.version == *version) {
+      found->second.used = ++clock_;
+      kept = found->second.report;
+    } else {
+      entries_[run.id] = {*version, computing.get_future().share(), ++clock_};
+      while (entries_.size() > runs_kept_) {
+        auto oldest = entries_.begin();
+        for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+          if (it->second.used < oldest->second.used) oldest = it;
+        }
+        entries_.erase(oldest);
+      }
+    }
+  }
+  if (kept.valid()) return kept.get();  // rethrows what its computation threw
+  try {
+    reports::ReportOptions one = options;
+    one.runs = {run.name};
+    auto report = std::make_shared<const RunReport>(reports::report_data(reader, one), page_script_);
+    computing.set_value(report);
+    return report;
+  } catch (...) {
+    computing.set_exception(std::current_exception());
+    // not kept: the next request computes it again
+    const std::lock_guard lock(mutex_);
+    const auto found = entries_.find(run.id);
+    if (found != entries_.end() && found->second.version == *version) entries_.erase(found);
+    throw;
+  }
+}
+
+}  // namespace teamtune::serve
