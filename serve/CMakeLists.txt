@@ -11,7 +11,8 @@ add_library(teamtune_serve
   reader_pool.cpp
   replays.cpp
   report_cache.cpp
-  server.cpp)
+  server.cpp
+  stored_state.cpp)
 target_include_directories(teamtune_serve PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_serve
   PUBLIC teamtune_reports teamtune_tuner teamtune_db nlohmann_json::nlohmann_json

@@ -1,11 +1,25 @@
 #include "serve/report_cache.h"
 
+#include <time.h>
+
+#include <chrono>
 #include <stdexcept>
 #include <string_view>
 
 namespace teamtune::serve {
 
 namespace {
+
+double thread_cpu_seconds() {
+  timespec now{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 // where the status line goes: no page holds it otherwise (its characters are not text)
 constexpr std::string_view kStatusMark = "\x01status\x01";
 }  // namespace
@@ -28,7 +42,17 @@ std::string RunReport::page(const std::string& status_line) const {
 }
 
 std::shared_ptr<const RunReport> ReportCache::get(const db::Reader& reader, const db::RunSummary& run,
-                                                  const reports::ReportOptions& options) {
+                                                  const reports::ReportOptions& options, const DatabaseStamp& stamp) {
+  std::shared_future<std::shared_ptr<const RunReport>> unchanged;
+  {
+    const std::lock_guard lock(mutex_);
+    const auto found = entries_.find(run.id);
+    if (found != entries_.end() && found->second.stamp == stamp) {
+      found->second.used = ++clock_;
+      unchanged = found->second.report;
+    }
+  }
+  if (unchanged.valid()) return unchanged.get();  // waited for outside the lock
   const std::optional<std::string> version = reader.run_version(run.id);
   if (!version) throw std::invalid_argument(reader.file().string() + ": run " + std::to_string(run.id) + " vanished");
   std::promise<std::shared_ptr<const RunReport>> computing;
@@ -36,11 +60,16 @@ std::shared_ptr<const RunReport> ReportCache::get(const db::Reader& reader, cons
   {
     const std::lock_guard lock(mutex_);
     const auto found = entries_.find(run.id);
-    if (found != entries_.end() && found->second.version == *version) {
+    const bool throttled = found != entries_.end() && run.status == db::RunStatus::kRunning &&
+                           steady_seconds() - found->second.computed_at < cost_factor_ * found->second.cost;
+    if (found != entries_.end() && (found->second.version == *version || throttled)) {
+      // the same run, or a live one computed too recently: the kept data, confirmed at
+      // this stamp so that the version is read once per commit, not once per request
       found->second.used = ++clock_;
+      found->second.stamp = stamp;
       kept = found->second.report;
     } else {
-      entries_[run.id] = {*version, computing.get_future().share(), ++clock_};
+      entries_[run.id] = {stamp, *version, computing.get_future().share(), ++clock_};
       while (entries_.size() > runs_kept_) {
         auto oldest = entries_.begin();
         for (auto it = entries_.begin(); it != entries_.end(); ++it) {
@@ -54,8 +83,18 @@ std::shared_ptr<const RunReport> ReportCache::get(const db::Reader& reader, cons
   try {
     reports::ReportOptions one = options;
     one.runs = {run.name};
+    const double cpu_before = thread_cpu_seconds();
     auto report = std::make_shared<const RunReport>(reports::report_data(reader, one), page_script_);
+    const double cost = thread_cpu_seconds() - cpu_before;
     computing.set_value(report);
+    {
+      const std::lock_guard lock(mutex_);
+      const auto found = entries_.find(run.id);
+      if (found != entries_.end() && found->second.version == *version) {
+        found->second.computed_at = steady_seconds();
+        found->second.cost = cost;
+      }
+    }
     return report;
   } catch (...) {
     computing.set_exception(std::current_exception());

@@ -2,6 +2,12 @@
 // (db::Reader::run_version) and shared by every request for it: a finished run's page
 // costs one computation however often it is opened, and a live run's one per new trial
 // however many pages follow it — the polling pages never compete with the tune for more.
+//
+// A long run costs a second or more of CPU per computation, and a live one changes with
+// every trial: while a run is running, its data is computed again only once
+// kCostFactor times its last computation's CPU time has passed since (a run of 10 000
+// trials every few minutes, a short one every poll), so following a live run costs the
+// machine at most 1 / kCostFactor of a core. A run that is not running is always current.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +20,7 @@
 
 #include "db/reader.h"
 #include "reports/report.h"
+#include "serve/stored_state.h"
 
 namespace teamtune::serve {
 
@@ -38,24 +45,32 @@ class RunReport {
 
 class ReportCache {
  public:
+  static constexpr double kCostFactor = 100;
+
   // `page_script`: what a run's served page carries (reports::ServedPage::script)
-  explicit ReportCache(std::string page_script, std::size_t runs_kept = 8)
-      : page_script_(std::move(page_script)), runs_kept_(runs_kept) {}
+  explicit ReportCache(std::string page_script, std::size_t runs_kept = 8, double cost_factor = kCostFactor)
+      : page_script_(std::move(page_script)), runs_kept_(runs_kept), cost_factor_(cost_factor) {}
 
   // The run's report data with `options` (whose `runs` it sets to the run), computed when
   // the run changed since the kept one; requests that ask while it is computed wait for it.
   // @throws what report_data throws (nothing is kept then).
+  // `stamp`: the database's at the start of the request; while it is the one the kept
+  // data was last confirmed at, the run's version is not even read.
   std::shared_ptr<const RunReport> get(const db::Reader& reader, const db::RunSummary& run,
-                                       const reports::ReportOptions& options);
+                                       const reports::ReportOptions& options, const DatabaseStamp& stamp);
 
  private:
   struct Entry {
+    DatabaseStamp stamp;
     std::string version;
     std::shared_future<std::shared_ptr<const RunReport>> report;
     long used = 0;
+    double computed_at = 0;  // s on the steady clock, when its computation ended
+    double cost = 0;         // s of CPU that computation took
   };
   std::string page_script_;
   std::size_t runs_kept_;
+  double cost_factor_;
   std::mutex mutex_;
   std::map<std::int64_t, Entry> entries_;
   long clock_ = 0;

@@ -29,6 +29,7 @@
 #include "serve/live.h"
 #include "serve/reader_pool.h"
 #include "serve/report_cache.h"
+#include "serve/stored_state.h"
 #include "tuner/git_commit.h"
 #include "tuner/match_executor.h"
 #include "tuner/run_config.h"
@@ -60,8 +61,19 @@ double now_seconds() {
 // The id of a route's (\d{1,18}) group: at most 18 digits, so it always fits.
 std::int64_t id_of(const httplib::Request& request) { return std::stoll(request.matches[1].str()); }
 
-db::RunSummary run_with_id(const db::Reader& reader, std::int64_t id) {
-  for (const db::RunSummary& run : reader.runs()) {
+// One request's view of the database: its reader, and what is kept of the database as of
+// the stamp taken when the request began (serve/stored_state.h).
+struct View {
+  const db::Reader& reader;
+  StoredState& state;
+  DatabaseStamp stamp;
+  std::vector<db::RunSummary> runs() const { return state.runs(reader, stamp); }
+  db::RunActivity activity(std::int64_t run_id) const { return state.activity(reader, run_id, stamp); }
+  std::shared_ptr<const tuner::RunConfig> config(std::int64_t run_id) const { return state.config(reader, run_id, stamp); }
+};
+
+db::RunSummary run_with_id(const View& view, std::int64_t id) {
+  for (const db::RunSummary& run : view.runs()) {
     if (run.id == id) return run;
   }
   throw HttpError(404, "no run with id " + std::to_string(id));
@@ -69,7 +81,7 @@ db::RunSummary run_with_id(const db::Reader& reader, std::int64_t id) {
 
 // The runs of /compare?runs=ID,ID,...: 2 to kMostCompared known ids, each once.
 constexpr std::size_t kMostCompared = 12;
-std::vector<std::string> compared_run_names(const db::Reader& reader, const httplib::Request& request) {
+std::vector<std::string> compared_run_names(const View& view, const httplib::Request& request) {
   const std::string list = request.get_param_value("runs");
   std::vector<std::int64_t> ids;
   for (std::size_t from = 0; from <= list.size();) {
@@ -87,50 +99,21 @@ std::vector<std::string> compared_run_names(const db::Reader& reader, const http
                              std::to_string(ids.size()));
   }
   std::vector<std::string> names;
-  for (const std::int64_t id : ids) names.push_back(run_with_id(reader, id).name);
+  for (const std::int64_t id : ids) names.push_back(run_with_id(view, id).name);
   return names;
 }
 
-// The stored configs of runs, parsed once per stored text: every poll of a run's activity
-// needs its stopping rules, and parsing the config cost more than the rest of the answer.
-class ConfigCache {
- public:
-  // null: a config this build cannot read
-  std::shared_ptr<const tuner::RunConfig> get(const db::Reader& reader, std::int64_t run_id) {
-    const std::optional<db::RunDetail> detail = reader.run_detail(run_id);
-    if (!detail) return nullptr;
-    {
-      const std::lock_guard lock(mutex_);
-      const auto found = parsed_.find(run_id);
-      if (found != parsed_.end() && found->second.first == detail->config_json) return found->second.second;
-    }
-    std::shared_ptr<const tuner::RunConfig> config;
-    try {
-      config = std::make_shared<const tuner::RunConfig>(tuner::stored_run_config(reader, run_id));
-    } catch (const std::invalid_argument&) {
-      // the run is listed, without an ETA
-    }
-    const std::lock_guard lock(mutex_);
-    parsed_[run_id] = {detail->config_json, config};
-    return config;
-  }
-
- private:
-  std::mutex mutex_;
-  std::map<std::int64_t, std::pair<std::string, std::shared_ptr<const tuner::RunConfig>>> parsed_;
-};
-
-json run_json(const db::Reader& reader, const db::RunSummary& run, double now, ConfigCache& configs) {
-  const db::RunActivity activity = reader.activity(run.id);
-  const std::shared_ptr<const tuner::RunConfig> config = configs.get(reader, run.id);
+json run_json(const View& view, const db::RunSummary& run, double now) {
+  const db::RunActivity activity = view.activity(run.id);
+  const std::shared_ptr<const tuner::RunConfig> config = view.config(run.id);
   return run_row(run, activity, live_figures(run, activity, config.get(), now));
 }
 
-json runs_json(const db::Reader& reader, ConfigCache& configs) {
+json runs_json(const View& view) {
   const double now = now_seconds();
   json rows = json::array();
-  for (const db::RunSummary& run : reader.runs()) rows.push_back(run_json(reader, run, now, configs));
-  return {{"database", reader.file().string()}, {"now", now}, {"runs", std::move(rows)}};
+  for (const db::RunSummary& run : view.runs()) rows.push_back(run_json(view, run, now));
+  return {{"database", view.reader.file().string()}, {"now", now}, {"runs", std::move(rows)}};
 }
 
 db::TrialDetail trial_with_id(const db::Reader& reader, std::int64_t id) {
@@ -383,9 +366,11 @@ struct Server::Impl {
   explicit Impl(ServeOptions given)
       : options(std::move(given)),
         readers(options.db),
+        stored(options.db),
         reports_cache(std::string(assets::format_js()) + std::string(assets::live_js())) {}
 
   std::shared_ptr<const db::Reader> reader() { return readers.take(); }
+  View view(const db::Reader& db) { return {db, stored, stored.stamp()}; }
 
   // the routes; every handler may throw HttpError, std::invalid_argument (the database
   // cannot be read as teamtune's: 503) or anything else (500), see the exception handler
@@ -394,27 +379,32 @@ struct Server::Impl {
       send_page(response, runs_page(options.db.string()));
     });
     http.Get("/api/runs", [this](const httplib::Request&, httplib::Response& response) {
-      send_json(response, runs_json(*reader(), configs));
+      const auto lease = reader();
+      send_json(response, runs_json(view(*lease)));
     });
     http.Get(R"(/api/runs/(\d{1,18})/activity)", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
       const db::Reader& db = *lease;
-      send_json(response, run_json(db, run_with_id(db, id_of(request)), now_seconds(), configs));
+      const View now = view(db);
+      send_json(response, run_json(now, run_with_id(now, id_of(request)), now_seconds()));
     });
     http.Get(R"(/api/runs/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
       const db::Reader& db = *lease;
-      const std::shared_ptr<const RunReport> report = reports_cache.get(db, run_with_id(db, id_of(request)), options.report);
+      const View now = view(db);
+      const std::shared_ptr<const RunReport> report =
+          reports_cache.get(db, run_with_id(now, id_of(request)), options.report, now.stamp);
       response.set_header("Cache-Control", "no-store");
       response.set_content(report->text(), "application/json");
     });
     http.Get(R"(/runs/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
       const db::Reader& db = *lease;
-      const db::RunSummary run = run_with_id(db, id_of(request));
+      const View now = view(db);
+      const db::RunSummary run = run_with_id(now, id_of(request));
       // the status line first, so the page never shows more trials than its data holds
-      const json row = run_json(db, run, now_seconds(), configs);
-      send_page(response, reports_cache.get(db, run, options.report)->page(status_line(row)));
+      const json row = run_json(now, run, now_seconds());
+      send_page(response, reports_cache.get(db, run, options.report, now.stamp)->page(status_line(row)));
     });
     // several runs side by side: the report's own comparison (best-so-far curves overlaid,
     // best values side by side) above each run's section
@@ -422,7 +412,7 @@ struct Server::Impl {
       const auto lease = reader();
       const db::Reader& db = *lease;
       reports::ReportOptions report = options.report;
-      report.runs = compared_run_names(db, request);
+      report.runs = compared_run_names(view(db), request);
       const reports::ServedPage served{"", "<p><a href=\"/\">all runs</a></p>\n"};
       send_page(response, reports::render_report(reports::report_data(db, report), &served));
     });
@@ -453,7 +443,7 @@ struct Server::Impl {
       const db::Reader& db = *lease;
       const ReplayKey key = replay_key(request);
       const db::TrialDetail trial = trial_with_id(db, key.trial);
-      send_page(response, watch_page(trial, key, run_with_id(db, trial.summary.run_id), replays->options()));
+      send_page(response, watch_page(trial, key, run_with_id(view(db), trial.summary.run_id), replays->options()));
     });
     http.Get(R"(/api/trials/(\d{1,18})/matches/(\d{1,6})/replay)", [this](const httplib::Request& request,
                                                                           httplib::Response& response) {
@@ -508,7 +498,7 @@ struct Server::Impl {
 
   ServeOptions options;
   ReaderPool readers;
-  ConfigCache configs;
+  StoredState stored;
   ReportCache reports_cache;
   std::unique_ptr<ReplayQueue> replays;
   httplib::Server http;

@@ -1,6 +1,6 @@
 // teamtune serve, a run's page: the report of one run that follows the run while it is
 // written. Every POLL_MS it asks the server for the run's activity (a few hundred bytes);
-// when a trial was added or the status changed it fetches the page again and swaps in its
+// when it holds trials the page does not show or the status changed it fetches the page again and swaps in its
 // <main> and data, and the report's charts are drawn again (teamtuneReport.redraw). It asks
 // only the server that served the page (the page's Content-Security-Policy allows no other).
 (function () {
@@ -9,7 +9,9 @@
   const POLL_MS = 2000;
   const status = document.getElementById('live');
   const run = status.dataset.run;
-  const state = { polls: 0, updates: 0, errors: 0, trials: Number(status.dataset.trials), status: status.dataset.status };
+  // the trials of the page's data, which may be fewer than the status line's (see swapPage)
+  const shown = JSON.parse(document.getElementById('report-data').textContent).runs[0].summary.trials;
+  const state = { polls: 0, updates: 0, errors: 0, trials: shown, status: status.dataset.status };
   window.teamtuneLive = state;
 
   const seconds = window.teamtuneFormat.seconds;
@@ -33,7 +35,11 @@
     if (!main || !island) throw new Error('the served page has no <main> or data');
     document.querySelector('main').replaceWith(document.adoptNode(main));
     document.getElementById('report-data').textContent = island.textContent;
-    return window.teamtuneReport.redraw(JSON.parse(island.textContent));
+    const data = JSON.parse(island.textContent);
+    // the trials the page now shows: of a long live run, the server may hand out data some
+    // trials old (it computes them again only every so often), and then the page asks again
+    state.trials = data.runs[0].summary.trials;
+    return window.teamtuneReport.redraw(data);
   }
 
   function poll() {
@@ -44,7 +50,7 @@
         return response.json();
       })
       .then((row) => {
-        if (row.trials === state.trials && row.status === state.status) {
+        if (row.trials <= state.trials && row.status === state.status) {
           showActivity(row);
           return null;
         }
@@ -55,7 +61,6 @@
           })
           .then(swapPage)
           .then(() => {
-            state.trials = row.trials;
             state.status = row.status;
             state.updates += 1;
             showActivity(row);

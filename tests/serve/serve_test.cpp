@@ -19,6 +19,7 @@
 #include "db/writer.h"
 #include "evaluator/weights.h"
 #include "serve/live.h"
+#include "serve/report_cache.h"
 #include "serve/server.h"
 #include "tests/reports/fixture_database.h"
 
@@ -520,6 +521,53 @@ TEST_F(ReplayQueueTest, AFailedReplayIsReportedOnceThenTriedAgain) {
   ASSERT_TRUE(page);
   EXPECT_EQ(page->status, 303);  // no viewer of a failed replay
   EXPECT_NE(get_json(replay_api(5))["state"], "failed");  // asked again: a new attempt
+}
+
+// A live run's data is computed again only once its cost times the factor has passed; a
+// run that stopped running is current at once.
+TEST(ReportCacheTest, ALiveRunIsComputedAgainOnlyEverySoOften) {
+  const fs::path directory = fs::path(::testing::TempDir()) / ("report_cache_test_" + std::to_string(::getpid()));
+  fs::remove_all(directory);
+  fs::create_directories(directory);
+  const fs::path file = directory / "fixture.db";
+  reports::testing::FixtureOptions fixture;
+  fixture.trials = 30;
+  fixture.second_trials = 0;
+  reports::testing::write_fixture_database(file, fixture);
+  const auto current = [&file] { return *db::Reader(file).find_run("overnight"); };
+  {
+    db::Writer writer(file, db::Durability::kProcessCrashSafe);
+    writer.set_run_status(current().id, db::RunStatus::kRunning);  // as if its tune went on
+  }
+  const auto add_trial = [&] {
+    db::Writer writer(file, db::Durability::kProcessCrashSafe);
+    db::TrialRecord record;
+    record.number = current().trial_count + 1;
+    record.params = db::Reader(file).trial(*current().best_trial_id)->params;
+    record.status = db::TrialStatus::kFailed;
+    record.failure_reason = "added by the test";
+    writer.record_trial(current().id, record);
+  };
+  const auto trials_in = [](const std::shared_ptr<const RunReport>& report) {
+    return report->data()["runs"][0]["summary"]["trials"].get<int>();
+  };
+  ReportCache slow("", 8, 1e9);  // a run that is never computed again while it runs
+  ReportCache eager("", 8, 0);
+  const reports::ReportOptions options;
+  const auto get = [&](ReportCache& cache) {
+    return cache.get(db::Reader(file), current(), options, DatabaseStamp::of(file));
+  };
+  const std::shared_ptr<const RunReport> first = get(slow);
+  EXPECT_EQ(get(eager)->text(), first->text());
+  add_trial();
+  EXPECT_EQ(get(slow), first);  // the kept data
+  EXPECT_EQ(trials_in(get(eager)), trials_in(first) + 1);
+  {
+    db::Writer writer(file, db::Durability::kProcessCrashSafe);
+    writer.set_run_status(current().id, db::RunStatus::kFinished);
+  }
+  EXPECT_EQ(trials_in(get(slow)), trials_in(first) + 1);  // not running: current at once
+  fs::remove_all(directory);
 }
 
 TEST(ServeAddress, LoopbackOnly) {
