@@ -21,9 +21,9 @@ import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import readline from 'node:readline';
 
 import { parseArguments, run } from '../tests/reports/browser/lib.mjs';
+import { startServe } from '../tests/serve/browser/serve.mjs';
 
 const options = Object.assign({
   trials: '10000', repeat: '21', clients: '50', pairs: '3', 'tune-trials': '20', workers: '1',
@@ -45,22 +45,6 @@ const range = (values, digits = 1) => `${Math.min(...values).toFixed(digits)} â€
 const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
 const load = [os.loadavg()[0]];
 
-// `teamtune serve --port 0` on the database; resolves to its origin once it listens
-// user + system CPU seconds of a process so far
-function cpuSeconds(pid) {
-  const fields = fs.readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ');
-  return (Number(fields[11]) + Number(fields[12])) / 100;  // USER_HZ: 100 on Linux
-}
-
-async function startServer(database) {
-  const server = spawn(options.teamtune, ['serve', '--db', database, '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
-  const line = await new Promise((resolve, reject) => {
-    readline.createInterface({ input: server.stdout }).once('line', resolve);
-    server.once('exit', (code) => reject(new Error('teamtune serve exited with ' + code)));
-  });
-  return { server, origin: line.match(/(http:\/\/127\.0\.0\.1:\d+)\//)[1] };
-}
-
 async function timedGet(url) {
   const started = performance.now();
   const response = await fetch(url, { headers: { Connection: 'close' } });
@@ -80,7 +64,7 @@ if (!fs.existsSync(database)) {
               `${(fs.statSync(database).size / 1e6).toFixed(1)} MB`);
 }
 {
-  const { server, origin } = await startServer(database);
+  const { server, origin } = await startServe(options.teamtune, database);
   const runs = await (await fetch(origin + '/api/runs')).json();
   const long = runs.runs.find((r) => r.trials === trials);
   if (!long) throw new Error('no run of ' + trials + ' trials in ' + database);
@@ -159,7 +143,7 @@ async function playedSeconds(polled, index) {
   run(options.teamtune, ['tune', '--db', db, '--run', 'warm-up', '--algorithm', 'LN_COBYLA', '--situations', 'ours_attack',
     '--goals', 'shot_chance', '--opponents', 'chaser', '--matches', '1', '--half-seconds', '1', '--workers', '1',
     '--max-evals', '1', '--validation-matches', '0', '--quiet']);
-  const { server, origin } = await startServer(db);
+  const { server, origin } = await startServe(options.teamtune, db);
   const stop = { now: false };
   const tally = { requests: 0, errors: [] };
   const running = polled ? Array.from({ length: clients }, () => client(origin, stop, tally)) : [];
@@ -196,7 +180,7 @@ for (let pair = 0; pair < Number(options.pairs); ++pair) {
               `${(100 * quiet.cpu / quiet.wall).toFixed(1)} % without clients)`);
 }
 load.push(os.loadavg()[0]);
-console.log(`polling: median ratio ${median(ratios).toFixed(4)} (${range(ratios, 4)}) over ${ratios.length} pairs, ` +
+if (ratios.length) console.log(`polling: median ratio ${median(ratios).toFixed(4)} (${range(ratios, 4)}) over ${ratios.length} pairs, ` +
             `${requests} requests, ${errors.length} errors  target <= 1.01, no errors`);
 if (errors.length) console.log('errors: ' + [...new Set(errors)].slice(0, 5).join('; '));
 console.log(`load average (1 min) ${load.map((l) => l.toFixed(1)).join(' -> ')} on ${os.cpus().length} cores`);

@@ -21,16 +21,12 @@ add_dependencies(serve_command_test teamtune)
 # (docs/SERVE.md): labelled "slow" and "browser" like the report's browser tests. Screenshots go to test-artifacts/serve/.
 find_program(TEAMTUNE_NODE node)
 if(TEAMTUNE_NODE)
-  add_test(NAME serve_browser_live
-    COMMAND ${TEAMTUNE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/live.test.mjs
-      --teamtune $<TARGET_FILE:teamtune>
-      --work ${CMAKE_CURRENT_BINARY_DIR}/browser-work
-      --artifacts ${PROJECT_BINARY_DIR}/test-artifacts/serve)
-  set_tests_properties(serve_browser_live PROPERTIES LABELS "slow;browser" TIMEOUT 240)
-  add_test(NAME serve_browser_watch
-    COMMAND ${TEAMTUNE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/watch.test.mjs
-      --teamtune $<TARGET_FILE:teamtune>
-      --work ${CMAKE_CURRENT_BINARY_DIR}/browser-work
-      --artifacts ${PROJECT_BINARY_DIR}/test-artifacts/serve)
-  set_tests_properties(serve_browser_watch PROPERTIES LABELS "slow;browser" TIMEOUT 240)
+  foreach(name live watch)
+    add_test(NAME serve_browser_${name}
+      COMMAND ${TEAMTUNE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/${name}.test.mjs
+        --teamtune $<TARGET_FILE:teamtune>
+        --work ${CMAKE_CURRENT_BINARY_DIR}/browser-work
+        --artifacts ${PROJECT_BINARY_DIR}/test-artifacts/serve)
+    set_tests_properties(serve_browser_${name} PROPERTIES LABELS "slow;browser" TIMEOUT 240)
+  endforeach()
 endif()

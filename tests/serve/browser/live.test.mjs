@@ -8,10 +8,10 @@ import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
-import readline from 'node:readline';
 import { after, before, test } from 'node:test';
 
 import { freshDirectory, launch, parseArguments, run } from '../../reports/browser/lib.mjs';
+import { recordPage, startServe } from './serve.mjs';
 
 const options = parseArguments();
 const work = freshDirectory(path.join(options.work, 'live'));
@@ -24,7 +24,7 @@ let serve;
 let origin;
 let browser;
 let page;
-const seen = { console: [], errors: [], requests: [] };
+let seen;
 
 function trialsStored() {
   try {
@@ -51,19 +51,10 @@ before(async () => {
     '--matches', '8', '--half-seconds', '20', '--workers', '1', '--max-evals', '200', '--validation-matches', '0',
     '--quiet'], { stdio: 'ignore' });
   await until(() => trialsStored() >= 1, 'the first trial', 60000);
-  serve = spawn(options.teamtune, ['serve', '--db', database, '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
-  const line = await new Promise((resolve, reject) => {
-    readline.createInterface({ input: serve.stdout }).once('line', resolve);
-    serve.once('exit', (code) => reject(new Error('teamtune serve exited with ' + code)));
-  });
-  origin = line.match(/(http:\/\/127\.0\.0\.1:\d+)\//)[1];
+  ({ server: serve, origin } = await startServe(options.teamtune, database));
   browser = await launch();
   page = await browser.context.newPage();
-  page.on('console', (message) => {
-    if (message.type() === 'error' || message.type() === 'warning') seen.console.push(message.type() + ': ' + message.text());
-  });
-  page.on('pageerror', (error) => seen.errors.push(String(error)));
-  page.on('request', (request) => seen.requests.push(request.url()));
+  seen = recordPage(page);
 });
 
 after(async () => {

@@ -6,13 +6,12 @@
 //
 //   node watch.test.mjs --teamtune BIN --work DIR --artifacts DIR
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
-import readline from 'node:readline';
 import { after, before, test } from 'node:test';
 
 import { freshDirectory, launch, parseArguments, run } from '../../reports/browser/lib.mjs';
+import { recordPage, startServe } from './serve.mjs';
 
 const options = parseArguments();
 const work = freshDirectory(path.join(options.work, 'watch'));
@@ -24,7 +23,7 @@ let origin;
 let browser;
 let page;
 let trial;
-const seen = { console: [], errors: [], requests: [] };
+let seen;
 
 before(async () => {
   // two matches long enough to score against a team that stands still
@@ -32,21 +31,12 @@ before(async () => {
     '--situations', 'ours_attack', '--goals', 'shot_chance,possession', '--opponents', 'idle',
     '--matches', '2', '--half-seconds', '100', '--workers', '1', '--max-evals', '1', '--validation-matches', '0',
     '--quiet']);
-  serve = spawn(options.teamtune, ['serve', '--db', database, '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
-  const line = await new Promise((resolve, reject) => {
-    readline.createInterface({ input: serve.stdout }).once('line', resolve);
-    serve.once('exit', (code) => reject(new Error('teamtune serve exited with ' + code)));
-  });
-  origin = line.match(/(http:\/\/127\.0\.0\.1:\d+)\//)[1];
+  ({ server: serve, origin } = await startServe(options.teamtune, database));
   // the trial as the server's API gives it: its matches with seed, side, score and hash
   trial = await (await fetch(origin + '/api/trials/1')).json();
   browser = await launch({ width: 1500, height: 950 });
   page = await browser.context.newPage();
-  page.on('console', (message) => {
-    if (message.type() === 'error' || message.type() === 'warning') seen.console.push(message.type() + ': ' + message.text());
-  });
-  page.on('pageerror', (error) => seen.errors.push(String(error)));
-  page.on('request', (request) => seen.requests.push(request.url()));
+  seen = recordPage(page);
 });
 
 after(async () => {
