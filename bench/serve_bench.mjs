@@ -1,8 +1,9 @@
 // teamtune serve on a long run and under many clients (docs/PERFORMANCE.md, "Serve"):
 //
 //   data     a fixture database with a run of --trials trials of 16 matches (and a second
-//            run of 200): each endpoint asked --repeat times, one request at a time, each
-//            on a new connection as a browser's poll is; the medians. Targets: the run
+//            run of 200): each endpoint asked once (the first, which computes what the
+//            server keeps), then --repeat times, one request at a time, each on a new
+//            connection as a browser's poll is; the medians. Targets: the run
 //            page's data (/api/runs/ID) <= 200 ms, the runs list (/api/runs) <= 50 ms.
 //   polling  a real `teamtune tune` (one worker) plays the same --tune-trials trials with
 //            the server up and no client, then with --clients clients that each do what a
@@ -45,6 +46,12 @@ const range = (values, digits = 1) => `${Math.min(...values).toFixed(digits)} â€
 const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
 const load = [os.loadavg()[0]];
 
+// user + system CPU seconds of a process so far
+function cpuSeconds(pid) {
+  const fields = fs.readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ');
+  return (Number(fields[11]) + Number(fields[12])) / 100;  // USER_HZ: 100 on Linux
+}
+
 async function timedGet(url) {
   const started = performance.now();
   const response = await fetch(url, { headers: { Connection: 'close' } });
@@ -76,7 +83,8 @@ if (!fs.existsSync(database)) {
     ['the runs page', '/', null],
   ];
   for (const [name, route, target] of endpoints) {
-    await timedGet(origin + route);  // once before timing: the page cache of the file
+    // the first request of the server's life computes what it then keeps (docs/SERVE.md)
+    const first = (await timedGet(origin + route)).ms;
     const times = [];
     let bytes = 0;
     for (let k = 0; k < Number(options.repeat); ++k) {
@@ -85,7 +93,8 @@ if (!fs.existsSync(database)) {
       bytes = got.bytes;
     }
     console.log(`${name.padEnd(38)} ${route.padEnd(22)} median ${median(times).toFixed(1).padStart(7)} ms  ` +
-                `(${range(times)})  ${(bytes / 1024).toFixed(0)} KiB` + (target ? `  target <= ${target} ms` : ''));
+                `(${range(times)})  first ${first.toFixed(0)} ms  ${(bytes / 1024).toFixed(0)} KiB` +
+                (target ? `  target <= ${target} ms` : ''));
   }
   server.kill('SIGINT');
 }

@@ -4,8 +4,8 @@
 #pragma once
 
 #include <array>
-#include <nlohmann/json.hpp>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <stdexcept>
