@@ -16,8 +16,8 @@ PACKAGES=(
   cmake ninja-build g++ pkg-config
   libode-dev libeigen3-dev libboost-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libxxhash-dev
   libcairo2-dev
-  # teamtune serve: the HTTP server
-  libcpp-httplib-dev
+  # teamtune serve: the HTTP server, and zlib for its own gzip
+  libcpp-httplib-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libsqlite3-dev libsqlitecpp-dev sqlite3 python3-pandas
   libnlopt-cxx-dev libpagmo-dev

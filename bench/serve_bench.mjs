@@ -5,20 +5,23 @@
 //            server keeps), then --repeat times, one request at a time, each on a new
 //            connection as a browser's poll is; the medians. Targets: the run
 //            page's data (/api/runs/ID) <= 200 ms, the runs list (/api/runs) <= 50 ms.
-//   polling  a real `teamtune tune` (one worker) plays the same --tune-trials trials with
+//   polling  a real `teamtune tune` (--workers) plays the same --tune-trials trials with
 //            the server up and no client, then with --clients clients that each do what a
 //            run page does (ask for the run's activity every 2 s, fetch the page again when
-//            a trial was added); the two alternate --pairs times. Its trials' wall time
+//            a trial was added: bench/serve_clients.mjs, at nice --clients-nice, since
+//            they stand for browsers on other machines); the two alternate --pairs times. Its trials' wall time
 //            (the sum of their stored wall_seconds) is compared per pair: the median
 //            ratio polled / quiet, target <= 1.01, and every request must succeed.
 //
 //   node bench/serve_bench.mjs --teamtune build/release/app/teamtune \
 //     --fixture build/release/tests/reports/report_fixture [--trials 10000] [--repeat 21] \
-//     [--clients 50] [--pairs 3] [--tune-trials 20] [--workers 1] [--work DIR]
+//     [--clients 50] [--clients-nice 19] [--pairs 3] [--tune-trials 20] [--workers 1] \
+//     [--parts data,polling] [--work DIR]
 //
-// The server's own CPU time over each polled tune (from /proc) is printed beside it: on a
-// shared machine it says what the polling costs more steadily than the ratio does.
-import { spawn } from 'node:child_process';
+// The server's own CPU time over each polled tune (from /proc) is printed beside it, and
+// the clients' (this process's): on a shared machine they say what the polling costs more
+// steadily than the ratio does.
+import { fork, spawn } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -27,12 +30,19 @@ import { parseArguments, run } from '../tests/reports/browser/lib.mjs';
 import { startServe } from '../tests/serve/browser/serve.mjs';
 
 const options = Object.assign({
-  trials: '10000', repeat: '21', clients: '50', pairs: '3', 'tune-trials': '20', workers: '1',
+  trials: '10000', repeat: '21', clients: '50', pairs: '3', 'tune-trials': '20', workers: '1', parts: 'data,polling',
+  'clients-nice': '19',
   work: path.join(os.tmpdir(), 'teamtune-serve-bench'),
 }, parseArguments());
 if (!options.teamtune || !options.fixture) {
   console.error('usage: node bench/serve_bench.mjs --teamtune BIN --fixture BIN [--trials N] [--repeat N] ' +
-                '[--clients N] [--pairs N] [--tune-trials N] [--work DIR]');
+                '[--clients N] [--clients-nice N] [--pairs N] [--tune-trials N] [--workers N] [--parts data,polling] ' +
+                '[--work DIR]');
+  process.exit(2);
+}
+const parts = new Set(options.parts.split(','));
+if ([...parts].some((part) => part !== 'data' && part !== 'polling')) {
+  console.error(`--parts ${options.parts}: expected data, polling or both (data,polling)`);
   process.exit(2);
 }
 fs.mkdirSync(options.work, { recursive: true });
@@ -62,15 +72,15 @@ async function timedGet(url) {
 
 // ---- data: the endpoints on a long run ----
 
-const trials = Number(options.trials);
-const database = path.join(options.work, `serve-${trials}.db`);
-if (!fs.existsSync(database)) {
-  const started = performance.now();
-  run(options.fixture, [database, '--trials', String(trials), '--second-trials', '200']);
-  console.log(`fixture: ${trials} + 200 trials x 16 matches in ${((performance.now() - started) / 1000).toFixed(1)} s, ` +
-              `${(fs.statSync(database).size / 1e6).toFixed(1)} MB`);
-}
-{
+if (parts.has('data')) {
+  const trials = Number(options.trials);
+  const database = path.join(options.work, `serve-${trials}.db`);
+  if (!fs.existsSync(database)) {
+    const started = performance.now();
+    run(options.fixture, [database, '--trials', String(trials), '--second-trials', '200']);
+    console.log(`fixture: ${trials} + 200 trials x 16 matches in ${((performance.now() - started) / 1000).toFixed(1)} s, ` +
+                `${(fs.statSync(database).size / 1e6).toFixed(1)} MB`);
+  }
   const { server, origin } = await startServe(options.teamtune, database);
   const runs = await (await fetch(origin + '/api/runs')).json();
   const long = runs.runs.find((r) => r.trials === trials);
@@ -114,37 +124,6 @@ function trialSeconds(db) {
   return rows.reduce((sum, row) => sum + row.wall_seconds, 0);
 }
 
-// one client: a run page's poll (live.js), until told to stop
-async function client(origin, stop, tally) {
-  await sleep(Math.random() * 2000);  // the pages were opened at different times
-  let id = null;
-  let trialsSeen = -1;
-  while (!stop.now) {
-    try {
-      if (id === null) {
-        const list = await (await fetch(origin + '/api/runs')).json();
-        const polled = list.runs.find((r) => r.name === RUN);
-        if (polled) id = polled.id;
-      } else {
-        const response = await fetch(origin + '/api/runs/' + id + '/activity');
-        const row = await response.json();
-        tally.requests += 1;
-        if (response.status !== 200) tally.errors.push('activity: HTTP ' + response.status);
-        if (row.trials !== trialsSeen) {
-          trialsSeen = row.trials;
-          const page = await fetch(origin + '/runs/' + id);
-          await page.arrayBuffer();
-          tally.requests += 1;
-          if (page.status !== 200) tally.errors.push('page: HTTP ' + page.status);
-        }
-      }
-    } catch (error) {
-      tally.errors.push(String(error));
-    }
-    await sleep(2000);
-  }
-}
-
 async function playedSeconds(polled, index) {
   const db = path.join(options.work, `polled-${index}-${polled ? 'clients' : 'quiet'}.db`);
   for (const file of [db, db + '-wal', db + '-shm']) fs.rmSync(file, { force: true });
@@ -153,10 +132,15 @@ async function playedSeconds(polled, index) {
     '--goals', 'shot_chance', '--opponents', 'chaser', '--matches', '1', '--half-seconds', '1', '--workers', '1',
     '--max-evals', '1', '--validation-matches', '0', '--quiet']);
   const { server, origin } = await startServe(options.teamtune, db);
-  const stop = { now: false };
-  const tally = { requests: 0, errors: [] };
-  const running = polled ? Array.from({ length: clients }, () => client(origin, stop, tally)) : [];
-  await sleep(polled ? 2500 : 0);
+  let clientsDone = null;
+  let clientsProcess = null;
+  if (polled) {
+    clientsProcess = fork(new URL('./serve_clients.mjs', import.meta.url), [origin, RUN, String(clients)]);
+    os.setPriority(clientsProcess.pid, Number(options['clients-nice']));
+    clientsDone = new Promise((resolve) => clientsProcess.once('message', resolve));
+    await sleep(2500);
+    clientsProcess.send('mark');
+  }
   const serverCpu = cpuSeconds(server.pid);
   const started = performance.now();
   // spawned, not spawnSync: the clients go on polling while it plays
@@ -167,16 +151,20 @@ async function playedSeconds(polled, index) {
   await tuneDone;
   const wall = (performance.now() - started) / 1000;
   const cpu = cpuSeconds(server.pid) - serverCpu;
-  stop.now = true;
-  await Promise.all(running);
+  let tally = { requests: 0, errors: [], pageBytes: 0, cpuSeconds: 0 };
+  if (polled) {
+    clientsProcess.send('stop');
+    tally = await clientsDone;
+  }
   server.kill('SIGINT');
-  return { seconds: trialSeconds(db), requests: tally.requests, errors: tally.errors, cpu, wall };
+  return { seconds: trialSeconds(db), requests: tally.requests, errors: tally.errors, cpu, clientCpu: tally.cpuSeconds,
+           wall, pageBytes: tally.pageBytes };
 }
 
 const ratios = [];
 let requests = 0;
 const errors = [];
-for (let pair = 0; pair < Number(options.pairs); ++pair) {
+for (let pair = 0; parts.has('polling') && pair < Number(options.pairs); ++pair) {
   const quiet = await playedSeconds(false, pair);
   const polled = await playedSeconds(true, pair);
   ratios.push(polled.seconds / quiet.seconds);
@@ -186,7 +174,9 @@ for (let pair = 0; pair < Number(options.pairs); ++pair) {
               `${polled.seconds.toFixed(2)} s (ratio ${(polled.seconds / quiet.seconds).toFixed(4)}), ` +
               `${polled.requests} requests, ${polled.errors.length} errors; the server's CPU ${polled.cpu.toFixed(2)} s in ` +
               `${polled.wall.toFixed(1)} s (${(100 * polled.cpu / polled.wall).toFixed(1)} % of one core; ` +
-              `${(100 * quiet.cpu / quiet.wall).toFixed(1)} % without clients)`);
+              `${(100 * quiet.cpu / quiet.wall).toFixed(1)} % without clients); the clients' CPU ` +
+              `${(100 * polled.clientCpu / polled.wall).toFixed(1)} % of one core, ` +
+              `${(polled.pageBytes / 1e6).toFixed(1)} MB of pages received`);
 }
 load.push(os.loadavg()[0]);
 if (ratios.length) console.log(`polling: median ratio ${median(ratios).toFixed(4)} (${range(ratios, 4)}) over ${ratios.length} pairs, ` +

@@ -55,14 +55,16 @@ std::string script_json(const nlohmann::json& value) {
 
 std::string inline_script(std::string_view code) {
   std::string out;
-  out.reserve(code.size());
-  for (std::size_t i = 0; i < code.size(); ++i) {
-    if (code[i] == '<' && (starts_with_ignoring_case(code, i, "</script") || starts_with_ignoring_case(code, i, "<!--"))) {
+  out.reserve(code.size() + 64);
+  std::size_t copied = 0;  // code before this is in out
+  for (std::size_t i = code.find('<'); i != std::string_view::npos; i = code.find('<', i + 1)) {
+    if (starts_with_ignoring_case(code, i, "</script") || starts_with_ignoring_case(code, i, "<!--")) {
+      out.append(code.substr(copied, i - copied));
       out += "\\x3c";
-    } else {
-      out += code[i];
+      copied = i + 1;
     }
   }
+  out.append(code.substr(copied));
   return out;
 }
 

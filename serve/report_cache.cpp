@@ -24,12 +24,22 @@ double steady_seconds() {
 constexpr std::string_view kStatusMark = "\x01status\x01";
 }  // namespace
 
-RunReport::RunReport(nlohmann::json data, std::string script)
+std::shared_ptr<const DeflatedPart> PageTail::deflated(std::string_view text) {
+  const std::lock_guard lock(mutex_);
+  if (!part_ || text != text_) {
+    part_ = std::make_shared<const DeflatedPart>(deflate_part(text));
+    text_ = text;
+  }
+  return part_;
+}
+
+RunReport::RunReport(nlohmann::json data, std::string script, std::shared_ptr<PageTail> tail)
     : data_(std::move(data)),
       text_(data_.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)),
-      script_(std::move(script)) {}
+      script_(std::move(script)),
+      tail_(std::move(tail)) {}
 
-std::string RunReport::page(const std::string& status_line) const {
+void RunReport::render() const {
   std::call_once(rendered_, [this] {
     const reports::ServedPage served{script_, std::string(kStatusMark)};
     const std::string page = reports::render_report(data_, &served);
@@ -38,7 +48,33 @@ std::string RunReport::page(const std::string& status_line) const {
     before_status_ = page.substr(0, mark);
     after_status_ = page.substr(mark + kStatusMark.size());
   });
+}
+
+std::string RunReport::page(const std::string& status_line) const {
+  render();
   return before_status_ + status_line + after_status_;
+}
+
+const std::string& RunReport::text_gzip() const {
+  std::call_once(text_compressed_, [this] { text_gzip_ = gzip(text_); });
+  return text_gzip_;
+}
+
+std::string RunReport::page_gzip(const std::string& status_line) const {
+  render();
+  std::call_once(page_compressed_, [this] {
+    before_status_gzip_ = deflate_part(before_status_);
+    // the shared end: everything after the data island (whose JSON never holds "</script>")
+    const std::string_view after = after_status_;
+    const std::size_t island = after.find("id=\"report-data\"");
+    const std::size_t island_end = island == std::string_view::npos ? island : after.find("</script>\n", island);
+    const std::size_t split = island_end == std::string_view::npos ? after.size() : island_end + 10;
+    own_after_status_gzip_ = deflate_part(after.substr(0, split));
+    tail_gzip_ = tail_ ? tail_->deflated(after.substr(split))
+                       : std::make_shared<const DeflatedPart>(deflate_part(after.substr(split)));
+  });
+  const DeflatedPart line = deflate_part(status_line);
+  return gzip_joined({&before_status_gzip_, &line, &own_after_status_gzip_, tail_gzip_.get()});
 }
 
 std::shared_ptr<const RunReport> ReportCache::get(const db::Reader& reader, const db::RunSummary& run,
@@ -84,7 +120,7 @@ std::shared_ptr<const RunReport> ReportCache::get(const db::Reader& reader, cons
     reports::ReportOptions one = options;
     one.runs = {run.name};
     const double cpu_before = thread_cpu_seconds();
-    auto report = std::make_shared<const RunReport>(reports::report_data(reader, one), page_script_);
+    auto report = std::make_shared<const RunReport>(reports::report_data(reader, one), page_script_, page_tail_);
     const double cost = thread_cpu_seconds() - cpu_before;
     computing.set_value(report);
     {

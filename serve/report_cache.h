@@ -17,30 +17,60 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 #include "db/reader.h"
 #include "reports/report.h"
+#include "serve/encoding.h"
 #include "serve/stored_state.h"
 
 namespace teamtune::serve {
 
+// The end every run page of a server shares (the chart libraries and the pages' scripts,
+// about 1 MB), compressed once for all of them.
+class PageTail {
+ public:
+  // `text` compressed: the kept part while the text is the kept one's
+  std::shared_ptr<const DeflatedPart> deflated(std::string_view text);
+
+ private:
+  std::mutex mutex_;
+  std::string text_;
+  std::shared_ptr<const DeflatedPart> part_;
+};
+
 class RunReport {
  public:
-  RunReport(nlohmann::json data, std::string script);
+  // `tail`: where the page's shared end is compressed (nullptr: by this report alone)
+  RunReport(nlohmann::json data, std::string script, std::shared_ptr<PageTail> tail = nullptr);
   const nlohmann::json& data() const { return data_; }
   // the same as JSON text, as /api/runs/ID sends it
   const std::string& text() const { return text_; }
+  // text() gzipped (serve/encoding.h), compressed the first time it is asked for
+  const std::string& text_gzip() const;
   // The run's served page (reports::render_report with the script given to the cache)
   // with `status_line` at its top: rendered once, then only the line changes.
   std::string page(const std::string& status_line) const;
+  // the same gzipped: the page around the line is compressed once (its shared end once
+  // per server), the line per request
+  std::string page_gzip(const std::string& status_line) const;
 
  private:
   nlohmann::json data_;
   std::string text_;
   std::string script_;
+  void render() const;
+
   mutable std::once_flag rendered_;
   mutable std::string before_status_;
   mutable std::string after_status_;
+  mutable std::once_flag text_compressed_;
+  mutable std::string text_gzip_;
+  std::shared_ptr<PageTail> tail_;
+  mutable std::once_flag page_compressed_;
+  mutable DeflatedPart before_status_gzip_;
+  mutable DeflatedPart own_after_status_gzip_;  // the page after the line up to its shared end
+  mutable std::shared_ptr<const DeflatedPart> tail_gzip_;
 };
 
 class ReportCache {
@@ -69,6 +99,7 @@ class ReportCache {
     double cost = 0;         // s of CPU that computation took
   };
   std::string page_script_;
+  std::shared_ptr<PageTail> page_tail_ = std::make_shared<PageTail>();
   std::size_t runs_kept_;
   double cost_factor_;
   std::mutex mutex_;

@@ -16,6 +16,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "base/files.h"
@@ -24,6 +25,7 @@
 #include "reports/assets.h"
 #include "reports/html.h"
 #include "serve/assets.h"
+#include "serve/encoding.h"
 #include "serve/live.h"
 #include "serve/reader_pool.h"
 #include "serve/report_cache.h"
@@ -47,6 +49,7 @@ struct HttpError : std::runtime_error {
   int status;
 };
 
+constexpr const char* kPageType = "text/html; charset=utf-8";
 // The pages allow requests to their own server alone (a run page polls it); nothing else.
 constexpr const char* kPagePolicy =
     "default-src 'none'; connect-src 'self'; script-src 'unsafe-inline' 'unsafe-eval'; "
@@ -317,15 +320,50 @@ std::string watch_page(const db::TrialDetail& trial, const ReplayKey& key, const
   return html;
 }
 
-void send_json(httplib::Response& response, const json& body) {
-  response.set_header("Cache-Control", "no-store");
-  response.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
+// Bodies from this size on go out gzipped to clients that take it; below, the header and
+// the work cost more than the bytes saved.
+constexpr std::size_t kGzipFrom = 1024;
+
+bool takes_gzip(const httplib::Request& request) { return accepts_gzip(request.get_header_value("Accept-Encoding")); }
+
+// `bytes` as the body, as they are: a content provider of known length is the one body
+// httplib does not compress again (serve/encoding.h). `owner` keeps them alive until sent.
+void send_bytes(httplib::Response& response, const std::string& content_type, std::string_view bytes,
+                std::shared_ptr<const void> owner, bool gzipped) {
+  response.set_header("Vary", "Accept-Encoding");
+  if (gzipped) response.set_header("Content-Encoding", "gzip");
+  if (bytes.empty()) {
+    response.set_content("", content_type);
+    return;
+  }
+  response.set_content_provider(bytes.size(), content_type,
+                                [bytes, owner = std::move(owner)](std::size_t offset, std::size_t length,
+                                                                  httplib::DataSink& sink) {
+                                  return sink.write(bytes.data() + offset, length);
+                                });
 }
 
-void send_page(httplib::Response& response, const std::string& html) {
+// a body made for this request: gzipped here when the client takes it and it is large enough
+void send_text(const httplib::Request& request, httplib::Response& response, const std::string& content_type,
+               std::string text) {
+  const bool gzipped = text.size() >= kGzipFrom && takes_gzip(request);
+  auto bytes = std::make_shared<const std::string>(gzipped ? gzip(text) : std::move(text));
+  send_bytes(response, content_type, *bytes, bytes, gzipped);
+}
+
+void send_json(const httplib::Request& request, httplib::Response& response, const json& body) {
+  response.set_header("Cache-Control", "no-store");
+  send_text(request, response, "application/json", body.dump(-1, ' ', false, json::error_handler_t::replace));
+}
+
+void page_headers(httplib::Response& response) {
   response.set_header("Cache-Control", "no-store");
   response.set_header("Content-Security-Policy", kPagePolicy);
-  response.set_content(html, "text/html; charset=utf-8");
+}
+
+void send_page(const httplib::Request& request, httplib::Response& response, std::string html) {
+  page_headers(response);
+  send_text(request, response, kPageType, std::move(html));
 }
 
 // what httplib's own refusals say
@@ -344,8 +382,12 @@ bool is_api(const httplib::Request& request) { return request.path.rfind("/api/"
 void send_error(const httplib::Request& request, httplib::Response& response, int status, const std::string& message) {
   response.status = status;
   const std::string shown = base::shortened(message, 300);
+  // set_content, not send_text: the error handler below tells errors already answered by
+  // their body, and these few bytes are not worth compressing anyway
   if (is_api(request)) {
-    send_json(response, {{"error", shown}});
+    response.set_header("Cache-Control", "no-store");
+    response.set_content(json{{"error", shown}}.dump(-1, ' ', false, json::error_handler_t::replace),
+                         "application/json");
   } else {
     response.set_header("Cache-Control", "no-store");
     response.set_content(shown + "\n", "text/plain; charset=utf-8");
@@ -373,18 +415,18 @@ struct Server::Impl {
   // the routes; every handler may throw HttpError, std::invalid_argument (the database
   // cannot be read as teamtune's: 503) or anything else (500), see the exception handler
   void add_routes() {
-    http.Get("/", [this](const httplib::Request&, httplib::Response& response) {
-      send_page(response, runs_page(options.db.string()));
+    http.Get("/", [this](const httplib::Request& request, httplib::Response& response) {
+      send_page(request, response, runs_page(options.db.string()));
     });
-    http.Get("/api/runs", [this](const httplib::Request&, httplib::Response& response) {
+    http.Get("/api/runs", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
-      send_json(response, runs_json(view(*lease)));
+      send_json(request, response, runs_json(view(*lease)));
     });
     http.Get(R"(/api/runs/(\d{1,18})/activity)", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
       const db::Reader& db = *lease;
       const View now = view(db);
-      send_json(response, run_json(now, run_with_id(now, id_of(request)), now_seconds()));
+      send_json(request, response, run_json(now, run_with_id(now, id_of(request)), now_seconds()));
     });
     http.Get(R"(/api/runs/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
@@ -393,7 +435,8 @@ struct Server::Impl {
       const std::shared_ptr<const RunReport> report =
           reports_cache.get(db, run_with_id(now, id_of(request)), options.report, now.stamp);
       response.set_header("Cache-Control", "no-store");
-      response.set_content(report->text(), "application/json");
+      const bool gzipped = takes_gzip(request);
+      send_bytes(response, "application/json", gzipped ? report->text_gzip() : report->text(), report, gzipped);
     });
     http.Get(R"(/runs/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
@@ -402,7 +445,14 @@ struct Server::Impl {
       const db::RunSummary run = run_with_id(now, id_of(request));
       // the status line first, so the page never shows more trials than its data holds
       const json row = run_json(now, run, now_seconds());
-      send_page(response, reports_cache.get(db, run, options.report, now.stamp)->page(status_line(row)));
+      const std::shared_ptr<const RunReport> report = reports_cache.get(db, run, options.report, now.stamp);
+      page_headers(response);
+      if (takes_gzip(request)) {
+        auto page = std::make_shared<const std::string>(report->page_gzip(status_line(row)));
+        send_bytes(response, kPageType, *page, page, true);
+      } else {
+        send_text(request, response, kPageType, report->page(status_line(row)));
+      }
     });
     // several runs side by side: the report's own comparison (best-so-far curves overlaid,
     // best values side by side) above each run's section
@@ -412,15 +462,15 @@ struct Server::Impl {
       reports::ReportOptions report = options.report;
       report.runs = compared_run_names(view(db), request);
       const reports::ServedPage served{"", "<p><a href=\"/\">all runs</a></p>\n"};
-      send_page(response, reports::render_report(reports::report_data(db, report), &served));
+      send_page(request, response, reports::render_report(reports::report_data(db, report), &served));
     });
     http.Get(R"(/api/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
       const db::Reader& db = *lease;
-      send_json(response, trial_json(db, trial_with_id(db, id_of(request))));
+      send_json(request, response, trial_json(db, trial_with_id(db, id_of(request))));
     });
     http.Get(R"(/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
-      send_page(response, trial_page(trial_with_id(*reader(), id_of(request))));
+      send_page(request, response, trial_page(trial_with_id(*reader(), id_of(request))));
     });
     http.Get(R"(/trials/(\d{1,18})/weights\.json)", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
@@ -432,7 +482,7 @@ struct Server::Impl {
       response.set_header("Content-Disposition",
                           "attachment; filename=\"trial-" + std::to_string(trial.summary.id) + ".json\"");
       response.set_header("Cache-Control", "no-store");
-      response.set_content(weights.to_json().dump(2) + "\n", "application/json");
+      send_text(request, response, "application/json", weights.to_json().dump(2) + "\n");
     });
 
     // a stored match played again: its page follows the replay, the API queues it
@@ -441,12 +491,12 @@ struct Server::Impl {
       const db::Reader& db = *lease;
       const ReplayKey key = replay_key(request);
       const db::TrialDetail trial = trial_with_id(db, key.trial);
-      send_page(response, watch_page(trial, key, run_with_id(view(db), trial.summary.run_id), replays->options()));
+      send_page(request, response, watch_page(trial, key, run_with_id(view(db), trial.summary.run_id), replays->options()));
     });
     http.Get(R"(/api/trials/(\d{1,18})/matches/(\d{1,6})/replay)", [this](const httplib::Request& request,
                                                                           httplib::Response& response) {
       const ReplayKey key = replay_key(request);
-      send_json(response, replay_json(key, replays->state(key, [&] { return replay_job(*reader(), key); })));
+      send_json(request, response, replay_json(key, replays->state(key, [&] { return replay_job(*reader(), key); })));
     });
     http.Get(R"(/trials/(\d{1,18})/matches/(\d{1,6})/replay)", [this](const httplib::Request& request, httplib::Response& response) {
       const ReplayKey key = replay_key(request);
@@ -456,7 +506,12 @@ struct Server::Impl {
         response.set_redirect(match_path(key), 303);
         return;
       }
-      send_page(response, *page);
+      page_headers(response);
+      if (takes_gzip(request)) {
+        send_text(request, response, kPageType, *page);
+      } else {
+        send_bytes(response, kPageType, *page, page, false);
+      }
     });
 
     http.set_exception_handler([](const httplib::Request& request, httplib::Response& response, std::exception_ptr error) {

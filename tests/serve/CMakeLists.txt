@@ -1,11 +1,15 @@
-# serve/: the live figures, and the real server on loopback (httplib's client) answering
+# serve/: the live figures, its gzip, and the real server on loopback (httplib's client) answering
 # the report's fixture database while a writer adds to it. Only with reports/.
 if(NOT TEAMTUNE_REPORTS)
   return()
 endif()
+find_package(ZLIB REQUIRED)
 teamtune_test(serve_test SOURCES serve_test.cpp
-  LIBS teamtune_serve teamtune_tuner teamtune_db teamtune_evaluator PkgConfig::CPP_HTTPLIB nlohmann_json::nlohmann_json
+  LIBS teamtune_serve teamtune_tuner teamtune_db teamtune_evaluator PkgConfig::CPP_HTTPLIB ZLIB::ZLIB
+       nlohmann_json::nlohmann_json
   TIMEOUT 120)
+# the server's own gzip, read back by zlib's decompressor
+teamtune_test(serve_encoding_test SOURCES encoding_test.cpp LIBS teamtune_serve ZLIB::ZLIB)
 # replays are played by the real worker, or by a worker that hangs or fails on a seed
 target_compile_definitions(serve_test PRIVATE
   TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>" TEAMTUNE_FAULT_WORKER="$<TARGET_FILE:tuner_fault_worker>")

@@ -22,6 +22,7 @@
 #include "serve/report_cache.h"
 #include "serve/server.h"
 #include "tests/reports/fixture_database.h"
+#include "tests/serve/gunzip.h"
 
 // last: it brings <resolv.h>, whose _res macro would rename a parameter of Eigen's
 #include <httplib.h>
@@ -278,6 +279,51 @@ TEST_F(ServeTest, ComparesRunsSideBySide) {
     ASSERT_TRUE(result) << b.query;
     EXPECT_EQ(result->status, b.status) << b.query << ": " << result->body;
   }
+}
+
+// What a browser offers (gzip, deflate, br, zstd) gets the server's own gzip, never
+// httplib's Brotli; what the client does not take, it does not get; either way the same
+// bytes once decoded.
+TEST_F(ServeTest, SendsGzipToClientsThatTakeItAndThePlainTextOtherwise) {
+  const std::string run = std::to_string(run_id("overnight"));
+  const std::string trial = std::to_string(best_trial());
+  // two run pages: they share the compressed end of the page
+  const std::string other_run = std::to_string(run_id(reports::testing::kXssRunName));
+  for (const std::string& path : std::vector<std::string>{"/runs/" + run, "/api/runs/" + run, "/runs/" + other_run, "/",
+                                                          "/trials/" + trial, "/trials/" + trial + "/weights.json"}) {
+    const auto get = [&](const std::string& accept) {
+      httplib::Client c = client();
+      c.set_decompress(false);
+      const httplib::Result result = c.Get(path, {{"Accept-Encoding", accept}});
+      EXPECT_TRUE(result) << path;
+      EXPECT_EQ(result->status, 200) << path;
+      EXPECT_EQ(result->get_header_value("Vary"), "Accept-Encoding") << path;
+      return *result;
+    };
+    const httplib::Response plain = get("identity");
+    EXPECT_EQ(plain.get_header_value("Content-Encoding"), "") << path;
+    ASSERT_GT(plain.body.size(), 1024U) << path;
+    for (const char* accept : {"gzip, deflate, br, zstd", "br;q=1, gzip;q=0.5"}) {
+      const httplib::Response gzipped = get(accept);
+      EXPECT_EQ(gzipped.get_header_value("Content-Encoding"), "gzip") << path << " " << accept;
+      EXPECT_LT(gzipped.body.size(), plain.body.size()) << path;
+      EXPECT_EQ(testing::gunzip(gzipped.body), plain.body) << path << " " << accept;
+      EXPECT_EQ(gzipped.get_header_value("Content-Length"), std::to_string(gzipped.body.size())) << path;
+    }
+    for (const char* refused : {"br", "gzip;q=0, br"}) {
+      const httplib::Response other = get(refused);
+      EXPECT_EQ(other.get_header_value("Content-Encoding"), "") << path << " " << refused;
+      EXPECT_EQ(other.body, plain.body) << path << " " << refused;
+    }
+  }
+  // a poll's few hundred bytes are not worth compressing
+  httplib::Client c = client();
+  c.set_decompress(false);
+  const httplib::Result activity = c.Get("/api/runs/" + run + "/activity", {{"Accept-Encoding", "gzip"}});
+  ASSERT_TRUE(activity);
+  EXPECT_LT(activity->body.size(), 1024U);
+  EXPECT_EQ(activity->get_header_value("Content-Encoding"), "");
+  EXPECT_NO_THROW(json::parse(activity->body));
 }
 
 TEST_F(ServeTest, ARunNameIsTextEverywhere) {
