@@ -30,7 +30,7 @@ struct TuneOptions {
   double upper = 1;
   double initial_step = 0.25;
   std::optional<int> population;
-  std::string objective = tuner::Objective::legacy().text();
+  std::string objective = tuner::Objective::defaults().text();
   int matches = 16;
   std::vector<std::string> opponents{"mrb", "chaser"};
   std::uint64_t first_seed = 1;

@@ -67,7 +67,7 @@ struct RunConfig {
   double initial_step = 0.25;           // the initial step of every coordinate (CMA-ES: its sigma)
   evaluator::Weights start = evaluator::Weights::defaults();
   // objective
-  Objective objective = Objective::legacy();
+  Objective objective = Objective::defaults();
   int matches = 16;                     // K per trial
   std::vector<agent::TeamSpec> opponents;  // the pool; each is met on both sides
   std::uint64_t first_seed = 1;         // training seeds first_seed, first_seed + 1, ...

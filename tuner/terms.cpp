@@ -30,6 +30,14 @@ std::optional<Term> term_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+Objective Objective::defaults() {
+  Objective objective;
+  objective.weights[static_cast<std::size_t>(Term::kGoals)] = 1;
+  objective.weights[static_cast<std::size_t>(Term::kExpectedGoals)] = 1;
+  objective.weights[static_cast<std::size_t>(Term::kTerritory)] = 1;
+  return objective;
+}
+
 Objective Objective::legacy() {
   Objective objective;
   objective.weights[static_cast<std::size_t>(Term::kGoals)] = 1;

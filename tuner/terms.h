@@ -22,6 +22,9 @@ using MatchTerms = std::array<double, kTermCount>;
 struct Objective {
   std::array<double, kTermCount> weights{};
 
+  // goals=1,xg=1,territory=1: `tune --objective`'s default, the objective that best
+  // predicted held-out goal difference (docs/TUNING.md, "Which objective")
+  static Objective defaults();
   // goals=1,tie_break=1: the objective of runs before objectives could be chosen
   static Objective legacy();
   // "goals=1,xg=0.5", "xg" (weight 1); throws std::invalid_argument naming `flag`.

@@ -20,6 +20,9 @@ TEST(Objective, ParsesTermsAndWeightsAndWritesThemBackInCatalogueOrder) {
   EXPECT_EQ(Objective::parse(o.text(), "--objective"), o);
   EXPECT_EQ(Objective::parse("territory", "--objective").weight(Term::kTerritory), 1);
   EXPECT_EQ(Objective::legacy().text(), "goals=1,tie_break=1");
+  // the default the validity study chose, which README and docs/TUNING.md state
+  EXPECT_EQ(Objective::defaults().text(), "goals=1,xg=1,territory=1");
+  EXPECT_EQ(RunConfig{}.objective, Objective::defaults());
 }
 
 TEST(Objective, RefusesWhatIsNotAnObjectiveNamingTheFlag) {
@@ -52,9 +55,10 @@ TEST(Objective, ARunConfigReadsBackTheObjectiveItStored) {
   EXPECT_EQ(back.to_json(), config.to_json());
   // and a config that weighs xg names the model it was run with
   EXPECT_TRUE(config.to_json()["objective"]["shot_quality"].is_string());
-  RunConfig legacy;
-  legacy.opponents = RunConfig::default_opponents();
-  EXPECT_TRUE(legacy.to_json()["objective"]["shot_quality"].is_null());
+  RunConfig without_xg;
+  without_xg.opponents = RunConfig::default_opponents();
+  without_xg.objective = Objective::legacy();
+  EXPECT_TRUE(without_xg.to_json()["objective"]["shot_quality"].is_null());
 }
 
 }  // namespace

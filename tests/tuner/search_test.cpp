@@ -81,6 +81,8 @@ RunConfig synthetic_config(int max_evals) {
   for (const GoalId goal : kGoals) config.start.set(kSituation, goal, 0.5);
   config.start.set(kSituation, GoalId::kBallNearOpponentGoal, 0.8);
   config.matches = 2;
+  // the executor's signal is possession alone, which the legacy objective's tie-break weighs
+  config.objective = Objective::legacy();
   config.validation_matches = 2;
   config.initial_step = 0.2;
   config.stopping.max_evals = max_evals;
