@@ -9,8 +9,9 @@
 //            the server up and no client, then with --clients clients that each do what a
 //            run page does (ask for the run's activity every 2 s, fetch the page again when
 //            a trial was added: bench/serve_clients.mjs, at nice --clients-nice, since
-//            they stand for browsers on other machines); the two alternate --pairs times. Its trials' wall time
-//            (the sum of their stored wall_seconds) is compared per pair: the median
+//            they stand for browsers on other machines); the two alternate --pairs
+//            times. Its trials' wall time (the sum of their stored wall_seconds) is
+//            compared per pair: the median
 //            ratio polled / quiet, target <= 1.01, and every request must succeed.
 //
 //   node bench/serve_bench.mjs --teamtune build/release/app/teamtune \
@@ -19,7 +20,7 @@
 //     [--parts data,polling] [--work DIR]
 //
 // The server's own CPU time over each polled tune (from /proc) is printed beside it, and
-// the clients' (this process's): on a shared machine they say what the polling costs more
+// the clients' (serve_clients.mjs's): on a shared machine they say what the polling costs more
 // steadily than the ratio does.
 import { fork, spawn } from 'node:child_process';
 import fs from 'node:fs';

@@ -67,8 +67,9 @@ std::string RunReport::page_gzip(const std::string& status_line) const {
     // the shared end: everything after the data island (whose JSON never holds "</script>")
     const std::string_view after = after_status_;
     const std::size_t island = after.find("id=\"report-data\"");
-    const std::size_t island_end = island == std::string_view::npos ? island : after.find("</script>\n", island);
-    const std::size_t split = island_end == std::string_view::npos ? after.size() : island_end + 10;
+    constexpr std::string_view kIslandEnd = "</script>\n";
+    const std::size_t island_end = island == std::string_view::npos ? island : after.find(kIslandEnd, island);
+    const std::size_t split = island_end == std::string_view::npos ? after.size() : island_end + kIslandEnd.size();
     own_after_status_gzip_ = deflate_part(after.substr(0, split));
     tail_gzip_ = tail_ ? tail_->deflated(after.substr(split))
                        : std::make_shared<const DeflatedPart>(deflate_part(after.substr(split)));

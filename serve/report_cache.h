@@ -56,11 +56,11 @@ class RunReport {
   std::string page_gzip(const std::string& status_line) const;
 
  private:
+  void render() const;
+
   nlohmann::json data_;
   std::string text_;
   std::string script_;
-  void render() const;
-
   mutable std::once_flag rendered_;
   mutable std::string before_status_;
   mutable std::string after_status_;

@@ -57,8 +57,10 @@ TEST(Gzip, TakenWhenTheClientOffersItWithAQualityAbove0) {
                           "*", "deflate, gzip;q=0.001", "gzip;level=1"}) {
     EXPECT_TRUE(accepts_gzip(yes)) << yes;
   }
+  // odd but harmless: a q that is no number counts as 1
+  for (const char* odd : {"gzip;", "gzip;q=", ",,gzip,,", "gzip ;q=x"}) EXPECT_TRUE(accepts_gzip(odd)) << odd;
   for (const char* no : {"", "identity", "br", "deflate, br", "gzip;q=0", "gzip; q=0.000", "*;q=0", "gzipx",
-                         "ungzip"}) {
+                         "ungzip", ",", ";", ";q=1", " , ; "}) {
     EXPECT_FALSE(accepts_gzip(no)) << no;
   }
 }
