@@ -295,7 +295,10 @@ TEST_F(ServeTest, SendsGzipToClientsThatTakeItAndThePlainTextOtherwise) {
       httplib::Client c = client();
       c.set_decompress(false);
       const httplib::Result result = c.Get(path, {{"Accept-Encoding", accept}});
-      EXPECT_TRUE(result) << path;
+      if (!result) {
+        ADD_FAILURE() << path << ": no answer";
+        return httplib::Response{};
+      }
       EXPECT_EQ(result->status, 200) << path;
       EXPECT_EQ(result->get_header_value("Vary"), "Accept-Encoding") << path;
       return *result;
