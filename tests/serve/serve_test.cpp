@@ -21,6 +21,7 @@
 #include "serve/live.h"
 #include "serve/report_cache.h"
 #include "serve/server.h"
+#include "tests/app/cli.h"
 #include "tests/reports/fixture_database.h"
 #include "tests/serve/gunzip.h"
 
@@ -480,6 +481,42 @@ TEST_F(ServeTest, AFloodOfRequestsWhileAWriterStoresTrials) {
 
 // The fixture's stored matches were never played (their scores and hashes are made up):
 // played again, each differs, and the server says so instead of hiding it.
+// The same against a real `teamtune tune` process: it must end its run as it would
+// alone (exit 0, no lock error) while 16 clients flood the server, their count bounded.
+TEST_F(ServeTest, AFloodOfRequestsWhileARealTuneWritesTrials) {
+  std::atomic<bool> tuning{true};
+  app::testing::CommandOutput tune;
+  std::thread tuner([&] {
+    tune = app::testing::teamtune("tune --db " + db_.string() +
+                                  " --run flooded --algorithm LN_COBYLA --situations ours_attack"
+                                  " --goals shot_chance,possession --opponents chaser --matches 2 --half-seconds 2"
+                                  " --workers 1 --max-evals 12 --validation-matches 0 --quiet");
+    tuning = false;
+  });
+  std::atomic<int> answered{0};
+  std::atomic<int> failed{0};
+  std::vector<std::thread> clients;
+  for (int c = 0; c < 16; ++c) {
+    clients.emplace_back([&, c] {
+      const std::vector<std::string> paths{"/", "/api/runs", "/api/runs/1/activity", "/runs/1"};
+      for (int r = 0; r < 200 && tuning; ++r) {
+        const httplib::Result result = client().Get(paths[static_cast<std::size_t>(c + r) % paths.size()]);
+        (result && result->status == 200 ? answered : failed) += 1;
+      }
+    });
+  }
+  for (std::thread& t : clients) t.join();
+  tuner.join();
+  EXPECT_EQ(tune.exit_code, 0) << tune.err;
+  EXPECT_EQ(tune.err.find("lock"), std::string::npos) << tune.err;
+  EXPECT_EQ(failed, 0);
+  EXPECT_GT(answered, 16);
+  const auto run = db::Reader(db_).find_run("flooded");
+  ASSERT_TRUE(run);
+  EXPECT_EQ(run->trial_count, 12);
+  EXPECT_EQ(get_json("/api/runs/" + std::to_string(run->id) + "/activity")["trials"], 12);
+}
+
 TEST_F(ServeTest, AReplayIsPlayedAgainAndAMismatchIsShown) {
   const db::TrialDetail stored = *db::Reader(db_).trial(best_trial());
   const std::string match = "/trials/" + std::to_string(stored.summary.id) + "/matches/1";
