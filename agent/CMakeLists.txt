@@ -5,6 +5,7 @@ file(READ ${kick_calibration} KICK_CALIBRATION_JSON)
 configure_file(kick_calibration_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/kick_calibration_data.cpp @ONLY)
 
 add_library(teamtune_agent
+  decision_names.cpp
   executor.cpp
   field.cpp
   kick_model.cpp

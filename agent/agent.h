@@ -19,7 +19,15 @@ struct DecisionReport {
   int situation = 0;               // evaluator::TacticalSituation
   std::int32_t team_action = -1;   // evaluator::TeamAction::code()
   std::int32_t previous_action = -1;  // the team action it held before (maintain)
+  int action_kind = -1;            // evaluator::TeamActionKind of team_action (-1 for none)
 };
+
+// The names of what a DecisionReport holds as numbers, for the match statistics (the
+// simulator tallies decisions by number and does not include the decision layer).
+int situation_count();
+const char* situation_label(int situation);  // "ours_attack", ...
+int action_kind_count();
+const char* action_kind_label(int kind);     // "pass", "dribble", ...
 
 class Agent {
  public:

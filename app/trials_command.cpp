@@ -12,6 +12,7 @@
 #include "app/command.h"
 #include "app/tabular.h"
 #include "db/reader.h"
+#include "tuner/profile.h"
 
 namespace teamtune::app {
 namespace {
@@ -23,6 +24,8 @@ struct TrialsOptions {
   std::string order = "objective";
   std::optional<std::int64_t> trial_id;
   bool matches = false;
+  bool profile = false;
+  std::optional<std::int64_t> beside;
   std::string format = "table";
 };
 
@@ -142,6 +145,89 @@ Tabular match_rows(const std::vector<db::MatchRow>& matches, bool with_stats, co
   return table;
 }
 
+// A trial's behaviour profile over its own matches, and the one it is set beside: the
+// trial given by --beside, else the run's trial of the default weights (if it is not this
+// one). Matches stored before profiles existed leave it empty.
+struct ProfileView {
+  tuner::TrialProfile profile;
+  std::optional<tuner::TrialProfile> beside;
+  std::optional<std::int64_t> beside_id;
+  std::string beside_label;  // "trial 1 (the default weights)"
+  std::vector<std::string> contrasts;
+};
+
+ProfileView profile_view(const db::Reader& reader, const db::TrialDetail& trial, const TrialsOptions& options,
+                         const std::string& source) {
+  ProfileView view;
+  view.profile = tuner::profile_of(trial.matches, source);
+  std::optional<std::int64_t> other = options.beside;
+  bool is_default = false;
+  if (!other) {
+    other = tuner::default_weights_trial(reader, trial.summary.run_id);
+    is_default = other.has_value();
+    if (other == trial.summary.id) other.reset();
+  }
+  if (!other) return view;
+  const auto beside = reader.trial(*other);
+  if (!beside) {
+    throw std::invalid_argument(reader.file().string() + ": --beside " + std::to_string(*other) + ": no trial with that id");
+  }
+  view.beside = tuner::profile_of(beside->matches, reader.file().string() + ": trial " + std::to_string(*other));
+  view.beside_id = other;
+  view.beside_label = "trial " + std::to_string(*other) + (is_default ? " (the default weights)" : "") + " of run '" +
+                      base::terminal_text(beside->run_name) + "'";
+  view.contrasts = tuner::profile_contrasts(view.profile, *view.beside);
+  return view;
+}
+
+nlohmann::ordered_json optional_cell(const auto& value) {
+  return value ? nlohmann::ordered_json(*value) : nlohmann::ordered_json(nullptr);
+}
+
+Tabular profile_rows(const ProfileView& view) {
+  Tabular table;
+  table.columns = {{"situation"}, {"of_decisions", 3}, {"kind"}, {"chosen", 3}, {"kicks"}, {"success", 3}};
+  if (view.beside) {
+    table.columns.insert(table.columns.end(),
+                         {{"beside_of_decisions", 3}, {"beside_chosen", 3}, {"beside_kicks"}, {"beside_success", 3}});
+  }
+  const tuner::TrialProfile* beside = view.beside ? &*view.beside : nullptr;
+  for (const tuner::ProfileRow& row : tuner::profile_rows(view.profile, beside)) {
+    std::vector<nlohmann::ordered_json> cells{row.situation, row.situation_share, row.kind, row.choice_share,
+                                              row.kicks,     optional_cell(row.success)};
+    if (view.beside) {
+      cells.insert(cells.end(), {optional_cell(row.beside_situation_share), optional_cell(row.beside_choice_share),
+                                 optional_cell(row.beside_kicks), optional_cell(row.beside_success)});
+    }
+    table.rows.push_back(std::move(cells));
+  }
+  return table;
+}
+
+void print_profile_table(const ProfileView& view, const std::string& error) {
+  const tuner::TrialProfile& p = view.profile;
+  if (!error.empty()) {
+    std::cout << "\nbehaviour profile: not shown: " << error << "\n";
+    return;
+  }
+  if (p.matches_without == p.matches) {
+    std::cout << "\nbehaviour profile: none stored (its matches were played before profiles existed, or by a team "
+                 "without a decision layer)\n";
+    return;
+  }
+  std::cout << "\nbehaviour profile over " << p.matches - p.matches_without << " matches";
+  if (view.beside) {
+    std::cout << ", beside " << view.beside_label << " over " << view.beside->matches - view.beside->matches_without
+              << " matches";
+  }
+  std::cout << ":\n";
+  for (const std::string& line : view.contrasts) std::cout << "  " << line << "\n";
+  print_tabular(std::cout, profile_rows(view), OutputFormat::kTable);
+  std::cout << "(of_decisions: the situation's share of the team's decisions; chosen: the kind's share of the "
+               "situation's; success: of the kicks made under it, shots on target, else the ball kept; "
+               "docs/ANALYSIS.md)\n";
+}
+
 std::string headline(const db::TrialDetail& trial) {
   const db::TrialSummary& s = trial.summary;
   char objective[96] = "no objective";
@@ -166,13 +252,14 @@ std::string headline(const db::TrialDetail& trial) {
 // headline says already), the weights, and with `matches` its own matches, then each
 // further block's under the block's name.
 void print_trial_table(const db::TrialDetail& trial, const std::vector<db::StoredBlock>& blocks, bool matches,
-                       const std::string& source) {
+                       const ProfileView& profile, const std::string& profile_error, const std::string& source) {
   std::cout << headline(trial) << "\n\n";
   if (raced(trial.summary)) {
     print_tabular(std::cout, block_rows(blocks, source), OutputFormat::kTable);
     std::cout << '\n';
   }
   print_tabular(std::cout, weight_matrix(trial), OutputFormat::kTable);
+  print_profile_table(profile, profile_error);
   if (!matches) return;
   std::cout << '\n';
   print_tabular(std::cout, match_rows(trial.matches, false, source), OutputFormat::kTable);
@@ -193,13 +280,26 @@ int show_trial(const db::Reader& reader, const TrialsOptions& options) {
   // are shown with --matches in a table or JSON (CSV keeps the one table of before)
   const std::vector<db::StoredBlock> blocks = reader.blocks(trial->summary.id, options.matches);
   const std::string source = reader.file().string() + ": trial " + std::to_string(trial->summary.id);
+  // A table shows damaged stored statistics as their text (to look at them), so there
+  // a profile that cannot be read is a note in its place; CSV and JSON refuse it.
+  ProfileView profile;
+  std::string profile_error;
+  try {
+    profile = profile_view(reader, *trial, options, source);
+  } catch (const std::invalid_argument& error) {
+    if (format != OutputFormat::kTable || options.beside) throw;
+    profile_error = error.what();
+  }
   switch (format) {
     case OutputFormat::kTable:
-      print_trial_table(*trial, blocks, options.matches, source);
+      print_trial_table(*trial, blocks, options.matches, profile, profile_error, source);
       break;
     case OutputFormat::kCsv:
-      // CSV holds one table: the matches when asked for, otherwise the weights
-      print_tabular(std::cout, options.matches ? match_rows(trial->matches, false, source) : weight_rows(*trial),
+      // CSV holds one table: the matches or the profile when asked for, otherwise the weights
+      print_tabular(std::cout,
+                    options.matches   ? match_rows(trial->matches, false, source)
+                    : options.profile ? profile_rows(profile)
+                                      : weight_rows(*trial),
                     OutputFormat::kCsv);
       break;
     case OutputFormat::kJson: {
@@ -213,6 +313,11 @@ int show_trial(const db::Reader& reader, const TrialsOptions& options) {
       }
       document["blocks"] = std::move(block_list);
       document["weights"] = tabular_json(weight_rows(*trial));
+      nlohmann::ordered_json profile_json{{"matches", profile.profile.matches - profile.profile.matches_without},
+                                          {"beside_trial", optional_cell(profile.beside_id)},
+                                          {"contrasts", profile.contrasts},
+                                          {"rows", tabular_json(profile_rows(profile))}};
+      document["profile"] = std::move(profile_json);
       if (options.matches) document["matches"] = tabular_json(match_rows(trial->matches, true, source));
       std::cout << document.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << '\n';
       break;
@@ -238,7 +343,7 @@ int run_trials(const TrialsOptions& options) {
 }  // namespace
 
 Command trials_command() {
-  return {"trials", "List the trials of a run, best first, or show one trial's blocks, weights and matches",
+  return {"trials", "List the trials of a run, best first, or show one trial's blocks, weights, behaviour profile and matches",
           [](CLI::App& sub) -> std::function<int()> {
             auto options = std::make_shared<TrialsOptions>();
             sub.add_option("--db", options->db_path, "The trial database (never created by this command)")
@@ -254,7 +359,15 @@ Command trials_command() {
                               ->excludes(run)
                               ->excludes(top)
                               ->excludes(order);
-            sub.add_flag("--matches", options->matches, "With --trial: also its matches")->needs(trial);
+            auto* matches = sub.add_flag("--matches", options->matches, "With --trial: also its matches")->needs(trial);
+            sub.add_option("--beside", options->beside,
+                           "With --trial: set its behaviour profile beside this trial's (by id; default: the run's "
+                           "trial of the default weights, if it has one)")
+                ->needs(trial);
+            sub.add_flag("--profile", options->profile,
+                         "With --trial --format csv: print the behaviour profile instead of the weights")
+                ->needs(trial)
+                ->excludes(matches);
             add_format_option(sub, options->format);
             return [options] { return run_trials(*options); };
           }};

@@ -15,6 +15,13 @@ constexpr double kClearLength = 25.0;    // m
 constexpr double kShotPostInset = 0.6;   // m inside the post that a post shot aims at
 constexpr double kFieldInset = 1.0;      // m inside the lines that targets are kept
 
+Eigen::Vector2d inside(const Eigen::Vector2d& p, const base::FieldGeometry& field) {
+  return {std::clamp(p.x(), -field.half_length() + kFieldInset, field.half_length() - kFieldInset),
+          std::clamp(p.y(), -field.half_width() + kFieldInset, field.half_width() - kFieldInset)};
+}
+
+}  // namespace
+
 const char* kind_name(TeamActionKind kind) {
   switch (kind) {
     case TeamActionKind::kPass: return "pass";
@@ -26,13 +33,6 @@ const char* kind_name(TeamActionKind kind) {
   }
   return "?";
 }
-
-Eigen::Vector2d inside(const Eigen::Vector2d& p, const base::FieldGeometry& field) {
-  return {std::clamp(p.x(), -field.half_length() + kFieldInset, field.half_length() - kFieldInset),
-          std::clamp(p.y(), -field.half_width() + kFieldInset, field.half_width() - kFieldInset)};
-}
-
-}  // namespace
 
 TeamAction TeamAction::from_code(std::int32_t code) {
   TeamAction a;

@@ -22,6 +22,7 @@ enum class TeamActionKind : std::uint8_t {
   kFormation,  // nobody goes for the ball; everybody takes position
 };
 inline constexpr int kTeamActionKinds = 6;
+const char* kind_name(TeamActionKind kind);  // "pass", "dribble", ...
 
 // The forms of a team action: the details only its main player carries out.
 enum Form : std::uint8_t {

@@ -30,6 +30,10 @@ nlohmann::json match_record(const simcore::Match& match, const simcore::MatchRes
   for (int s = 0; s < evaluator::kSituationCount; ++s) {
     header["situations"].push_back(evaluator::situation_name(static_cast<evaluator::TacticalSituation>(s)));
   }
+  header["action_kinds"] = nlohmann::json::array();
+  for (int k = 0; k < evaluator::kTeamActionKinds; ++k) {
+    header["action_kinds"].push_back(evaluator::kind_name(static_cast<evaluator::TeamActionKind>(k)));
+  }
   nlohmann::json names = nlohmann::json::object();
   for (const std::int32_t code : recorder->team_actions()) {
     names[std::to_string(code)] = evaluator::TeamAction::from_code(code).name();

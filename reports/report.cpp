@@ -333,6 +333,48 @@ std::string objective_section(const json& run) {
   return html + "</tbody></table></div>\n</div>\n";
 }
 
+// The best trial's behaviour profile beside the default weights' (the run's trial of them).
+std::string profile_section(const json& run) {
+  const json& profile = run["profile"];
+  const std::string anchor = run_anchor(run);
+  std::string html = "<div class=\"block\" id=\"" + anchor + "-profile\">\n<h3>Behaviour: best trial beside the default</h3>\n";
+  if (profile.is_null()) {
+    return html + empty_note("No behaviour profile: no best trial yet, or its matches were stored before profiles existed.") +
+           "</div>\n";
+  }
+  const bool beside = !profile["beside_number"].is_null();
+  html += "<p class=\"note\">What the tuned team's field players chose in each tactical situation over best trial #" +
+          profile["number"].dump() + "'s " + profile["matches"].dump() + " matches" +
+          (beside ? ", beside trial #" + profile["beside_number"].dump() + " (the default weights, the same seeds)"
+                  : std::string(" (no trial of this run plays the default weights)")) +
+          ". <em>of decisions</em>: the situation's share of all decisions; <em>chosen</em>: the kind's share of the "
+          "situation's decisions; <em>success</em>: of the kicks made under it, shots on target, else the ball kept by "
+          "the team (docs/ANALYSIS.md, \"Behaviour profiles\").</p>\n";
+  if (!profile["contrasts"].empty()) {
+    html += "<ul class=\"contrasts\">";
+    for (const json& line : profile["contrasts"]) html += "<li>" + text(line) + "</li>";
+    html += "</ul>\n";
+  }
+  html += "<div class=\"scroll\"><table class=\"profile\"><thead><tr><th>situation</th><th>kind</th>"
+          "<th>of decisions</th><th>chosen</th><th>kicks</th><th>success</th>";
+  if (beside) html += "<th>default: of decisions</th><th>chosen</th><th>kicks</th><th>success</th>";
+  html += "</tr></thead><tbody>\n";
+  const auto share = [](const json& value) { return value.is_number() ? fixed(value.get<double>() * 100, 1) + " %" : std::string("–"); };
+  for (const json& row : profile["rows"]) {
+    html += "<tr><td>" + text(row["situation"]) + "</td><td>" + text(row["kind"]) + "</td><td class=\"num\">" +
+            share(row["of_decisions"]) + "</td><td class=\"num\">" + share(row["chosen"]) + "</td><td class=\"num\">" +
+            count(row["kicks"]) + "</td><td class=\"num\">" + share(row["success"]) + "</td>";
+    if (beside) {
+      html += "<td class=\"num\">" + share(row["beside_of_decisions"]) + "</td><td class=\"num\">" +
+              share(row["beside_chosen"]) + "</td><td class=\"num\">" + count(row["beside_kicks"]) +
+              "</td><td class=\"num\">" + share(row["beside_success"]) + "</td>";
+    }
+    html += "</tr>\n";
+  }
+  return html + "</tbody></table></div>\n<p class=\"note\">From the shell: <code>teamtune trials --db FILE --trial " +
+         profile["trial_id"].dump() + "</code> (CSV: <code>--format csv --profile</code>).</p>\n</div>\n";
+}
+
 // What the race made of a candidate, in words.
 std::string race_fate(const json& candidate) {
   const json& decision = candidate["decision"];
@@ -426,7 +468,7 @@ std::string run_section(const json& run, std::size_t index) {
           "-importance\">importance</a><a href=\"#" + anchor + "-validation\">held-out</a><a href=\"#" + anchor +
           "-matches\">match statistics</a><a href=\"#" + anchor + "-top\">top trials</a><a href=\"#" + anchor +
           "-objective\">objective</a>" + (run["race"].is_null() ? std::string() : "<a href=\"#" + anchor + "-race\">race</a>") +
-          "</nav>\n";
+          "<a href=\"#" + anchor + "-profile\">behaviour</a></nav>\n";
   html += summary_section(run);
 
   const json& summary = run["summary"];
@@ -509,6 +551,7 @@ std::string run_section(const json& run, std::size_t index) {
   html += top_trials_section(run);
   html += objective_section(run);
   html += race_section(run);
+  html += profile_section(run);
   return html + "</section>\n";
 }
 

@@ -15,6 +15,7 @@
 #include "evaluator/situation.h"
 #include "reports/importance.h"
 #include "reports/report.h"
+#include "tuner/profile.h"
 #include "tuner/run_config.h"
 #include "tuner/terms.h"
 
@@ -588,6 +589,49 @@ json events_section(const db::Reader& reader, std::int64_t run_id) {
   return events;
 }
 
+json optional_json(const auto& value) { return value ? json(*value) : json(nullptr); }
+
+// The best trial's behaviour profile over its own matches, beside the run's trial of the
+// default weights when it has one (docs/ANALYSIS.md, "Behaviour profiles"). Null without
+// a best trial or when its matches carry no profile.
+json profile_section(const db::Reader& reader, const RunTrials& trials) {
+  const db::TrialSummary* best = trials.best();
+  if (best == nullptr) return nullptr;
+  const std::optional<db::TrialDetail> detail = reader.trial(best->id);
+  if (!detail) return nullptr;
+  const std::string file = reader.file().string();
+  const tuner::TrialProfile ours = tuner::profile_of(detail->matches, file + ": trial " + std::to_string(best->id));
+  if (ours.matches == ours.matches_without) return nullptr;
+  std::optional<tuner::TrialProfile> beside;
+  json beside_number = nullptr;
+  if (const auto other = tuner::default_weights_trial(reader, best->run_id); other && *other != best->id) {
+    if (const auto found = reader.trial(*other)) {
+      beside = tuner::profile_of(found->matches, file + ": trial " + std::to_string(*other));
+      beside_number = found->summary.number;
+    }
+  }
+  json rows = json::array();
+  for (const tuner::ProfileRow& row : tuner::profile_rows(ours, beside ? &*beside : nullptr)) {
+    rows.push_back({{"situation", row.situation},
+                    {"kind", row.kind},
+                    {"of_decisions", row.situation_share},
+                    {"chosen", row.choice_share},
+                    {"kicks", row.kicks},
+                    {"success", optional_json(row.success)},
+                    {"beside_of_decisions", optional_json(row.beside_situation_share)},
+                    {"beside_chosen", optional_json(row.beside_choice_share)},
+                    {"beside_kicks", optional_json(row.beside_kicks)},
+                    {"beside_success", optional_json(row.beside_success)}});
+  }
+  return {{"trial_id", best->id},
+          {"number", best->number},
+          {"matches", ours.matches - ours.matches_without},
+          {"beside_number", beside_number},
+          {"beside_matches", beside ? json(beside->matches - beside->matches_without) : json(nullptr)},
+          {"contrasts", beside ? json(tuner::profile_contrasts(ours, *beside)) : json::array()},
+          {"rows", rows}};
+}
+
 json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions& options) {
   const std::optional<db::RunDetail> detail = reader.run_detail(run_id);
   if (!detail) throw std::invalid_argument(reader.file().string() + ": run " + std::to_string(run_id) + " vanished");
@@ -616,6 +660,7 @@ json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions
           {"top_trials", top_trials_section(trials, axes, options.top_trials)},
           {"objective", objective_section(reader, trials, config, options.top_trials)},
           {"race", race_section(reader, run_id, trials, config)},
+          {"profile", profile_section(reader, trials)},
           {"events", events_section(reader, run_id)}};
   // only a config that could not be read has one: the page says so and shows the stored text
   if (!config.typed) data["config_error"] = config.error;

@@ -93,6 +93,10 @@ void Match::initialise() {
   const int per_team = config_.player.per_team;
   state_.players.resize(2 * per_team);
   state_.decisions.resize(2 * per_team);
+  for (TeamTally& team : state_.tally.teams) {
+    team.profile.kinds = agent::action_kind_count();
+    team.profile.cells.assign(static_cast<std::size_t>(agent::situation_count() * team.profile.kinds), {});
+  }
   for (int i = 0; i < 2 * per_team; ++i) {
     PlayerState& player = state_.players[i];
     player.side = i < per_team ? Side::kLeft : Side::kRight;
@@ -351,10 +355,12 @@ void Match::note_decision(int player) {
   const agent::DecisionReport report = agents_[static_cast<std::size_t>(player)]->decision_report();
   if (!report.valid || report.time != time()) return;
   state_.decisions[player] = report;
+  if (recorder_) recorder_->decision(time(), player, report);
   const PlayerState& p = state_.players[player];
   if (p.unum == 1) return;  // the goalie plays its own part
   TeamTally& team = state_.tally.teams[index_of(p.side)];
   ++team.decisions;
+  if (ProfileCell* cell = team.profile.cell(report.situation, report.action_kind)) ++cell->decisions;
   count_vote(p.side, report);
   if (observer_ != nullptr) observer_->decided(*this, player, report);
 }

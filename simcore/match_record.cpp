@@ -10,12 +10,23 @@ namespace teamtune::simcore {
 namespace {
 
 std::int32_t millimetres(double metres) { return static_cast<std::int32_t>(std::lround(metres * 1000.0)); }
+std::int32_t milliseconds(double seconds) { return static_cast<std::int32_t>(std::lround(seconds * 1000.0)); }
+
+// rows of `width` integers
+nlohmann::json rows_of(const std::vector<std::int32_t>& values, std::size_t width) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t start = 0; start + width <= values.size(); start += width) {
+    rows.push_back(std::vector<std::int32_t>(values.begin() + static_cast<std::ptrdiff_t>(start),
+                                             values.begin() + static_cast<std::ptrdiff_t>(start + width)));
+  }
+  return rows;
+}
 
 }  // namespace
 
 void MatchRecorder::frame(const MatchState& state, const Physics& physics, double time, double game_time) {
-  frames_.push_back(static_cast<std::int32_t>(std::lround(time * 1000.0)));
-  frames_.push_back(static_cast<std::int32_t>(std::lround(game_time * 1000.0)));
+  frames_.push_back(milliseconds(time));
+  frames_.push_back(milliseconds(game_time));
   frames_.push_back(static_cast<std::int32_t>(state.mode));
   frames_.push_back(index_of(state.mode_side));
   frames_.push_back(state.score[0]);
@@ -45,6 +56,16 @@ void MatchRecorder::event(double time, double game_time, GameMode mode, Side sid
                      {"score", {score[0], score[1]}}});
 }
 
+void MatchRecorder::decision(double time, int player, const agent::DecisionReport& report) {
+  decisions_.insert(decisions_.end(), {milliseconds(time), player, report.situation, report.action_kind});
+}
+
+void MatchRecorder::touch(double time, double game_time, int player, bool kicked) {
+  touches_.insert(touches_.end(), {milliseconds(time), milliseconds(game_time), player, kicked ? 1 : 0});
+}
+
+void MatchRecorder::placement(double time) { placements_.push_back(milliseconds(time)); }
+
 nlohmann::json MatchRecorder::to_json(const nlohmann::json& header, const MatchResult& result) const {
   nlohmann::json record = header;
   record["format"] = "teamtune-match-record";
@@ -57,14 +78,13 @@ nlohmann::json MatchRecorder::to_json(const nlohmann::json& header, const MatchR
   for (int m = 0; m <= static_cast<int>(GameMode::kGameOver); ++m) {
     record["modes"].push_back(game_mode_name(static_cast<GameMode>(m)));
   }
-  const std::size_t width = frame_width();
-  nlohmann::json frames = nlohmann::json::array();
-  for (std::size_t start = 0; start + width <= frames_.size(); start += width) {
-    frames.push_back(std::vector<std::int32_t>(frames_.begin() + static_cast<std::ptrdiff_t>(start),
-                                               frames_.begin() + static_cast<std::ptrdiff_t>(start + width)));
-  }
-  record["frames"] = std::move(frames);
+  record["frames"] = rows_of(frames_, frame_width());
   record["events"] = events_;
+  record["decision_columns"] = {"time_ms", "player", "situation", "action_kind"};
+  record["decisions"] = rows_of(decisions_, 4);
+  record["touch_columns"] = {"time_ms", "game_time_ms", "player", "kicked"};
+  record["touches"] = rows_of(touches_, 4);
+  record["placements_ms"] = placements_;
   record["result"] = result.to_json();
   return record;
 }

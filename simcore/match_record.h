@@ -25,6 +25,12 @@ class MatchRecorder {
   void frame(const MatchState& state, const Physics& physics, double time, double game_time);
   // A referee event (mode change), with its simulated time.
   void event(double time, double game_time, GameMode mode, Side side, const std::array<int, 2>& score);
+  // A decision taken (every one, for recounting the behaviour profile).
+  void decision(double time, int player, const agent::DecisionReport& report);
+  // A touch of the ball by another player than the last, or any kick that took effect.
+  void touch(double time, double game_time, int player, bool kicked);
+  // The ball placed for a restart.
+  void placement(double time);
 
   std::size_t frame_count() const { return frames_.size() / frame_width(); }
   // The team-action codes the frames hold (the goalie's -1 aside).
@@ -44,6 +50,9 @@ class MatchRecorder {
   std::vector<std::int32_t> frames_;  // frame_width() integers per frame (see FILE-FORMATS)
   std::set<std::int32_t> team_actions_;  // codes seen, named in the record's header
   nlohmann::json events_ = nlohmann::json::array();
+  std::vector<std::int32_t> decisions_;  // time_ms, player, situation, action kind
+  std::vector<std::int32_t> touches_;    // time_ms, game_time_ms, player, kicked
+  std::vector<std::int32_t> placements_; // time_ms
 };
 
 }  // namespace teamtune::simcore

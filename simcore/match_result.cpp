@@ -15,6 +15,21 @@ nlohmann::json share(int hits, int samples) {
   return samples > 0 ? nlohmann::json(static_cast<double>(hits) / samples) : nlohmann::json(nullptr);
 }
 
+// The cells that occurred, by situation and kind name: [decisions, kicks, kept, on_target]
+// (docs/FILE-FORMATS.md, MatchResult).
+nlohmann::json profile_json(const BehaviourProfile& profile) {
+  nlohmann::json by_situation = nlohmann::json::object();
+  for (std::size_t at = 0; at < profile.cells.size(); ++at) {
+    const ProfileCell& cell = profile.cells[at];
+    if (cell.decisions == 0 && cell.kicks == 0) continue;
+    const int situation = static_cast<int>(at) / profile.kinds;
+    const int kind = static_cast<int>(at) % profile.kinds;
+    by_situation[agent::situation_label(situation)][agent::action_kind_label(kind)] = {cell.decisions, cell.kicks,
+                                                                                       cell.kept, cell.on_target};
+  }
+  return by_situation;
+}
+
 nlohmann::json team_json(const Tally& tally, Side side, double possession_total) {
   const TeamTally& team = tally.teams[index_of(side)];
   int attempts = 0;
@@ -36,7 +51,8 @@ nlohmann::json team_json(const Tally& tally, Side side, double possession_total)
           {"attacking_third", tally.play_on_seconds > 0 ? team.attacking_third_seconds / tally.play_on_seconds : 0.0},
           {"decisions", team.decisions},
           {"team_agreement", share(team.agreement_hits, team.agreement_samples)},
-          {"oracle_agreement", share(team.oracle_hits, team.oracle_samples)}};
+          {"oracle_agreement", share(team.oracle_hits, team.oracle_samples)},
+          {"profile", profile_json(team.profile)}};
 }
 
 // to the millimetre (or thousandth): enough for the shot-quality model, a third of the text

@@ -113,6 +113,38 @@ struct ShotAttempt {
   bool goal = false;            // it went in before anybody else touched the ball
 };
 
+// A behaviour profile cell: one tactical situation and one kind of team action, as a
+// team's field players decided them (docs/ANALYSIS.md, "Behaviour profiles").
+struct ProfileCell {
+  int decisions = 0;   // field players' decisions of this situation and kind
+  int kicks = 0;       // kicks taken while the kicker's own latest decision was of it
+  int kept = 0;        // ... after which the team touched the ball next (or scored)
+  int on_target = 0;   // ... that were shot attempts on target, or went in
+};
+
+// Cells by number, as the agents report them (agent::DecisionReport), situation-major;
+// empty for a team without a decision layer. The names are the agent's
+// (agent::situation_label, agent::action_kind_label).
+struct BehaviourProfile {
+  int kinds = 0;
+  std::vector<ProfileCell> cells;  // cells[situation * kinds + kind]
+
+  ProfileCell* cell(int situation, int kind) {
+    if (situation < 0 || kind < 0 || kind >= kinds) return nullptr;
+    const std::size_t at = static_cast<std::size_t>(situation * kinds + kind);
+    return at < cells.size() ? &cells[at] : nullptr;
+  }
+};
+
+// The last kick a profile has not judged yet: made under the kicker's decision, judged by
+// the next touch of another player, a goal or the ball placed for a restart.
+struct OpenPlay {
+  int kicker = -1;      // player index, -1 for none
+  int situation = -1;
+  int kind = -1;
+  bool shot_on_target = false;  // the kick was a shot attempt on target
+};
+
 struct TeamTally {
   int kicks = 0;
   int passes_attempted = 0;
@@ -131,6 +163,7 @@ struct TeamTally {
   // filled by the oracle observer (measure/oracle.h), which the match itself does not run
   int oracle_samples = 0;          // decisions also taken on the true state
   int oracle_hits = 0;             // ... that the true state would have chosen too
+  BehaviourProfile profile;
 };
 
 // The field players' decisions for one decision instant, as they come in.
@@ -175,6 +208,7 @@ struct MatchState {
   Random referee_random;                         // the coin toss
   std::uint32_t kick_touches = 0;                // players whose kick took effect this step
   int pending_shot = -1;                         // the shot attempt whose ball is untouched since
+  OpenPlay open_play;                            // the kick the behaviour profile judges next
   StateHash hash;                                // the running state hash
   std::vector<std::uint64_t> hash_checkpoints;   // its digest after each simulated second
   std::uint64_t final_hash = 0;                  // the digest at the end

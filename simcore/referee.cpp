@@ -155,13 +155,51 @@ void Referee::record_touches(std::uint32_t touches, std::uint32_t kicks) {
     }
   }
   resolve_open_kick(toucher);
+  const bool kicked = (kicks >> toucher & 1U) != 0;
+  const OpenPlay& play = state_.open_play;
+  if (play.kicker >= 0 && (play.kicker != toucher || kicked)) {
+    // the kicker's own next kick keeps the ball as a teammate's touch does (a dribble)
+    close_play(state_.players[play.kicker].side == state_.players[toucher].side, false);
+  }
+  if (kicked) open_play(toucher);
   const int pending = state_.pending_shot;
   if (pending >= 0 && state_.tally.shot_attempts[static_cast<std::size_t>(pending)].player != toucher) {
     state_.pending_shot = -1;
   }
+  if (recorder_ != nullptr && (kicked || toucher != state_.last_toucher)) {
+    recorder_->touch(time(), game_time(), toucher, kicked);
+  }
   state_.last_toucher = toucher;
   state_.last_touch_step = state_.step;
-  if ((kicks >> toucher & 1U) != 0) state_.open_kick = toucher;
+  if (kicked) state_.open_kick = toucher;
+}
+
+// A kick counts in the cell of the kicker's own latest decision: the one whose command it
+// is, since a kick takes effect 0.1 s after the decision and the next comes 0.2 s after it.
+// The goalie's kicks and those of players without a decision layer count nowhere.
+void Referee::open_play(int kicker) {
+  state_.open_play = {};
+  const agent::DecisionReport& decision = state_.decisions[static_cast<std::size_t>(kicker)];
+  if (!decision.valid || decision.action_kind < 0) return;
+  TeamTally& team = state_.tally.teams[index_of(state_.players[kicker].side)];
+  ProfileCell* cell = team.profile.cell(decision.situation, decision.action_kind);
+  if (cell == nullptr) return;
+  ++cell->kicks;
+  const int pending = state_.pending_shot;
+  const bool on_target = pending >= 0 &&
+                         state_.tally.shot_attempts[static_cast<std::size_t>(pending)].player == kicker &&
+                         state_.tally.shot_attempts[static_cast<std::size_t>(pending)].on_target;
+  state_.open_play = {kicker, decision.situation, decision.action_kind, on_target};
+}
+
+void Referee::close_play(bool kept, bool scored) {
+  const OpenPlay play = state_.open_play;
+  state_.open_play = {};
+  if (play.kicker < 0) return;
+  ProfileCell* cell =
+      state_.tally.teams[index_of(state_.players[play.kicker].side)].profile.cell(play.situation, play.kind);
+  if (kept) ++cell->kept;
+  if (play.shot_on_target || scored) ++cell->on_target;
 }
 
 void Referee::resolve_open_kick(int toucher) {
@@ -207,6 +245,10 @@ void Referee::check_goal_and_out() {
     goal.own_goal = touched && toucher_side != scorer;
     state_.tally.goals.push_back(goal);
     if (kicker >= 0 && state_.players[kicker].side == scorer) ++state_.tally.teams[index_of(scorer)].shots;
+    if (state_.open_play.kicker >= 0) {
+      const bool ours = state_.players[state_.open_play.kicker].side == scorer;
+      close_play(ours, ours);
+    }
     if (state_.pending_shot >= 0) {
       ShotAttempt& shot = state_.tally.shot_attempts[static_cast<std::size_t>(state_.pending_shot)];
       shot.goal = shot.team == scorer;
@@ -281,6 +323,8 @@ void Referee::enter_mode(GameMode mode, Side side) {
 
 void Referee::place_ball_for_restart(const Eigen::Vector3d& spot) {
   state_.pending_shot = -1;
+  close_play(false, false);
+  if (recorder_ != nullptr) recorder_->placement(time());
   state_.restart_spot = spot;
   physics_.set_ball_held(true);
   physics_.set_position(kBallBody, spot);

@@ -16,7 +16,7 @@ namespace teamtune::simcore {
 
 class Referee {
  public:
-  // `recorder` (may be null) is told of every mode change.
+  // `recorder` (may be null) is told of every mode change, touch and placed ball.
   Referee(const MatchConfig& config, const Field& field, Physics& physics, MatchState& state,
           MatchRecorder* recorder);
 
@@ -38,6 +38,9 @@ class Referee {
   int player_count() const { return static_cast<int>(state_.players.size()); }
   void record_touches(std::uint32_t touches, std::uint32_t kicks);
   void resolve_open_kick(int toucher);
+  // the behaviour profile's judgement of kicks (docs/ANALYSIS.md, "Behaviour profiles")
+  void open_play(int kicker);
+  void close_play(bool kept, bool scored);
   void place_ball_for_restart(const Eigen::Vector3d& spot);
   void check_goal_and_out();
   void clear_opponents(Side team_to_play, const Eigen::Vector2d& centre);

@@ -22,6 +22,7 @@ add_library(teamtune_tuner
   mpi_executor.cpp
   objective.cpp
   parameters.cpp
+  profile.cpp
   progress.cpp
   race.cpp
   racing.cpp

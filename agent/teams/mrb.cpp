@@ -46,11 +46,13 @@ evaluator::IndividualAction MrbDecider::decide(const WorldModel& world) {
     decision_.situation = evaluator::classify(s, decision_.ball);
     report_.situation = static_cast<int>(decision_.situation);
     report_.team_action = -1;
+    report_.action_kind = -1;
     return evaluator::IndividualAction::goalie();
   }
   decision_ = evaluator::decide(s, weights_);
   report_.situation = static_cast<int>(decision_.situation);
   report_.team_action = decision_.action.code();
+  report_.action_kind = static_cast<int>(decision_.action.kind);
   return evaluator::individual_action(decision_.action, decision_.situation, world.game().unum, s);
 }
 

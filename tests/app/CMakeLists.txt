@@ -8,6 +8,13 @@ teamtune_test(app_db_commands_test SOURCES db_commands_test.cpp LIBS teamtune_db
 target_compile_definitions(app_db_commands_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
 add_dependencies(app_db_commands_test teamtune)
 
+# trials --trial's behaviour profile on a real tuning run
+teamtune_test(app_profile_command_test SOURCES profile_command_test.cpp
+  LIBS teamtune_db SQLiteCpp SQLite::SQLite3 nlohmann_json::nlohmann_json)
+target_compile_definitions(app_profile_command_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>"
+  TEAMTUNE_WITH_REPORTS=$<BOOL:${TEAMTUNE_REPORTS}>)
+add_dependencies(app_profile_command_test teamtune)
+
 teamtune_test(app_learn_command_test SOURCES learn_command_test.cpp LIBS teamtune_db nlohmann_json::nlohmann_json)
 target_compile_definitions(app_learn_command_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
 add_dependencies(app_learn_command_test teamtune)

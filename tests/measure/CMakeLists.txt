@@ -2,3 +2,5 @@
 teamtune_test(measure_skills_test SOURCES skills_test.cpp LIBS teamtune_measure LABELS slow TIMEOUT 900)
 # the shot-quality model: its fit, its calibration table, and a short real match's attempts
 teamtune_test(measure_shot_quality_test SOURCES shot_quality_test.cpp LIBS teamtune_measure)
+# the behaviour profile of a match's statistics, counted again from its match record
+teamtune_test(measure_profile_test SOURCES profile_test.cpp LIBS teamtune_measure)
