@@ -183,7 +183,6 @@ std::vector<std::string> profile_contrasts(const TrialProfile& ours, const Trial
       }
       if (p == 0) {
         std::snprintf(text, sizeof text, "never %s (%.0f %% before)", verb(kind).c_str(), 100 * q);
-        if (kind == "formation") std::snprintf(text, sizeof text, "never holds its formation (%.0f %% before)", 100 * q);
         changes.push_back({INFINITY, text});
         continue;
       }
