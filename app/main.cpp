@@ -1,10 +1,12 @@
 // teamtune: optimisation and analysis of a coordinated soccer team's goal-function weights.
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "app/command.h"
 #include "base/field_error.h"
@@ -45,8 +47,15 @@ int main(int argc, char** argv) {
       return kExitBadInput;
     }
   }
-  // started by mpirun, every rank meets the same bad input: rank 0 alone says so
-  std::ostream& bad_input = teamtune::tuner::launcher_rank().value_or(0) == 0 ? std::cerr : quiet_stream();
+  // started by mpirun, every rank meets the same bad input: rank 0 alone says so. The
+  // others wait a little before they exit: the launcher kills the whole job when the first
+  // rank exits with an error, and on a busy machine that could be before rank 0 has said it.
+  const int launcher_rank = teamtune::tuner::launcher_rank().value_or(0);
+  std::ostream& bad_input = launcher_rank == 0 ? std::cerr : quiet_stream();
+  const auto bad_input_exit = [launcher_rank] {
+    if (launcher_rank > 0) std::this_thread::sleep_for(std::chrono::seconds(5));
+    return kExitBadInput;
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -55,20 +64,19 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     bad_input << "teamtune: " << e.what() << " (see teamtune --help)\n";
-    return kExitBadInput;
+    return bad_input_exit();
   }
   try {
     return run ? run() : kExitBadInput;
   } catch (const std::invalid_argument& e) {
     bad_input << "teamtune: " << e.what() << '\n';
-    return kExitBadInput;
+    return bad_input_exit();
   } catch (const teamtune::base::Failure& e) {
     std::cerr << "teamtune: " << e.what() << '\n';
     return kExitCheckFailed;
   } catch (const std::exception& e) {
     // not bad input: this rank's own trouble, so every rank tells its own
-    const int rank = teamtune::tuner::launcher_rank().value_or(0);
-    std::cerr << "teamtune: " << (rank > 0 ? "rank " + std::to_string(rank) + ": " : "") << "internal error: " << e.what()
+    std::cerr << "teamtune: " << (launcher_rank > 0 ? "rank " + std::to_string(launcher_rank) + ": " : "") << "internal error: " << e.what()
               << '\n';
     return 3;
   }
