@@ -32,6 +32,7 @@ Command runs_command();
 Command trials_command();
 Command skills_command();
 Command tune_command();
+Command sweep_command();
 Command validate_command();
 Command best_command();
 Command reproduce_command();

@@ -12,6 +12,7 @@ const std::vector<Command>& command_table() {
       skills_command(),
       shots_command(),
       tune_command(),
+      sweep_command(),
       validate_command(),
       best_command(),
       reproduce_command(),

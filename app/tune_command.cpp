@@ -161,31 +161,43 @@ void print_summary(const tuner::TuneRequest& request, const tuner::TuneOutcome& 
   }
   std::cout << '\n';
   if (!outcome.validations.empty()) print_held_out(request, outcome.run_id);
-  if (outcome.best_trial_id && outcome.end != tuner::TuneEnd::kAborted) {
+  if (request.config.is_sweep() && outcome.end != tuner::TuneEnd::kAborted) {
+    std::cout << "response curves: teamtune report --db " << request.database.string() << " --run " << request.run_name
+              << " -o sweep.html\n";
+  } else if (outcome.best_trial_id && outcome.end != tuner::TuneEnd::kAborted) {
     std::cout << "best weights: teamtune best --db " << request.database.string() << " --run " << request.run_name
               << " -o best.json\n";
   }
 }
 
 int run_tune(const TuneOptions& options) {
-  const std::unique_ptr<tuner::MpiWorld> cluster = options.executor.join_cluster();
+  return play_tuning_run(options.executor, options.quiet, [&options] {
+    tuner::TuneRequest request;
+    request.database = options.db_path;
+    request.run_name = options.run;
+    request.config = run_config(options);
+    request.extend = options.extend;
+    return request;
+  });
+}
+
+}  // namespace
+
+int play_tuning_run(const ExecutorOptions& executor, bool quiet, const std::function<tuner::TuneRequest()>& request_of) {
+  const std::unique_ptr<tuner::MpiWorld> cluster = executor.join_cluster();
   if (cluster && !cluster->coordinator()) return cluster->serve();
-  tuner::TuneRequest request;
-  request.database = options.db_path;
-  request.run_name = options.run;
-  request.config = run_config(options);
-  request.extend = options.extend;
+  const tuner::TuneRequest request = request_of();
 
   tuner::SignalWatch signals;
   // A second signal stops at once. Under MPI so does SIGTERM: that is what mpirun sends
   // every rank when it is interrupted, and it kills them a second later
   // (docs/CLUSTER.md, "Stopping").
-  auto pool = options.executor.make_executor(request.config.match_config, cluster.get(), signals.fd(),
+  auto pool = executor.make_executor(request.config.match_config, cluster.get(), signals.fd(),
                                              [&signals, mpi = cluster != nullptr] {
                                                return signals.count() >= 2 || (mpi && signals.signal() == SIGTERM);
                                              });
   // under mpirun stdout looks like a terminal, but mpirun passes it on line by line
-  const tuner::ProgressMode mode = options.quiet                                ? tuner::ProgressMode::kQuiet
+  const tuner::ProgressMode mode = quiet                                        ? tuner::ProgressMode::kQuiet
                                    : !cluster && ::isatty(STDOUT_FILENO) != 0 ? tuner::ProgressMode::kTerminal
                                                                                 : tuner::ProgressMode::kLines;
   tuner::Progress progress(mode, std::cout);
@@ -213,7 +225,7 @@ int run_tune(const TuneOptions& options) {
     return failed(e);
   }
   progress.finish();
-  if (!options.quiet) print_summary(request, outcome);
+  if (!quiet) print_summary(request, outcome);
   if (outcome.end == tuner::TuneEnd::kInterrupted || outcome.end == tuner::TuneEnd::kAborted) {
     const int code = 128 + (outcome.signal > 0 ? outcome.signal : SIGINT);
     if (cluster) cluster->finish(code);
@@ -221,8 +233,6 @@ int run_tune(const TuneOptions& options) {
   }
   return kExitOk;
 }
-
-}  // namespace
 
 Command tune_command() {
   return {"tune", "Tune the goal-function weights with NLopt or CMA-ES (or resume a run): trials of matches on worker processes",

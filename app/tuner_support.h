@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -10,6 +11,7 @@
 #include "simcore/match_config.h"
 #include "tuner/mpi_executor.h"
 #include "tuner/run_config.h"
+#include "tuner/tuner.h"
 #include "tuner/worker_pool.h"
 
 namespace teamtune::app {
@@ -30,5 +32,11 @@ struct ExecutorOptions {
   std::unique_ptr<tuner::MatchExecutor> make_executor(const simcore::MatchConfig& config, tuner::MpiWorld* cluster,
                                                       int cancel_fd = -1, std::function<bool()> abort_now = {}) const;
 };
+
+// Plays a tuning run or a sweep to its end as `teamtune tune` does: joins the MPI job
+// when asked (`request_of` is called on the coordinator only), plays on the executor,
+// stops after the trial in flight on a signal, prints the summary unless `quiet`; returns
+// the command's exit code (128 + the signal when stopped).
+int play_tuning_run(const ExecutorOptions& executor, bool quiet, const std::function<tuner::TuneRequest()>& request_of);
 
 }  // namespace teamtune::app

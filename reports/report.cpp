@@ -333,6 +333,41 @@ std::string objective_section(const json& run) {
   return html + "</tbody></table></div>\n</div>\n";
 }
 
+// A sweep's response (docs/ANALYSIS.md, "Sweeps"): what it varies and its chart.
+std::string sweep_section(const json& run, std::size_t index) {
+  const json& sweep = run["sweep"];
+  if (sweep.is_null()) return "";
+  const std::string anchor = run_anchor(run);
+  std::string axes;
+  for (const json& axis : sweep["axes"]) {
+    axes += (axes.empty() ? "" : " × ") + ("<code>" + text(axis["weight"]) + "</code> over " +
+                                          std::to_string(axis["values"].size()) + " values from " +
+                                          fixed(axis["values"].front(), 3) + " to " + fixed(axis["values"].back(), 3) +
+                                          " (start " + fixed(axis["start"], 3) + ")");
+  }
+  std::string reference;
+  for (const json& point : sweep["points"]) {
+    if (point["number"] == sweep["reference"]) {
+      reference = " (trial #" + point["number"].dump() + ", at " + fixed(point["x"][0], 3) + ", the played point nearest the start)";
+    }
+  }
+  std::string html = "<div class=\"block\" id=\"" + anchor + "-sweep\">\n<h3>Sweep</h3>\n";
+  html += "<p class=\"note\">" + axes + ", every other weight as in the start; " + std::to_string(sweep["points"].size()) +
+          " of " + sweep["planned"].dump() + " points played, each on the same " + sweep["matches"].dump() +
+          " matches. " +
+          (sweep["axes"].size() == 1
+               ? std::string("Per measure (the objective <code>") + text(sweep["objective"]) +
+                     "</code> and its terms, from the tuned team's side): each point's mean difference per match to "
+                     "the reference point" + reference + ", match by match on the same matches, with its 95 % "
+                     "interval (1.96 standard errors of the paired differences); the dashed line marks the start "
+                     "weight. Hover a point for its own mean."
+               : std::string("The mean per match of the objective <code>") + text(sweep["objective"]) +
+                     "</code> and of the goal difference at each grid point (hover for the 95 % interval).") +
+          " docs/ANALYSIS.md, \"Sweeps\".</p>\n";
+  if (sweep["points"].empty()) return html + empty_note("No point played yet.") + "</div>\n";
+  return html + chart("sweep", index, anchor + "-chart-sweep", "sweep response") + "</div>\n";
+}
+
 // The best trial's behaviour profile beside the default weights' (the run's trial of them).
 std::string profile_section(const json& run) {
   const json& profile = run["profile"];
@@ -468,8 +503,10 @@ std::string run_section(const json& run, std::size_t index) {
           "-importance\">importance</a><a href=\"#" + anchor + "-validation\">held-out</a><a href=\"#" + anchor +
           "-matches\">match statistics</a><a href=\"#" + anchor + "-top\">top trials</a><a href=\"#" + anchor +
           "-objective\">objective</a>" + (run["race"].is_null() ? std::string() : "<a href=\"#" + anchor + "-race\">race</a>") +
-          "<a href=\"#" + anchor + "-profile\">behaviour</a></nav>\n";
+          "<a href=\"#" + anchor + "-profile\">behaviour</a>" +
+          (run["sweep"].is_null() ? std::string() : "<a href=\"#" + anchor + "-sweep\">sweep</a>") + "</nav>\n";
   html += summary_section(run);
+  html += sweep_section(run, index);
 
   const json& summary = run["summary"];
   html += "<div class=\"block\" id=\"" + anchor + "-convergence\">\n<h3>Convergence</h3>\n";

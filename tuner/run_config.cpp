@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <tuple>
 
 #include "base/field_error.h"
 #include "base/files.h"
@@ -108,6 +109,22 @@ void bind_race(Fields& f, Race& race) {
   f.field("first_seed", race.first_seed, base::kRequired);
 }
 
+// {"weight": "ours_attack.shot_chance", "values": [0, 0.5, ...]}
+template <class Fields, class Axis>
+void bind_sweep_axis(Fields& f, Axis& axis) {
+  std::string name;
+  if constexpr (!Fields::kReading) name = weight_name(axis.situation, axis.goal);
+  f.field("weight", name, base::kRequired);
+  if constexpr (Fields::kReading) {
+    try {
+      std::tie(axis.situation, axis.goal) = parse_weight_name(name, f.path("weight"));
+    } catch (const std::invalid_argument& e) {
+      f.fail("weight", e.what());
+    }
+  }
+  f.field("values", axis.values, base::kRequired);
+}
+
 template <class Fields, class Config>
 void bind(Fields& f, Config& c) {
   f.constant("format", std::string(kRunConfigFormat), "must be \"" + std::string(kRunConfigFormat) + "\"");
@@ -174,6 +191,12 @@ void bind(Fields& f, Config& c) {
       f.put("race", nullptr);
     }
   }
+  // a search's config has no sweep member (so it reads as before sweeps existed)
+  if constexpr (Fields::kReading) {
+    if (f.has("sweep")) f.items("sweep", c.sweep, [&](auto& axis) { bind_sweep_axis(f, axis); });
+  } else if (!c.sweep.empty()) {
+    f.items("sweep", c.sweep, [&](const auto& axis) { bind_sweep_axis(f, axis); });
+  }
   f.section(
       "stopping",
       [&] {
@@ -212,6 +235,75 @@ std::vector<agent::TeamSpec> RunConfig::default_opponents() {
 }
 
 ParameterSpace RunConfig::space() const { return ParameterSpace(start, situations, goals, lower, upper); }
+
+std::pair<evaluator::TacticalSituation, evaluator::GoalId> parse_weight_name(std::string_view text,
+                                                                               std::string_view flag) {
+  const std::size_t dot = text.find('.');
+  const auto situation = dot == std::string_view::npos ? std::nullopt : evaluator::situation_from_name(text.substr(0, dot));
+  const auto goal = dot == std::string_view::npos ? std::nullopt : evaluator::goal_from_name(text.substr(dot + 1));
+  if (situation && goal) return {*situation, *goal};
+  std::string situations;
+  for (int i = 0; i < evaluator::kSituationCount; ++i) {
+    situations += (i > 0 ? ", " : "") + std::string(evaluator::situation_name(static_cast<evaluator::TacticalSituation>(i)));
+  }
+  std::string goals;
+  for (int i = 0; i < evaluator::kGoalCount; ++i) {
+    goals += (i > 0 ? ", " : "") + std::string(evaluator::goal_name(static_cast<evaluator::GoalId>(i)));
+  }
+  throw std::invalid_argument(std::string(flag) + " = '" + base::shortened(std::string(text)) +
+                              "': not a weight (SITUATION.GOAL; situations: " + situations + "; goals: " + goals + ")");
+}
+
+std::string weight_name(evaluator::TacticalSituation situation, evaluator::GoalId goal) {
+  return std::string(evaluator::situation_name(situation)) + "." + evaluator::goal_name(goal);
+}
+
+SweepAxis parse_sweep_axis(std::string_view text, std::string_view flag) {
+  const std::string shown = std::string(flag) + " = '" + base::shortened(std::string(text)) + "'";
+  const std::size_t equals = text.find('=');
+  if (equals == std::string_view::npos) {
+    throw std::invalid_argument(shown + ": must be SITUATION.GOAL=FROM:TO:N, e.g. ours_attack.shot_chance=0:2:9");
+  }
+  SweepAxis axis;
+  std::tie(axis.situation, axis.goal) = parse_weight_name(text.substr(0, equals), flag);
+  const std::string range(text.substr(equals + 1));
+  double from = 0, to = 0;
+  int count = 0;
+  char end = 0;
+  if (std::sscanf(range.c_str(), "%lf:%lf:%d%c", &from, &to, &count, &end) != 3) {
+    throw std::invalid_argument(shown + ": the range must be FROM:TO:N, e.g. 0:2:9");
+  }
+  if (!(std::isfinite(from) && std::isfinite(to) && from >= 0)) {
+    throw std::invalid_argument(shown + ": FROM and TO must be finite weights >= 0");
+  }
+  if (!(from < to)) throw std::invalid_argument(shown + ": the range is empty (FROM must be below TO)");
+  if (count < 2) throw std::invalid_argument(shown + ": N must be at least 2 values");
+  for (int i = 0; i < count; ++i) {
+    axis.values.push_back(i + 1 == count ? to : from + (to - from) * i / (count - 1));
+  }
+  return axis;
+}
+
+std::vector<std::vector<double>> RunConfig::sweep_points() const {
+  std::vector<std::vector<double>> points{{}};
+  for (const SweepAxis& axis : sweep) {
+    std::vector<std::vector<double>> longer;
+    for (const std::vector<double>& prefix : points) {
+      for (const double value : axis.values) {
+        longer.push_back(prefix);
+        longer.back().push_back(value);
+      }
+    }
+    points = std::move(longer);
+  }
+  return sweep.empty() ? std::vector<std::vector<double>>{} : points;
+}
+
+evaluator::Weights RunConfig::sweep_weights(const std::vector<double>& point) const {
+  evaluator::Weights weights = start;
+  for (std::size_t i = 0; i < sweep.size() && i < point.size(); ++i) weights.set(sweep[i].situation, sweep[i].goal, point[i]);
+  return weights;
+}
 
 namespace {
 
@@ -299,8 +391,50 @@ void RunConfig::check() const {
     throw base::field_error("", "--population", std::to_string(*population), "only CMAES has a population");
   }
   check_race();
-  (void)space();
+  if (is_sweep()) {
+    check_sweep();
+  } else {
+    (void)space();
+  }
   (void)validation_seeds(validation_matches);
+}
+
+void RunConfig::check_sweep() const {
+  if (algorithm != kSweepAlgorithm) {
+    throw std::invalid_argument("a sweep's algorithm is " + std::string(kSweepAlgorithm) + ", not '" + algorithm + "'");
+  }
+  if (sweep.size() > static_cast<std::size_t>(kMaxSweepAxes)) {
+    throw base::field_error("", "--weight", std::to_string(sweep.size()) + " weights", "a sweep varies one or two");
+  }
+  if (sweep.size() == 2 && sweep[0].situation == sweep[1].situation && sweep[0].goal == sweep[1].goal) {
+    throw std::invalid_argument("--weight: " + weight_name(sweep[0].situation, sweep[0].goal) + " is given twice");
+  }
+  for (const SweepAxis& axis : sweep) {
+    const bool values_ok = axis.values.size() >= 2 && std::all_of(axis.values.begin(), axis.values.end(), [](double v) {
+                             return std::isfinite(v) && v >= 0;
+                           });
+    if (!values_ok) {
+      throw std::invalid_argument("--weight " + weight_name(axis.situation, axis.goal) +
+                                  ": needs at least 2 values, each a finite weight >= 0");
+    }
+  }
+  if (race) throw std::invalid_argument("--race: a sweep plays every point, it does not race");
+  if (population) throw std::invalid_argument("--population: a sweep has no population");
+  const std::int64_t points = static_cast<std::int64_t>(sweep_points().size());
+  if (!stopping.max_evals || *stopping.max_evals != points) {
+    throw std::invalid_argument("a sweep of " + std::to_string(points) + " points plays " + std::to_string(points) +
+                                " trials (stopping.max_evals)");
+  }
+  if (stopping.max_matches && points * matches > *stopping.max_matches) {
+    throw base::field_error("", "--max-matches", std::to_string(*stopping.max_matches),
+                            "the grid of " + std::to_string(points) + " points x " + std::to_string(matches) +
+                                " matches needs " + std::to_string(points * matches) +
+                                " matches: fewer points, fewer --matches or a larger budget");
+  }
+  if (stopping.max_time_seconds || stopping.stopval || stopping.ftol_rel || stopping.ftol_abs || stopping.xtol_rel ||
+      stopping.xtol_abs) {
+    throw std::invalid_argument("a sweep plays its whole grid: it takes no stopping rule but --max-matches");
+  }
 }
 
 void RunConfig::check_race() const {

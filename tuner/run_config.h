@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "agent/team.h"
@@ -40,6 +42,26 @@ struct RaceRules {
   std::uint64_t first_seed = 2000001;  // the final race's seeds first_seed, first_seed + 1, ...
   bool operator==(const RaceRules& other) const = default;
 };
+
+// A sweep (docs/ANALYSIS.md, "Sweeps"): a run whose trials are the points of a grid of
+// one or two weights around the start weights, every other weight as in the start, every
+// point on the same training matches. Its algorithm is SWEEP.
+inline constexpr const char* kSweepAlgorithm = "SWEEP";
+inline constexpr int kMaxSweepAxes = 2;
+struct SweepAxis {
+  evaluator::TacticalSituation situation{};
+  evaluator::GoalId goal{};
+  std::vector<double> values;  // the weight's values, in the weights file's units
+  bool operator==(const SweepAxis& other) const = default;
+};
+// "ours_attack.shot_chance": a situation and goal function by name; `flag` names the
+// option in the message of an unknown one, which lists the valid names.
+std::pair<evaluator::TacticalSituation, evaluator::GoalId> parse_weight_name(std::string_view text,
+                                                                               std::string_view flag);
+std::string weight_name(evaluator::TacticalSituation situation, evaluator::GoalId goal);
+// "ours_attack.shot_chance=0:2:9": the weight and FROM:TO:N, N >= 2 values evenly spaced
+// from FROM to TO (both included, FROM < TO, both >= 0).
+SweepAxis parse_sweep_axis(std::string_view text, std::string_view flag);
 
 struct StoppingRules {
   std::optional<int> max_evals;            // trials in all, replayed ones included
@@ -76,12 +98,19 @@ struct RunConfig {
   int validation_matches = 100;         // at the end of a run, for best and default; 0: none
   std::uint64_t validation_first_seed = 1000001;
   std::optional<RaceRules> race;        // absent: no racing, the best trial is the highest objective
+  std::vector<SweepAxis> sweep;         // SWEEP: its 1 or 2 axes; empty for a search
   StoppingRules stopping;
 
   // The default opponent pool: mrb (the default weights) and chaser.
   static std::vector<agent::TeamSpec> default_opponents();
 
   ParameterSpace space() const;
+  bool is_sweep() const { return !sweep.empty(); }
+  // SWEEP: the grid's points, each one value per axis, the last axis fastest (row-major);
+  // trial n is point n - 1.
+  std::vector<std::vector<double>> sweep_points() const;
+  // SWEEP: the start weights with each axis' weight set to the point's value.
+  evaluator::Weights sweep_weights(const std::vector<double>& point) const;
   // The training seeds: one per round of 2 x |opponents| matches.
   std::vector<std::uint64_t> training_seeds() const;
   // The seeds of training block b (block 0: training_seeds()) and of the final race's
@@ -93,6 +122,7 @@ struct RunConfig {
   // Checks every setting; throws std::invalid_argument naming the flag.
   void check() const;
   void check_race() const;
+  void check_sweep() const;
 
   nlohmann::json to_json() const;
   // @throws std::invalid_argument naming `source` and the key.

@@ -144,7 +144,7 @@ class TuneSession final : public BlockSource {
   MatchExecutor& executor_;
   Progress& progress_;
   const StopRequests* stops_;
-  const ParameterSpace space_;
+  const std::optional<ParameterSpace> space_;  // a search's (a sweep has its grid instead)
   const nlohmann::json config_json_;
   const std::string file_;
   // the lock outlives the connections (declared first, destroyed last)
@@ -182,9 +182,11 @@ const std::filesystem::path& locked(std::optional<DatabaseLock>& lock, const std
 const RunConfig& checked(const TuneRequest& request) {
   const RunConfig& config = request.config;
   config.check();
-  check_algorithm(config.algorithm, "--algorithm");
-  if (needs_local_algorithm(config.algorithm)) check_local_algorithm(config.local_algorithm, "--local-algorithm");
-  check_stopping_rules(config.algorithm, config.stopping);
+  if (!config.is_sweep()) {
+    check_algorithm(config.algorithm, "--algorithm");
+    if (needs_local_algorithm(config.algorithm)) check_local_algorithm(config.local_algorithm, "--local-algorithm");
+    check_stopping_rules(config.algorithm, config.stopping);
+  }
   if (request.run_name.empty()) throw std::invalid_argument("--run: the run needs a name");
   base::check_plain_name("--run", request.run_name, "run name");
   return config;
@@ -197,7 +199,7 @@ TuneSession::TuneSession(const TuneRequest& request, MatchExecutor& executor, Pr
       executor_(executor),
       progress_(progress),
       stops_(stops),
-      space_(config_.space()),
+      space_(config_.is_sweep() ? std::nullopt : std::optional<ParameterSpace>(config_.space())),
       config_json_(config_.to_json()),
       file_(request.database.string()),
       writer_(request.database),
@@ -303,10 +305,22 @@ TuneOutcome TuneSession::already_finished() const {
 
 void TuneSession::announce() {
   if (run_.created) {
+    const int dimension = space_ ? space_->dimension() : static_cast<int>(config_.sweep.size());
     writer_.record_event(run_.id, "started",
-                         nlohmann::json{{"dimension", space_.dimension()}, {"workers", executor_.parallelism()}}.dump());
+                         nlohmann::json{{"dimension", dimension}, {"workers", executor_.parallelism()}}.dump());
+    if (config_.is_sweep()) {
+      std::string axes;
+      for (const SweepAxis& axis : config_.sweep) {
+        axes += (axes.empty() ? "" : " x ") + weight_name(axis.situation, axis.goal) + " (" +
+                std::to_string(axis.values.size()) + " values)";
+      }
+      progress_.message("sweep '" + request_.run_name + "' started in " + file_ + ": " + axes + ", " +
+                        std::to_string(config_.sweep_points().size()) + " points of " + std::to_string(config_.matches) +
+                        " matches");
+      return;
+    }
     progress_.message("run '" + request_.run_name + "' started in " + file_ + ": " + config_.algorithm + " over " +
-                      std::to_string(space_.dimension()) + " weights, " + std::to_string(config_.matches) +
+                      std::to_string(dimension) + " weights, " + std::to_string(config_.matches) +
                       " matches per trial");
     return;
   }
@@ -328,7 +342,7 @@ std::optional<std::vector<double>> TuneSession::evaluate(int first, const std::v
   std::vector<evaluator::Weights> fresh;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const int number = first + static_cast<int>(i);
-    const evaluator::Weights weights = space_.weights(points[i]);
+    const evaluator::Weights weights = space_ ? space_->weights(points[i]) : config_.sweep_weights(points[i]);
     if (number <= run_.trial_count) {
       values.push_back(replay(number, weights));
     } else {
@@ -725,8 +739,28 @@ bool TuneSession::validate_at_end() {
   return true;
 }
 
-// NLopt asks for one point at a time, CMA-ES for a generation at a time
+// NLopt asks for one point at a time, CMA-ES for a generation at a time; a sweep's grid
+// goes in batches of as many points as keep every worker busy (one, when a point has at
+// least as many matches as there are workers), so that a kill loses little
 SearchEnd TuneSession::search() {
+  if (config_.is_sweep()) {
+    const std::vector<std::vector<double>> points = config_.sweep_points();
+    const std::size_t batch = std::max<std::size_t>(
+        1, static_cast<std::size_t>((executor_.parallelism() + config_.matches - 1) / config_.matches));
+    SearchEnd end;
+    end.nlopt_result = "GRID_DONE";
+    for (std::size_t first = 0; first < points.size(); first += batch) {
+      const std::vector<std::vector<double>> part(points.begin() + static_cast<std::ptrdiff_t>(first),
+                                                  points.begin() + static_cast<std::ptrdiff_t>(std::min(points.size(), first + batch)));
+      if (!evaluate(static_cast<int>(first) + 1, part)) {
+        end.stopped = true;
+        end.nlopt_result = "FORCED_STOP";
+        return end;
+      }
+      end.evaluations += static_cast<int>(part.size());
+    }
+    return end;
+  }
   if (is_population_algorithm(config_.algorithm)) {
     return run_population_search(search_spec(), [this](int first, const std::vector<std::vector<double>>& points) {
       return evaluate(first, points);
@@ -744,9 +778,9 @@ SearchSpec TuneSession::search_spec() const {
   search.algorithm = config_.algorithm;
   search.local_algorithm = config_.local_algorithm;
   search.seed = config_.seed;
-  search.lower.assign(static_cast<std::size_t>(space_.dimension()), config_.lower);
-  search.upper.assign(static_cast<std::size_t>(space_.dimension()), config_.upper);
-  search.start = space_.start_point();
+  search.lower.assign(static_cast<std::size_t>(space_->dimension()), config_.lower);
+  search.upper.assign(static_cast<std::size_t>(space_->dimension()), config_.upper);
+  search.start = space_->start_point();
   search.initial_step = config_.initial_step;
   search.population = config_.population;
   // the race chooses among evaluated points: let it meet CMA-ES's own estimates too

@@ -490,7 +490,87 @@
     };
   }
 
+  // ---- a sweep's response ----
+  // One weight: per measure each point's difference to the reference point (paired by
+  // match) with its 95 % band, a dashed rule at the start weight. Two weights: the
+  // objective's and the goal difference's means on the grid.
+  function sweepSpec(run) {
+    const sweep = run.sweep;
+    const rows = [];
+    sweep.points.forEach((p) => {
+      sweep.measures.forEach((m) => {
+        const v = p.measures[m];
+        if (!v) return;
+        const d = p.differences[m] || {};
+        rows.push({
+          number: p.number, x: p.x[0], y: p.x.length > 1 ? p.x[1] : null, measure: m, mean: v.mean, low: v.low, high: v.high,
+          d_mean: valid(d.mean) ? d.mean : null, d_low: valid(d.low) ? d.low : null, d_high: valid(d.high) ? d.high : null, matches: p.matches,
+        });
+      });
+    });
+    const axis0 = sweep.axes[0];
+    if (sweep.axes.length === 1) {
+      const tooltip = [
+        { field: 'x', title: axis0.weight, format: '.3f' }, { field: 'measure' },
+        { field: 'd_mean', title: 'difference to the reference', format: '+.3f' },
+        { field: 'd_low', title: '95 % low', format: '+.3f' }, { field: 'd_high', title: '95 % high', format: '+.3f' },
+        { field: 'mean', title: 'mean', format: '.3f' }, { field: 'matches' }, { field: 'number', title: 'trial' },
+      ];
+      const x = { field: 'x', type: 'quantitative', title: axis0.weight };
+      return {
+        renderer: 'svg',
+        spec: {
+          config: CONFIG,
+          data: { values: rows },
+          facet: { field: 'measure', type: 'nominal', sort: sweep.measures, title: null, header: { labelFontSize: 12, labelFontWeight: 600 } },
+          columns: 3,
+          spec: {
+            width: 250,
+            height: 150,
+            layer: [
+              { transform: [{ filter: 'isValid(datum.d_low)' }], mark: { type: 'area', opacity: 0.25, color: COLOURS.trial }, encoding: { x: x, y: { field: 'd_low', type: 'quantitative', title: 'difference per match (95 %)' }, y2: { field: 'd_high' } } },
+              { transform: [{ filter: 'isValid(datum.d_mean)' }], mark: { type: 'line', color: COLOURS.trial, point: true }, encoding: { x: x, y: { field: 'd_mean', type: 'quantitative' }, tooltip: tooltip } },
+              { mark: { type: 'rule', color: '#9aa5b1' }, encoding: { y: { datum: 0 } } },
+              { mark: { type: 'rule', strokeDash: [4, 3], color: COLOURS.best }, encoding: { x: { datum: axis0.start } } },
+            ],
+          },
+          resolve: { scale: { y: 'independent' } },
+        },
+      };
+    }
+    const axis1 = sweep.axes[1];
+    const panel = (measure) => ({
+      title: measure + ' (mean per match)',
+      width: Math.max(180, axis1.values.length * 42),
+      height: Math.max(120, axis0.values.length * 30),
+      transform: [{ filter: { field: 'measure', equal: measure } }],
+      encoding: {
+        x: { field: 'y', type: 'ordinal', title: axis1.weight, axis: { format: '.3~f', labelAngle: 0 } },
+        y: { field: 'x', type: 'ordinal', title: axis0.weight, sort: 'descending', axis: { format: '.3~f' } },
+      },
+      layer: [
+        {
+          mark: { type: 'rect', stroke: '#fff', strokeWidth: 1 },
+          encoding: {
+            color: { field: 'mean', type: 'quantitative', title: measure, scale: { scheme: 'blueorange' }, legend: { orient: 'bottom', direction: 'horizontal' } },
+            tooltip: [
+              { field: 'x', title: axis0.weight, format: '.3f' }, { field: 'y', title: axis1.weight, format: '.3f' },
+              { field: 'mean', format: '.3f' }, { field: 'low', title: '95 % low', format: '.3f' }, { field: 'high', title: '95 % high', format: '.3f' },
+              { field: 'number', title: 'trial' },
+            ],
+          },
+        },
+        { mark: { type: 'text', fontSize: 10, color: '#1f2933' }, encoding: { text: { field: 'mean', type: 'quantitative', format: '.2f' } } },
+      ],
+    });
+    return {
+      renderer: 'svg',
+      spec: { config: CONFIG, data: { values: rows }, hconcat: [panel('objective'), panel('goals')], resolve: { scale: { color: 'independent' } } },
+    };
+  }
+
   const BUILDERS = {
+    sweep: sweepSpec,
     convergence: convergenceSpec,
     heatmap: heatmapSpec,
     importance: importanceSpec,

@@ -15,6 +15,13 @@ target_compile_definitions(app_profile_command_test PRIVATE TEAMTUNE_BINARY="$<T
   TEAMTUNE_WITH_REPORTS=$<BOOL:${TEAMTUNE_REPORTS}>)
 add_dependencies(app_profile_command_test teamtune)
 
+# teamtune sweep: grids, workers, SIGKILL and resume, the report's sweep, bad input
+teamtune_test(app_sweep_command_test SOURCES sweep_command_test.cpp
+  LIBS teamtune_db teamtune_evaluator nlohmann_json::nlohmann_json TIMEOUT 300)
+target_compile_definitions(app_sweep_command_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>"
+  TEAMTUNE_WITH_REPORTS=$<BOOL:${TEAMTUNE_REPORTS}>)
+add_dependencies(app_sweep_command_test teamtune)
+
 teamtune_test(app_learn_command_test SOURCES learn_command_test.cpp LIBS teamtune_db nlohmann_json::nlohmann_json)
 target_compile_definitions(app_learn_command_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
 add_dependencies(app_learn_command_test teamtune)
