@@ -14,6 +14,7 @@ add_library(teamtune_app_commands STATIC
   trials_command.cpp
   best_command.cpp
   reproduce_command.cpp
+  screen_command.cpp
   sweep_command.cpp
   tune_command.cpp
   tuner_support.cpp

@@ -33,6 +33,7 @@ Command trials_command();
 Command skills_command();
 Command tune_command();
 Command sweep_command();
+Command screen_command();
 Command validate_command();
 Command best_command();
 Command reproduce_command();

@@ -13,6 +13,7 @@ const std::vector<Command>& command_table() {
       shots_command(),
       tune_command(),
       sweep_command(),
+      screen_command(),
       validate_command(),
       best_command(),
       reproduce_command(),

@@ -161,7 +161,10 @@ void print_summary(const tuner::TuneRequest& request, const tuner::TuneOutcome& 
   }
   std::cout << '\n';
   if (!outcome.validations.empty()) print_held_out(request, outcome.run_id);
-  if (request.config.is_sweep() && outcome.end != tuner::TuneEnd::kAborted) {
+  if (request.config.is_screen() && outcome.end != tuner::TuneEnd::kAborted) {
+    std::cout << "effects: teamtune screen --db " << request.database.string() << " --run " << request.run_name
+              << " --results (or teamtune report)\n";
+  } else if (request.config.is_sweep() && outcome.end != tuner::TuneEnd::kAborted) {
     std::cout << "response curves: teamtune report --db " << request.database.string() << " --run " << request.run_name
               << " -o sweep.html\n";
   } else if (outcome.best_trial_id && outcome.end != tuner::TuneEnd::kAborted) {

@@ -11,6 +11,11 @@
 //
 //   node bench/report_bench.mjs --teamtune build/release/app/teamtune \
 //     --fixture build/release/tests/reports/report_fixture [--trials 5000] [--repeat 7] [--work DIR]
+//
+// With --sweep N the database is instead a real N x N sweep played by the binary (16
+// matches of 2 x 5 s per point against chaser and simple; made once in the work
+// directory and kept), and the times are those of its report (issue target for 10 x 10:
+// rendered in <= 2 s).
 import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -19,15 +24,16 @@ import path from 'node:path';
 import { fileUrl, launch, parseArguments, run, watch } from '../tests/reports/browser/lib.mjs';
 
 const options = Object.assign({ trials: '5000', repeat: '7', work: path.join(os.tmpdir(), 'teamtune-report-bench') }, parseArguments());
-if (!options.teamtune || !options.fixture) {
-  console.error('usage: node bench/report_bench.mjs --teamtune BIN --fixture BIN [--trials N] [--repeat N] [--work DIR]');
+if (!options.teamtune || (!options.fixture && !options.sweep)) {
+  console.error('usage: node bench/report_bench.mjs --teamtune BIN (--fixture BIN [--trials N] | --sweep N) [--repeat N] [--work DIR]');
   process.exit(2);
 }
 const trials = Number(options.trials);
 const repeat = Number(options.repeat);
 fs.mkdirSync(options.work, { recursive: true });
-const database = path.join(options.work, `report-${trials}.db`);
-const report = path.join(options.work, `report-${trials}.html`);
+const sweep = options.sweep !== undefined ? Number(options.sweep) : 0;
+const database = path.join(options.work, sweep ? `sweep-${sweep}x${sweep}.db` : `report-${trials}.db`);
+const report = path.join(options.work, sweep ? `sweep-${sweep}x${sweep}.html` : `report-${trials}.html`);
 
 function median(values) {
   const sorted = [...values].sort((a, b) => a - b);
@@ -37,9 +43,18 @@ function median(values) {
 const range = (values) => `${Math.min(...values).toFixed(0)} … ${Math.max(...values).toFixed(0)}`;
 
 let started = performance.now();
-run(options.fixture, [database, '--trials', String(trials), '--second-trials', '0']);
-console.log(`fixture: ${trials} trials x 16 matches in ${((performance.now() - started) / 1000).toFixed(1)} s, ` +
-            `${(fs.statSync(database).size / 1e6).toFixed(1)} MB`);
+if (sweep) {
+  // resumed, not replayed, when it is there already
+  run(options.teamtune, ['sweep', '--db', database, '--run', 'grid', '--weight', `ours_attack.shot_chance=0:5:${sweep}`,
+                         '--weight', `ours_attack.possession=0:2.4:${sweep}`, '--matches', '16', '--opponents', 'chaser,simple',
+                         '--half-seconds', '5', '--quiet']);
+  console.log(`sweep: ${sweep} x ${sweep} points x 16 matches ready in ${((performance.now() - started) / 1000).toFixed(1)} s, ` +
+              `${(fs.statSync(database).size / 1e6).toFixed(1)} MB`);
+} else {
+  run(options.fixture, [database, '--trials', String(trials), '--second-trials', '0']);
+  console.log(`fixture: ${trials} trials x 16 matches in ${((performance.now() - started) / 1000).toFixed(1)} s, ` +
+              `${(fs.statSync(database).size / 1e6).toFixed(1)} MB`);
+}
 
 const load = [os.loadavg()[0]];
 const write = [];

@@ -368,6 +368,36 @@ std::string sweep_section(const json& run, std::size_t index) {
   return html + chart("sweep", index, anchor + "-chart-sweep", "sweep response") + "</div>\n";
 }
 
+// A screen's ranking (docs/ANALYSIS.md, "Screening"): the mu*-sigma plot and the table.
+std::string screen_section(const json& run, std::size_t index) {
+  const json& screen = run["screen"];
+  if (screen.is_null()) return "";
+  const std::string anchor = run_anchor(run);
+  std::string html = "<div class=\"block\" id=\"" + anchor + "-screen\">\n<h3>Screening</h3>\n";
+  html += "<p class=\"note\">Morris' elementary effects of " + screen["weights"].dump() + " weights: " +
+          screen["trajectories"].dump() + " trajectories on a grid of " + screen["levels"].dump() + " levels, " +
+          screen["played"].dump() + " of " + screen["planned"].dump() + " points played, each on the same " +
+          screen["matches"].dump() + " matches, scored by <code>" + text(screen["objective"]) +
+          "</code>. An effect is the change of the objective when one weight moves by the grid step, per unit of its "
+          "range; <em>μ*</em>, the mean of its absolute values, ranks the weights, <em>σ</em>, their spread, tells "
+          "interaction or a curved response (docs/ANALYSIS.md, \"Screening\").</p>\n";
+  if (screen["rows"].empty()) return html + empty_note("No effect yet.") + "</div>\n";
+  html += chart("screen", index, anchor + "-chart-screen", "mu* against sigma");
+  html += "<div class=\"scroll\"><table class=\"screen\"><thead><tr><th>rank</th><th>situation</th><th>goal</th>"
+          "<th>μ*</th><th>± SE</th><th>μ</th><th>σ</th><th>effects</th></tr></thead><tbody>\n";
+  int shown = 0;
+  for (const json& row : screen["rows"]) {
+    if (++shown > 20) break;
+    html += "<tr><td>" + row["rank"].dump() + "</td><td>" + text(row["situation"]) + "</td><td>" + text(row["goal"]) +
+            "</td><td class=\"num\">" + fixed(row["mu_star"], 4) + "</td><td class=\"num\">" + fixed(row["mu_star_se"], 4) +
+            "</td><td class=\"num\">" + fixed(row["mu"], 4) + "</td><td class=\"num\">" + fixed(row["sigma"], 4) +
+            "</td><td class=\"num\">" + row["effects"].dump() + "</td></tr>\n";
+  }
+  return html + "</tbody></table></div>\n<p class=\"note\">The first 20 of " + screen["weights"].dump() +
+         "; all of them: <code>teamtune screen --db FILE --run " + text(run["name"]) +
+         " --results --format csv</code>.</p>\n</div>\n";
+}
+
 // The best trial's behaviour profile beside the default weights' (the run's trial of them).
 std::string profile_section(const json& run) {
   const json& profile = run["profile"];
@@ -504,9 +534,11 @@ std::string run_section(const json& run, std::size_t index) {
           "-matches\">match statistics</a><a href=\"#" + anchor + "-top\">top trials</a><a href=\"#" + anchor +
           "-objective\">objective</a>" + (run["race"].is_null() ? std::string() : "<a href=\"#" + anchor + "-race\">race</a>") +
           "<a href=\"#" + anchor + "-profile\">behaviour</a>" +
-          (run["sweep"].is_null() ? std::string() : "<a href=\"#" + anchor + "-sweep\">sweep</a>") + "</nav>\n";
+          (run["sweep"].is_null() ? std::string() : "<a href=\"#" + anchor + "-sweep\">sweep</a>") +
+          (run["screen"].is_null() ? std::string() : "<a href=\"#" + anchor + "-screen\">screening</a>") + "</nav>\n";
   html += summary_section(run);
   html += sweep_section(run, index);
+  html += screen_section(run, index);
 
   const json& summary = run["summary"];
   html += "<div class=\"block\" id=\"" + anchor + "-convergence\">\n<h3>Convergence</h3>\n";

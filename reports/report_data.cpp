@@ -18,6 +18,7 @@
 #include "tuner/objective.h"
 #include "tuner/profile.h"
 #include "tuner/run_config.h"
+#include "tuner/screen.h"
 #include "tuner/terms.h"
 
 namespace teamtune::reports {
@@ -728,6 +729,32 @@ json sweep_section(const db::Reader& reader, const RunTrials& trials, const Stor
           {"planned", grid.size()}};
 }
 
+// A screen's effects per weight, highest mu* first (docs/ANALYSIS.md, "Screening"). Null
+// for any other run.
+json screen_section(const db::Reader& reader, std::int64_t run_id, const RunTrials& trials, const StoredConfig& config) {
+  if (!config.typed || !config.typed->is_screen()) return nullptr;
+  const tuner::RunConfig& run = *config.typed;
+  json rows = json::array();
+  for (const tuner::ScreenRow& row : tuner::stored_screen(reader, run_id, run)) {
+    rows.push_back({{"rank", row.rank},
+                    {"situation", row.situation},
+                    {"goal", row.goal},
+                    {"mu_star", row.effects.mu_star},
+                    {"mu_star_se", row.effects.mu_star_se},
+                    {"mu", row.effects.mu},
+                    {"sigma", row.effects.sigma},
+                    {"effects", row.effects.effects}});
+  }
+  return {{"trajectories", run.screen->trajectories},
+          {"levels", run.screen->levels},
+          {"weights", rows.size()},
+          {"planned", run.stopping.max_evals.value_or(0)},
+          {"played", trials.all.size()},
+          {"matches", run.matches},
+          {"objective", run.objective.text()},
+          {"rows", rows}};
+}
+
 json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions& options) {
   const std::optional<db::RunDetail> detail = reader.run_detail(run_id);
   if (!detail) throw std::invalid_argument(reader.file().string() + ": run " + std::to_string(run_id) + " vanished");
@@ -758,6 +785,7 @@ json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions
           {"race", race_section(reader, run_id, trials, config)},
           {"profile", profile_section(reader, trials)},
           {"sweep", sweep_section(reader, trials, config)},
+          {"screen", screen_section(reader, run_id, trials, config)},
           {"events", events_section(reader, run_id)}};
   // only a config that could not be read has one: the page says so and shows the stored text
   if (!config.typed) data["config_error"] = config.error;

@@ -27,6 +27,7 @@ add_library(teamtune_tuner
   race.cpp
   racing.cpp
   run_config.cpp
+  screen.cpp
   search.cpp
   search_cmaes.cpp
   signals.cpp

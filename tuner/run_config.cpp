@@ -13,6 +13,7 @@
 #include "base/json_fields.h"
 #include "base/text.h"
 #include "measure/shot_quality.h"
+#include "tuner/screen.h"
 
 namespace teamtune::tuner {
 
@@ -191,11 +192,24 @@ void bind(Fields& f, Config& c) {
       f.put("race", nullptr);
     }
   }
-  // a search's config has no sweep member (so it reads as before sweeps existed)
+  // a search's config has no sweep or screen member (so it reads as before they existed)
   if constexpr (Fields::kReading) {
     if (f.has("sweep")) f.items("sweep", c.sweep, [&](auto& axis) { bind_sweep_axis(f, axis); });
-  } else if (!c.sweep.empty()) {
-    f.items("sweep", c.sweep, [&](const auto& axis) { bind_sweep_axis(f, axis); });
+    if (f.has("screen")) {
+      c.screen.emplace();
+      f.section("screen", [&] {
+        f.field("trajectories", c.screen->trajectories, base::kRequired);
+        f.field("levels", c.screen->levels, base::kRequired);
+      });
+    }
+  } else {
+    if (!c.sweep.empty()) f.items("sweep", c.sweep, [&](const auto& axis) { bind_sweep_axis(f, axis); });
+    if (c.screen) {
+      f.section("screen", [&] {
+        f.field("trajectories", c.screen->trajectories);
+        f.field("levels", c.screen->levels);
+      });
+    }
   }
   f.section(
       "stopping",
@@ -282,6 +296,18 @@ SweepAxis parse_sweep_axis(std::string_view text, std::string_view flag) {
     axis.values.push_back(i + 1 == count ? to : from + (to - from) * i / (count - 1));
   }
   return axis;
+}
+
+std::vector<std::vector<double>> RunConfig::screen_points() const {
+  if (!screen) return {};
+  const MorrisDesign design = morris_design(space().dimension(), screen->trajectories, screen->levels, seed);
+  std::vector<std::vector<double>> points;
+  for (const std::vector<double>& unit : design.points) {
+    std::vector<double> x;
+    for (const double u : unit) x.push_back(lower + u * (upper - lower));
+    points.push_back(std::move(x));
+  }
+  return points;
 }
 
 std::vector<std::vector<double>> RunConfig::sweep_points() const {
@@ -395,8 +421,36 @@ void RunConfig::check() const {
     check_sweep();
   } else {
     (void)space();
+    if (is_screen()) check_screen();
   }
   (void)validation_seeds(validation_matches);
+}
+
+void RunConfig::check_screen() const {
+  if (algorithm != kScreenAlgorithm) {
+    throw std::invalid_argument("a screen's algorithm is " + std::string(kScreenAlgorithm) + ", not '" + algorithm + "'");
+  }
+  const int dimension = space().dimension();
+  (void)morris_design(dimension, screen->trajectories, screen->levels, seed);  // its own checks
+  if (race) throw std::invalid_argument("--race: a screen plays its whole design, it does not race");
+  if (population) throw std::invalid_argument("--population: a screen has no population");
+  const std::int64_t points = static_cast<std::int64_t>(screen->trajectories) * (dimension + 1);
+  if (!stopping.max_evals || *stopping.max_evals != points) {
+    throw std::invalid_argument("a screen of " + std::to_string(screen->trajectories) + " trajectories over " +
+                                std::to_string(dimension) + " weights plays " + std::to_string(points) +
+                                " trials (stopping.max_evals)");
+  }
+  if (stopping.max_matches && points * matches > *stopping.max_matches) {
+    throw base::field_error("", "--max-matches", std::to_string(*stopping.max_matches),
+                            "the screen's " + std::to_string(screen->trajectories) + " trajectories x " +
+                                std::to_string(dimension + 1) + " points x " + std::to_string(matches) +
+                                " matches need " + std::to_string(points * matches) +
+                                " matches: fewer trajectories, fewer weights, fewer --matches or a larger budget");
+  }
+  if (stopping.max_time_seconds || stopping.stopval || stopping.ftol_rel || stopping.ftol_abs || stopping.xtol_rel ||
+      stopping.xtol_abs) {
+    throw std::invalid_argument("a screen plays its whole design: it takes no stopping rule but --max-matches");
+  }
 }
 
 void RunConfig::check_sweep() const {

@@ -63,6 +63,16 @@ std::string weight_name(evaluator::TacticalSituation situation, evaluator::GoalI
 // from FROM to TO (both included, FROM < TO, both >= 0).
 SweepAxis parse_sweep_axis(std::string_view text, std::string_view flag);
 
+// A screen (docs/ANALYSIS.md, "Screening"): Morris' elementary effects of every weight of
+// the parameter space (tuner/screen.h), its design drawn from the run seed; trial n plays
+// the design's point n in the space's box. Its algorithm is SCREEN.
+inline constexpr const char* kScreenAlgorithm = "SCREEN";
+struct ScreenSpec {
+  int trajectories = 10;  // r; the screen plays r (k + 1) points
+  int levels = 4;         // p, the grid's levels per coordinate
+  bool operator==(const ScreenSpec& other) const = default;
+};
+
 struct StoppingRules {
   std::optional<int> max_evals;            // trials in all, replayed ones included
   std::optional<std::int64_t> max_matches; // matches of trials and races in all (the final race's reserved)
@@ -99,6 +109,7 @@ struct RunConfig {
   std::uint64_t validation_first_seed = 1000001;
   std::optional<RaceRules> race;        // absent: no racing, the best trial is the highest objective
   std::vector<SweepAxis> sweep;         // SWEEP: its 1 or 2 axes; empty for a search
+  std::optional<ScreenSpec> screen;     // SCREEN: its design; absent for a search
   StoppingRules stopping;
 
   // The default opponent pool: mrb (the default weights) and chaser.
@@ -111,6 +122,9 @@ struct RunConfig {
   std::vector<std::vector<double>> sweep_points() const;
   // SWEEP: the start weights with each axis' weight set to the point's value.
   evaluator::Weights sweep_weights(const std::vector<double>& point) const;
+  bool is_screen() const { return screen.has_value(); }
+  // SCREEN: the design's points in the space's box [lower, upper]^k, in trial order.
+  std::vector<std::vector<double>> screen_points() const;
   // The training seeds: one per round of 2 x |opponents| matches.
   std::vector<std::uint64_t> training_seeds() const;
   // The seeds of training block b (block 0: training_seeds()) and of the final race's
@@ -123,6 +137,7 @@ struct RunConfig {
   void check() const;
   void check_race() const;
   void check_sweep() const;
+  void check_screen() const;
 
   nlohmann::json to_json() const;
   // @throws std::invalid_argument naming `source` and the key.

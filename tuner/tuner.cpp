@@ -182,7 +182,7 @@ const std::filesystem::path& locked(std::optional<DatabaseLock>& lock, const std
 const RunConfig& checked(const TuneRequest& request) {
   const RunConfig& config = request.config;
   config.check();
-  if (!config.is_sweep()) {
+  if (!config.is_sweep() && !config.is_screen()) {
     check_algorithm(config.algorithm, "--algorithm");
     if (needs_local_algorithm(config.algorithm)) check_local_algorithm(config.local_algorithm, "--local-algorithm");
     check_stopping_rules(config.algorithm, config.stopping);
@@ -317,6 +317,13 @@ void TuneSession::announce() {
       progress_.message("sweep '" + request_.run_name + "' started in " + file_ + ": " + axes + ", " +
                         std::to_string(config_.sweep_points().size()) + " points of " + std::to_string(config_.matches) +
                         " matches");
+      return;
+    }
+    if (config_.is_screen()) {
+      progress_.message("screen '" + request_.run_name + "' started in " + file_ + ": " +
+                        std::to_string(config_.screen->trajectories) + " Morris trajectories over " +
+                        std::to_string(dimension) + " weights, " + std::to_string(*config_.stopping.max_evals) +
+                        " points of " + std::to_string(config_.matches) + " matches");
       return;
     }
     progress_.message("run '" + request_.run_name + "' started in " + file_ + ": " + config_.algorithm + " over " +
@@ -740,15 +747,15 @@ bool TuneSession::validate_at_end() {
 }
 
 // NLopt asks for one point at a time, CMA-ES for a generation at a time; a sweep's grid
-// goes in batches of as many points as keep every worker busy (one, when a point has at
+// and a screen's design go in batches of as many points as keep every worker busy (one, when a point has at
 // least as many matches as there are workers), so that a kill loses little
 SearchEnd TuneSession::search() {
-  if (config_.is_sweep()) {
-    const std::vector<std::vector<double>> points = config_.sweep_points();
+  if (config_.is_sweep() || config_.is_screen()) {
+    const std::vector<std::vector<double>> points = config_.is_sweep() ? config_.sweep_points() : config_.screen_points();
     const std::size_t batch = std::max<std::size_t>(
         1, static_cast<std::size_t>((executor_.parallelism() + config_.matches - 1) / config_.matches));
     SearchEnd end;
-    end.nlopt_result = "GRID_DONE";
+    end.nlopt_result = "ALL_POINTS_PLAYED";
     for (std::size_t first = 0; first < points.size(); first += batch) {
       const std::vector<std::vector<double>> part(points.begin() + static_cast<std::ptrdiff_t>(first),
                                                   points.begin() + static_cast<std::ptrdiff_t>(std::min(points.size(), first + batch)));

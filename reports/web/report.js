@@ -569,7 +569,36 @@
     };
   }
 
+  // ---- a screen's ranking: mu* against sigma, the ten highest named ----
+  function screenSpec(run) {
+    const rows = run.screen.rows.map((r) => Object.assign({ label: r.situation + ' · ' + r.goal, top: r.rank <= 10 }, r));
+    const x = { field: 'mu_star', type: 'quantitative', title: 'μ* (mean |effect| per unit of the range)' };
+    const y = { field: 'sigma', type: 'quantitative', title: 'σ (spread of the effects)' };
+    return {
+      renderer: 'svg',
+      spec: {
+        config: CONFIG,
+        width: 560,
+        height: 320,
+        data: { values: rows },
+        layer: [
+          {
+            mark: { type: 'point', filled: true, size: 40, color: COLOURS.trial },
+            encoding: {
+              x: x, y: y,
+              tooltip: [{ field: 'rank' }, { field: 'situation' }, { field: 'goal' }, { field: 'mu_star', title: 'μ*', format: '.4f' },
+                { field: 'mu_star_se', title: 'μ* SE', format: '.4f' }, { field: 'mu', title: 'μ', format: '+.4f' },
+                { field: 'sigma', title: 'σ', format: '.4f' }, { field: 'effects' }],
+            },
+          },
+          { transform: [{ filter: 'datum.top && datum.mu_star > 0' }], mark: { type: 'text', align: 'left', dx: 6, fontSize: 10, color: '#3e4c59' }, encoding: { x: x, y: y, text: { field: 'label' } } },
+        ],
+      },
+    };
+  }
+
   const BUILDERS = {
+    screen: screenSpec,
     sweep: sweepSpec,
     convergence: convergenceSpec,
     heatmap: heatmapSpec,

@@ -22,6 +22,12 @@ target_compile_definitions(app_sweep_command_test PRIVATE TEAMTUNE_BINARY="$<TAR
   TEAMTUNE_WITH_REPORTS=$<BOOL:${TEAMTUNE_REPORTS}>)
 add_dependencies(app_sweep_command_test teamtune)
 
+# teamtune screen: the design's points, workers, SIGKILL and resume, --results, bad input
+teamtune_test(app_screen_command_test SOURCES screen_command_test.cpp
+  LIBS teamtune_db nlohmann_json::nlohmann_json LABELS slow TIMEOUT 300)
+target_compile_definitions(app_screen_command_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
+add_dependencies(app_screen_command_test teamtune)
+
 teamtune_test(app_learn_command_test SOURCES learn_command_test.cpp LIBS teamtune_db nlohmann_json::nlohmann_json)
 target_compile_definitions(app_learn_command_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
 add_dependencies(app_learn_command_test teamtune)

@@ -8,6 +8,7 @@ teamtune_test(tuner_run_config_test SOURCES run_config_test.cpp LIBS ${tuner_tes
 teamtune_test(tuner_search_test SOURCES search_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_cmaes_test SOURCES cmaes_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_objective_test SOURCES objective_test.cpp LIBS ${tuner_test_libs})
+teamtune_test(tuner_screen_test SOURCES screen_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_race_test SOURCES race_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_tune_race_test SOURCES tune_race_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_progress_test SOURCES progress_test.cpp LIBS ${tuner_test_libs})
