@@ -13,7 +13,6 @@
 #include "db/reader.h"
 #include "tuner/run_config.h"
 #include "tuner/screen.h"
-#include "tuner/terms.h"
 
 namespace teamtune::app {
 namespace {
@@ -29,12 +28,8 @@ struct ScreenOptions {
   int trajectories = 10;
   int levels = 4;
   std::uint64_t seed = 1;
-  std::string objective = tuner::Objective::defaults().text();
-  int matches = 16;
-  std::vector<std::string> opponents{"mrb", "chaser"};
-  std::uint64_t first_seed = 1;
-  MatchConfigOptions config;
   std::optional<std::int64_t> max_matches;
+  TrialMatchOptions trial;
   ExecutorOptions executor;
   bool quiet = false;
   bool results = false;
@@ -52,19 +47,8 @@ tuner::RunConfig screen_config(const ScreenOptions& options) {
   config.lower = options.lower;
   config.upper = options.upper;
   config.screen = tuner::ScreenSpec{options.trajectories, options.levels};
-  config.objective = tuner::Objective::parse(options.objective, "--objective");
-  config.matches = options.matches;
-  config.opponents.clear();
-  for (const std::string& opponent : options.opponents) {
-    try {
-      config.opponents.push_back(agent::parse_team_spec(opponent));
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("--opponents: ") + e.what());
-    }
-  }
-  config.first_seed = options.first_seed;
+  options.trial.apply(config);
   config.validation_matches = 0;
-  config.match_config = options.config.load();
   // the design's size, which check_screen also requires
   const int dimension = config.space().dimension();
   config.stopping.max_evals = options.trajectories * (dimension + 1);
@@ -124,18 +108,7 @@ Command screen_command() {
                 ->capture_default_str();
             sub.add_option("--upper", options->upper, "Upper end of every weight's range (row-scaled units, as tune)")
                 ->capture_default_str();
-            sub.add_option("--objective", options->objective, "Terms and weights of the objective (docs/TUNING.md)")
-                ->capture_default_str();
-            sub.add_option("--matches", options->matches, "K: matches per point (seeds x opponents x both sides)")
-                ->capture_default_str();
-            sub.add_option("--opponents", options->opponents,
-                           "Opponent pool, comma-separated: built-in teams or weights files")
-                ->delimiter(',')
-                ->capture_default_str();
-            sub.add_option("--first-seed", options->first_seed, "First match seed: every point plays the same")
-                ->check(kSeed)
-                ->capture_default_str();
-            options->config.add_to(sub);
+            options->trial.add_to(sub, "point");
             sub.add_option("--max-matches", options->max_matches,
                            "The budget: refuses a design whose points x matches would exceed it");
             options->executor.add_to(sub);

@@ -8,7 +8,6 @@
 #include "app/options.h"
 #include "app/tuner_support.h"
 #include "tuner/run_config.h"
-#include "tuner/terms.h"
 
 namespace teamtune::app {
 namespace {
@@ -18,12 +17,8 @@ struct SweepOptions {
   std::string run;
   std::string weights_path;
   std::vector<std::string> axes;
-  std::string objective = tuner::Objective::defaults().text();
-  int matches = 16;
-  std::vector<std::string> opponents{"mrb", "chaser"};
-  std::uint64_t first_seed = 1;
-  MatchConfigOptions config;
   std::optional<std::int64_t> max_matches;
+  TrialMatchOptions trial;
   ExecutorOptions executor;
   bool quiet = false;
 };
@@ -37,19 +32,8 @@ tuner::RunConfig sweep_config(const SweepOptions& options) {
                                 std::to_string(options.axes.size()));
   }
   for (const std::string& axis : options.axes) config.sweep.push_back(tuner::parse_sweep_axis(axis, "--weight"));
-  config.objective = tuner::Objective::parse(options.objective, "--objective");
-  config.matches = options.matches;
-  config.opponents.clear();
-  for (const std::string& opponent : options.opponents) {
-    try {
-      config.opponents.push_back(agent::parse_team_spec(opponent));
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("--opponents: ") + e.what());
-    }
-  }
-  config.first_seed = options.first_seed;
+  options.trial.apply(config);
   config.validation_matches = 0;
-  config.match_config = options.config.load();
   config.stopping.max_evals = static_cast<int>(config.sweep_points().size());
   config.stopping.max_matches = options.max_matches;
   config.check();
@@ -73,19 +57,7 @@ Command sweep_command() {
                 ->required();
             sub.add_option("--weights", options->weights_path,
                            "Weights file the sweep varies around (default: the default weights)");
-            sub.add_option("--objective", options->objective,
-                           "Terms and weights of the objective each point is scored by (docs/TUNING.md)")
-                ->capture_default_str();
-            sub.add_option("--matches", options->matches, "K: matches per point (seeds x opponents x both sides)")
-                ->capture_default_str();
-            sub.add_option("--opponents", options->opponents,
-                           "Opponent pool, comma-separated: built-in teams or weights files")
-                ->delimiter(',')
-                ->capture_default_str();
-            sub.add_option("--first-seed", options->first_seed, "First match seed (then +1, +2, ...): every point plays the same")
-                ->check(kSeed)
-                ->capture_default_str();
-            options->config.add_to(sub);
+            options->trial.add_to(sub, "point");
             sub.add_option("--max-matches", options->max_matches,
                            "The budget: refuses a grid whose points x matches would exceed it");
             options->executor.add_to(sub);

@@ -30,13 +30,8 @@ struct TuneOptions {
   double upper = 1;
   double initial_step = 0.25;
   std::optional<int> population;
-  std::string objective = tuner::Objective::defaults().text();
-  int matches = 16;
-  std::vector<std::string> opponents{"mrb", "chaser"};
-  std::uint64_t first_seed = 1;
   std::uint64_t validation_first_seed = 1000001;
   int validation_matches = 100;
-  MatchConfigOptions config;
   std::optional<double> race;
   tuner::RaceRules race_rules;
   std::optional<int> max_evals;
@@ -47,6 +42,7 @@ struct TuneOptions {
   std::optional<double> ftol_abs;
   std::optional<double> xtol_rel;
   std::optional<double> xtol_abs;
+  TrialMatchOptions trial;
   ExecutorOptions executor;
   bool quiet = false;
   bool extend = false;
@@ -72,20 +68,9 @@ tuner::RunConfig run_config(const TuneOptions& options) {
   config.upper = options.upper;
   config.initial_step = options.initial_step;
   config.population = options.population;
-  config.objective = tuner::Objective::parse(options.objective, "--objective");
-  config.matches = options.matches;
-  config.opponents.clear();
-  for (const std::string& opponent : options.opponents) {
-    try {
-      config.opponents.push_back(agent::parse_team_spec(opponent));
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("--opponents: ") + e.what());
-    }
-  }
-  config.first_seed = options.first_seed;
+  options.trial.apply(config);
   config.validation_first_seed = options.validation_first_seed;
   config.validation_matches = options.validation_matches;
-  config.match_config = options.config.load();
   if (options.race) {
     config.race = options.race_rules;
     config.race->level = *options.race;
@@ -265,19 +250,7 @@ Command tune_command() {
             sub.add_option("--upper", options->upper, "Upper bound of every tuned weight (in its row's power-of-two scaled units)")->capture_default_str();
             sub.add_option("--initial-step", options->initial_step, "Initial step of every weight (CMAES: its sigma)")
                 ->capture_default_str();
-            sub.add_option("--objective", options->objective,
-                           "Terms and weights of the objective, e.g. goals, xg=1,goals=0.5 (terms: goals, xg, "
-                           "shots_on_target, territory, possession, tie_break; docs/TUNING.md)")
-                ->capture_default_str();
-            sub.add_option("--matches", options->matches, "K: matches per trial (seeds x opponents x both sides)")
-                ->capture_default_str();
-            sub.add_option("--opponents", options->opponents,
-                           "Opponent pool, comma-separated: built-in teams or weights files")
-                ->delimiter(',')
-                ->capture_default_str();
-            sub.add_option("--first-seed", options->first_seed, "First training match seed (then +1, +2, ...)")
-                ->check(kSeed)
-                ->capture_default_str();
+            options->trial.add_to(sub, "trial");
             sub.add_option("--validation-first-seed", options->validation_first_seed,
                            "First held-out match seed (must not meet the training seeds)")
                 ->check(kSeed)
@@ -285,7 +258,6 @@ Command tune_command() {
             sub.add_option("--validation-matches", options->validation_matches,
                            "Held-out matches for best and default weights at the end (0: none)")
                 ->capture_default_str();
-            options->config.add_to(sub);
             CLI::Option* race = sub.add_option("--race", options->race,
                            "Race at this one-sided level (e.g. 0.05): challengers meet the incumbent on common seed "
                            "blocks, a final race on fresh seeds chooses the best (docs/TUNING.md, \"Racing\")");

@@ -50,4 +50,34 @@ std::unique_ptr<tuner::MatchExecutor> ExecutorOptions::make_executor(const simco
   return std::make_unique<tuner::WorkerPool>(std::move(options));
 }
 
+void TrialMatchOptions::add_to(CLI::App& sub, const std::string& what) {
+  sub.add_option("--objective", objective,
+                 "Terms and weights of the objective, e.g. goals, xg=1,goals=0.5 (terms: goals, xg, shots_on_target, "
+                 "territory, possession, tie_break; docs/TUNING.md)")
+      ->capture_default_str();
+  sub.add_option("--matches", matches, "K: matches per " + what + " (seeds x opponents x both sides)")->capture_default_str();
+  sub.add_option("--opponents", opponents, "Opponent pool, comma-separated: built-in teams or weights files")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub.add_option("--first-seed", first_seed, "First training match seed (then +1, +2, ...): every " + what + " plays the same")
+      ->check(kSeed)
+      ->capture_default_str();
+  config.add_to(sub);
+}
+
+void TrialMatchOptions::apply(tuner::RunConfig& run) const {
+  run.objective = tuner::Objective::parse(objective, "--objective");
+  run.matches = matches;
+  run.opponents.clear();
+  for (const std::string& opponent : opponents) {
+    try {
+      run.opponents.push_back(agent::parse_team_spec(opponent));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--opponents: ") + e.what());
+    }
+  }
+  run.first_seed = first_seed;
+  run.match_config = config.load();
+}
+
 }  // namespace teamtune::app

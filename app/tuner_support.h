@@ -6,7 +6,9 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "app/options.h"
 #include "db/reader.h"
 #include "simcore/match_config.h"
 #include "tuner/mpi_executor.h"
@@ -31,6 +33,22 @@ struct ExecutorOptions {
   // binary, or the players of `cluster` when it is given.
   std::unique_ptr<tuner::MatchExecutor> make_executor(const simcore::MatchConfig& config, tuner::MpiWorld* cluster,
                                                       int cancel_fd = -1, std::function<bool()> abort_now = {}) const;
+};
+
+// How every trial of a tune, sweep or screen is played and scored: --objective, --matches,
+// --opponents, --first-seed and the match config's options, one list for the three.
+struct TrialMatchOptions {
+  std::string objective = tuner::Objective::defaults().text();
+  int matches = 16;
+  std::vector<std::string> opponents{"mrb", "chaser"};
+  std::uint64_t first_seed = 1;
+  MatchConfigOptions config;
+
+  // `what` names a trial in the help: "trial" or "point".
+  void add_to(CLI::App& sub, const std::string& what);
+  // Sets the config's objective, K, pool, first seed and match config.
+  // @throws std::invalid_argument naming the option.
+  void apply(tuner::RunConfig& config) const;
 };
 
 // Plays a tuning run or a sweep to its end as `teamtune tune` does: joins the MPI job

@@ -432,25 +432,11 @@ void RunConfig::check_screen() const {
   }
   const int dimension = space().dimension();
   (void)morris_design(dimension, screen->trajectories, screen->levels, seed);  // its own checks
-  if (race) throw std::invalid_argument("--race: a screen plays its whole design, it does not race");
-  if (population) throw std::invalid_argument("--population: a screen has no population");
   const std::int64_t points = static_cast<std::int64_t>(screen->trajectories) * (dimension + 1);
-  if (!stopping.max_evals || *stopping.max_evals != points) {
-    throw std::invalid_argument("a screen of " + std::to_string(screen->trajectories) + " trajectories over " +
-                                std::to_string(dimension) + " weights plays " + std::to_string(points) +
-                                " trials (stopping.max_evals)");
-  }
-  if (stopping.max_matches && points * matches > *stopping.max_matches) {
-    throw base::field_error("", "--max-matches", std::to_string(*stopping.max_matches),
-                            "the screen's " + std::to_string(screen->trajectories) + " trajectories x " +
-                                std::to_string(dimension + 1) + " points x " + std::to_string(matches) +
-                                " matches need " + std::to_string(points * matches) +
-                                " matches: fewer trajectories, fewer weights, fewer --matches or a larger budget");
-  }
-  if (stopping.max_time_seconds || stopping.stopval || stopping.ftol_rel || stopping.ftol_abs || stopping.xtol_rel ||
-      stopping.xtol_abs) {
-    throw std::invalid_argument("a screen plays its whole design: it takes no stopping rule but --max-matches");
-  }
+  check_every_point_played("screen", points,
+                           "the screen's " + std::to_string(screen->trajectories) + " trajectories x " +
+                               std::to_string(dimension + 1) + " points",
+                           "fewer trajectories, fewer weights");
 }
 
 void RunConfig::check_sweep() const {
@@ -472,22 +458,29 @@ void RunConfig::check_sweep() const {
                                   ": needs at least 2 values, each a finite weight >= 0");
     }
   }
-  if (race) throw std::invalid_argument("--race: a sweep plays every point, it does not race");
-  if (population) throw std::invalid_argument("--population: a sweep has no population");
   const std::int64_t points = static_cast<std::int64_t>(sweep_points().size());
+  check_every_point_played("sweep", points, std::to_string(points) + " points", "fewer points");
+}
+
+// A sweep or screen plays all of its `points`, each on the run's matches: no race, no
+// population, its size as max_evals, within --max-matches, no other stopping rule.
+void RunConfig::check_every_point_played(const std::string& kind, std::int64_t points, const std::string& design,
+                                         const std::string& smaller) const {
+  if (race) throw std::invalid_argument("--race: a " + kind + " plays all of its points, it does not race");
+  if (population) throw std::invalid_argument("--population: a " + kind + " has no population");
   if (!stopping.max_evals || *stopping.max_evals != points) {
-    throw std::invalid_argument("a sweep of " + std::to_string(points) + " points plays " + std::to_string(points) +
-                                " trials (stopping.max_evals)");
+    throw std::invalid_argument("a " + kind + " of " + std::to_string(points) + " points plays " +
+                                std::to_string(points) + " trials (stopping.max_evals)");
   }
   if (stopping.max_matches && points * matches > *stopping.max_matches) {
     throw base::field_error("", "--max-matches", std::to_string(*stopping.max_matches),
-                            "the grid of " + std::to_string(points) + " points x " + std::to_string(matches) +
-                                " matches needs " + std::to_string(points * matches) +
-                                " matches: fewer points, fewer --matches or a larger budget");
+                            design + " x " + std::to_string(matches) + " matches need " +
+                                std::to_string(points * matches) + " matches: " + smaller +
+                                ", fewer --matches or a larger budget");
   }
   if (stopping.max_time_seconds || stopping.stopval || stopping.ftol_rel || stopping.ftol_abs || stopping.xtol_rel ||
       stopping.xtol_abs) {
-    throw std::invalid_argument("a sweep plays its whole grid: it takes no stopping rule but --max-matches");
+    throw std::invalid_argument("a " + kind + " plays all of its points: it takes no stopping rule but --max-matches");
   }
 }
 

@@ -138,6 +138,8 @@ struct RunConfig {
   void check_race() const;
   void check_sweep() const;
   void check_screen() const;
+  void check_every_point_played(const std::string& kind, std::int64_t points, const std::string& design,
+                                const std::string& smaller) const;
 
   nlohmann::json to_json() const;
   // @throws std::invalid_argument naming `source` and the key.

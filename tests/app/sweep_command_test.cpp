@@ -179,7 +179,7 @@ TEST(SweepCommand, BadInputIsOneLineExitTwoAndCreatesNoFile) {
       {"--weight ours_attack.shot_chance=0:1:3 --weight ours_defence.possession=0:1:3 --weight loose_attack.possession=0:1:3",
        "give one weight (a curve) or two (a grid), not 3"},
       {"--weight ours_attack.shot_chance=0:1:10 --weight ours_defence.possession=0:1:10 --max-matches 399",
-       "--max-matches = 399: the grid of 100 points x 4 matches needs 400 matches"},
+       "--max-matches = 399: 100 points x 4 matches need 400 matches: fewer points"},
       {"--weight ours_attack.shot_chance=0:1:3 --weights missing.json", "missing.json"},
   };
   for (const auto& [arguments, message] : cases) {
