@@ -120,16 +120,19 @@ Command screen_command() {
             add_format_option(sub, options->format);
             return [options] {
               if (options->results) return print_results(*options, options->top);
-              const int code = play_tuning_run(options->executor, options->quiet, [&options] {
-                tuner::TuneRequest request;
-                request.database = options->db_path;
-                request.run_name = options->run;
-                request.config = screen_config(*options);
-                return request;
-              });
-              if (code != kExitOk || options->quiet) return code;
-              std::cout << "\n";
-              return print_results(*options, options->top.value_or(20));
+              return play_tuning_run(
+                  options->executor, options->quiet,
+                  [&options] {
+                    tuner::TuneRequest request;
+                    request.database = options->db_path;
+                    request.run_name = options->run;
+                    request.config = screen_config(*options);
+                    return request;
+                  },
+                  [&options] {
+                    std::cout << "\n";
+                    print_results(*options, options->top.value_or(20));
+                  });
             };
           }};
 }

@@ -171,7 +171,8 @@ int run_tune(const TuneOptions& options) {
 
 }  // namespace
 
-int play_tuning_run(const ExecutorOptions& executor, bool quiet, const std::function<tuner::TuneRequest()>& request_of) {
+int play_tuning_run(const ExecutorOptions& executor, bool quiet, const std::function<tuner::TuneRequest()>& request_of,
+                    const std::function<void()>& after_summary) {
   const std::unique_ptr<tuner::MpiWorld> cluster = executor.join_cluster();
   if (cluster && !cluster->coordinator()) return cluster->serve();
   const tuner::TuneRequest request = request_of();
@@ -213,7 +214,10 @@ int play_tuning_run(const ExecutorOptions& executor, bool quiet, const std::func
     return failed(e);
   }
   progress.finish();
-  if (!quiet) print_summary(request, outcome);
+  if (!quiet) {
+    print_summary(request, outcome);
+    if (after_summary && outcome.end != tuner::TuneEnd::kAborted) after_summary();
+  }
   if (outcome.end == tuner::TuneEnd::kInterrupted || outcome.end == tuner::TuneEnd::kAborted) {
     const int code = 128 + (outcome.signal > 0 ? outcome.signal : SIGINT);
     if (cluster) cluster->finish(code);

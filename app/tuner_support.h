@@ -51,10 +51,12 @@ struct TrialMatchOptions {
   void apply(tuner::RunConfig& config) const;
 };
 
-// Plays a tuning run or a sweep to its end as `teamtune tune` does: joins the MPI job
-// when asked (`request_of` is called on the coordinator only), plays on the executor,
-// stops after the trial in flight on a signal, prints the summary unless `quiet`; returns
-// the command's exit code (128 + the signal when stopped).
-int play_tuning_run(const ExecutorOptions& executor, bool quiet, const std::function<tuner::TuneRequest()>& request_of);
+// Plays a tuning run, sweep or screen to its end as `teamtune tune` does: joins the MPI
+// job when asked (`request_of` is called on the coordinator only), plays on the executor,
+// stops after the trial in flight on a signal, prints the summary and then calls
+// `after_summary` (if given) unless `quiet`; returns the command's exit code (128 + the
+// signal when stopped).
+int play_tuning_run(const ExecutorOptions& executor, bool quiet, const std::function<tuner::TuneRequest()>& request_of,
+                    const std::function<void()>& after_summary = {});
 
 }  // namespace teamtune::app
