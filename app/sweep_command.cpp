@@ -1,13 +1,17 @@
 // teamtune sweep: one weight over a range, or two on a grid, around a weights file; every
 // point a trial of the same matches, stored as a run of kind SWEEP and resumed like a tune.
+#include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "app/command.h"
 #include "app/options.h"
+#include "app/tabular.h"
 #include "app/tuner_support.h"
+#include "db/reader.h"
 #include "tuner/run_config.h"
+#include "tuner/sweep.h"
 
 namespace teamtune::app {
 namespace {
@@ -21,6 +25,8 @@ struct SweepOptions {
   TrialMatchOptions trial;
   ExecutorOptions executor;
   bool quiet = false;
+  bool results = false;
+  std::string format = "table";
 };
 
 tuner::RunConfig sweep_config(const SweepOptions& options) {
@@ -40,6 +46,61 @@ tuner::RunConfig sweep_config(const SweepOptions& options) {
   return config;
 }
 
+nlohmann::ordered_json cell_of(const std::optional<double>& value) {
+  return value ? nlohmann::ordered_json(*value) : nlohmann::ordered_json(nullptr);
+}
+
+// Per point its weights and, per measure, the mean with its 95 % interval and the paired
+// difference to the reference point with its interval; a table shows the objective's and
+// the goal difference's, CSV and JSON every measure's.
+Tabular response_table(const tuner::RunConfig& config, const tuner::SweepResponse& response) {
+  Tabular table;
+  table.columns.push_back({"trial"});
+  for (const tuner::SweepAxis& axis : config.sweep) table.columns.push_back({tuner::weight_name(axis.situation, axis.goal), 4});
+  for (const std::string& m : response.measures) {
+    const bool shown = m == "objective" || m == "goals";
+    for (const std::string suffix : {"", "_low", "_high", "_difference", "_difference_low", "_difference_high"}) {
+      const bool in_table = shown && (suffix.empty() || suffix.rfind("_difference", 0) == 0);
+      table.columns.push_back({m + suffix, 4, 0, in_table});
+    }
+  }
+  for (const tuner::SweepPoint& p : response.points) {
+    std::vector<nlohmann::ordered_json> row{p.number};
+    for (const double x : p.x) row.emplace_back(x);
+    for (std::size_t m = 0; m < response.measures.size(); ++m) {
+      if (p.measures.empty()) {
+        row.insert(row.end(), 6, nullptr);
+        continue;
+      }
+      const tuner::Band& band = p.measures[m];
+      const std::optional<tuner::Band>& d = p.differences[m];
+      row.insert(row.end(), {band.mean, cell_of(band.low), cell_of(band.high), d ? nlohmann::ordered_json(d->mean) : nullptr,
+                             d ? cell_of(d->low) : nullptr, d ? cell_of(d->high) : nullptr});
+    }
+    table.rows.push_back(std::move(row));
+  }
+  return table;
+}
+
+int print_results(const SweepOptions& options) {
+  const db::Reader reader(options.db_path);
+  const auto run = reader.find_run(options.run);
+  if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + options.run + "'");
+  const tuner::RunConfig config = tuner::stored_run_config(reader, run->id);
+  if (!config.is_sweep()) {
+    throw std::invalid_argument(reader.file().string() + ": run '" + run->name + "' is not a sweep (its algorithm is " +
+                                run->algorithm + ")");
+  }
+  const tuner::SweepResponse response = tuner::stored_sweep(reader, run->id, config);
+  const OutputFormat format = parse_format(options.format);
+  if (format == OutputFormat::kTable && response.reference) {
+    std::cout << "differences to trial " << *response.reference
+              << " (the point nearest the start weights), paired by match, with 95 % intervals:\n";
+  }
+  print_tabular(std::cout, response_table(config, response), format);
+  return kExitOk;
+}
+
 }  // namespace
 
 Command sweep_command() {
@@ -53,8 +114,7 @@ Command sweep_command() {
                 ->required();
             sub.add_option("--weight", options->axes,
                            "SITUATION.GOAL=FROM:TO:N, N values from FROM to TO; twice for a grid (the second weight "
-                           "varies fastest), e.g. ours_attack.shot_chance=0:2:9")
-                ->required();
+                           "varies fastest), e.g. ours_attack.shot_chance=0:2:9");
             sub.add_option("--weights", options->weights_path,
                            "Weights file the sweep varies around (default: the default weights)");
             options->trial.add_to(sub, "point");
@@ -62,7 +122,12 @@ Command sweep_command() {
                            "The budget: refuses a grid whose points x matches would exceed it");
             options->executor.add_to(sub);
             sub.add_flag("--quiet", options->quiet, "Print nothing but errors");
+            sub.add_flag("--results", options->results,
+                         "Only print the stored sweep's response: per point the means and the paired differences "
+                         "to the point nearest the start, with 95 % intervals (--weight not needed)");
+            add_format_option(sub, options->format);
             return [options] {
+              if (options->results) return print_results(*options);
               return play_tuning_run(options->executor, options->quiet, [&options] {
                 tuner::TuneRequest request;
                 request.database = options->db_path;

@@ -19,6 +19,7 @@
 #include "tuner/profile.h"
 #include "tuner/run_config.h"
 #include "tuner/screen.h"
+#include "tuner/sweep.h"
 #include "tuner/terms.h"
 
 namespace teamtune::reports {
@@ -634,99 +635,45 @@ json profile_section(const db::Reader& reader, const RunTrials& trials) {
           {"rows", rows}};
 }
 
-// The mean of `values` with its 95 % interval (1.96 standard errors; none for one value).
-json mean_band(const std::vector<double>& values) {
-  const double n = static_cast<double>(values.size());
-  double sum = 0;
-  for (const double v : values) sum += v;
-  const double mean = sum / n;
-  if (values.size() < 2) return {{"mean", mean}, {"low", nullptr}, {"high", nullptr}};
-  double squares = 0;
-  for (const double v : values) squares += (v - mean) * (v - mean);
-  const double half = 1.96 * std::sqrt(squares / (n - 1) / n);
-  return {{"mean", mean}, {"low", mean - half}, {"high", mean + half}};
+json band_json(const tuner::Band& band) {
+  return {{"mean", band.mean}, {"low", optional_json(band.low)}, {"high", optional_json(band.high)}};
 }
 
-// A sweep's points (docs/ANALYSIS.md, "Sweeps"): each trial's axis values and, over its
-// matches, the mean and 95 % interval of the objective and of each term (the tuned
-// team's side), and the same of its difference to the reference point (the played point
-// nearest the start), match by match: every point plays the same matches, so the
-// difference is paired. Null for a search.
-json sweep_section(const db::Reader& reader, const RunTrials& trials, const StoredConfig& config) {
+// A sweep's points with their means and paired differences (tuner/sweep.h). Null for any
+// other run.
+json sweep_section(const db::Reader& reader, std::int64_t run_id, const StoredConfig& config) {
   if (!config.typed || !config.typed->is_sweep()) return nullptr;
   const tuner::RunConfig& run = *config.typed;
-  const std::vector<std::vector<double>> grid = run.sweep_points();
   json axes = json::array();
   for (const tuner::SweepAxis& axis : run.sweep) {
     axes.push_back({{"weight", tuner::weight_name(axis.situation, axis.goal)},
                     {"values", axis.values},
                     {"start", run.start.get(axis.situation, axis.goal)}});
   }
-  constexpr tuner::Term kShown[] = {tuner::Term::kGoals, tuner::Term::kExpectedGoals, tuner::Term::kShotsOnTarget,
-                                    tuner::Term::kTerritory, tuner::Term::kPossession};
-  json measures = json::array({"objective"});
-  for (const tuner::Term term : kShown) measures.push_back(tuner::term_name(term));
-  // per played point, each measure's value per match (plan order, the same matches for all)
-  struct Played {
-    const db::TrialSummary* trial;
-    std::vector<std::vector<double>> values;  // by measure
-  };
-  std::vector<Played> played;
-  for (const db::TrialSummary& trial : trials.all) {
-    if (trial.number < 1 || trial.number > static_cast<int>(grid.size())) continue;
-    Played p{&trial, std::vector<std::vector<double>>(measures.size())};
-    if (trial.status == db::TrialStatus::kOk) {
-      const std::optional<db::TrialDetail> detail = reader.trial(trial.id);
-      for (const db::MatchRow& match : detail ? detail->matches : std::vector<db::MatchRow>{}) {
-        const tuner::MatchTerms t = tuner::stored_match_terms(match, run.matches, reader.file().string());
-        p.values[0].push_back(run.objective.value(t));
-        for (std::size_t k = 0; k < std::size(kShown); ++k) p.values[k + 1].push_back(t[static_cast<std::size_t>(kShown[k])]);
-      }
-    }
-    played.push_back(std::move(p));
-  }
-  // the reference: the played point nearest the start weights, each axis in units of its range
-  const auto distance = [&](int number) {
-    double d = 0;
-    for (std::size_t a = 0; a < run.sweep.size(); ++a) {
-      const tuner::SweepAxis& axis = run.sweep[a];
-      const double range = axis.values.back() - axis.values.front();
-      const double off = (grid[static_cast<std::size_t>(number - 1)][a] - run.start.get(axis.situation, axis.goal)) / range;
-      d += off * off;
-    }
-    return d;
-  };
-  const Played* reference = nullptr;
-  for (const Played& p : played) {
-    if (p.values[0].empty()) continue;
-    if (reference == nullptr || distance(p.trial->number) < distance(reference->trial->number)) reference = &p;
-  }
+  const tuner::SweepResponse response = tuner::stored_sweep(reader, run_id, run);
   json points = json::array();
-  for (const Played& p : played) {
-    json point{{"number", p.trial->number}, {"trial_id", p.trial->id}, {"x", grid[static_cast<std::size_t>(p.trial->number - 1)]},
-               {"status", std::string(db::to_string(p.trial->status))}, {"matches", p.trial->match_count}};
+  for (const tuner::SweepPoint& p : response.points) {
     json values = json::object();
     json differences = json::object();
-    for (std::size_t m = 0; m < measures.size() && !p.values[0].empty(); ++m) {
-      const std::string name = measures[m].get<std::string>();
-      values[name] = mean_band(p.values[m]);
-      if (reference != nullptr && reference->values[m].size() == p.values[m].size()) {
-        std::vector<double> paired(p.values[m].size());
-        for (std::size_t i = 0; i < paired.size(); ++i) paired[i] = p.values[m][i] - reference->values[m][i];
-        differences[name] = mean_band(paired);
-      }
+    for (std::size_t m = 0; m < p.measures.size(); ++m) {
+      values[response.measures[m]] = band_json(p.measures[m]);
+      if (p.differences[m]) differences[response.measures[m]] = band_json(*p.differences[m]);
     }
-    point["measures"] = values;
-    point["differences"] = differences;
-    points.push_back(std::move(point));
+    points.push_back({{"number", p.number},
+                      {"trial_id", p.trial_id},
+                      {"x", p.x},
+                      {"status", std::string(db::to_string(p.status))},
+                      {"matches", p.matches},
+                      {"measures", values},
+                      {"differences", differences}});
   }
   return {{"axes", axes},
           {"points", points},
-          {"reference", reference == nullptr ? json(nullptr) : json(reference->trial->number)},
-          {"measures", measures},
+          {"reference", optional_json(response.reference)},
+          {"measures", response.measures},
           {"objective", run.objective.text()},
           {"matches", run.matches},
-          {"planned", grid.size()}};
+          {"planned", run.sweep_points().size()}};
 }
 
 // A screen's effects per weight, highest mu* first (docs/ANALYSIS.md, "Screening"). Null
@@ -784,7 +731,7 @@ json run_data(const db::Reader& reader, std::int64_t run_id, const ReportOptions
           {"objective", objective_section(reader, trials, config, options.top_trials)},
           {"race", race_section(reader, run_id, trials, config)},
           {"profile", profile_section(reader, trials)},
-          {"sweep", sweep_section(reader, trials, config)},
+          {"sweep", sweep_section(reader, run_id, config)},
           {"screen", screen_section(reader, run_id, trials, config)},
           {"events", events_section(reader, run_id)}};
   // only a config that could not be read has one: the page says so and shows the stored text

@@ -31,6 +31,7 @@ add_library(teamtune_tuner
   search.cpp
   search_cmaes.cpp
   signals.cpp
+  sweep.cpp
   terms.cpp
   tuner.cpp
   validation.cpp

@@ -104,6 +104,23 @@ TEST(SweepCommand, AGridsPointsAreTrialsOfTheSameMatchesAroundTheWeightsFile) {
   EXPECT_NE(refused.err.find("was started with other settings (sweep"), std::string::npos) << refused.err;
   EXPECT_EQ(stored_trials(dir / "two.db", "grid"), trials);
 
+  // --results: per point the objective (the trial's), the paired difference to the reference
+  const auto results = teamtune("sweep --db " + (dir / "two.db").string() + " --run grid --results --format json");
+  ASSERT_EQ(results.exit_code, 0) << results.err;
+  const nlohmann::json rows = nlohmann::json::parse(results.out);
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(kPoints));
+  for (const nlohmann::json& row : rows) {
+    const int number = row["trial"].get<int>();
+    EXPECT_EQ(row["objective"].get<double>(), *reader.trial_by_number(run->id, number)->summary.objective);
+    EXPECT_EQ(row["ours_attack.shot_chance"].get<double>(), attack[(number - 1) / 2]);
+    if (number == 5) {
+      EXPECT_EQ(row["objective_difference"].get<double>(), 0.0);
+    }
+    EXPECT_TRUE(row.contains("possession_difference_high"));
+  }
+  const auto table = teamtune("sweep --db " + (dir / "two.db").string() + " --run grid --results");
+  EXPECT_NE(table.out.find("differences to trial 5 (the point nearest the start weights)"), std::string::npos) << table.out;
+
   // the report's sweep: every point, the reference (nearest the start weights
   // shot_chance 2.5, possession 0.6: trial 5 at 3 and 0.5) at difference 0
   if (!TEAMTUNE_WITH_REPORTS) return;
@@ -181,6 +198,8 @@ TEST(SweepCommand, BadInputIsOneLineExitTwoAndCreatesNoFile) {
       {"--weight ours_attack.shot_chance=0:1:10 --weight ours_defence.possession=0:1:10 --max-matches 399",
        "--max-matches = 399: 100 points x 4 matches need 400 matches: fewer points"},
       {"--weight ours_attack.shot_chance=0:1:3 --weights missing.json", "missing.json"},
+      {"", "--weight: give one weight (a curve) or two (a grid), not 0"},
+      {"--results", "bad.db: no such database file"},
   };
   for (const auto& [arguments, message] : cases) {
     const auto bad = teamtune("sweep" + db + " " + arguments);
