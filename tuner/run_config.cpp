@@ -292,6 +292,9 @@ SweepAxis parse_sweep_axis(std::string_view text, std::string_view flag) {
   }
   if (!(from < to)) throw std::invalid_argument(shown + ": the range is empty (FROM must be below TO)");
   if (count < 2) throw std::invalid_argument(shown + ": N must be at least 2 values");
+  if (count > kMaxSweepValues) {
+    throw std::invalid_argument(shown + ": N must be at most " + std::to_string(kMaxSweepValues) + " values");
+  }
   for (int i = 0; i < count; ++i) {
     axis.values.push_back(i + 1 == count ? to : from + (to - from) * i / (count - 1));
   }
@@ -417,6 +420,7 @@ void RunConfig::check() const {
     throw base::field_error("", "--population", std::to_string(*population), "only CMAES has a population");
   }
   check_race();
+  if (is_sweep() && is_screen()) throw std::invalid_argument("a run is a sweep or a screen, not both");
   if (is_sweep()) {
     check_sweep();
   } else {

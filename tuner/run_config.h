@@ -48,6 +48,7 @@ struct RaceRules {
 // point on the same training matches. Its algorithm is SWEEP.
 inline constexpr const char* kSweepAlgorithm = "SWEEP";
 inline constexpr int kMaxSweepAxes = 2;
+inline constexpr int kMaxSweepValues = 1000;  // per axis
 struct SweepAxis {
   evaluator::TacticalSituation situation{};
   evaluator::GoalId goal{};

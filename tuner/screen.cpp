@@ -23,6 +23,9 @@ int below(base::Random& random, int n) { return static_cast<int>(random.next() %
 
 MorrisDesign morris_design(int dimension, int trajectories, int levels, std::uint64_t seed) {
   if (dimension < 1) throw std::invalid_argument("a screen needs at least one weight to vary");
+  if (trajectories > 1000) {
+    throw std::invalid_argument("--trajectories " + std::to_string(trajectories) + ": at most 1000");
+  }
   if (trajectories < 2) {
     throw std::invalid_argument("--trajectories " + std::to_string(trajectories) + ": needs at least 2 (a spread)");
   }

@@ -191,6 +191,7 @@ TEST(SweepCommand, BadInputIsOneLineExitTwoAndCreatesNoFile) {
       {"--weight ours_attack.shot_chance=2:1:5", "the range is empty (FROM must be below TO)"},
       {"--weight ours_attack.shot_chance=1:1:5", "the range is empty"},
       {"--weight ours_attack.shot_chance=0:1:1", "N must be at least 2 values"},
+      {"--weight ours_attack.shot_chance=0:1:2000000000", "N must be at most 1000 values"},
       {"--weight ours_attack.shot_chance=-1:1:3", "FROM and TO must be finite weights >= 0"},
       {"--weight ours_attack.shot_chance=0:1:3 --weight ours_attack.shot_chance=0:2:3", "is given twice"},
       {"--weight ours_attack.shot_chance=0:1:3 --weight ours_defence.possession=0:1:3 --weight loose_attack.possession=0:1:3",
