@@ -39,7 +39,7 @@ if(TEAMTUNE_NODE)
     --fixture $<TARGET_FILE:report_fixture>
     --work ${CMAKE_CURRENT_BINARY_DIR}/browser-work
     --artifacts ${PROJECT_BINARY_DIR}/test-artifacts/reports)
-  foreach(page report replay)
+  foreach(page report replay analysis)
     add_test(NAME reports_browser_${page}
       COMMAND ${TEAMTUNE_NODE} ${browser_dir}/${page}.test.mjs ${browser_args})
     set_tests_properties(reports_browser_${page} PROPERTIES LABELS "slow;browser" TIMEOUT 240)
