@@ -71,14 +71,8 @@ Tabular effects_table(const std::vector<tuner::ScreenRow>& rows, std::optional<i
 // The stored screen's table, whatever its state (a screen still running has fewer effects).
 int print_results(const ScreenOptions& options, std::optional<int> top) {
   const db::Reader reader(options.db_path);
-  const auto run = reader.find_run(options.run);
-  if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + options.run + "'");
-  const tuner::RunConfig config = tuner::stored_run_config(reader, run->id);
-  if (!config.is_screen()) {
-    throw std::invalid_argument(reader.file().string() + ": run '" + run->name + "' is not a screen (its algorithm is " +
-                                run->algorithm + ")");
-  }
-  print_tabular(std::cout, effects_table(tuner::stored_screen(reader, run->id, config), top), parse_format(options.format));
+  const StoredRun run = stored_run_of_kind(reader, options.run, tuner::kScreenAlgorithm, "a screen");
+  print_tabular(std::cout, effects_table(tuner::stored_screen(reader, run.id, run.config), top), parse_format(options.format));
   return kExitOk;
 }
 

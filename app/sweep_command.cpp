@@ -46,10 +46,6 @@ tuner::RunConfig sweep_config(const SweepOptions& options) {
   return config;
 }
 
-nlohmann::ordered_json cell_of(const std::optional<double>& value) {
-  return value ? nlohmann::ordered_json(*value) : nlohmann::ordered_json(nullptr);
-}
-
 // Per point its weights and, per measure, the mean with its 95 % interval and the paired
 // difference to the reference point with its interval; a table shows the objective's and
 // the goal difference's, CSV and JSON every measure's.
@@ -74,8 +70,8 @@ Tabular response_table(const tuner::RunConfig& config, const tuner::SweepRespons
       }
       const tuner::Band& band = p.measures[m];
       const std::optional<tuner::Band>& d = p.differences[m];
-      row.insert(row.end(), {band.mean, cell_of(band.low), cell_of(band.high), d ? nlohmann::ordered_json(d->mean) : nullptr,
-                             d ? cell_of(d->low) : nullptr, d ? cell_of(d->high) : nullptr});
+      row.insert(row.end(), {band.mean, cell(band.low), cell(band.high), d ? nlohmann::ordered_json(d->mean) : nullptr,
+                             d ? cell(d->low) : nullptr, d ? cell(d->high) : nullptr});
     }
     table.rows.push_back(std::move(row));
   }
@@ -84,14 +80,9 @@ Tabular response_table(const tuner::RunConfig& config, const tuner::SweepRespons
 
 int print_results(const SweepOptions& options) {
   const db::Reader reader(options.db_path);
-  const auto run = reader.find_run(options.run);
-  if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + options.run + "'");
-  const tuner::RunConfig config = tuner::stored_run_config(reader, run->id);
-  if (!config.is_sweep()) {
-    throw std::invalid_argument(reader.file().string() + ": run '" + run->name + "' is not a sweep (its algorithm is " +
-                                run->algorithm + ")");
-  }
-  const tuner::SweepResponse response = tuner::stored_sweep(reader, run->id, config);
+  const StoredRun run = stored_run_of_kind(reader, options.run, tuner::kSweepAlgorithm, "a sweep");
+  const tuner::RunConfig& config = run.config;
+  const tuner::SweepResponse response = tuner::stored_sweep(reader, run.id, config);
   const OutputFormat format = parse_format(options.format);
   if (format == OutputFormat::kTable && response.reference) {
     std::cout << "differences to trial " << *response.reference

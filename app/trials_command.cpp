@@ -180,10 +180,6 @@ ProfileView profile_view(const db::Reader& reader, const db::TrialDetail& trial,
   return view;
 }
 
-nlohmann::ordered_json optional_cell(const auto& value) {
-  return value ? nlohmann::ordered_json(*value) : nlohmann::ordered_json(nullptr);
-}
-
 Tabular profile_rows(const ProfileView& view) {
   Tabular table;
   table.columns = {{"situation"}, {"of_decisions", 3}, {"kind"}, {"chosen", 3}, {"kicks"}, {"success", 3}};
@@ -194,10 +190,10 @@ Tabular profile_rows(const ProfileView& view) {
   const tuner::TrialProfile* beside = view.beside ? &*view.beside : nullptr;
   for (const tuner::ProfileRow& row : tuner::profile_rows(view.profile, beside)) {
     std::vector<nlohmann::ordered_json> cells{row.situation, row.situation_share, row.kind, row.choice_share,
-                                              row.kicks,     optional_cell(row.success)};
+                                              row.kicks,     cell(row.success)};
     if (view.beside) {
-      cells.insert(cells.end(), {optional_cell(row.beside_situation_share), optional_cell(row.beside_choice_share),
-                                 optional_cell(row.beside_kicks), optional_cell(row.beside_success)});
+      cells.insert(cells.end(), {cell(row.beside_situation_share), cell(row.beside_choice_share),
+                                 cell(row.beside_kicks), cell(row.beside_success)});
     }
     table.rows.push_back(std::move(cells));
   }
@@ -314,7 +310,7 @@ int show_trial(const db::Reader& reader, const TrialsOptions& options) {
       document["blocks"] = std::move(block_list);
       document["weights"] = tabular_json(weight_rows(*trial));
       nlohmann::ordered_json profile_json{{"matches", profile.profile.matches - profile.profile.matches_without},
-                                          {"beside_trial", optional_cell(profile.beside_id)},
+                                          {"beside_trial", cell(profile.beside_id)},
                                           {"contrasts", profile.contrasts},
                                           {"rows", tabular_json(profile_rows(profile))}};
       document["profile"] = std::move(profile_json);
@@ -355,7 +351,7 @@ Command trials_command() {
                                          "objective: highest first, failed last, ties by number; number: as run")
                               ->check(CLI::IsMember({"objective", "number"}))
                               ->capture_default_str();
-            auto* trial = sub.add_option("--trial", options->trial_id, "One trial, by id: its weights")
+            auto* trial = sub.add_option("--trial", options->trial_id, "One trial, by id: its blocks, weights and behaviour profile")
                               ->excludes(run)
                               ->excludes(top)
                               ->excludes(order);

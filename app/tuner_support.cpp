@@ -50,6 +50,18 @@ std::unique_ptr<tuner::MatchExecutor> ExecutorOptions::make_executor(const simco
   return std::make_unique<tuner::WorkerPool>(std::move(options));
 }
 
+StoredRun stored_run_of_kind(const db::Reader& reader, const std::string& name, const std::string& algorithm,
+                             const std::string& kind) {
+  const auto run = reader.find_run(name);
+  if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + name + "'");
+  StoredRun stored{run->id, tuner::stored_run_config(reader, run->id)};
+  if (stored.config.algorithm != algorithm) {
+    throw std::invalid_argument(reader.file().string() + ": run '" + run->name + "' is not " + kind +
+                                " (its algorithm is " + run->algorithm + ")");
+  }
+  return stored;
+}
+
 void TrialMatchOptions::add_to(CLI::App& sub, const std::string& what) {
   sub.add_option("--objective", objective,
                  "Terms and weights of the objective, e.g. goals, xg=1,goals=0.5 (terms: goals, xg, shots_on_target, "

@@ -51,6 +51,16 @@ struct TrialMatchOptions {
   void apply(tuner::RunConfig& config) const;
 };
 
+// A stored run by name or id whose algorithm is `algorithm` (SWEEP, SCREEN), with its
+// config. @throws std::invalid_argument naming the file: no such run, or one of another
+// kind (`kind` names the wanted one: "a sweep").
+struct StoredRun {
+  std::int64_t id = 0;
+  tuner::RunConfig config;
+};
+StoredRun stored_run_of_kind(const db::Reader& reader, const std::string& name, const std::string& algorithm,
+                             const std::string& kind);
+
 // Plays a tuning run, sweep or screen to its end as `teamtune tune` does: joins the MPI
 // job when asked (`request_of` is called on the coordinator only), plays on the executor,
 // stops after the trial in flight on a signal, prints the summary and then calls

@@ -27,7 +27,7 @@ namespace {
 
 using json = nlohmann::json;
 
-json optional_number(const std::optional<double>& value) { return value ? json(*value) : json(nullptr); }
+json optional_number(const auto& value) { return value ? json(*value) : json(nullptr); }
 
 // A JSON column as stored, read as strictly as any input: a damaged value stops the
 // report with one line naming the file, the row and the column (exit 2).
@@ -592,8 +592,6 @@ json events_section(const db::Reader& reader, std::int64_t run_id) {
   return events;
 }
 
-json optional_json(const auto& value) { return value ? json(*value) : json(nullptr); }
-
 // The best trial's behaviour profile over its own matches, beside the run's trial of the
 // default weights when it has one (docs/ANALYSIS.md, "Behaviour profiles"). Null without
 // a best trial or when its matches carry no profile.
@@ -620,11 +618,11 @@ json profile_section(const db::Reader& reader, const RunTrials& trials) {
                     {"of_decisions", row.situation_share},
                     {"chosen", row.choice_share},
                     {"kicks", row.kicks},
-                    {"success", optional_json(row.success)},
-                    {"beside_of_decisions", optional_json(row.beside_situation_share)},
-                    {"beside_chosen", optional_json(row.beside_choice_share)},
-                    {"beside_kicks", optional_json(row.beside_kicks)},
-                    {"beside_success", optional_json(row.beside_success)}});
+                    {"success", optional_number(row.success)},
+                    {"beside_of_decisions", optional_number(row.beside_situation_share)},
+                    {"beside_chosen", optional_number(row.beside_choice_share)},
+                    {"beside_kicks", optional_number(row.beside_kicks)},
+                    {"beside_success", optional_number(row.beside_success)}});
   }
   return {{"trial_id", best->id},
           {"number", best->number},
@@ -636,7 +634,7 @@ json profile_section(const db::Reader& reader, const RunTrials& trials) {
 }
 
 json band_json(const tuner::Band& band) {
-  return {{"mean", band.mean}, {"low", optional_json(band.low)}, {"high", optional_json(band.high)}};
+  return {{"mean", band.mean}, {"low", optional_number(band.low)}, {"high", optional_number(band.high)}};
 }
 
 // A sweep's points with their means and paired differences (tuner/sweep.h). Null for any
@@ -669,7 +667,7 @@ json sweep_section(const db::Reader& reader, std::int64_t run_id, const StoredCo
   }
   return {{"axes", axes},
           {"points", points},
-          {"reference", optional_json(response.reference)},
+          {"reference", optional_number(response.reference)},
           {"measures", response.measures},
           {"objective", run.objective.text()},
           {"matches", run.matches},
