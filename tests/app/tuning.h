@@ -63,11 +63,30 @@ struct StoredTrial {
   bool operator==(const StoredTrial&) const = default;
 };
 
+// A database a command is creating: none yet while the file does not exist, or while it is
+// still blank (a command killed before its first transaction leaves it so, and the next
+// one creates the schema in it).
+inline std::optional<db::Reader> created_database(const std::filesystem::path& file) {
+  if (!std::filesystem::exists(file)) return std::nullopt;
+  try {
+    return std::optional<db::Reader>(std::in_place, file);
+  } catch (const std::exception& e) {
+    const std::string message = e.what();
+    // db/connection.cpp's words for a blank file and for a blank SQLite database
+    if (message.find("an empty file") != std::string::npos ||
+        message.find("not yet a teamtune database") != std::string::npos) {
+      return std::nullopt;
+    }
+    throw;
+  }
+}
+
 // None while there is no database yet.
 inline std::vector<StoredTrial> stored_trials(const std::filesystem::path& file, const std::string& run = "small") {
   std::vector<StoredTrial> trials;
-  if (!std::filesystem::exists(file)) return trials;
-  const db::Reader reader(file);
+  const std::optional<db::Reader> database = created_database(file);
+  if (!database) return trials;
+  const db::Reader& reader = *database;
   const auto summary = reader.find_run(run);
   if (!summary) return trials;
   for (const db::TrialSummary& t : reader.trials(summary->id, db::TrialOrder::kNumber)) {
