@@ -20,6 +20,7 @@ struct DecisionReport {
   std::int32_t team_action = -1;   // evaluator::TeamAction::code()
   std::int32_t previous_action = -1;  // the team action it held before (maintain)
   int action_kind = -1;            // evaluator::TeamActionKind of team_action (-1 for none)
+  int skill = -1;                  // evaluator::IndividualKind of the player's own part (-1 for none)
 };
 
 // The names of what a DecisionReport holds as numbers, for the match statistics (the

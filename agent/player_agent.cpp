@@ -20,4 +20,10 @@ Commands PlayerAgent::think(const Percept& percept) {
   return commands;
 }
 
+DecisionReport PlayerAgent::decision_report() const {
+  DecisionReport report = decider_->report();
+  if (report.valid) report.skill = static_cast<int>(action_.kind);
+  return report;
+}
+
 }  // namespace teamtune::agent

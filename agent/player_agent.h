@@ -29,7 +29,8 @@ class PlayerAgent final : public Agent {
   PlayerAgent& operator=(const PlayerAgent&) = delete;
 
   Commands think(const Percept& percept) override;
-  DecisionReport decision_report() const override { return decider_->report(); }
+  // The decider's report with the skill this player plays (the individual action's kind).
+  DecisionReport decision_report() const override;
   std::unique_ptr<Agent> clone() const override { return std::make_unique<PlayerAgent>(*this); }
 
   const WorldModel& world_model() const { return world_; }

@@ -2,7 +2,10 @@
 // RoboCup 2005, §4 (docs/LEARNING.md).
 //   learn approach  trains ReinforceGng and writes a policy file
 //   learn evaluate  runs held-out episodes with a policy and the hand-coded controller
-// Both run in learning/learning_run.h, database included; this file parses and prints.
+//   learn evaluate-kick  the kick task in the match simulator (learning/kick_task.h): the
+//                   agent's kick_to on starts measured in matches, still and rolling balls,
+//                   vision noise x1 and x10
+// The first two run in learning/learning_run.h, database included; this file parses and prints.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -10,10 +13,13 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "app/command.h"
 #include "app/options.h"
 #include "base/text.h"
+#include "learning/kick_task.h"
 #include "learning/learning_run.h"
 
 namespace teamtune::app {
@@ -29,6 +35,12 @@ struct ApproachOptions {
 struct EvaluateOptions {
   learning::EvaluateOptions evaluate;
   std::string database;
+  bool json = false;
+};
+
+struct EvaluateKickOptions {
+  int episodes = 200;
+  std::uint64_t seed = 1;
   bool json = false;
 };
 
@@ -138,6 +150,46 @@ int run_evaluate(const EvaluateOptions& options) {
   return kExitOk;
 }
 
+// The rows of the kick table: still and rolling balls at vision noise x1 and x10, each on
+// the same held-out starts (the seed's), so the rows differ only by ball speed and noise.
+int run_evaluate_kick(const EvaluateKickOptions& options) {
+  struct Row {
+    const char* ball;
+    double noise;
+    learning::KickSummary hand_coded;
+  };
+  std::vector<Row> rows{{"still", 1, {}}, {"rolling", 1, {}}, {"still", 10, {}}, {"rolling", 10, {}}};
+  for (Row& row : rows) {
+    learning::KickTaskConfig config;
+    config.still = std::string_view(row.ball) == "still";
+    config.noise = row.noise;
+    if (!options.json) {
+      std::cerr << "learn: kick task, " << row.ball << " ball, noise x" << row.noise << ": " << options.episodes
+                << " episodes\n";
+    }
+    row.hand_coded = learning::summarise(learning::evaluate_hand_coded_kick(config, options.seed, options.episodes));
+  }
+  if (options.json) {
+    nlohmann::json json{{"episodes", options.episodes}, {"seed", options.seed}, {"rows", nlohmann::json::array()}};
+    for (const Row& row : rows) {
+      json["rows"].push_back({{"ball", row.ball}, {"noise", row.noise}, {"hand_coded", row.hand_coded.to_json()}});
+    }
+    std::cout << json.dump(2) << '\n';
+    return kExitOk;
+  }
+  std::cout << options.episodes << " held-out starts of the kick task (seed " << options.seed
+            << "), the hand-coded kick_to\n";
+  std::printf("  %-8s %5s  %7s  %9s  %10s  %8s  %10s  %8s\n", "ball", "noise", "kicked", "success", "mean time",
+              "median", "on target", "ball out");
+  for (const Row& row : rows) {
+    const learning::KickSummary& s = row.hand_coded;
+    std::printf("  %-8s %5s  %7d  %9s  %8s s  %6s s  %10s  %8d\n", row.ball, ("x" + base::fixed_text(row.noise, 0)).c_str(),
+                s.kicked, percent(s.success_rate).c_str(), base::fixed_text(s.mean_time_to_kick, 2).c_str(),
+                base::fixed_text(s.median_time_to_kick, 2).c_str(), percent(s.on_target_rate).c_str(), s.ball_out);
+  }
+  return kExitOk;
+}
+
 void setup_approach(CLI::App& sub, ApproachOptions& all) {
   learning::TrainOptions& options = all.train;
   sub.add_option("--episodes", options.episodes, "Training episodes")->capture_default_str()->check(CLI::Range(1, 100000000));
@@ -176,6 +228,16 @@ void setup_evaluate(CLI::App& sub, EvaluateOptions& all) {
   sub.add_flag("--json", all.json, "Print the results as JSON");
 }
 
+void setup_evaluate_kick(CLI::App& sub, EvaluateKickOptions& options) {
+  sub.add_option("--episodes", options.episodes, "Held-out starts per row")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  sub.add_option("--seed", options.seed, "Seed of the held-out starts and of their matches' noise")
+      ->check(kSeed)
+      ->capture_default_str();
+  sub.add_flag("--json", options.json, "Print the results as JSON");
+}
+
 }  // namespace
 
 Command learn_command() {
@@ -192,6 +254,14 @@ Command learn_command() {
                 sub.add_subcommand("evaluate", "Held-out episodes: a policy side by side with the hand-coded controller");
             setup_evaluate(*evaluate_app, *evaluate);
             evaluate_app->final_callback([chosen, evaluate] { *chosen = [evaluate] { return run_evaluate(*evaluate); }; });
+            auto evaluate_kick = std::make_shared<EvaluateKickOptions>();
+            CLI::App* evaluate_kick_app = sub.add_subcommand(
+                "evaluate-kick",
+                "The kick task in the match simulator: the agent's kick_to on starts measured in matches (still and "
+                "rolling balls, vision noise x1 and x10)");
+            setup_evaluate_kick(*evaluate_kick_app, *evaluate_kick);
+            evaluate_kick_app->final_callback(
+                [chosen, evaluate_kick] { *chosen = [evaluate_kick] { return run_evaluate_kick(*evaluate_kick); }; });
             return [chosen] { return *chosen ? (*chosen)() : kExitBadInput; };
           }};
 }

@@ -19,6 +19,23 @@ enum class IndividualKind : std::uint8_t {
   kGoalie,     // the goalkeeper's own behaviour
 };
 
+inline constexpr int kIndividualKinds = static_cast<int>(IndividualKind::kGoalie) + 1;
+
+// "move_to", "intercept", "kick", ... (match records name the skills by these)
+constexpr const char* individual_kind_name(IndividualKind kind) {
+  switch (kind) {
+    case IndividualKind::kMoveTo: return "move_to";
+    case IndividualKind::kIntercept: return "intercept";
+    case IndividualKind::kKick: return "kick";
+    case IndividualKind::kDribble: return "dribble";
+    case IndividualKind::kReceive: return "receive";
+    case IndividualKind::kMark: return "mark";
+    case IndividualKind::kBlock: return "block";
+    case IndividualKind::kGoalie: return "goalie";
+  }
+  return "unknown";
+}
+
 enum class KickStyle : std::uint8_t {
   kPass,   // arrive at the target with a little pace
   kShot,   // as hard and flat as possible

@@ -28,6 +28,8 @@ enum class StreamPurpose : std::uint64_t {
   kNetwork = 4,
   kEvaluationStarts = 11,
   kEvaluationNoise = 12,
+  kKickStarts = 21,     // the kick task (learning/kick_task.h)
+  kKickMatch = 22,
 };
 
 // The seed of episode `episode`'s stream `purpose` in a run seeded with `run_seed`; < 2^63.

@@ -13,12 +13,12 @@
 namespace teamtune::learning {
 namespace {
 
-GrowingNeuralGasConfig with_outputs(GrowingNeuralGasConfig gng) {
+base::GrowingNeuralGasConfig with_outputs(base::GrowingNeuralGasConfig gng) {
   gng.outputs = ReinforceGng::kOutputs;
   return gng;
 }
 
-GrowingNeuralGas new_network(const ReinforceGngConfig& config, std::uint64_t seed) {
+base::GrowingNeuralGas new_network(const ReinforceGngConfig& config, std::uint64_t seed) {
   config.check("reinforce_gng config");
   base::Random random(seed);
   const int d = config.gng.dimension;
@@ -27,7 +27,7 @@ GrowingNeuralGas new_network(const ReinforceGngConfig& config, std::uint64_t see
   for (double& x : first) x = random.uniform(-1, 1);
   for (double& x : second) x = random.uniform(-1, 1);
   const std::vector<double> outputs{0.0, std::log(config.initial_sigma), config.initial_value};
-  return GrowingNeuralGas(with_outputs(config.gng), first, second, outputs);
+  return base::GrowingNeuralGas(with_outputs(config.gng), first, second, outputs);
 }
 
 }  // namespace
@@ -111,7 +111,7 @@ ReinforceGng::ReinforceGng(const ReinforceGngConfig& config, std::uint64_t seed)
   config_.gng.outputs = kOutputs;
 }
 
-ReinforceGng::ReinforceGng(const ReinforceGngConfig& config, GrowingNeuralGas network)
+ReinforceGng::ReinforceGng(const ReinforceGngConfig& config, base::GrowingNeuralGas network)
     : config_(config), network_(std::move(network)) {
   config_.gng.outputs = kOutputs;
   config_.check("reinforce_gng config");

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "evaluator/individual_action.h"
 #include "evaluator/situation.h"
 #include "evaluator/team_action.h"
 
@@ -33,6 +34,10 @@ nlohmann::json match_record(const simcore::Match& match, const simcore::MatchRes
   header["action_kinds"] = nlohmann::json::array();
   for (int k = 0; k < evaluator::kTeamActionKinds; ++k) {
     header["action_kinds"].push_back(evaluator::kind_name(static_cast<evaluator::TeamActionKind>(k)));
+  }
+  header["skills"] = nlohmann::json::array();
+  for (int k = 0; k < evaluator::kIndividualKinds; ++k) {
+    header["skills"].push_back(evaluator::individual_kind_name(static_cast<evaluator::IndividualKind>(k)));
   }
   nlohmann::json names = nlohmann::json::object();
   for (const std::int32_t code : recorder->team_actions()) {

@@ -21,24 +21,6 @@ using simcore::GameMode;
 using simcore::Match;
 using simcore::Side;
 
-// A complete agent whose every cycle the lab may look at, after it has thought.
-class ObservedAgent final : public agent::Agent {
- public:
-  std::unique_ptr<agent::Agent> clone() const override { return std::make_unique<ObservedAgent>(*this); }
-  using Observer = std::function<void(const agent::PlayerAgent&, const agent::Percept&)>;
-  ObservedAgent(std::unique_ptr<agent::Decider> decider, Observer observer)
-      : agent_(std::move(decider)), observer_(std::move(observer)) {}
-  agent::Commands think(const agent::Percept& percept) override {
-    agent::Commands commands = agent_.think(percept);
-    if (observer_) observer_(agent_, percept);
-    return commands;
-  }
-
- private:
-  agent::PlayerAgent agent_;
-  Observer observer_;
-};
-
 // Decides one fixed individual action, for skill scenes.
 class FixedDecider final : public agent::Decider {
  public:
@@ -168,6 +150,13 @@ double median(std::vector<double> values) {
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
+Eigen::Vector2d random_direction(base::Random& random) {
+  const double a = random.uniform(-std::numbers::pi, std::numbers::pi);
+  return {std::cos(a), std::sin(a)};
+}
+
+}  // namespace
+
 simcore::MatchConfig scene_config() {
   simcore::MatchConfig config;
   config.player.per_team = 1;
@@ -175,12 +164,25 @@ simcore::MatchConfig scene_config() {
   return config;
 }
 
-Eigen::Vector2d random_direction(base::Random& random) {
-  const double a = random.uniform(-std::numbers::pi, std::numbers::pi);
-  return {std::cos(a), std::sin(a)};
+std::unique_ptr<agent::Agent> fixed_action_agent(const evaluator::IndividualAction& action) {
+  return std::make_unique<agent::PlayerAgent>(std::make_unique<FixedDecider>(action));
 }
 
-}  // namespace
+std::unique_ptr<Match> player_and_ball(const simcore::MatchConfig& config, std::uint64_t seed,
+                                       std::unique_ptr<agent::Agent> player, const Eigen::Vector2d& player_position,
+                                       const Eigen::Vector2d& ball, const Eigen::Vector2d& velocity) {
+  Match::AgentList left;
+  left.push_back(std::move(player));
+  Match::AgentList right;
+  right.push_back(std::make_unique<Passive>());
+  auto match = std::make_unique<Match>(config, seed, std::move(left), std::move(right), "player", "passive");
+  match->set_mode(GameMode::kPlayOn, Side::kLeft);
+  match->place_player(Side::kRight, 1, {0, -33});
+  match->place_player(Side::kLeft, 1, player_position);
+  match->place_ball({ball.x(), ball.y(), config.ball.radius}, {velocity.x(), velocity.y(), 0},
+                    rolling_spin(velocity, config.ball.radius));
+  return match;
+}
 
 LocalisationReport localisation(double noise, int matches, double half_seconds) {
   LocalisationReport report;
@@ -270,19 +272,11 @@ KickToReport kick_to(int trials, bool rolling, std::uint64_t seed) {
     const Eigen::Vector2d player = ball + random_direction(random) * random.uniform(1, 5);
     const Eigen::Vector2d velocity = rolling ? Eigen::Vector2d(random_direction(random) * random.uniform(0, 3))
                                              : Eigen::Vector2d::Zero();
-    Match::AgentList left;
-    left.push_back(std::make_unique<ObservedAgent>(
-        std::make_unique<FixedDecider>(evaluator::IndividualAction::kick(target, evaluator::KickStyle::kPass)),
-        ObservedAgent::Observer{}));
-    Match::AgentList right;
-    right.push_back(std::make_unique<Passive>());
-    Match match(config, seed * 1000 + static_cast<std::uint64_t>(trial), std::move(left), std::move(right), "kicker",
-                "passive");
-    match.set_mode(GameMode::kPlayOn, Side::kLeft);
-    match.place_player(Side::kRight, 1, {0, -33});
-    match.place_player(Side::kLeft, 1, player);
-    match.place_ball({ball.x(), ball.y(), config.ball.radius}, {velocity.x(), velocity.y(), 0},
-                     rolling_spin(velocity, config.ball.radius));
+    const std::unique_ptr<Match> scene =
+        player_and_ball(config, seed * 1000 + static_cast<std::uint64_t>(trial),
+                        fixed_action_agent(evaluator::IndividualAction::kick(target, evaluator::KickStyle::kPass)),
+                        player, ball, velocity);
+    Match& match = *scene;
     double kicked_at = -1;
     double closest = 1e9;
     while (match.time() < 20.0) {
@@ -322,18 +316,10 @@ InterceptReport intercept(int trials, std::uint64_t seed) {
     const double offset = random.uniform(-2.5, 2.5);
     const double run_up = random.uniform(0.3, 0.7) * speed * tau;
     const Eigen::Vector2d ball = player + side * offset - heading * run_up;
-    Match::AgentList left;
-    left.push_back(std::make_unique<ObservedAgent>(
-        std::make_unique<FixedDecider>(evaluator::IndividualAction::intercept()), ObservedAgent::Observer{}));
-    Match::AgentList right;
-    right.push_back(std::make_unique<Passive>());
-    Match match(config, seed * 1000 + static_cast<std::uint64_t>(trial), std::move(left), std::move(right),
-                "interceptor", "passive");
-    match.set_mode(GameMode::kPlayOn, Side::kLeft);
-    match.place_player(Side::kRight, 1, {0, -33});
-    match.place_player(Side::kLeft, 1, player);
-    const Eigen::Vector2d v = heading * speed;
-    match.place_ball({ball.x(), ball.y(), config.ball.radius}, {v.x(), v.y(), 0}, rolling_spin(v, config.ball.radius));
+    const std::unique_ptr<Match> scene =
+        player_and_ball(config, seed * 1000 + static_cast<std::uint64_t>(trial),
+                        fixed_action_agent(evaluator::IndividualAction::intercept()), player, ball, heading * speed);
+    Match& match = *scene;
     while (match.time() < 6.0 && match.state().mode == GameMode::kPlayOn) {
       match.step();
       const Eigen::Vector3d gap = match.physics().position(simcore::kBallBody) -

@@ -3,10 +3,15 @@
 // their percepts; only the lab, outside them, reads the simulator.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "agent/agent.h"
+#include "evaluator/individual_action.h"
+#include "simcore/match.h"
 #include "simcore/match_config.h"
 
 namespace teamtune::measure {
@@ -49,6 +54,17 @@ BallTrackingReport ball_tracking(double noise, int matches, double half_seconds)
 KickToReport kick_to(int trials, bool rolling, std::uint64_t seed);
 // `trials` random scenes: a ball rolling at 2-5 m/s passes within 2.5 m of a player.
 InterceptReport intercept(int trials, std::uint64_t seed);
+
+// The scenes of skill measurements: one player a side, halves of an hour.
+simcore::MatchConfig scene_config();
+// A complete agent whose decision layer always picks `action`.
+std::unique_ptr<agent::Agent> fixed_action_agent(const evaluator::IndividualAction& action);
+// A scene in play-on: `player` (left 1) at `player_position`, a passive opponent out of
+// the way, the ball at `ball` rolling (without slip) at `velocity`.
+std::unique_ptr<simcore::Match> player_and_ball(const simcore::MatchConfig& config, std::uint64_t seed,
+                                                std::unique_ptr<agent::Agent> player,
+                                                const Eigen::Vector2d& player_position, const Eigen::Vector2d& ball,
+                                                const Eigen::Vector2d& velocity);
 
 // Measures the kick table: rest distance for each vertical angle and power, mean over
 // `seeds` kicks each (the document agent/data/kick_calibration.json holds).

@@ -57,7 +57,7 @@ void MatchRecorder::event(double time, double game_time, GameMode mode, Side sid
 }
 
 void MatchRecorder::decision(double time, int player, const agent::DecisionReport& report) {
-  decisions_.insert(decisions_.end(), {milliseconds(time), player, report.situation, report.action_kind});
+  decisions_.insert(decisions_.end(), {milliseconds(time), player, report.situation, report.action_kind, report.skill});
 }
 
 void MatchRecorder::touch(double time, double game_time, int player, bool kicked) {
@@ -80,8 +80,8 @@ nlohmann::json MatchRecorder::to_json(const nlohmann::json& header, const MatchR
   }
   record["frames"] = rows_of(frames_, frame_width());
   record["events"] = events_;
-  record["decision_columns"] = {"time_ms", "player", "situation", "action_kind"};
-  record["decisions"] = rows_of(decisions_, 4);
+  record["decision_columns"] = {"time_ms", "player", "situation", "action_kind", "skill"};
+  record["decisions"] = rows_of(decisions_, 5);
   record["touch_columns"] = {"time_ms", "game_time_ms", "player", "kicked"};
   record["touches"] = rows_of(touches_, 4);
   record["placements_ms"] = placements_;

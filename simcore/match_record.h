@@ -50,7 +50,7 @@ class MatchRecorder {
   std::vector<std::int32_t> frames_;  // frame_width() integers per frame (see FILE-FORMATS)
   std::set<std::int32_t> team_actions_;  // codes seen, named in the record's header
   nlohmann::json events_ = nlohmann::json::array();
-  std::vector<std::int32_t> decisions_;  // time_ms, player, situation, action kind
+  std::vector<std::int32_t> decisions_;  // time_ms, player, situation, action kind, skill
   std::vector<std::int32_t> touches_;    // time_ms, game_time_ms, player, kicked
   std::vector<std::int32_t> placements_; // time_ms
 };

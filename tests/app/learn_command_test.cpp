@@ -77,6 +77,34 @@ TEST_F(LearnCommandTest, EvaluateComparesWithTheHandCodedControllerAndDrawsTraje
   EXPECT_FALSE(nlohmann::json::parse(baseline.out).contains("learned"));
 }
 
+// The kick task's four rows on the same starts: the JSON and the table say the same, and
+// the episodes add up.
+TEST_F(LearnCommandTest, EvaluateKickPrintsTheHandCodedSkillOnStillAndRollingBallsAtTwoNoiseLevels) {
+  const CommandOutput result = teamtune("learn evaluate-kick --episodes 12 --seed 4 --json");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json json = nlohmann::json::parse(result.out);
+  EXPECT_EQ(json["episodes"], 12);
+  ASSERT_EQ(json["rows"].size(), 4U);
+  std::vector<std::pair<std::string, double>> rows;
+  for (const auto& row : json["rows"]) {
+    rows.emplace_back(row["ball"].get<std::string>(), row["noise"].get<double>());
+    const nlohmann::json& s = row["hand_coded"];
+    EXPECT_EQ(s["episodes"], 12);
+    EXPECT_EQ(s["kicked"].get<int>() + s["time_limit"].get<int>() + s["ball_out"].get<int>(), 12);
+    EXPECT_LE(s["on_target"].get<int>(), s["kicked"].get<int>());
+  }
+  const std::vector<std::pair<std::string, double>> expected{{"still", 1}, {"rolling", 1}, {"still", 10}, {"rolling", 10}};
+  EXPECT_EQ(rows, expected);
+
+  const CommandOutput table = teamtune("learn evaluate-kick --episodes 12 --seed 4");
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  const int kicked = json["rows"][0]["hand_coded"]["kicked"].get<int>();
+  EXPECT_NE(table.out.find("still       x1  " + std::string(kicked < 10 ? "      " : "     ") + std::to_string(kicked)),
+            std::string::npos)
+      << table.out;
+  EXPECT_NE(table.err.find("rolling ball, noise x10"), std::string::npos) << table.err;
+}
+
 TEST_F(LearnCommandTest, BadInputIsOneLineOnStderrAndExitTwo) {
   auto expect_bad = [](const CommandOutput& output, const std::string& mentions) {
     EXPECT_EQ(output.exit_code, 2) << output.err;
@@ -87,6 +115,8 @@ TEST_F(LearnCommandTest, BadInputIsOneLineOnStderrAndExitTwo) {
   expect_bad(teamtune("learn approach --episodes 10 --noise -1 -o " + path("p.json")), "--noise");
   expect_bad(teamtune("learn approach --episodes 10"), "--output");
   expect_bad(teamtune("learn"), "subcommand");
+  expect_bad(teamtune("learn evaluate-kick --episodes 0"), "--episodes");
+  expect_bad(teamtune("learn evaluate-kick --seed -1"), "--seed");
   ASSERT_EQ(teamtune("learn approach --episodes 10 -o " + path("p.json")).exit_code, 0);
   nlohmann::json policy = nlohmann::json::parse(read_file(path("p.json")));
   policy["version"] = 99;

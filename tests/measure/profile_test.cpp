@@ -170,6 +170,48 @@ TEST_P(ProfileTest, TheStoredProfileIsWhatTheMatchRecordCountsAgain) {
   EXPECT_EQ(right_decisions > 0, std::string(right) == "mrb");
 }
 
+// The record's skill column: the agent kicks only in the skills that call kick_to (kick,
+// dribble, and the goalie's clearing), so every kick that took effect was taken under a
+// latest decision of its kicker with one of those skills; and every skill is named.
+TEST(MatchRecordTest, EveryKickIsTakenUnderAKickingSkill) {
+  simcore::MatchConfig config;
+  config.referee.half_seconds = 120;
+  simcore::RecordOptions options;
+  options.record = true;
+  const MatchOutput match =
+      play_match(config, 8, agent::parse_team_spec("mrb"), agent::parse_team_spec("mrb"), options);
+  const nlohmann::json& record = *match.record;
+  const std::vector<std::string> skills = record.at("skills").get<std::vector<std::string>>();
+  const std::vector<std::string> columns = record.at("decision_columns").get<std::vector<std::string>>();
+  const auto skill_column = static_cast<std::size_t>(std::find(columns.begin(), columns.end(), "skill") - columns.begin());
+  ASSERT_LT(skill_column, columns.size());
+  std::map<int, std::vector<std::pair<int, std::string>>> decisions;  // player -> (time_ms, skill)
+  std::map<std::string, int> seen;
+  for (const auto& row : record.at("decisions")) {
+    const int skill = row.at(skill_column).get<int>();
+    ASSERT_GE(skill, 0);
+    ASSERT_LT(skill, static_cast<int>(skills.size()));
+    decisions[row.at(1).get<int>()].push_back({row.at(0).get<int>(), skills[static_cast<std::size_t>(skill)]});
+    ++seen[skills[static_cast<std::size_t>(skill)]];
+  }
+  int kicks = 0;
+  for (const auto& row : record.at("touches")) {
+    if (row.at(3).get<int>() != 1) continue;
+    const int time_ms = row.at(0).get<int>();
+    const auto& own = decisions[row.at(2).get<int>()];
+    const auto latest = std::find_if(own.rbegin(), own.rend(), [&](const auto& d) { return d.first < time_ms; });
+    ASSERT_NE(latest, own.rend()) << "a kick at " << time_ms << " ms before any decision of its kicker";
+    EXPECT_TRUE(latest->second == "kick" || latest->second == "dribble" || latest->second == "goalie")
+        << "a kick at " << time_ms << " ms under " << latest->second;
+    ++kicks;
+  }
+  EXPECT_GT(kicks, 10);
+  // the field players play several skills, not one
+  EXPECT_GT(seen["kick"], 0);
+  EXPECT_GT(seen["move_to"], 0);
+  EXPECT_GT(seen["goalie"], 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Matches, ProfileTest,
                          ::testing::Values(std::make_tuple("mrb", std::uint64_t{11}),
                                            std::make_tuple("simple", std::uint64_t{8}),

@@ -27,7 +27,7 @@
 #include <span>
 #include <vector>
 
-namespace teamtune::learning {
+namespace teamtune::base {
 
 struct GrowingNeuralGasConfig {
   int dimension = 2;                    // of the input space
@@ -103,4 +103,4 @@ class GrowingNeuralGas {
   mutable bool widths_stale_ = true;
 };
 
-}  // namespace teamtune::learning
+}  // namespace teamtune::base

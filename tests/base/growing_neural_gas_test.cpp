@@ -1,6 +1,6 @@
 // Fritzke's Growing Neural Gas rules (learning/growing_neural_gas.h), one by one on
 // hand-made networks, then on a small 2-D distribution.
-#include "learning/growing_neural_gas.h"
+#include "base/growing_neural_gas.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 #include "base/random.h"
 
-namespace teamtune::learning {
+namespace teamtune::base {
 namespace {
 
 using Edge = GrowingNeuralGas::Edge;
@@ -239,4 +239,4 @@ TEST(GrowingNeuralGasTest, RejectsInconsistentRestoredNetworks) {
 }
 
 }  // namespace
-}  // namespace teamtune::learning
+}  // namespace teamtune::base

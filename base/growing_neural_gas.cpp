@@ -1,4 +1,4 @@
-#include "learning/growing_neural_gas.h"
+#include "base/growing_neural_gas.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace teamtune::learning {
+namespace teamtune::base {
 
 GrowingNeuralGas::GrowingNeuralGas(const GrowingNeuralGasConfig& config, std::span<const double> first,
                                    std::span<const double> second, std::span<const double> initial_outputs)
@@ -264,4 +264,4 @@ void GrowingNeuralGas::activations(std::span<const double> x, std::vector<double
   for (int i = 0; i < n; ++i) phi[i] /= sum;
 }
 
-}  // namespace teamtune::learning
+}  // namespace teamtune::base

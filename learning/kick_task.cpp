@@ -1,0 +1,167 @@
+#include "learning/kick_task.h"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "evaluator/individual_action.h"
+#include "learning/approach_learning.h"
+#include "measure/skills_lab.h"
+#include "simcore/match.h"
+#include "simcore/streams.h"
+
+namespace teamtune::learning {
+
+extern const char* const kKickStartsJson;
+
+namespace {
+
+constexpr const char* kKickStartsSource = "learning/data/kick_starts.json";
+
+std::vector<MeasuredKickStart> parse_kick_starts(const char* text) {
+  std::vector<MeasuredKickStart> starts;
+  try {
+    const nlohmann::json document = nlohmann::json::parse(text);
+    if (document.at("format") != "teamtune-kick-starts" || document.at("version") != 1) {
+      throw std::invalid_argument(std::string(kKickStartsSource) + ": not a version 1 table of kick starts");
+    }
+    for (const auto& row : document.at("starts")) {
+      starts.push_back({row.at(0).get<double>(), row.at(1).get<double>(), row.at(2).get<double>()});
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string(kKickStartsSource) + ": " + e.what());
+  }
+  if (starts.empty()) throw std::invalid_argument(std::string(kKickStartsSource) + ": no starts");
+  return starts;
+}
+
+Eigen::Vector2d unit(double radians) { return {std::cos(radians), std::sin(radians)}; }
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+}  // namespace
+
+std::span<const MeasuredKickStart> measured_kick_starts() {
+  static const std::vector<MeasuredKickStart> starts = parse_kick_starts(kKickStartsJson);
+  return starts;
+}
+
+KickStart draw_kick_start(const KickTaskConfig& config, base::Random& random) {
+  const std::span<const MeasuredKickStart> table = measured_kick_starts();
+  const auto row = std::min(table.size() - 1, static_cast<std::size_t>(random.uniform() * static_cast<double>(table.size())));
+  const MeasuredKickStart& measured = table[row];
+  KickStart start;
+  start.player = {random.uniform(-30, 30), random.uniform(-20, 20)};
+  const double towards_ball = random.uniform(-std::numbers::pi, std::numbers::pi);
+  start.ball = start.player + unit(towards_ball) * measured.distance;
+  const double speed = config.still ? 0.0 : measured.speed;
+  start.ball_velocity = unit(towards_ball + measured.direction * std::numbers::pi / 180.0) * speed;
+  do {
+    start.target = start.ball + unit(random.uniform(-std::numbers::pi, std::numbers::pi)) *
+                                    random.uniform(config.target_min, config.target_max);
+  } while (std::abs(start.target.x()) > 48 || std::abs(start.target.y()) > 30);
+  return start;
+}
+
+const char* kick_outcome_name(KickOutcome outcome) {
+  switch (outcome) {
+    case KickOutcome::kKicked: return "kicked";
+    case KickOutcome::kTimeLimit: return "time_limit";
+    case KickOutcome::kBallOut: return "ball_out";
+  }
+  return "unknown";
+}
+
+KickEpisode run_kick_episode(const KickTaskConfig& config, const KickStart& start, std::uint64_t match_seed,
+                             bool judge_target) {
+  simcore::MatchConfig match_config = measure::scene_config();
+  match_config.vision.noise = config.noise;
+  const std::unique_ptr<simcore::Match> scene = measure::player_and_ball(
+      match_config, match_seed,
+      measure::fixed_action_agent(evaluator::IndividualAction::kick(start.target, evaluator::KickStyle::kPass)),
+      start.player, start.ball, start.ball_velocity);
+  simcore::Match& match = *scene;
+  KickEpisode episode;
+  while (match.time() < config.time_limit) {
+    match.step();
+    if (match.state().tally.teams[0].kicks > 0) {
+      episode.outcome = KickOutcome::kKicked;
+      break;
+    }
+    if (match.state().mode != simcore::GameMode::kPlayOn) {
+      episode.outcome = KickOutcome::kBallOut;
+      break;
+    }
+  }
+  episode.seconds = match.time();
+  if (episode.outcome != KickOutcome::kKicked || !judge_target) return episode;
+  const double until = match.time() + config.follow_seconds;
+  while (match.time() < until && match.state().mode == simcore::GameMode::kPlayOn) {
+    if ((match.physics().position(simcore::kBallBody).head<2>() - start.target).norm() <= config.on_target_radius) {
+      episode.on_target = true;
+      break;
+    }
+    match.step();
+  }
+  return episode;
+}
+
+KickSummary summarise(const std::vector<KickEpisode>& episodes) {
+  KickSummary summary;
+  summary.episodes = static_cast<int>(episodes.size());
+  std::vector<double> times;
+  for (const KickEpisode& episode : episodes) {
+    switch (episode.outcome) {
+      case KickOutcome::kKicked:
+        ++summary.kicked;
+        times.push_back(episode.seconds);
+        break;
+      case KickOutcome::kTimeLimit: ++summary.time_limit; break;
+      case KickOutcome::kBallOut: ++summary.ball_out; break;
+    }
+    if (episode.on_target) ++summary.on_target;
+  }
+  if (summary.episodes > 0) {
+    summary.success_rate = static_cast<double>(summary.kicked) / summary.episodes;
+    summary.on_target_rate = static_cast<double>(summary.on_target) / summary.episodes;
+  }
+  if (!times.empty()) {
+    double sum = 0;
+    for (double t : times) sum += t;
+    summary.mean_time_to_kick = sum / static_cast<double>(times.size());
+    summary.median_time_to_kick = median(times);
+  }
+  return summary;
+}
+
+nlohmann::json KickSummary::to_json() const {
+  return {{"episodes", episodes},
+          {"kicked", kicked},
+          {"on_target", on_target},
+          {"time_limit", time_limit},
+          {"ball_out", ball_out},
+          {"success_rate", success_rate},
+          {"on_target_rate", on_target_rate},
+          {"mean_time_to_kick", mean_time_to_kick},
+          {"median_time_to_kick", median_time_to_kick}};
+}
+
+std::vector<KickEpisode> evaluate_hand_coded_kick(const KickTaskConfig& config, std::uint64_t seed, int episodes) {
+  std::vector<KickEpisode> results;
+  for (int i = 0; i < episodes; ++i) {
+    base::Random random(episode_seed(seed, StreamPurpose::kKickStarts, i));
+    const KickStart start = draw_kick_start(config, random);
+    results.push_back(run_kick_episode(config, start, episode_seed(seed, StreamPurpose::kKickMatch, i)));
+  }
+  return results;
+}
+
+}  // namespace teamtune::learning

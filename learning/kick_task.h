@@ -1,0 +1,90 @@
+// The approach-and-kick task in the match simulator (docs/LEARNING.md, "The kick task"):
+// one complete sphere agent — its own vision and world model, the drive effector with its
+// force limit and noise, the 0.1 s action latency, the kick effector's 0.07 m margin and
+// its direction rule, the real ball physics — plays kick_to on a ball placed as at a
+// start of a kick measured in matches of the default team (learning/data/kick_starts.json,
+// docs/learning/kick_starts.sh).
+//
+// Random streams (docs/DETERMINISM.md): episode i of a run seeded with S draws its start
+// from episode_seed(S, kKickStarts, i) and seeds its match (vision and effector noise)
+// with episode_seed(S, kKickMatch, i), so every controller evaluated with one seed meets
+// the same episodes.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+#include <span>
+#include <vector>
+
+#include "base/random.h"
+
+namespace teamtune::learning {
+
+// A start as measured in a match: the ball's centre distance from the player's centre,
+// its speed, and the direction of its motion counter-clockwise from the line player -> ball.
+struct MeasuredKickStart {
+  double distance = 0;   // m
+  double speed = 0;      // m/s
+  double direction = 0;  // deg
+};
+
+// The table compiled in from learning/data/kick_starts.json.
+std::span<const MeasuredKickStart> measured_kick_starts();
+
+struct KickTaskConfig {
+  double noise = 1;             // vision noise multiplier (the match config's vision.noise)
+  bool still = false;           // the ball at rest at the measured distance (speed 0)
+  double time_limit = 15;       // s: no kick by then is a failure
+  double target_min = 5;        // m from the ball, uniform in [min, max], uniform direction,
+  double target_max = 25;       //   inside the field
+  double on_target_radius = 1.5;  // m: a kick is on target if the ball passes this close to it
+  double follow_seconds = 8;    // s after the kick to see whether it is on target
+};
+
+// One episode's start, world frame (the left team's): the player at rest.
+struct KickStart {
+  Eigen::Vector2d player = Eigen::Vector2d::Zero();
+  Eigen::Vector2d ball = Eigen::Vector2d::Zero();
+  Eigen::Vector2d ball_velocity = Eigen::Vector2d::Zero();
+  Eigen::Vector2d target = Eigen::Vector2d::Zero();
+};
+
+// A measured start drawn uniformly from the table, placed at a uniform spot and
+// orientation on the field (player within |x| <= 30, |y| <= 20).
+KickStart draw_kick_start(const KickTaskConfig& config, base::Random& random);
+
+enum class KickOutcome { kKicked, kTimeLimit, kBallOut };
+const char* kick_outcome_name(KickOutcome outcome);
+
+struct KickEpisode {
+  KickOutcome outcome = KickOutcome::kTimeLimit;
+  double seconds = 0;       // s from the start to the kick taking effect (or to the end)
+  bool on_target = false;   // kicked, and the ball passed within on_target_radius of the target
+};
+
+// One episode of the agent's own (hand-coded) kick_to from `start`; `match_seed` seeds the
+// scene's noise. `judge_target`: follow the ball after the kick to decide on_target.
+KickEpisode run_kick_episode(const KickTaskConfig& config, const KickStart& start, std::uint64_t match_seed,
+                             bool judge_target = true);
+
+struct KickSummary {
+  int episodes = 0;
+  int kicked = 0;
+  int on_target = 0;
+  int time_limit = 0;
+  int ball_out = 0;
+  double success_rate = 0;         // kicked / episodes
+  double on_target_rate = 0;       // on target / episodes
+  double mean_time_to_kick = 0;    // s, over the kicked episodes
+  double median_time_to_kick = 0;  // s
+
+  nlohmann::json to_json() const;
+};
+
+KickSummary summarise(const std::vector<KickEpisode>& episodes);
+
+// `episodes` episodes of the hand-coded kick_to, seeded with `seed`, in order.
+std::vector<KickEpisode> evaluate_hand_coded_kick(const KickTaskConfig& config, std::uint64_t seed, int episodes);
+
+}  // namespace teamtune::learning
