@@ -8,7 +8,9 @@ add_library(teamtune_agent
   decision_names.cpp
   executor.cpp
   field.cpp
+  kick_approach.cpp
   kick_model.cpp
+  kick_policy.cpp
   player_agent.cpp
   situation_input.cpp
   skills.cpp

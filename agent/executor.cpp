@@ -4,9 +4,9 @@
 
 namespace teamtune::agent {
 
-Commands execute(const evaluator::IndividualAction& action, const WorldModel& world) {
+Commands execute(const evaluator::IndividualAction& action, const WorldModel& world, KickApproach* approach) {
   using evaluator::IndividualKind;
-  const Skills skills(world);
+  const Skills skills(world, KickModel::calibrated(), approach);
   switch (action.kind) {
     case IndividualKind::kMoveTo: return skills.go_to(action.point);
     case IndividualKind::kIntercept: return skills.intercept();

@@ -10,6 +10,9 @@
 
 namespace teamtune::agent {
 
-Commands execute(const evaluator::IndividualAction& action, const WorldModel& world);
+class KickApproach;
+
+// `approach` (may be null) drives kick_to's approach instead of the hand-coded waypoints.
+Commands execute(const evaluator::IndividualAction& action, const WorldModel& world, KickApproach* approach = nullptr);
 
 }  // namespace teamtune::agent

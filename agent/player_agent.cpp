@@ -14,7 +14,7 @@ Commands PlayerAgent::think(const Percept& percept) {
     commands.set_drive(Eigen::Vector3d::Zero());
   } else if (world_.has_seen() && world_.ball_known()) {
     action_ = decider_->decide(world_);
-    commands = execute(action_, world_);
+    commands = execute(action_, world_, kick_approach_.get());
   }
   world_.note_sent(commands);
   return commands;

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "agent/agent.h"
+#include "agent/kick_approach.h"
 #include "agent/world_model.h"
 #include "evaluator/individual_action.h"
 
@@ -23,9 +24,14 @@ class Decider {
 
 class PlayerAgent final : public Agent {
  public:
-  explicit PlayerAgent(std::unique_ptr<Decider> decider) : decider_(std::move(decider)) {}
+  // `kick_approach` (may be null): who drives kick_to's approach (agent/kick_approach.h).
+  explicit PlayerAgent(std::unique_ptr<Decider> decider, std::unique_ptr<KickApproach> kick_approach = nullptr)
+      : decider_(std::move(decider)), kick_approach_(std::move(kick_approach)) {}
   PlayerAgent(const PlayerAgent& other)
-      : world_(other.world_), decider_(other.decider_->clone()), action_(other.action_) {}
+      : world_(other.world_),
+        decider_(other.decider_->clone()),
+        kick_approach_(other.kick_approach_ ? other.kick_approach_->clone() : nullptr),
+        action_(other.action_) {}
   PlayerAgent& operator=(const PlayerAgent&) = delete;
 
   Commands think(const Percept& percept) override;
@@ -40,6 +46,7 @@ class PlayerAgent final : public Agent {
  private:
   WorldModel world_;
   std::unique_ptr<Decider> decider_;
+  std::unique_ptr<KickApproach> kick_approach_;
   evaluator::IndividualAction action_;
 };
 

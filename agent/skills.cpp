@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "agent/field.h"
+#include "agent/kick_approach.h"
 #include "evaluator/physics_model.h"
 
 namespace teamtune::agent {
@@ -36,13 +37,16 @@ Eigen::Vector2d unit_or(const Eigen::Vector2d& v, const Eigen::Vector2d& fallbac
 Commands Skills::go_to(const Eigen::Vector2d& point, double arrival_speed) const {
   // plan from where we will be when the command takes effect
   const double t = world_.action_time();
-  const Eigen::Vector2d self = world_.self_position_at(t);
-  const Eigen::Vector2d velocity = world_.self_velocity_at(t);
-  const Eigen::Vector2d offset = point - self;
+  const Eigen::Vector2d offset = point - world_.self_position_at(t);
   const double distance = offset.norm();
   const double max_speed = world_.rolling().terminal_speed();
   const double speed = std::min(max_speed, arrival_speed + kPositionGain * distance);
   const Eigen::Vector2d desired = distance > 1e-6 ? Eigen::Vector2d(offset * (speed / distance)) : Eigen::Vector2d::Zero();
+  return drive_at(desired);
+}
+
+Commands Skills::drive_at(const Eigen::Vector2d& desired) const {
+  const Eigen::Vector2d velocity = world_.self_velocity_at(world_.action_time());
   Eigen::Vector2d force = world_.rolling().resistance * desired + kVelocityGain * (desired - velocity);
   const double norm = force.norm();
   if (norm > evaluator::model::kMaxDriveForce) force *= evaluator::model::kMaxDriveForce / norm;
@@ -125,6 +129,10 @@ Commands Skills::kick_to(const Eigen::Vector2d& target, KickStyle style) const {
     Commands hold = go_to(self);
     commands.set_drive(hold.drive);
     return commands;
+  }
+
+  if (approach_ != nullptr) {
+    return kick_approach_commands(world_, target, approach_->act(kick_features(world_, target), world_));
   }
 
   // approach: from behind the ball onto the kick line, going round the ball when needed

@@ -19,13 +19,20 @@ struct InterceptPlan {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();  // m, where
 };
 
+class KickApproach;
+
 class Skills {
  public:
-  explicit Skills(const WorldModel& world, const KickModel& kicks = KickModel::calibrated())
-      : world_(world), kicks_(kicks) {}
+  // `approach`: who drives kick_to's approach (docs/LEARNING.md, "The learned kick"); none:
+  // the hand-coded waypoints.
+  explicit Skills(const WorldModel& world, const KickModel& kicks = KickModel::calibrated(),
+                  KickApproach* approach = nullptr)
+      : world_(world), kicks_(kicks), approach_(approach) {}
 
   // Drive to `point`, arriving at rest (or passing through at `arrival_speed` m/s).
   Commands go_to(const Eigen::Vector2d& point, double arrival_speed = 0) const;
+  // Drive so as to move at `velocity` (m/s), within the drive's force limit.
+  Commands drive_at(const Eigen::Vector2d& velocity) const;
   // The earliest point on the ball's predicted path we can reach in time.
   InterceptPlan plan_intercept() const;
   Commands intercept() const;
@@ -50,6 +57,7 @@ class Skills {
  private:
   const WorldModel& world_;
   const KickModel& kicks_;
+  KickApproach* approach_;
 };
 
 }  // namespace teamtune::agent

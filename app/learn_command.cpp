@@ -7,6 +7,8 @@
 //                   vision noise x1 and x10
 // The first two run in learning/learning_run.h, database included; this file parses and prints.
 #include <algorithm>
+#include <chrono>
+#include <memory>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -18,7 +20,10 @@
 
 #include "app/command.h"
 #include "app/options.h"
+#include "base/files.h"
 #include "base/text.h"
+#include "agent/kick_policy.h"
+#include "learning/kick_learning.h"
 #include "learning/kick_task.h"
 #include "learning/learning_run.h"
 
@@ -38,7 +43,16 @@ struct EvaluateOptions {
   bool json = false;
 };
 
+struct KickOptions {
+  int episodes = 20000;
+  std::uint64_t seed = 1;
+  double noise = 1;
+  std::string output;
+  bool json = false;
+};
+
 struct EvaluateKickOptions {
+  std::string policy_path;
   int episodes = 200;
   std::uint64_t seed = 1;
   bool json = false;
@@ -150,15 +164,62 @@ int run_evaluate(const EvaluateOptions& options) {
   return kExitOk;
 }
 
+int run_kick(const KickOptions& options) {
+  base::check_writable(options.output, "kick policy file");  // before the training, not after it
+  learning::KickTaskConfig task;
+  task.noise = options.noise;
+  const int report_every = std::max(1, options.episodes / 10);
+  int recent_kicked = 0;
+  double recent_seconds = 0;
+  const learning::KickTrainingProgress progress = [&](const learning::KickTrainingEpisode& episode) {
+    if (episode.outcome == learning::KickOutcome::kKicked) {
+      ++recent_kicked;
+      recent_seconds += episode.seconds;
+    }
+    if ((episode.episode + 1) % report_every != 0) return;
+    if (!options.json) {
+      std::cerr << "learn: " << episode.episode + 1 << "/" << options.episodes << " episodes, "
+                << percent(static_cast<double>(recent_kicked) / report_every) << " kicked in the last " << report_every
+                << " (mean " << base::fixed_text(recent_kicked > 0 ? recent_seconds / recent_kicked : 0, 2) << " s), "
+                << episode.nodes << " nodes\n";
+    }
+    recent_kicked = 0;
+    recent_seconds = 0;
+  };
+  const auto started = std::chrono::steady_clock::now();
+  const learning::KickTraining training =
+      learning::train_kick(task, learning::KickLearnerConfig{}, options.seed, options.episodes, progress);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  agent::write_kick_policy_file(options.output, training.policy);
+  if (options.json) {
+    std::cout << nlohmann::json{{"episodes", options.episodes}, {"seed", options.seed}, {"noise", options.noise},
+                                {"wall_seconds", wall}, {"nodes", training.policy.network.size()},
+                                {"policy", options.output}}
+                     .dump(2)
+              << '\n';
+  } else {
+    std::cout << "trained " << options.episodes << " episodes of the kick task (seed " << options.seed << ", noise x"
+              << base::fixed_text(options.noise, 2) << ") in " << base::fixed_text(wall, 1) << " s; GNG "
+              << training.policy.network.size() << " nodes; policy written to " << options.output << '\n';
+  }
+  return kExitOk;
+}
+
 // The rows of the kick table: still and rolling balls at vision noise x1 and x10, each on
-// the same held-out starts (the seed's), so the rows differ only by ball speed and noise.
+// the same held-out starts (the seed's), so the rows differ only by ball speed and noise
+// (and the controllers only by their approach).
 int run_evaluate_kick(const EvaluateKickOptions& options) {
+  std::shared_ptr<const agent::KickPolicy> policy;
+  if (!options.policy_path.empty()) {
+    policy = std::make_shared<const agent::KickPolicy>(agent::read_kick_policy_file(options.policy_path));
+  }
   struct Row {
     const char* ball;
     double noise;
     learning::KickSummary hand_coded;
+    learning::KickSummary learned;
   };
-  std::vector<Row> rows{{"still", 1, {}}, {"rolling", 1, {}}, {"still", 10, {}}, {"rolling", 10, {}}};
+  std::vector<Row> rows{{"still", 1, {}, {}}, {"rolling", 1, {}, {}}, {"still", 10, {}, {}}, {"rolling", 10, {}, {}}};
   for (Row& row : rows) {
     learning::KickTaskConfig config;
     config.still = std::string_view(row.ball) == "still";
@@ -168,24 +229,33 @@ int run_evaluate_kick(const EvaluateKickOptions& options) {
                 << " episodes\n";
     }
     row.hand_coded = learning::summarise(learning::evaluate_hand_coded_kick(config, options.seed, options.episodes));
+    if (policy) {
+      row.learned = learning::summarise(learning::evaluate_kick_policy(config, policy, options.seed, options.episodes));
+    }
   }
   if (options.json) {
     nlohmann::json json{{"episodes", options.episodes}, {"seed", options.seed}, {"rows", nlohmann::json::array()}};
     for (const Row& row : rows) {
-      json["rows"].push_back({{"ball", row.ball}, {"noise", row.noise}, {"hand_coded", row.hand_coded.to_json()}});
+      nlohmann::json out{{"ball", row.ball}, {"noise", row.noise}, {"hand_coded", row.hand_coded.to_json()}};
+      if (policy) out["learned"] = row.learned.to_json();
+      json["rows"].push_back(out);
     }
     std::cout << json.dump(2) << '\n';
     return kExitOk;
   }
-  std::cout << options.episodes << " held-out starts of the kick task (seed " << options.seed
-            << "), the hand-coded kick_to\n";
-  std::printf("  %-8s %5s  %7s  %9s  %10s  %8s  %10s  %8s\n", "ball", "noise", "kicked", "success", "mean time",
-              "median", "on target", "ball out");
+  std::cout << options.episodes << " held-out starts of the kick task (seed " << options.seed << ")"
+            << (policy ? ", the learned approach and the hand-coded kick_to" : ", the hand-coded kick_to") << "\n";
+  std::printf("  %-8s %5s  %-10s  %7s  %9s  %10s  %8s  %11s  %10s  %8s\n", "ball", "noise", "approach", "kicked",
+              "success", "mean time", "median", "misdirected", "on target", "ball out");
+  const auto print = [](const Row& row, const char* approach, const learning::KickSummary& s) {
+    std::printf("  %-8s %5s  %-10s  %7d  %9s  %8s s  %6s s  %11d  %10s  %8d\n", row.ball,
+                ("x" + base::fixed_text(row.noise, 0)).c_str(), approach, s.kicked, percent(s.success_rate).c_str(),
+                base::fixed_text(s.mean_time_to_kick, 2).c_str(), base::fixed_text(s.median_time_to_kick, 2).c_str(),
+                s.misdirected, percent(s.on_target_rate).c_str(), s.ball_out);
+  };
   for (const Row& row : rows) {
-    const learning::KickSummary& s = row.hand_coded;
-    std::printf("  %-8s %5s  %7d  %9s  %8s s  %6s s  %10s  %8d\n", row.ball, ("x" + base::fixed_text(row.noise, 0)).c_str(),
-                s.kicked, percent(s.success_rate).c_str(), base::fixed_text(s.mean_time_to_kick, 2).c_str(),
-                base::fixed_text(s.median_time_to_kick, 2).c_str(), percent(s.on_target_rate).c_str(), s.ball_out);
+    if (policy) print(row, "learned", row.learned);
+    print(row, "hand-coded", row.hand_coded);
   }
   return kExitOk;
 }
@@ -228,7 +298,22 @@ void setup_evaluate(CLI::App& sub, EvaluateOptions& all) {
   sub.add_flag("--json", all.json, "Print the results as JSON");
 }
 
+void setup_kick(CLI::App& sub, KickOptions& options) {
+  sub.add_option("--episodes", options.episodes, "Training episodes")->capture_default_str()->check(CLI::Range(1, 100000000));
+  sub.add_option("--seed", options.seed, "Run seed (the same seed gives a bit-identical policy)")
+      ->check(kSeed)
+      ->capture_default_str();
+  sub.add_option("--noise", options.noise, "Vision noise multiplier of the training episodes: 0 exact, 1 default, 10 harsh")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
+  sub.add_option("-o,--output", options.output, "Write the kick policy (JSON, docs/FILE-FORMATS.md) to this file")
+      ->required();
+  sub.add_flag("--json", options.json, "Print the summary as JSON");
+}
+
 void setup_evaluate_kick(CLI::App& sub, EvaluateKickOptions& options) {
+  sub.add_option("--policy", options.policy_path,
+                 "Kick policy file from `learn kick` (without it: only the hand-coded kick_to)");
   sub.add_option("--episodes", options.episodes, "Held-out starts per row")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
@@ -254,6 +339,11 @@ Command learn_command() {
                 sub.add_subcommand("evaluate", "Held-out episodes: a policy side by side with the hand-coded controller");
             setup_evaluate(*evaluate_app, *evaluate);
             evaluate_app->final_callback([chosen, evaluate] { *chosen = [evaluate] { return run_evaluate(*evaluate); }; });
+            auto kick = std::make_shared<KickOptions>();
+            CLI::App* kick_app = sub.add_subcommand(
+                "kick", "Train ReinforceGng on the kick task in the match simulator, write the kick policy");
+            setup_kick(*kick_app, *kick);
+            kick_app->final_callback([chosen, kick] { *chosen = [kick] { return run_kick(*kick); }; });
             auto evaluate_kick = std::make_shared<EvaluateKickOptions>();
             CLI::App* evaluate_kick_app = sub.add_subcommand(
                 "evaluate-kick",

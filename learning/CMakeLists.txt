@@ -10,6 +10,7 @@ add_library(teamtune_learning
   approach_learning.cpp
   approach_task.cpp
   hand_coded_controller.cpp
+  kick_learning.cpp
   kick_task.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/kick_starts_data.cpp
   learning_run.cpp
@@ -18,5 +19,5 @@ add_library(teamtune_learning
   reinforce_gng.cpp)
 target_include_directories(teamtune_learning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_learning
-  PUBLIC teamtune_base Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC teamtune_base teamtune_agent Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE teamtune_measure teamtune_db teamtune_options PkgConfig::CAIRO)

@@ -89,6 +89,9 @@ void ApproachLearnerConfig::check(const std::string& source, std::string_view pr
     throw fail("reinforce.gng.dimension", reinforce.gng.dimension,
                "must be " + std::to_string(kFeatureCount) + " (the approach features)");
   }
+  if (reinforce.actions != 1) {
+    throw fail("reinforce.actions", reinforce.actions, "must be 1 (the approach's action is one wheel-speed difference)");
+  }
 }
 
 Controller ApproachPolicy::greedy() const {

@@ -28,8 +28,12 @@ enum class StreamPurpose : std::uint64_t {
   kNetwork = 4,
   kEvaluationStarts = 11,
   kEvaluationNoise = 12,
-  kKickStarts = 21,     // the kick task (learning/kick_task.h)
+  kKickStarts = 21,     // the kick task (learning/kick_task.h): held-out episodes
   kKickMatch = 22,
+  kKickTrainingStarts = 23,  // ... training episodes (learning/kick_learning.h)
+  kKickTrainingMatch = 24,
+  kKickExploration = 25,
+  kKickNetwork = 26,
 };
 
 // The seed of episode `episode`'s stream `purpose` in a run seeded with `run_seed`; < 2^63.

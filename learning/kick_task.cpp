@@ -74,6 +74,7 @@ KickStart draw_kick_start(const KickTaskConfig& config, base::Random& random) {
 const char* kick_outcome_name(KickOutcome outcome) {
   switch (outcome) {
     case KickOutcome::kKicked: return "kicked";
+    case KickOutcome::kMisdirected: return "misdirected";
     case KickOutcome::kTimeLimit: return "time_limit";
     case KickOutcome::kBallOut: return "ball_out";
   }
@@ -81,12 +82,13 @@ const char* kick_outcome_name(KickOutcome outcome) {
 }
 
 KickEpisode run_kick_episode(const KickTaskConfig& config, const KickStart& start, std::uint64_t match_seed,
-                             bool judge_target) {
+                             bool judge_target, std::unique_ptr<agent::KickApproach> approach) {
   simcore::MatchConfig match_config = measure::scene_config();
   match_config.vision.noise = config.noise;
   const std::unique_ptr<simcore::Match> scene = measure::player_and_ball(
       match_config, match_seed,
-      measure::fixed_action_agent(evaluator::IndividualAction::kick(start.target, evaluator::KickStyle::kPass)),
+      measure::fixed_action_agent(evaluator::IndividualAction::kick(start.target, evaluator::KickStyle::kPass),
+                                  std::move(approach)),
       start.player, start.ball, start.ball_velocity);
   simcore::Match& match = *scene;
   KickEpisode episode;
@@ -102,7 +104,21 @@ KickEpisode run_kick_episode(const KickTaskConfig& config, const KickStart& star
     }
   }
   episode.seconds = match.time();
-  if (episode.outcome != KickOutcome::kKicked || !judge_target) return episode;
+  if (episode.outcome != KickOutcome::kKicked) return episode;
+  // the kick's direction: where the ball goes in the next 0.2 s (the kick's force acts
+  // for 0.1 s of it)
+  const Eigen::Vector2d kicked_from = match.physics().position(simcore::kBallBody).head<2>();
+  const Eigen::Vector2d wanted = start.target - kicked_from;
+  for (int step = 0; step < 20 && match.state().mode == simcore::GameMode::kPlayOn; ++step) match.step();
+  const Eigen::Vector2d went = match.physics().position(simcore::kBallBody).head<2>() - kicked_from;
+  episode.direction_error =
+      std::abs(std::atan2(wanted.x() * went.y() - wanted.y() * went.x(), wanted.dot(went))) * 180 / std::numbers::pi;
+  if (episode.direction_error > config.direction_tolerance) episode.outcome = KickOutcome::kMisdirected;
+  if (!judge_target || episode.outcome != KickOutcome::kKicked) return episode;
+  if ((match.physics().position(simcore::kBallBody).head<2>() - start.target).norm() <= config.on_target_radius) {
+    episode.on_target = true;
+    return episode;
+  }
   const double until = match.time() + config.follow_seconds;
   while (match.time() < until && match.state().mode == simcore::GameMode::kPlayOn) {
     if ((match.physics().position(simcore::kBallBody).head<2>() - start.target).norm() <= config.on_target_radius) {
@@ -118,12 +134,19 @@ KickSummary summarise(const std::vector<KickEpisode>& episodes) {
   KickSummary summary;
   summary.episodes = static_cast<int>(episodes.size());
   std::vector<double> times;
+  double direction_error_sum = 0;
+  int kicks = 0;
   for (const KickEpisode& episode : episodes) {
+    if (episode.outcome == KickOutcome::kKicked || episode.outcome == KickOutcome::kMisdirected) {
+      direction_error_sum += episode.direction_error;
+      ++kicks;
+    }
     switch (episode.outcome) {
       case KickOutcome::kKicked:
         ++summary.kicked;
         times.push_back(episode.seconds);
         break;
+      case KickOutcome::kMisdirected: ++summary.misdirected; break;
       case KickOutcome::kTimeLimit: ++summary.time_limit; break;
       case KickOutcome::kBallOut: ++summary.ball_out; break;
     }
@@ -133,6 +156,7 @@ KickSummary summarise(const std::vector<KickEpisode>& episodes) {
     summary.success_rate = static_cast<double>(summary.kicked) / summary.episodes;
     summary.on_target_rate = static_cast<double>(summary.on_target) / summary.episodes;
   }
+  if (kicks > 0) summary.mean_direction_error = direction_error_sum / kicks;
   if (!times.empty()) {
     double sum = 0;
     for (double t : times) sum += t;
@@ -145,6 +169,8 @@ KickSummary summarise(const std::vector<KickEpisode>& episodes) {
 nlohmann::json KickSummary::to_json() const {
   return {{"episodes", episodes},
           {"kicked", kicked},
+          {"misdirected", misdirected},
+          {"mean_direction_error", mean_direction_error},
           {"on_target", on_target},
           {"time_limit", time_limit},
           {"ball_out", ball_out},
@@ -154,14 +180,20 @@ nlohmann::json KickSummary::to_json() const {
           {"median_time_to_kick", median_time_to_kick}};
 }
 
-std::vector<KickEpisode> evaluate_hand_coded_kick(const KickTaskConfig& config, std::uint64_t seed, int episodes) {
+std::vector<KickEpisode> evaluate_kick(const KickTaskConfig& config, std::uint64_t seed, int episodes,
+                                       const std::function<std::unique_ptr<agent::KickApproach>()>& make_approach) {
   std::vector<KickEpisode> results;
   for (int i = 0; i < episodes; ++i) {
     base::Random random(episode_seed(seed, StreamPurpose::kKickStarts, i));
     const KickStart start = draw_kick_start(config, random);
-    results.push_back(run_kick_episode(config, start, episode_seed(seed, StreamPurpose::kKickMatch, i)));
+    results.push_back(
+        run_kick_episode(config, start, episode_seed(seed, StreamPurpose::kKickMatch, i), true, make_approach()));
   }
   return results;
+}
+
+std::vector<KickEpisode> evaluate_hand_coded_kick(const KickTaskConfig& config, std::uint64_t seed, int episodes) {
+  return evaluate_kick(config, seed, episodes, [] { return std::unique_ptr<agent::KickApproach>(); });
 }
 
 }  // namespace teamtune::learning

@@ -13,10 +13,13 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json_fwd.hpp>
+#include <functional>
 #include <span>
 #include <vector>
 
+#include "agent/kick_approach.h"
 #include "base/random.h"
 
 namespace teamtune::learning {
@@ -38,6 +41,7 @@ struct KickTaskConfig {
   double time_limit = 15;       // s: no kick by then is a failure
   double target_min = 5;        // m from the ball, uniform in [min, max], uniform direction,
   double target_max = 25;       //   inside the field
+  double direction_tolerance = 10;  // deg: a kick succeeds if the ball leaves this close to the target direction
   double on_target_radius = 1.5;  // m: a kick is on target if the ball passes this close to it
   double follow_seconds = 8;    // s after the kick to see whether it is on target
 };
@@ -54,27 +58,33 @@ struct KickStart {
 // orientation on the field (player within |x| <= 30, |y| <= 20).
 KickStart draw_kick_start(const KickTaskConfig& config, base::Random& random);
 
-enum class KickOutcome { kKicked, kTimeLimit, kBallOut };
+// kKicked: a kick took effect and sent the ball within direction_tolerance of the target
+// direction; kMisdirected: it took effect but sent the ball elsewhere.
+enum class KickOutcome { kKicked, kMisdirected, kTimeLimit, kBallOut };
 const char* kick_outcome_name(KickOutcome outcome);
 
 struct KickEpisode {
   KickOutcome outcome = KickOutcome::kTimeLimit;
   double seconds = 0;       // s from the start to the kick taking effect (or to the end)
+  double direction_error = 0;  // deg, between the ball's way in the 0.2 s after the kick and the target direction
   bool on_target = false;   // kicked, and the ball passed within on_target_radius of the target
 };
 
-// One episode of the agent's own (hand-coded) kick_to from `start`; `match_seed` seeds the
-// scene's noise. `judge_target`: follow the ball after the kick to decide on_target.
+// One episode of the agent's kick_to from `start`, its approach driven by `approach` (null:
+// the hand-coded one); `match_seed` seeds the scene's noise. `judge_target`: follow the
+// ball after the kick to decide on_target.
 KickEpisode run_kick_episode(const KickTaskConfig& config, const KickStart& start, std::uint64_t match_seed,
-                             bool judge_target = true);
+                             bool judge_target = true, std::unique_ptr<agent::KickApproach> approach = nullptr);
 
 struct KickSummary {
   int episodes = 0;
-  int kicked = 0;
+  int kicked = 0;         // towards the target (success)
+  int misdirected = 0;
   int on_target = 0;
   int time_limit = 0;
   int ball_out = 0;
   double success_rate = 0;         // kicked / episodes
+  double mean_direction_error = 0; // deg, over the kicks that took effect
   double on_target_rate = 0;       // on target / episodes
   double mean_time_to_kick = 0;    // s, over the kicked episodes
   double median_time_to_kick = 0;  // s
@@ -84,7 +94,11 @@ struct KickSummary {
 
 KickSummary summarise(const std::vector<KickEpisode>& episodes);
 
-// `episodes` episodes of the hand-coded kick_to, seeded with `seed`, in order.
+// `episodes` held-out episodes (the evaluation streams of `seed`), in order, with the
+// approach `make_approach()` returns for each (it may return null: the hand-coded one).
+std::vector<KickEpisode> evaluate_kick(const KickTaskConfig& config, std::uint64_t seed, int episodes,
+                                       const std::function<std::unique_ptr<agent::KickApproach>()>& make_approach);
+// ... of the hand-coded kick_to.
 std::vector<KickEpisode> evaluate_hand_coded_kick(const KickTaskConfig& config, std::uint64_t seed, int episodes);
 
 }  // namespace teamtune::learning

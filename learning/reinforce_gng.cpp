@@ -13,8 +13,8 @@
 namespace teamtune::learning {
 namespace {
 
-base::GrowingNeuralGasConfig with_outputs(base::GrowingNeuralGasConfig gng) {
-  gng.outputs = ReinforceGng::kOutputs;
+base::GrowingNeuralGasConfig with_outputs(base::GrowingNeuralGasConfig gng, int actions) {
+  gng.outputs = ReinforceGng::outputs_for(actions);
   return gng;
 }
 
@@ -26,8 +26,10 @@ base::GrowingNeuralGas new_network(const ReinforceGngConfig& config, std::uint64
   std::vector<double> second(d);
   for (double& x : first) x = random.uniform(-1, 1);
   for (double& x : second) x = random.uniform(-1, 1);
-  const std::vector<double> outputs{0.0, std::log(config.initial_sigma), config.initial_value};
-  return base::GrowingNeuralGas(with_outputs(config.gng), first, second, outputs);
+  std::vector<double> outputs(static_cast<std::size_t>(config.actions), 0.0);
+  outputs.insert(outputs.end(), static_cast<std::size_t>(config.actions), std::log(config.initial_sigma));
+  outputs.push_back(config.initial_value);
+  return base::GrowingNeuralGas(with_outputs(config.gng, config.actions), first, second, outputs);
 }
 
 }  // namespace
@@ -59,6 +61,7 @@ void bind(Fields& f, Config& c) {
   f.field("action_bound", c.action_bound);
   f.field("initial_value", c.initial_value);
   f.field("adapt_network", c.adapt_network);
+  if (Fields::kReading || c.actions != 1) f.field("actions", c.actions);
 }
 
 }  // namespace
@@ -104,19 +107,20 @@ void ReinforceGngConfig::check(const std::string& source, std::string_view prefi
   in_range("mean_limit", mean_limit, 0, 1e9);
   in_range("action_bound", action_bound, 1e-9, 1e9);
   in_range("initial_value", initial_value, -1e9, 1e9);
+  in_range("actions", actions, 1, 16);
 }
 
 ReinforceGng::ReinforceGng(const ReinforceGngConfig& config, std::uint64_t seed)
     : config_(config), network_(new_network(config, seed)) {
-  config_.gng.outputs = kOutputs;
+  config_.gng.outputs = outputs_for(config_.actions);
 }
 
 ReinforceGng::ReinforceGng(const ReinforceGngConfig& config, base::GrowingNeuralGas network)
     : config_(config), network_(std::move(network)) {
-  config_.gng.outputs = kOutputs;
   config_.check("reinforce_gng config");
-  if (network_.config().outputs != kOutputs || network_.config().dimension != config_.gng.dimension) {
-    throw std::invalid_argument("reinforce_gng: the network must have " + std::to_string(kOutputs) +
+  config_.gng.outputs = outputs_for(config_.actions);
+  if (network_.config().outputs != config_.gng.outputs || network_.config().dimension != config_.gng.dimension) {
+    throw std::invalid_argument("reinforce_gng: the network must have " + std::to_string(config_.gng.outputs) +
                                 " outputs per node and dimension " + std::to_string(config_.gng.dimension));
   }
 }
@@ -128,24 +132,41 @@ ReinforceGng::Output ReinforceGng::evaluate(std::span<const double> x) const {
   double log_sigma = 0;
   for (int i = 0; i < network_.size(); ++i) {
     const std::span<const double> w = network_.outputs(i);
-    output.mean += phi[i] * w[kMean];
-    log_sigma += phi[i] * w[kLogSigma];
-    output.value += phi[i] * w[kValue];
+    output.mean += phi[i] * w[mean_channel(0)];
+    log_sigma += phi[i] * w[log_sigma_channel(0)];
+    output.value += phi[i] * w[value_channel()];
   }
   output.sigma = std::exp(log_sigma);
   return output;
 }
 
-void ReinforceGng::set_current(std::span<const double> x) {
-  double log_sigma = 0;
-  current_ = {};
+void ReinforceGng::evaluate_means(std::span<const double> x, std::span<double> means) const {
+  if (means.size() != static_cast<std::size_t>(config_.actions)) {
+    throw std::invalid_argument("reinforce_gng: an action has " + std::to_string(config_.actions) + " components");
+  }
+  std::vector<double> phi;
+  network_.activations(x, phi);
+  std::fill(means.begin(), means.end(), 0.0);
   for (int i = 0; i < network_.size(); ++i) {
     const std::span<const double> w = network_.outputs(i);
-    current_.mean += phi_[i] * w[kMean];
-    log_sigma += phi_[i] * w[kLogSigma];
-    current_.value += phi_[i] * w[kValue];
+    for (int a = 0; a < config_.actions; ++a) means[a] += phi[i] * w[mean_channel(a)];
   }
-  current_.sigma = std::exp(log_sigma);
+}
+
+void ReinforceGng::set_current(std::span<const double> x) {
+  const auto actions = static_cast<std::size_t>(config_.actions);
+  current_value_ = 0;
+  current_mean_.assign(actions, 0.0);
+  current_sigma_.assign(actions, 0.0);  // the log sigmas until the end
+  for (int i = 0; i < network_.size(); ++i) {
+    const std::span<const double> w = network_.outputs(i);
+    for (std::size_t a = 0; a < actions; ++a) {
+      current_mean_[a] += phi_[i] * w[mean_channel(static_cast<int>(a))];
+      current_sigma_[a] += phi_[i] * w[log_sigma_channel(static_cast<int>(a))];
+    }
+    current_value_ += phi_[i] * w[value_channel()];
+  }
+  for (double& sigma : current_sigma_) sigma = std::exp(sigma);
   episode_states_.insert(episode_states_.end(), x.begin(), x.end());
 }
 
@@ -155,9 +176,11 @@ void ReinforceGng::begin_episode(std::span<const double> x) {
                                 " features");
   }
   const auto n = static_cast<std::size_t>(network_.size());
+  const auto actions = static_cast<std::size_t>(config_.actions);
   critic_trace_.assign(n, 0.0);
-  mean_trace_.assign(n, 0.0);
-  sigma_trace_.assign(n, 0.0);
+  mean_trace_.assign(n * actions, 0.0);
+  sigma_trace_.assign(n * actions, 0.0);
+  action_.assign(actions, 0.0);
   episode_states_.clear();
   network_.activations(x, phi_);
   set_current(x);
@@ -165,9 +188,20 @@ void ReinforceGng::begin_episode(std::span<const double> x) {
 }
 
 double ReinforceGng::sample_action(base::Random& exploration) {
-  const double sample = current_.mean + current_.sigma * exploration.normal();
-  action_ = std::clamp(sample, -config_.action_bound, config_.action_bound);
-  return action_;
+  double action = 0;
+  sample_actions(exploration, std::span<double>(&action, 1));
+  return action;
+}
+
+void ReinforceGng::sample_actions(base::Random& exploration, std::span<double> actions) {
+  if (actions.size() != static_cast<std::size_t>(config_.actions)) {
+    throw std::invalid_argument("reinforce_gng: an action has " + std::to_string(config_.actions) + " components");
+  }
+  for (std::size_t a = 0; a < actions.size(); ++a) {
+    const double sample = current_mean_[a] + current_sigma_[a] * exploration.normal();
+    action_[a] = std::clamp(sample, -config_.action_bound, config_.action_bound);
+    actions[a] = action_[a];
+  }
 }
 
 void ReinforceGng::learn(double reward, std::span<const double> next) {
@@ -175,24 +209,34 @@ void ReinforceGng::learn(double reward, std::span<const double> next) {
   double next_value = 0;
   if (!next.empty()) {
     network_.activations(next, next_phi_);
-    for (int i = 0; i < network_.size(); ++i) next_value += next_phi_[i] * network_.outputs(i)[kValue];
+    for (int i = 0; i < network_.size(); ++i) next_value += next_phi_[i] * network_.outputs(i)[value_channel()];
   }
-  const double td_error = reward + config_.discount * next_value - current_.value;
+  const double td_error = reward + config_.discount * next_value - current_value_;
   last_td_error_ = td_error;
 
-  const GaussianEligibility eligibility =
-      censored_gaussian_eligibility(action_, current_.mean, current_.sigma, config_.action_bound);
-  // Williams' alpha sigma^2 for the mean: the trace holds (a - mu) phi
-  const double mean_step = eligibility.mean * current_.sigma * current_.sigma;
+  const int actions = config_.actions;
+  mean_steps_.resize(static_cast<std::size_t>(actions));
+  log_sigma_eligibilities_.resize(static_cast<std::size_t>(actions));
+  for (int a = 0; a < actions; ++a) {
+    const double sigma = current_sigma_[a];
+    const GaussianEligibility eligibility =
+        censored_gaussian_eligibility(action_[a], current_mean_[a], sigma, config_.action_bound);
+    // Williams' alpha sigma^2 for the mean: the trace holds (a - mu) phi
+    mean_steps_[a] = eligibility.mean * sigma * sigma;
+    log_sigma_eligibilities_[a] = eligibility.log_sigma;
+  }
   const double decay = config_.discount * config_.trace_decay;
   for (int i = 0; i < network_.size(); ++i) {
     critic_trace_[i] = decay * critic_trace_[i] + phi_[i];
-    mean_trace_[i] = decay * mean_trace_[i] + mean_step * phi_[i];
-    sigma_trace_[i] = decay * sigma_trace_[i] + eligibility.log_sigma * phi_[i];
     const std::span<double> w = network_.outputs(i);
-    w[kValue] += config_.critic_rate * td_error * critic_trace_[i];
-    w[kMean] += config_.mean_rate * td_error * mean_trace_[i];
-    w[kLogSigma] += config_.sigma_rate * td_error * sigma_trace_[i];
+    w[value_channel()] += config_.critic_rate * td_error * critic_trace_[i];
+    for (int a = 0; a < actions; ++a) {
+      const std::size_t t = static_cast<std::size_t>(i) * static_cast<std::size_t>(actions) + static_cast<std::size_t>(a);
+      mean_trace_[t] = decay * mean_trace_[t] + mean_steps_[a] * phi_[i];
+      sigma_trace_[t] = decay * sigma_trace_[t] + log_sigma_eligibilities_[a] * phi_[i];
+      w[mean_channel(a)] += config_.mean_rate * td_error * mean_trace_[t];
+      w[log_sigma_channel(a)] += config_.sigma_rate * td_error * sigma_trace_[t];
+    }
     clamp_weights(i);
   }
   if (!next.empty()) {
@@ -203,8 +247,11 @@ void ReinforceGng::learn(double reward, std::span<const double> next) {
 
 void ReinforceGng::clamp_weights(int node) {
   const std::span<double> w = network_.outputs(node);
-  w[kMean] = std::clamp(w[kMean], -config_.mean_limit, config_.mean_limit);
-  w[kLogSigma] = std::clamp(w[kLogSigma], std::log(config_.min_sigma), std::log(config_.max_sigma));
+  for (int a = 0; a < config_.actions; ++a) {
+    w[mean_channel(a)] = std::clamp(w[mean_channel(a)], -config_.mean_limit, config_.mean_limit);
+    w[log_sigma_channel(a)] =
+        std::clamp(w[log_sigma_channel(a)], std::log(config_.min_sigma), std::log(config_.max_sigma));
+  }
 }
 
 void ReinforceGng::end_episode() {

@@ -5,7 +5,10 @@
 // Every GNG node i carries three weights: m_i, s_i and v_i. With the normalised RBF
 // activations phi_i(x) of the GNG,
 //   mu(x) = sum phi_i m_i,   ln sigma(x) = sum phi_i s_i,   V(x) = sum phi_i v_i.
-// The action is drawn from N(mu(x), sigma(x)). After each step the TD error
+// The action is drawn from N(mu(x), sigma(x)). An action of A > 1 components has A
+// independent Gaussian units on the same network and critic (node weights m_i,1..A,
+// s_i,1..A, v_i): the log density is their sum, so each unit learns as one would alone
+// from the common TD error. After each step the TD error
 //   delta = r + gamma V(x') - V(x)        (V(x') = 0 at the end of an episode)
 // moves the critic along its trace of phi and the actor along its traces of phi times
 // Williams' eligibilities (mean with step size alpha sigma^2, see gaussian_policy.h) of
@@ -49,6 +52,7 @@ struct ReinforceGngConfig {
   double action_bound = 1.0;         // actions are clipped to +-this (the censored Gaussian's eligibility)
   double initial_value = 0;          // V of every new network
   bool adapt_network = true;         // present each episode's states to the GNG
+  int actions = 1;                   // A, components of an action (written to files only when > 1)
 
   // Keys mirror the members (gng nested); a missing key keeps its value in `defaults`.
   static ReinforceGngConfig from_json(const nlohmann::json& document, const std::string& source,
@@ -64,10 +68,16 @@ void bind_fields(base::JsonWriter& fields, const ReinforceGngConfig& config);
 
 class ReinforceGng {
  public:
-  static constexpr int kMean = 0;      // output channels of a node
+  // Output channels of a node: the A means, the A log sigmas, the value; for one
+  // component, as the constants say.
+  static constexpr int kMean = 0;
   static constexpr int kLogSigma = 1;
   static constexpr int kValue = 2;
   static constexpr int kOutputs = 3;
+  static constexpr int outputs_for(int actions) { return 2 * actions + 1; }
+  int mean_channel(int component) const { return component; }
+  int log_sigma_channel(int component) const { return config_.actions + component; }
+  int value_channel() const { return 2 * config_.actions; }
 
   // A new network: two nodes drawn uniformly from [-1, 1]^dimension with `seed`.
   ReinforceGng(const ReinforceGngConfig& config, std::uint64_t seed);
@@ -79,13 +89,17 @@ class ReinforceGng {
     double sigma = 0;
     double value = 0;
   };
-  Output evaluate(std::span<const double> x) const;
+  Output evaluate(std::span<const double> x) const;  // the first component's mean and sigma
+  // The A means mu(x) (the greedy action).
+  void evaluate_means(std::span<const double> x, std::span<double> means) const;
 
   // One episode of learning: begin at x0, then per decision sample an action, act, and
   // learn from the reward and the next state (empty at the end of the episode).
   void begin_episode(std::span<const double> x);
-  // A sample of N(mu(x), sigma(x)), clipped to +-action_bound.
+  // A sample of N(mu(x), sigma(x)), clipped to +-action_bound (one component).
   double sample_action(base::Random& exploration);
+  // A samples, one normal each in component order, clipped likewise.
+  void sample_actions(base::Random& exploration, std::span<double> actions);
   void learn(double reward, std::span<const double> next);
   void end_episode();
 
@@ -102,13 +116,17 @@ class ReinforceGng {
   base::GrowingNeuralGas network_;
   // the current episode
   std::vector<double> phi_;          // activations of the current state
-  Output current_{};
-  double action_ = 0;
+  double current_value_ = 0;
+  std::vector<double> current_mean_;   // per component
+  std::vector<double> current_sigma_;
+  std::vector<double> action_;
   std::vector<double> critic_trace_;
-  std::vector<double> mean_trace_;
+  std::vector<double> mean_trace_;     // node-major: node i's A components together
   std::vector<double> sigma_trace_;
   std::vector<double> episode_states_;     // flattened, for the GNG at the end
   std::vector<double> next_phi_;
+  std::vector<double> mean_steps_;               // learn()'s per-component scratch
+  std::vector<double> log_sigma_eligibilities_;
   double last_td_error_ = 0;
   bool in_episode_ = false;
 };

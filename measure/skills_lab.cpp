@@ -164,8 +164,9 @@ simcore::MatchConfig scene_config() {
   return config;
 }
 
-std::unique_ptr<agent::Agent> fixed_action_agent(const evaluator::IndividualAction& action) {
-  return std::make_unique<agent::PlayerAgent>(std::make_unique<FixedDecider>(action));
+std::unique_ptr<agent::Agent> fixed_action_agent(const evaluator::IndividualAction& action,
+                                                 std::unique_ptr<agent::KickApproach> kick_approach) {
+  return std::make_unique<agent::PlayerAgent>(std::make_unique<FixedDecider>(action), std::move(kick_approach));
 }
 
 std::unique_ptr<Match> player_and_ball(const simcore::MatchConfig& config, std::uint64_t seed,

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "agent/agent.h"
+#include "agent/kick_approach.h"
 #include "evaluator/individual_action.h"
 #include "simcore/match.h"
 #include "simcore/match_config.h"
@@ -57,8 +58,10 @@ InterceptReport intercept(int trials, std::uint64_t seed);
 
 // The scenes of skill measurements: one player a side, halves of an hour.
 simcore::MatchConfig scene_config();
-// A complete agent whose decision layer always picks `action`.
-std::unique_ptr<agent::Agent> fixed_action_agent(const evaluator::IndividualAction& action);
+// A complete agent whose decision layer always picks `action`; `kick_approach` (may be
+// null) drives kick_to's approach (agent/kick_approach.h).
+std::unique_ptr<agent::Agent> fixed_action_agent(const evaluator::IndividualAction& action,
+                                                 std::unique_ptr<agent::KickApproach> kick_approach = nullptr);
 // A scene in play-on: `player` (left 1) at `player_position`, a passive opponent out of
 // the way, the ball at `ball` rolling (without slip) at `velocity`.
 std::unique_ptr<simcore::Match> player_and_ball(const simcore::MatchConfig& config, std::uint64_t seed,

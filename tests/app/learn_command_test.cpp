@@ -3,6 +3,10 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "db/reader.h"
@@ -90,7 +94,8 @@ TEST_F(LearnCommandTest, EvaluateKickPrintsTheHandCodedSkillOnStillAndRollingBal
     rows.emplace_back(row["ball"].get<std::string>(), row["noise"].get<double>());
     const nlohmann::json& s = row["hand_coded"];
     EXPECT_EQ(s["episodes"], 12);
-    EXPECT_EQ(s["kicked"].get<int>() + s["time_limit"].get<int>() + s["ball_out"].get<int>(), 12);
+    EXPECT_EQ(s["kicked"].get<int>() + s["misdirected"].get<int>() + s["time_limit"].get<int>() + s["ball_out"].get<int>(),
+              12);
     EXPECT_LE(s["on_target"].get<int>(), s["kicked"].get<int>());
   }
   const std::vector<std::pair<std::string, double>> expected{{"still", 1}, {"rolling", 1}, {"still", 10}, {"rolling", 10}};
@@ -98,11 +103,46 @@ TEST_F(LearnCommandTest, EvaluateKickPrintsTheHandCodedSkillOnStillAndRollingBal
 
   const CommandOutput table = teamtune("learn evaluate-kick --episodes 12 --seed 4");
   ASSERT_EQ(table.exit_code, 0) << table.err;
-  const int kicked = json["rows"][0]["hand_coded"]["kicked"].get<int>();
-  EXPECT_NE(table.out.find("still       x1  " + std::string(kicked < 10 ? "      " : "     ") + std::to_string(kicked)),
-            std::string::npos)
-      << table.out;
+  // the table's first row: ball, noise, approach, kicked, as the JSON says
+  std::istringstream lines(table.out);
+  std::string line;
+  std::vector<std::string> first_row;
+  while (std::getline(lines, line) && first_row.empty()) {
+    std::istringstream words(line);
+    std::vector<std::string> row{std::istream_iterator<std::string>(words), std::istream_iterator<std::string>()};
+    if (!row.empty() && row[0] == "still") first_row = row;
+  }
+  ASSERT_GE(first_row.size(), 4U) << table.out;
+  EXPECT_EQ(first_row[1], "x1");
+  EXPECT_EQ(first_row[2], "hand-coded");
+  EXPECT_EQ(first_row[3], std::to_string(json["rows"][0]["hand_coded"]["kicked"].get<int>())) << table.out;
   EXPECT_NE(table.err.find("rolling ball, noise x10"), std::string::npos) << table.err;
+}
+
+// learn kick writes the same policy from two processes with one seed; evaluate-kick plays
+// it beside the hand-coded skill.
+TEST_F(LearnCommandTest, LearnKickWritesAPolicyThatEvaluateKickPlays) {
+  const CommandOutput first = teamtune("learn kick --episodes 40 --seed 6 -o " + path("k1.json"));
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_NE(first.out.find("policy written to " + path("k1.json")), std::string::npos) << first.out;
+  const CommandOutput second = teamtune("learn kick --episodes 40 --seed 6 -o " + path("k2.json") + " --json");
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_EQ(read_file(path("k1.json")), read_file(path("k2.json")));
+  EXPECT_EQ(nlohmann::json::parse(second.out)["episodes"], 40);
+  const nlohmann::json policy = nlohmann::json::parse(read_file(path("k1.json")));
+  EXPECT_EQ(policy["format"], "teamtune-kick-policy");
+  EXPECT_EQ(policy["training"]["seed"], 6);
+
+  const CommandOutput evaluated = teamtune("learn evaluate-kick --policy " + path("k1.json") + " --episodes 6 --json");
+  ASSERT_EQ(evaluated.exit_code, 0) << evaluated.err;
+  const nlohmann::json json = nlohmann::json::parse(evaluated.out);
+  for (const auto& row : json["rows"]) {
+    EXPECT_EQ(row["learned"]["episodes"], 6);
+    EXPECT_EQ(row["hand_coded"]["episodes"], 6);
+  }
+  const CommandOutput table = teamtune("learn evaluate-kick --policy " + path("k1.json") + " --episodes 6");
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("learned"), std::string::npos);
 }
 
 TEST_F(LearnCommandTest, BadInputIsOneLineOnStderrAndExitTwo) {
@@ -117,11 +157,23 @@ TEST_F(LearnCommandTest, BadInputIsOneLineOnStderrAndExitTwo) {
   expect_bad(teamtune("learn"), "subcommand");
   expect_bad(teamtune("learn evaluate-kick --episodes 0"), "--episodes");
   expect_bad(teamtune("learn evaluate-kick --seed -1"), "--seed");
+  expect_bad(teamtune("learn kick --episodes 10"), "--output");
+  expect_bad(teamtune("learn kick --episodes 10 --noise -1 -o " + path("k.json")), "--noise");
+  expect_bad(teamtune("learn kick --episodes 10 -o " + path("nodir/k.json")), "nodir/k.json");
+  expect_bad(teamtune("learn evaluate-kick --policy " + path("missing.json")), "missing.json");
   ASSERT_EQ(teamtune("learn approach --episodes 10 -o " + path("p.json")).exit_code, 0);
   nlohmann::json policy = nlohmann::json::parse(read_file(path("p.json")));
   policy["version"] = 99;
   std::ofstream(path("newer.json")) << policy.dump();
   expect_bad(teamtune("learn evaluate --policy " + path("newer.json")), "version = 99");
+  // an approach policy is not a kick policy, nor a kick policy an approach policy
+  expect_bad(teamtune("learn evaluate-kick --policy " + path("p.json")), "format = \"teamtune-approach-policy\"");
+  ASSERT_EQ(teamtune("learn kick --episodes 5 -o " + path("k.json")).exit_code, 0);
+  expect_bad(teamtune("learn evaluate --policy " + path("k.json")), "format = \"teamtune-kick-policy\"");
+  nlohmann::json kick = nlohmann::json::parse(read_file(path("k.json")));
+  kick["network"]["nodes"][0]["mean"][1] = nullptr;
+  std::ofstream(path("nan.json")) << kick.dump();
+  expect_bad(teamtune("learn evaluate-kick --policy " + path("nan.json")), "network.nodes[0].mean");
   std::ofstream(path("config.json")) << R"({"task": {"kick_margin": -1}})";
   expect_bad(teamtune("learn approach --episodes 10 --config " + path("config.json") + " -o " + path("q.json")),
              "kick_margin = -1");

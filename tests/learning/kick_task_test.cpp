@@ -25,9 +25,10 @@ TEST(KickTaskTest, TheMeasuredStartsAreMostlyRollingBallsAtSeveralMetres) {
     near += start.distance <= 2 ? 1 : 0;
   }
   // docs/LEARNING.md, "The kick task": 97 % rolling, 22 % within 2 m
-  EXPECT_GT(rolling, 0.9 * starts.size());
-  EXPECT_GT(near, 0.1 * starts.size());
-  EXPECT_LT(near, 0.4 * starts.size());
+  const auto share = [&](int count) { return static_cast<double>(count) / static_cast<double>(starts.size()); };
+  EXPECT_GT(share(rolling), 0.9);
+  EXPECT_GT(share(near), 0.1);
+  EXPECT_LT(share(near), 0.4);
 }
 
 // A drawn start is a row of the table: its distance, speed and direction of motion.
@@ -106,15 +107,19 @@ TEST(KickTaskTest, TheSameSeedGivesTheSameEpisodesAndHarshNoiseCostsKicks) {
     EXPECT_EQ(first[i].outcome, again[i].outcome);
     EXPECT_EQ(first[i].seconds, again[i].seconds);
     EXPECT_EQ(first[i].on_target, again[i].on_target);
-    if (first[i].on_target) EXPECT_EQ(first[i].outcome, KickOutcome::kKicked);
-    if (first[i].outcome == KickOutcome::kTimeLimit) EXPECT_GE(first[i].seconds, config.time_limit);
+    if (first[i].on_target) {
+      EXPECT_EQ(first[i].outcome, KickOutcome::kKicked);
+    }
+    if (first[i].outcome == KickOutcome::kTimeLimit) {
+      EXPECT_GE(first[i].seconds, config.time_limit);
+    }
   }
   const KickSummary clean = summarise(first);
   config.noise = 10;
   const KickSummary harsh = summarise(evaluate_hand_coded_kick(config, 3, 40));
   EXPECT_GT(clean.success_rate, 0.7);
   EXPECT_LT(harsh.success_rate, clean.success_rate);
-  EXPECT_EQ(clean.kicked + clean.time_limit + clean.ball_out, clean.episodes);
+  EXPECT_EQ(clean.kicked + clean.misdirected + clean.time_limit + clean.ball_out, clean.episodes);
   EXPECT_LE(clean.median_time_to_kick, config.time_limit);
 }
 

@@ -1,0 +1,59 @@
+// The approach half of kick_to played by a policy instead of the hand-coded waypoints
+// (docs/LEARNING.md, "The learned kick"). The kick itself stays the skill's own rule (in
+// reach, behind the ball, aligned with the target within the skill's tolerance); what a
+// policy chooses each cycle until then is how to drive: a direction, relative to the line
+// to the spot just behind the ball, and a speed.
+//
+// Everything a policy sees is the player's own world model, at the time its command takes
+// effect; nothing of the simulator's truth.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+
+#include "agent/commands.h"
+#include "agent/world_model.h"
+
+namespace teamtune::agent {
+
+// Features, each about [-1, 1], in the frame of the kick line through the ball where the
+// player can meet it (its predicted position):
+//   0  g / (g + 1 m): the gap between the player's and the ball's surfaces
+//   1  beta / pi: where the player stands round the ball, counter-clockwise from the spot
+//      straight behind it (0: on the kick line behind the ball, +-1: in front of it)
+//   2  own velocity towards the ball / top speed
+//   3  own velocity across (counter-clockwise) / top speed
+//   4  ball velocity along the kick direction / 5 m/s (clipped)
+//   5  ball velocity across the kick direction / 5 m/s (clipped)
+inline constexpr int kKickFeatureCount = 6;
+using KickFeatures = std::array<double, kKickFeatureCount>;
+
+// An action, each component in [-1, 1]:
+//   0  the drive direction: the direction to the spot behind the ball turned by
+//      component x 90 degrees (counter-clockwise positive)
+//   1  the speed: (component + 1) / 2 x top speed
+inline constexpr int kKickActionCount = 2;
+using KickAction = std::array<double, kKickActionCount>;
+
+KickFeatures kick_features(const WorldModel& world, const Eigen::Vector2d& target);
+
+// The drive command that makes the player move as `action` says.
+Commands kick_approach_commands(const WorldModel& world, const Eigen::Vector2d& target, const KickAction& action);
+
+// The potential-based shaping of learning the approach (Ng, Harada & Russell 1999): minus
+// a rough estimate of the seconds still needed, from the features: close the gap, go round
+// the ball at kick distance to the kick line, at top speed.
+double kick_shaping_potential(const KickFeatures& features, const WorldModel& world);
+
+// Who picks the action: a trained policy, or a learner while it trains (which also reads
+// the cycle's time and the field's sizes from the world model).
+class KickApproach {
+ public:
+  virtual ~KickApproach() = default;
+  virtual KickAction act(const KickFeatures& features, const WorldModel& world) = 0;
+  // An approach in the same state (PlayerAgent::clone, for snapshots of a match).
+  virtual std::unique_ptr<KickApproach> clone() const = 0;
+};
+
+}  // namespace teamtune::agent

@@ -1,0 +1,52 @@
+// Learning kick_to's approach on the kick task: deterministic by seed, held out from the
+// evaluation starts, and better after training than before it.
+#include "learning/kick_learning.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "learning/approach_learning.h"
+
+namespace teamtune::learning {
+namespace {
+
+TEST(KickLearningTest, TheSameSeedGivesTheSamePolicyAndAnotherSeedAnother) {
+  const KickTaskConfig task;
+  const KickTraining first = train_kick(task, KickLearnerConfig{}, 4, 60);
+  const KickTraining again = train_kick(task, KickLearnerConfig{}, 4, 60);
+  const KickTraining other = train_kick(task, KickLearnerConfig{}, 5, 60);
+  EXPECT_EQ(agent::kick_policy_to_json(first.policy), agent::kick_policy_to_json(again.policy));
+  EXPECT_NE(agent::kick_policy_to_json(first.policy), agent::kick_policy_to_json(other.policy));
+  ASSERT_EQ(first.episodes.size(), 60U);
+  for (const KickTrainingEpisode& e : first.episodes) {
+    const bool kicked = e.outcome == KickOutcome::kKicked;
+    EXPECT_DOUBLE_EQ(e.cost, e.seconds + (kicked ? 0.0 : KickLearnerConfig{}.failure_penalty));
+    EXPECT_GE(e.decisions, 0);
+  }
+  EXPECT_EQ(first.policy.training["seed"], 4);
+  EXPECT_EQ(first.policy.training["episodes"], 60);
+  EXPECT_EQ(first.policy.training["learner"]["reinforce"]["actions"], 2);
+}
+
+// Training episodes come from streams the evaluation never uses: the first training start
+// is not the first held-out start.
+TEST(KickLearningTest, TrainingStartsAreNotTheHeldOutStarts) {
+  base::Random training(episode_seed(1, StreamPurpose::kKickTrainingStarts, 0));
+  base::Random held_out(episode_seed(1, StreamPurpose::kKickStarts, 0));
+  const KickTaskConfig task;
+  EXPECT_NE(draw_kick_start(task, training).ball, draw_kick_start(task, held_out).ball);
+}
+
+TEST(KickLearningTest, ThreeThousandEpisodesKickMoreOftenThanTheUntrainedPolicy) {
+  const KickTaskConfig task;
+  const auto untrained = std::make_shared<const agent::KickPolicy>(train_kick(task, KickLearnerConfig{}, 2, 0).policy);
+  const auto trained = std::make_shared<const agent::KickPolicy>(train_kick(task, KickLearnerConfig{}, 2, 3000).policy);
+  const KickSummary before = summarise(evaluate_kick_policy(task, untrained, 9, 100));
+  const KickSummary after = summarise(evaluate_kick_policy(task, trained, 9, 100));
+  EXPECT_GT(after.success_rate, before.success_rate + 0.1) << before.success_rate << " -> " << after.success_rate;
+}
+
+}  // namespace
+}  // namespace teamtune::learning
