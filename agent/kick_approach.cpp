@@ -4,14 +4,12 @@
 #include <cmath>
 #include <numbers>
 
-#include "agent/skills.h"
 
 namespace teamtune::agent {
 namespace {
 
 constexpr double kGapScale = 1.0;        // m, the gap feature's half point
 constexpr double kBallSpeedScale = 5.0;  // m/s per feature unit of the ball's velocity
-constexpr double kInsideReach = 0.03;    // m: the spot behind the ball is this far inside the kick distance
 
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -76,15 +74,13 @@ KickFeatures kick_features(const WorldModel& world, const Eigen::Vector2d& targe
           ball_feature(line.ball_velocity.dot(side))};
 }
 
-Commands kick_approach_commands(const WorldModel& world, const Eigen::Vector2d& target, const KickAction& action) {
-  const KickLine line = kick_line(world, target);
-  const Eigen::Vector2d spot = line.ball - line.direction * (line.reach - kInsideReach);
-  const Eigen::Vector2d to_spot = unit_or(spot - line.self, line.direction);
-  const double turn = std::clamp(action[0], -1.0, 1.0) * std::numbers::pi / 2;
-  const Eigen::Vector2d heading(std::cos(turn) * to_spot.x() - std::sin(turn) * to_spot.y(),
-                                std::sin(turn) * to_spot.x() + std::cos(turn) * to_spot.y());
-  const double speed = 0.5 * (std::clamp(action[1], -1.0, 1.0) + 1.0) * line.top_speed;
-  return Skills(world).drive_at(heading * speed);
+ApproachPlan refined_approach(const ApproachPlan& hand_coded, const Eigen::Vector2d& ball, const KickAction& action,
+                              double top_speed) {
+  const double turn = std::clamp(action[0], -1.0, 1.0) * std::numbers::pi / 4;
+  const Eigen::Vector2d offset = hand_coded.waypoint - ball;
+  const Eigen::Vector2d turned(std::cos(turn) * offset.x() - std::sin(turn) * offset.y(),
+                               std::sin(turn) * offset.x() + std::cos(turn) * offset.y());
+  return {ball + turned, 0.5 * (std::clamp(action[1], -1.0, 1.0) + 1.0) * top_speed};
 }
 
 double kick_shaping_potential(const KickFeatures& features, const WorldModel& world) {

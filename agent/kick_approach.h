@@ -1,8 +1,8 @@
-// The approach half of kick_to played by a policy instead of the hand-coded waypoints
-// (docs/LEARNING.md, "The learned kick"). The kick itself stays the skill's own rule (in
-// reach, behind the ball, aligned with the target within the skill's tolerance); what a
-// policy chooses each cycle until then is how to drive: a direction, relative to the line
-// to the spot just behind the ball, and a speed.
+// The approach half of kick_to refined by a policy (docs/LEARNING.md, "The learned kick").
+// The kick itself stays the skill's own rule (in reach, behind the ball, aligned with the
+// target within the skill's tolerance); what a policy chooses each cycle until then is a
+// change of the hand-coded approach's plan: its waypoint turned round the ball, and the
+// speed to pass it at.
 //
 // Everything a policy sees is the player's own world model, at the time its command takes
 // effect; nothing of the simulator's truth.
@@ -30,16 +30,24 @@ inline constexpr int kKickFeatureCount = 6;
 using KickFeatures = std::array<double, kKickFeatureCount>;
 
 // An action, each component in [-1, 1]:
-//   0  the drive direction: the direction to the spot behind the ball turned by
-//      component x 90 degrees (counter-clockwise positive)
-//   1  the speed: (component + 1) / 2 x top speed
+//   0  the hand-coded waypoint turned round the ball by component x 45 degrees
+//      (counter-clockwise positive)
+//   1  the speed to pass the waypoint at: (component + 1) / 2 x top speed (the hand-coded
+//      plan arrives at rest behind the ball, or swings round it at 0.8 m/s)
 inline constexpr int kKickActionCount = 2;
 using KickAction = std::array<double, kKickActionCount>;
 
 KickFeatures kick_features(const WorldModel& world, const Eigen::Vector2d& target);
 
-// The drive command that makes the player move as `action` says.
-Commands kick_approach_commands(const WorldModel& world, const Eigen::Vector2d& target, const KickAction& action);
+// Where to go and how fast to pass there (Skills::go_to's arguments).
+struct ApproachPlan {
+  Eigen::Vector2d waypoint = Eigen::Vector2d::Zero();  // m
+  double speed = 0;                                     // m/s
+};
+
+// The hand-coded plan changed by `action` round the ball at `ball`.
+ApproachPlan refined_approach(const ApproachPlan& hand_coded, const Eigen::Vector2d& ball, const KickAction& action,
+                              double top_speed);
 
 // The potential-based shaping of learning the approach (Ng, Harada & Russell 1999): minus
 // a rough estimate of the seconds still needed, from the features: close the gap, go round

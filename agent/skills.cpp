@@ -131,10 +131,6 @@ Commands Skills::kick_to(const Eigen::Vector2d& target, KickStyle style) const {
     return commands;
   }
 
-  if (approach_ != nullptr) {
-    return kick_approach_commands(world_, target, approach_->act(kick_features(world_, target), world_));
-  }
-
   // approach: from behind the ball onto the kick line, going round the ball when needed
   const Eigen::Vector2d side = Eigen::Vector2d(-direction.y(), direction.x()) * (beside >= 0 ? 1.0 : -1.0);
   Eigen::Vector2d waypoint;
@@ -150,7 +146,14 @@ Commands Skills::kick_to(const Eigen::Vector2d& target, KickStyle style) const {
   }
   // a moving ball: aim where it will be when we arrive
   const Eigen::Vector2d ball_velocity = world_.ball_velocity_at(t);
-  waypoint += ball_velocity * std::min(0.5, time_to_reach(waypoint));
+  const Eigen::Vector2d lead = ball_velocity * std::min(0.5, time_to_reach(waypoint));
+  waypoint += lead;
+  if (approach_ != nullptr) {
+    const ApproachPlan plan = refined_approach({waypoint, speed}, ball + lead,
+                                               approach_->act(kick_features(world_, target), world_),
+                                               world_.rolling().terminal_speed());
+    return go_to(plan.waypoint, plan.speed);
+  }
   commands = go_to(waypoint, speed);
   return commands;
 }

@@ -1,7 +1,7 @@
 // Learning kick_to's approach on the kick task (docs/LEARNING.md, "The learned kick"): the
 // learner of the approach task, ReinforceGng (REINFORCE with the extended Growing Neural
 // Gas, actor and critic), on the six kick features of agent/kick_approach.h with a
-// two-component action (direction and speed), trained on episodes of the kick task in the
+// two-component action (a turn of the hand-coded waypoint and a speed), trained on episodes of the kick task in the
 // match simulator.
 //
 // Per episode: every cycle the player is approaching, the learner sees the features and

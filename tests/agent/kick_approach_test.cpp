@@ -10,7 +10,6 @@
 #include <stdexcept>
 
 #include "agent/kick_policy.h"
-#include "evaluator/physics_model.h"
 #include "tests/agent/exact_percept.h"
 
 namespace teamtune::agent {
@@ -38,20 +37,19 @@ TEST(KickApproachTest, FeaturesPlaceThePlayerRoundTheBallInTheFrameOfTheKickLine
   EXPECT_GT(kick_shaping_potential(f, behind), kick_shaping_potential(kick_features(seeing({2, 0}, ball), target), behind));
 }
 
-TEST(KickApproachTest, AnActionDrivesTowardsTheSpotBehindTheBallTurnedAndAtItsSpeed) {
-  const WorldModel world = seeing({-1, 0}, {1, 0});
-  const Eigen::Vector2d target(11, 0);
-  const Commands straight = kick_approach_commands(world, target, {0, 1});
-  ASSERT_TRUE(straight.has_drive);
-  EXPECT_GT(straight.drive.x(), 0);
-  EXPECT_NEAR(straight.drive.y(), 0, 1e-9);
-  EXPECT_NEAR(straight.drive.head<2>().norm() * evaluator::model::kForcePerDrive, evaluator::model::kMaxDriveForce, 1e-6)
-      << "from rest towards top speed: the force limit";
-  const Commands left = kick_approach_commands(world, target, {1, 1});
-  EXPECT_NEAR(left.drive.x(), 0, 1e-6);
-  EXPECT_GT(left.drive.y(), 0) << "turned 90 degrees counter-clockwise";
-  const Commands stop = kick_approach_commands(world, target, {0, -1});
-  EXPECT_NEAR(stop.drive.head<2>().norm(), 0, 1e-9) << "speed 0 at rest: no force";
+TEST(KickApproachTest, AnActionTurnsTheHandCodedWaypointRoundTheBallAndSetsTheSpeed) {
+  const Eigen::Vector2d ball(1, 0);
+  const ApproachPlan hand_coded{{0.65, 0}, 0};  // 0.35 m behind the ball on a kick line along +x
+  const ApproachPlan same = refined_approach(hand_coded, ball, {0, 1}, 1.6);
+  EXPECT_NEAR((same.waypoint - hand_coded.waypoint).norm(), 0, 1e-12);
+  EXPECT_DOUBLE_EQ(same.speed, 1.6);
+  const ApproachPlan turned = refined_approach(hand_coded, ball, {1, -1}, 1.6);
+  const double r = 0.35 / std::sqrt(2.0);
+  EXPECT_NEAR(turned.waypoint.x(), 1 - r, 1e-12);
+  EXPECT_NEAR(turned.waypoint.y(), -r, 1e-12) << "45 degrees counter-clockwise round the ball";
+  EXPECT_DOUBLE_EQ(turned.speed, 0);
+  EXPECT_NEAR(refined_approach(hand_coded, ball, {-2, 0}, 1.6).waypoint.y(), r, 1e-12) << "clipped to -1";
+  EXPECT_DOUBLE_EQ(refined_approach(hand_coded, ball, {0, 0}, 1.6).speed, 0.8);
 }
 
 // A two-node network: node 0 at the origin, node 1 20 RBF widths away, so at the origin
