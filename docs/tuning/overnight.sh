@@ -5,7 +5,7 @@
 # default weights validated on the same held-out matches against mrb, simple and chaser
 # (both sides), and the best weights written to DIR/best-RUN.json.
 #
-#   docs/tuning/overnight.sh TEAMTUNE DIR        # about 8 hours on two cores
+#   docs/tuning/overnight.sh TEAMTUNE DIR        # about 1.6 hours on two cores
 #   python3 docs/tuning/overnight.py DIR/overnight.db
 #
 # Every step is resumable: run the same command again after an interruption and the
@@ -20,10 +20,9 @@ mkdir -p "$DIR"
 COMMON=(--db "$DB" --half-seconds 120 --matches 16 --opponents mrb,simple
         --situations ours_defence,ours_midfield,ours_attack
         --objective goals=1,xg=1,territory=1
-        --max-matches 16000 --validation-matches 0 --quiet)
-# held-out matches per opponent, each seed on both sides: against mrb twice as many, since
-# 98 % of mrb-vs-mrb short matches end 0:0 and the differences to tell apart are small
-held_out() { [ "$1" = mrb ] && echo 480 || echo 240; }
+        --max-matches 4000 --validation-matches 0 --quiet)
+# held-out matches per opponent, each of 120 seeds on both sides
+held_out() { echo 240; }
 
 "$T" tune --run cobyla --algorithm LN_COBYLA "${COMMON[@]}"
 "$T" tune --run cmaes --algorithm CMAES "${COMMON[@]}"
