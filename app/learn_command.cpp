@@ -1,10 +1,12 @@
 // teamtune learn: the approach skill of the Mainz Rolling Brains team description,
-// RoboCup 2005, §4 (docs/LEARNING.md).
+// RoboCup 2005, §4, and the same learner on the agent's kick in the match simulator
+// (docs/LEARNING.md).
 //   learn approach  trains ReinforceGng and writes a policy file
 //   learn evaluate  runs held-out episodes with a policy and the hand-coded controller
+//   learn kick      trains ReinforceGng on the kick task, writes a kick policy
 //   learn evaluate-kick  the kick task in the match simulator (learning/kick_task.h): the
 //                   agent's kick_to on starts measured in matches, still and rolling balls,
-//                   vision noise x1 and x10
+//                   vision noise x1 and x10, hand-coded and (with --policy) learned
 // The first two run in learning/learning_run.h, database included; this file parses and prints.
 #include <algorithm>
 #include <chrono>
@@ -326,7 +328,9 @@ void setup_evaluate_kick(CLI::App& sub, EvaluateKickOptions& options) {
 }  // namespace
 
 Command learn_command() {
-  return {"learn", "Learn the approach to a moving ball (REINFORCE + Growing Neural Gas) and evaluate it",
+  return {"learn",
+          "Learn the approach to a moving ball, and kick_to's approach in the match simulator (REINFORCE + Growing "
+          "Neural Gas), and evaluate them",
           [](CLI::App& sub) -> std::function<int()> {
             sub.require_subcommand(1);
             auto approach = std::make_shared<ApproachOptions>();
