@@ -71,16 +71,6 @@ KickStart draw_kick_start(const KickTaskConfig& config, base::Random& random) {
   return start;
 }
 
-const char* kick_outcome_name(KickOutcome outcome) {
-  switch (outcome) {
-    case KickOutcome::kKicked: return "kicked";
-    case KickOutcome::kMisdirected: return "misdirected";
-    case KickOutcome::kTimeLimit: return "time_limit";
-    case KickOutcome::kBallOut: return "ball_out";
-  }
-  return "unknown";
-}
-
 KickEpisode run_kick_episode(const KickTaskConfig& config, const KickStart& start, std::uint64_t match_seed,
                              bool judge_target, std::unique_ptr<agent::KickApproach> approach) {
   simcore::MatchConfig match_config = measure::scene_config();

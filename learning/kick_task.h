@@ -61,7 +61,6 @@ KickStart draw_kick_start(const KickTaskConfig& config, base::Random& random);
 // kKicked: a kick took effect and sent the ball within direction_tolerance of the target
 // direction; kMisdirected: it took effect but sent the ball elsewhere.
 enum class KickOutcome { kKicked, kMisdirected, kTimeLimit, kBallOut };
-const char* kick_outcome_name(KickOutcome outcome);
 
 struct KickEpisode {
   KickOutcome outcome = KickOutcome::kTimeLimit;
