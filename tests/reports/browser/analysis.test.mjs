@@ -9,7 +9,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
 
-import { fileUrl, freshDirectory, launch, parseArguments, run, watch } from './lib.mjs';
+import { freshDirectory, launch, openFile, parseArguments, run } from './lib.mjs';
 
 const options = parseArguments();
 const work = freshDirectory(path.join(options.work, 'analysis'));
@@ -29,10 +29,7 @@ before(async () => {
   run(options.teamtune, ['screen', '--run', 'screen', '--situations', 'ours_midfield', '--trajectories', '2', ...common]);
   run(options.teamtune, ['report', '--db', database, '-o', report]);
   browser = await launch();
-  page = await browser.context.newPage();
-  seen = watch(page, fileUrl(report));
-  await page.goto(fileUrl(report));
-  await page.waitForFunction(() => document.documentElement.dataset.rendered !== undefined, null, { timeout: 60000 });
+  ({ page, seen } = await openFile(browser, report, 'rendered'));
 });
 
 after(async () => {

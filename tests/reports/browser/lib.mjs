@@ -71,6 +71,16 @@ export function fileUrl(file) {
   return 'file://' + path.resolve(file);
 }
 
+// A new page of `browser` on `file`, watched from its first request, once the page has
+// set the data attribute `flag` of <html> (the report's `rendered`, the viewer's `ready`).
+export async function openFile(browser, file, flag, timeout = 60000) {
+  const page = await browser.context.newPage();
+  const seen = watch(page, fileUrl(file));
+  await page.goto(fileUrl(file));
+  await page.waitForFunction((name) => document.documentElement.dataset[name] !== undefined, flag, { timeout });
+  return { page, seen };
+}
+
 export function freshDirectory(directory) {
   fs.rmSync(directory, { recursive: true, force: true });
   fs.mkdirSync(directory, { recursive: true });

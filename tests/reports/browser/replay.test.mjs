@@ -10,7 +10,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
 
-import { fileUrl, freshDirectory, launch, parseArguments, run, watch } from './lib.mjs';
+import { freshDirectory, launch, openFile, parseArguments, run } from './lib.mjs';
 
 const options = parseArguments();
 const work = freshDirectory(path.join(options.work, 'replay'));
@@ -35,10 +35,7 @@ before(async () => {
     '--record', scoringRecord]);
   run(options.teamtune, ['replay', '--record', scoringRecord, '-o', scoringReplay]);
   browser = await launch({ width: 1500, height: 950 });
-  page = await browser.context.newPage();
-  seen = watch(page, fileUrl(replay));
-  await page.goto(fileUrl(replay));
-  await page.waitForFunction(() => document.documentElement.dataset.ready === 'yes', null, { timeout: 30000 });
+  ({ page, seen } = await openFile(browser, replay, 'ready', 30000));
 });
 
 after(async () => {
@@ -124,10 +121,7 @@ test('scrubbing a match with goals shows the score at each frame and the final s
   const scoring = JSON.parse(fs.readFileSync(scoringRecord, 'utf8'));
   const final = `${scoring.result.score.left} : ${scoring.result.score.right}`;
   assert.notEqual(final, '0 : 0', 'the chaser should score against idle in 2 x 100 s');
-  const other = await browser.context.newPage();
-  const otherSeen = watch(other, fileUrl(scoringReplay));
-  await other.goto(fileUrl(scoringReplay));
-  await other.waitForFunction(() => document.documentElement.dataset.ready === 'yes', null, { timeout: 30000 });
+  const { page: other, seen: otherSeen } = await openFile(browser, scoringReplay, 'ready', 30000);
   assert.equal(await other.textContent('#score'), '0 : 0');
   // the first goal: the frame before it and the frame of it
   const goal = scoring.frames.findIndex((f) => f[4] + f[5] > 0);
@@ -147,10 +141,7 @@ test('scrubbing a match with goals shows the score at each frame and the final s
 });
 
 test('the viewer written by teamtune match --replay opens cleanly too', async () => {
-  const other = await browser.context.newPage();
-  const otherSeen = watch(other, fileUrl(fromMatch));
-  await other.goto(fileUrl(fromMatch));
-  await other.waitForFunction(() => document.documentElement.dataset.ready === 'yes', null, { timeout: 30000 });
+  const { page: other, seen: otherSeen } = await openFile(browser, fromMatch, 'ready', 30000);
   assert.equal(await other.evaluate(() => window.teamtuneReplay.frameCount), recorded.frames.length);
   assert.deepEqual([otherSeen.console, otherSeen.errors, otherSeen.requests], [[], [], []]);
   await other.close();

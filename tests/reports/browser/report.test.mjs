@@ -8,7 +8,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
 
-import { fileUrl, freshDirectory, launch, parseArguments, run, watch } from './lib.mjs';
+import { freshDirectory, launch, openFile, parseArguments, run } from './lib.mjs';
 
 const options = parseArguments();
 const work = freshDirectory(path.join(options.work, 'report'));
@@ -25,10 +25,7 @@ before(async () => {
   run(options.fixture, [database, '--trials', '120', '--second-trials', '60']);
   run(options.teamtune, ['report', '--db', database, '-o', report]);
   browser = await launch();
-  page = await browser.context.newPage();
-  seen = watch(page, fileUrl(report));
-  await page.goto(fileUrl(report));
-  await page.waitForFunction(() => document.documentElement.dataset.rendered !== undefined, null, { timeout: 60000 });
+  ({ page, seen } = await openFile(browser, report, 'rendered'));
 });
 
 after(async () => {
