@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "agent/team.h"
+#include "base/statistics.h"
 #include "measure/play_match.h"
 #include "tuner/mpi_executor.h"
 #include "tuner/objective.h"
@@ -51,12 +52,6 @@ double cpu_seconds() {
   timespec now{};
   ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
   return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
-}
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 std::vector<tuner::MatchTask> bench_tasks(int count) {
@@ -115,8 +110,8 @@ int dispatch(const Options& options, tuner::MpiWorld& world) {
     rates.push_back(count / wall);
     cpu_per_task.push_back((cpu_seconds() - cpu_start) / count);
   }
-  const double rate = median(rates);
-  const double cpu = median(cpu_per_task);
+  const double rate = base::median(rates);
+  const double cpu = base::median(cpu_per_task);
   if (options.json) {
     std::cout << nlohmann::json{{"ranks", world.size()}, {"batch", options.batch}, {"tasks_per_run", batches * options.batch},
                                 {"tasks_per_second", rate}, {"coordinator_cpu_seconds_per_task", cpu},
@@ -168,18 +163,18 @@ int efficiency(const Options& options, tuner::MpiWorld& world) {
   if (options.json) {
     std::cout << nlohmann::json{{"matches", options.matches},
                                 {"half_seconds", options.half_seconds},
-                                {"match_seconds", median(match_seconds)},
-                                {"workers_2_matches_per_second", median(pool_rates)},
-                                {"mpi_3_ranks_matches_per_second", median(mpi_rates)},
-                                {"ratio", median(ratios)}}
+                                {"match_seconds", base::median(match_seconds)},
+                                {"workers_2_matches_per_second", base::median(pool_rates)},
+                                {"mpi_3_ranks_matches_per_second", base::median(mpi_rates)},
+                                {"ratio", base::median(ratios)}}
                      .dump()
               << '\n';
   } else {
     std::printf("a batch of %d matches (halves of %g s; a match takes %.3f s), medians of %d interleaved runs\n",
-                options.matches, options.half_seconds, median(match_seconds), options.runs);
-    std::printf("  --workers 2:                 %.3f matches/s\n", median(pool_rates));
-    std::printf("  MPI, 3 ranks (2 players):    %.3f matches/s\n", median(mpi_rates));
-    std::printf("  ratio MPI / workers:         %.3f (target >= 0.95)\n", median(ratios));
+                options.matches, options.half_seconds, base::median(match_seconds), options.runs);
+    std::printf("  --workers 2:                 %.3f matches/s\n", base::median(pool_rates));
+    std::printf("  MPI, 3 ranks (2 players):    %.3f matches/s\n", base::median(mpi_rates));
+    std::printf("  ratio MPI / workers:         %.3f (target >= 0.95)\n", base::median(ratios));
   }
   return 0;
 }

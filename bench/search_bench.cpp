@@ -28,6 +28,7 @@
 
 #include "agent/team.h"
 #include "base/random.h"
+#include "base/statistics.h"
 #include "db/reader.h"
 #include "tuner/function_executor.h"
 #include "tuner/progress.h"
@@ -65,12 +66,6 @@ struct Result {
   double top = 0;
   std::optional<int> trials_to_within;  // first trial whose true value is within --within of the top
 };
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 std::vector<std::string> split(const std::string& text) {
   std::vector<std::string> parts;
@@ -229,9 +224,9 @@ int main(int argc, char** argv) {
                       {"start_true", r.start_true},
                       {"trials_to_within", r.trials_to_within ? nlohmann::json(*r.trials_to_within) : nlohmann::json()}});
     }
-    const double reached_median = median(reached);
-    std::printf("%-12s %9.0f %9.0f %9.4f %9.4f %9.4f %7s (%d/%d)\n", strategy.c_str(), median(trials), median(matches),
-                median(truths), median(regrets), median(trainings),
+    const double reached_median = base::median(reached);
+    std::printf("%-12s %9.0f %9.0f %9.4f %9.4f %9.4f %7s (%d/%d)\n", strategy.c_str(), base::median(trials), base::median(matches),
+                base::median(truths), base::median(regrets), base::median(trainings),
                 reached_median < 1e9 ? std::to_string(static_cast<int>(reached_median)).c_str() : "never",
                 reached_count, options.repeats);
   }

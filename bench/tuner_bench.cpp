@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "base/statistics.h"
 #include "db/reader.h"
 #include "tuner/objective.h"
 #include "tuner/progress.h"
@@ -53,12 +54,6 @@ struct Options {
 };
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 tuner::WorkerPool make_pool(int workers) {
   tuner::WorkerPoolOptions options;
@@ -205,19 +200,19 @@ int run(const Options& options) {
                              {"matches_per_trial", options.matches},
                              {"half_seconds", options.half_seconds},
                              {"runs", options.runs},
-                             {"match_wall_seconds", median(match_seconds)},
-                             {"overhead_fraction", median(fractions)},
-                             {"ipc_seconds_per_trial", median(ipc_per_trial)},
-                             {"coordinator_seconds_per_trial", median(coordinator_per_trial)},
+                             {"match_wall_seconds", base::median(match_seconds)},
+                             {"overhead_fraction", base::median(fractions)},
+                             {"ipc_seconds_per_trial", base::median(ipc_per_trial)},
+                             {"coordinator_seconds_per_trial", base::median(coordinator_per_trial)},
                              {"batch", options.batch},
-                             {"matches_per_second_1_worker", median(rate_one)},
-                             {"matches_per_second_2_workers", median(rate_two)},
-                             {"speedup_2_workers", median(ratios)},
+                             {"matches_per_second_1_worker", base::median(rate_one)},
+                             {"matches_per_second_2_workers", base::median(rate_two)},
+                             {"speedup_2_workers", base::median(ratios)},
                              {"search", options.search}};
     if (!run_ratios.empty()) {
-      out["run_matches_per_second_1_worker"] = median(run_one);
-      out["run_matches_per_second_2_workers"] = median(run_two);
-      out["run_speedup_2_workers"] = median(run_ratios);
+      out["run_matches_per_second_1_worker"] = base::median(run_one);
+      out["run_matches_per_second_2_workers"] = base::median(run_two);
+      out["run_speedup_2_workers"] = base::median(run_ratios);
     }
     std::cout << out.dump(2) << '\n';
     return 0;
@@ -226,19 +221,19 @@ int run(const Options& options) {
               options.half_seconds, simulated);
   std::printf("overhead, %d trials x %d matches on 1 worker (%s):\n", options.trials, options.matches,
               options.search.c_str());
-  std::printf("  match time (in the worker)     %8.3f s per match\n", median(match_seconds));
-  std::printf("  pipes + worker protocol        %8.2f ms per trial\n", 1e3 * median(ipc_per_trial));
-  std::printf("  NLopt + database + coordinator %8.2f ms per trial\n", 1e3 * median(coordinator_per_trial));
-  std::printf("  overhead / match time          %8.3f %%   (target <= 1 %%)\n", 100 * median(fractions));
+  std::printf("  match time (in the worker)     %8.3f s per match\n", base::median(match_seconds));
+  std::printf("  pipes + worker protocol        %8.2f ms per trial\n", 1e3 * base::median(ipc_per_trial));
+  std::printf("  NLopt + database + coordinator %8.2f ms per trial\n", 1e3 * base::median(coordinator_per_trial));
+  std::printf("  overhead / match time          %8.3f %%   (target <= 1 %%)\n", 100 * base::median(fractions));
   std::printf("scaling, a batch of %d matches:\n", options.batch);
-  std::printf("  1 worker                       %8.3f matches/s\n", median(rate_one));
-  std::printf("  2 workers                      %8.3f matches/s\n", median(rate_two));
-  std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", median(ratios));
+  std::printf("  1 worker                       %8.3f matches/s\n", base::median(rate_one));
+  std::printf("  2 workers                      %8.3f matches/s\n", base::median(rate_two));
+  std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", base::median(ratios));
   if (!run_ratios.empty()) {
     std::printf("whole %s runs (generations as batches):\n", options.search.c_str());
-    std::printf("  1 worker                       %8.3f matches/s\n", median(run_one));
-    std::printf("  2 workers                      %8.3f matches/s\n", median(run_two));
-    std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", median(run_ratios));
+    std::printf("  1 worker                       %8.3f matches/s\n", base::median(run_one));
+    std::printf("  2 workers                      %8.3f matches/s\n", base::median(run_two));
+    std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", base::median(run_ratios));
   }
   return 0;
 }

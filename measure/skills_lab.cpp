@@ -11,6 +11,7 @@
 #include "agent/teams/chaser.h"
 #include "agent/player_agent.h"
 #include "agent/team.h"
+#include "base/statistics.h"
 #include "simcore/match.h"
 #include "simcore/streams.h"
 
@@ -143,13 +144,6 @@ void observed_matches(double noise, int matches, double half_seconds,
 // rolling without slip in the direction of v
 Eigen::Vector3d rolling_spin(const Eigen::Vector2d& v, double radius) { return {-v.y() / radius, v.x() / radius, 0}; }
 
-double median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
 Eigen::Vector2d random_direction(base::Random& random) {
   const double a = random.uniform(-std::numbers::pi, std::numbers::pi);
   return {std::cos(a), std::sin(a)};
@@ -253,7 +247,7 @@ BallTrackingReport ball_tracking(double noise, int matches, double half_seconds)
       });
   if (report.velocity_samples > 0) report.velocity_rms_error = std::sqrt(sum_sq / static_cast<double>(report.velocity_samples));
   report.prediction_samples = static_cast<long>(prediction_errors.size());
-  report.prediction_median_error = median(prediction_errors);
+  report.prediction_median_error = base::median(prediction_errors);
   return report;
 }
 
