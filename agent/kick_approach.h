@@ -32,22 +32,23 @@ using KickFeatures = std::array<double, kKickFeatureCount>;
 // An action, each component in [-1, 1]:
 //   0  the hand-coded waypoint turned round the ball by component x 45 degrees
 //      (counter-clockwise positive)
-//   1  the speed to pass the waypoint at: (component + 1) / 2 x top speed (the hand-coded
-//      plan arrives at rest behind the ball, or swings round it at 0.8 m/s)
+//   1  how hard to close in: go_to's gain (the speed asked for per metre still to go) is
+//      the hand-coded one's times 2^component (the hand-coded plan closes in at 1.6 m/s
+//      per metre, arriving at rest behind the ball or swinging round it at 0.8 m/s)
 inline constexpr int kKickActionCount = 2;
 using KickAction = std::array<double, kKickActionCount>;
 
 KickFeatures kick_features(const WorldModel& world, const Eigen::Vector2d& target);
 
-// Where to go and how fast to pass there (Skills::go_to's arguments).
+// Where to go, how fast to pass there and how hard to close in (Skills::go_to's arguments).
 struct ApproachPlan {
   Eigen::Vector2d waypoint = Eigen::Vector2d::Zero();  // m
   double speed = 0;                                     // m/s
+  double gain = 0;                                      // 1/s
 };
 
 // The hand-coded plan changed by `action` round the ball at `ball`.
-ApproachPlan refined_approach(const ApproachPlan& hand_coded, const Eigen::Vector2d& ball, const KickAction& action,
-                              double top_speed);
+ApproachPlan refined_approach(const ApproachPlan& hand_coded, const Eigen::Vector2d& ball, const KickAction& action);
 
 // The potential-based shaping of learning the approach (Ng, Harada & Russell 1999): minus
 // a rough estimate of the seconds still needed, from the features: close the gap, go round

@@ -9,6 +9,9 @@
 #include "base/json_fields.h"
 
 namespace teamtune::agent {
+
+extern const char* const kKickPolicyJson;
+
 namespace {
 
 // The file's members as plain data: the network is rebuilt from them once they are read.
@@ -146,6 +149,12 @@ KickPolicy read_kick_policy_file(const std::string& path) {
 
 void write_kick_policy_file(const std::string& path, const KickPolicy& policy) {
   base::write_file_atomically(path, kick_policy_to_json(policy).dump() + '\n');
+}
+
+std::shared_ptr<const KickPolicy> builtin_kick_policy() {
+  static const std::shared_ptr<const KickPolicy> policy = std::make_shared<const KickPolicy>(
+      kick_policy_from_json(nlohmann::json::parse(kKickPolicyJson), "agent/data/kick_policy.json"));
+  return policy;
 }
 
 }  // namespace teamtune::agent

@@ -18,7 +18,7 @@
 namespace teamtune::agent {
 
 inline constexpr const char* kKickPolicyFormat = "teamtune-kick-policy";
-inline constexpr int kKickPolicyVersion = 1;
+inline constexpr int kKickPolicyVersion = 2;
 // Node outputs: the means, the log sigmas, the value (ReinforceGng's layout).
 inline constexpr int kKickPolicyOutputs = 2 * kKickActionCount + 1;
 
@@ -36,6 +36,10 @@ KickPolicy kick_policy_from_json(const nlohmann::json& document, const std::stri
 KickPolicy read_kick_policy_file(const std::string& path);
 // Written to `path`.tmp and renamed, so a reader never sees half a file.
 void write_kick_policy_file(const std::string& path, const KickPolicy& policy);
+
+// The policy the team `mrb-learned` plays, compiled in from agent/data/kick_policy.json
+// (docs/LEARNING.md, "The learned kick in matches"); read once.
+std::shared_ptr<const KickPolicy> builtin_kick_policy();
 
 // Plays a policy's mean action; the policy is shared by every player of a team (it does
 // not change while it plays).

@@ -13,7 +13,6 @@ namespace {
 
 using evaluator::KickStyle;
 
-constexpr double kPositionGain = 1.6;        // 1/s: desired speed per metre to the target
 constexpr double kVelocityGain = 420.0;      // N per m/s of velocity error
 constexpr double kStandOff = 0.35;           // m, horizontal distance behind the ball when kicking
 constexpr double kLineTolerance = 0.15;      // m beside the kick line still counted as on it
@@ -34,13 +33,13 @@ Eigen::Vector2d unit_or(const Eigen::Vector2d& v, const Eigen::Vector2d& fallbac
 
 }  // namespace
 
-Commands Skills::go_to(const Eigen::Vector2d& point, double arrival_speed) const {
+Commands Skills::go_to(const Eigen::Vector2d& point, double arrival_speed, double gain) const {
   // plan from where we will be when the command takes effect
   const double t = world_.action_time();
   const Eigen::Vector2d offset = point - world_.self_position_at(t);
   const double distance = offset.norm();
   const double max_speed = world_.rolling().terminal_speed();
-  const double speed = std::min(max_speed, arrival_speed + kPositionGain * distance);
+  const double speed = std::min(max_speed, arrival_speed + gain * distance);
   const Eigen::Vector2d desired = distance > 1e-6 ? Eigen::Vector2d(offset * (speed / distance)) : Eigen::Vector2d::Zero();
   return drive_at(desired);
 }
@@ -149,10 +148,9 @@ Commands Skills::kick_to(const Eigen::Vector2d& target, KickStyle style) const {
   const Eigen::Vector2d lead = ball_velocity * std::min(0.5, time_to_reach(waypoint));
   waypoint += lead;
   if (approach_ != nullptr) {
-    const ApproachPlan plan = refined_approach({waypoint, speed}, ball + lead,
-                                               approach_->act(kick_features(world_, target), world_),
-                                               world_.rolling().terminal_speed());
-    return go_to(plan.waypoint, plan.speed);
+    const ApproachPlan plan = refined_approach({waypoint, speed, kPositionGain}, ball + lead,
+                                               approach_->act(kick_features(world_, target), world_));
+    return go_to(plan.waypoint, plan.speed, plan.gain);
   }
   commands = go_to(waypoint, speed);
   return commands;

@@ -29,8 +29,12 @@ class Skills {
                   KickApproach* approach = nullptr)
       : world_(world), kicks_(kicks), approach_(approach) {}
 
-  // Drive to `point`, arriving at rest (or passing through at `arrival_speed` m/s).
-  Commands go_to(const Eigen::Vector2d& point, double arrival_speed = 0) const;
+  // The speed go_to asks for per metre still to go (1/s), beyond its arrival speed.
+  static constexpr double kPositionGain = 1.6;
+
+  // Drive to `point`, arriving at rest (or passing through at `arrival_speed` m/s); the
+  // speed asked for falls by `gain` m/s per metre nearer to it.
+  Commands go_to(const Eigen::Vector2d& point, double arrival_speed = 0, double gain = kPositionGain) const;
   // Drive so as to move at `velocity` (m/s), within the drive's force limit.
   Commands drive_at(const Eigen::Vector2d& velocity) const;
   // The earliest point on the ball's predicted path we can reach in time.

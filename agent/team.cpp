@@ -10,14 +10,19 @@
 namespace teamtune::agent {
 
 const std::vector<std::string>& builtin_team_names() {
-  static const std::vector<std::string> kNames{"idle", "chaser", "simple", "mrb"};
+  static const std::vector<std::string> kNames{"idle", "chaser", "simple", "mrb", "mrb-learned"};
   return kNames;
+}
+
+std::shared_ptr<const KickPolicy> kick_policy_of_team(std::string_view name) {
+  return name == "mrb-learned" ? builtin_kick_policy() : nullptr;
 }
 
 TeamSpec parse_team_spec(std::string_view text) {
   for (const std::string& name : builtin_team_names()) {
     if (text == name) {
-      TeamSpec spec{name, name == "mrb", evaluator::Weights::defaults()};
+      TeamSpec spec{name, name == "mrb" || name == "mrb-learned", evaluator::Weights::defaults(),
+                    kick_policy_of_team(name)};
       return spec;
     }
   }
@@ -31,7 +36,11 @@ TeamSpec parse_team_spec(std::string_view text) {
 }
 
 std::unique_ptr<Agent> make_agent(const TeamSpec& team, int /*unum*/) {
-  if (team.decision_layer) return std::make_unique<PlayerAgent>(std::make_unique<MrbDecider>(team.weights));
+  if (team.decision_layer) {
+    return std::make_unique<PlayerAgent>(
+        std::make_unique<MrbDecider>(team.weights),
+        team.kick_policy ? std::make_unique<PolicyKickApproach>(team.kick_policy) : nullptr);
+  }
   if (team.name == "idle") return std::make_unique<IdleAgent>();
   if (team.name == "chaser") return std::make_unique<ChaserAgent>();
   if (team.name == "simple") return std::make_unique<PlayerAgent>(std::make_unique<SimpleDecider>());

@@ -7,17 +7,24 @@
 #include <vector>
 
 #include "agent/agent.h"
+#include "agent/kick_policy.h"
 #include "evaluator/weights.h"
 
 namespace teamtune::agent {
 
-// What the command line calls TEAM: a built-in team name (idle, chaser, simple, mrb)
-// or the path of a weights file, which plays the mrb agent with those weights.
+// What the command line calls TEAM: a built-in team name (idle, chaser, simple, mrb,
+// mrb-learned) or the path of a weights file, which plays the mrb agent with those weights.
+// `mrb-learned` is `mrb` whose kick_to approaches the ball by the compiled-in learned
+// kick policy (docs/LEARNING.md, "The learned kick in matches").
 struct TeamSpec {
   std::string name;                 // the built-in name, or the weights file's path
   bool decision_layer = false;      // an mrb team
   evaluator::Weights weights;       // its weights (the defaults for `mrb`)
+  std::shared_ptr<const KickPolicy> kick_policy;  // who drives kick_to's approach; none: the hand-coded one
 };
+
+// The learned-kick policy a team of this name plays (mrb-learned's), or none.
+std::shared_ptr<const KickPolicy> kick_policy_of_team(std::string_view name);
 
 // The built-in team names, in the order --help lists them.
 const std::vector<std::string>& builtin_team_names();

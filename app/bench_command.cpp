@@ -10,6 +10,7 @@
 #include "agent/team.h"
 #include "app/command.h"
 #include "app/options.h"
+#include "base/statistics.h"
 #include "measure/play_match.h"
 #include "simcore/match.h"
 #include "simcore/physics.h"
@@ -23,12 +24,6 @@ struct BenchOptions {
   MatchConfigOptions config;
   bool json = false;
 };
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -61,14 +56,14 @@ double physics_only(const simcore::MatchConfig& config, double seconds, std::uin
 struct Figure {
   std::string name;
   std::vector<double> wall;
-  double median_wall() const { return median(wall); }
+  double median_wall() const { return base::median(wall); }
 };
 
 int run_bench(const BenchOptions& options) {
   const simcore::MatchConfig config = options.config.load();
   // full matches of each reference team against itself, then the physics alone;
   // interleaved run by run so that a noisy neighbour affects every figure alike
-  std::vector<std::string> teams{"chaser", "simple", "mrb"};
+  std::vector<std::string> teams{"chaser", "simple", "mrb", "mrb-learned"};
   std::vector<Figure> figures;
   for (const std::string& team : teams) figures.push_back({team + " vs " + team + " match", {}});
   figures.push_back({"physics only", {}});
@@ -85,8 +80,13 @@ int run_bench(const BenchOptions& options) {
     if (!options.json) std::cerr << "bench: run " << run + 1 << "/" << options.runs << " done\n";
   }
   const double chaser = figures[0].median_wall();
+  // what the learned kick costs: the median of each run's ratio (the two matches of a run
+  // ran one after the other, so they met the same machine)
+  std::vector<double> learned_ratios;
+  for (int run = 0; run < options.runs; ++run) learned_ratios.push_back(figures[3].wall[run] / figures[2].wall[run]);
+  const double learned_ratio = base::median(learned_ratios);
   if (options.json) {
-    nlohmann::json out{{"runs", options.runs}, {"simulated_seconds", simulated}};
+    nlohmann::json out{{"runs", options.runs}, {"simulated_seconds", simulated}, {"learned_kick_cost", learned_ratio}};
     for (const Figure& f : figures) {
       out["figures"].push_back({{"name", f.name},
                                 {"wall_median", f.median_wall()},
@@ -99,10 +99,12 @@ int run_bench(const BenchOptions& options) {
   std::cout << "median of " << options.runs << " runs, " << std::fixed << std::setprecision(1) << simulated
             << " simulated seconds each, one core\n";
   for (const Figure& f : figures) {
-    std::cout << "  " << std::left << std::setw(24) << f.name << std::right << std::setprecision(3) << std::setw(8)
+    std::cout << "  " << std::left << std::setw(34) << f.name << std::right << std::setprecision(3) << std::setw(8)
               << f.median_wall() << " s wall " << std::setprecision(0) << std::setw(6) << simulated / f.median_wall()
               << "x real time " << std::setprecision(2) << std::setw(6) << f.median_wall() / chaser << "x chaser\n";
   }
+  std::cout << "  the learned kick's cost: mrb-learned / mrb match " << std::setprecision(3) << learned_ratio
+            << "x (median of the runs' ratios)\n";
   return kExitOk;
 }
 

@@ -46,10 +46,8 @@ struct EvaluateOptions {
 };
 
 struct KickOptions {
-  int episodes = 20000;
-  std::uint64_t seed = 1;
-  double noise = 1;
-  std::string output;
+  learning::KickTrainOptions train;
+  std::string database;
   bool json = false;
 };
 
@@ -167,10 +165,8 @@ int run_evaluate(const EvaluateOptions& options) {
 }
 
 int run_kick(const KickOptions& options) {
-  base::check_writable(options.output, "kick policy file");  // before the training, not after it
-  learning::KickTaskConfig task;
-  task.noise = options.noise;
-  const int report_every = std::max(1, options.episodes / 10);
+  const learning::KickTrainOptions& train = options.train;
+  const int report_every = std::max(1, train.episodes / 10);
   int recent_kicked = 0;
   double recent_seconds = 0;
   const learning::KickTrainingProgress progress = [&](const learning::KickTrainingEpisode& episode) {
@@ -180,7 +176,7 @@ int run_kick(const KickOptions& options) {
     }
     if ((episode.episode + 1) % report_every != 0) return;
     if (!options.json) {
-      std::cerr << "learn: " << episode.episode + 1 << "/" << options.episodes << " episodes, "
+      std::cerr << "learn: " << episode.episode + 1 << "/" << train.episodes << " episodes, "
                 << percent(static_cast<double>(recent_kicked) / report_every) << " kicked in the last " << report_every
                 << " (mean " << base::fixed_text(recent_kicked > 0 ? recent_seconds / recent_kicked : 0, 2) << " s), "
                 << episode.nodes << " nodes\n";
@@ -188,21 +184,31 @@ int run_kick(const KickOptions& options) {
     recent_kicked = 0;
     recent_seconds = 0;
   };
-  const auto started = std::chrono::steady_clock::now();
-  const learning::KickTraining training =
-      learning::train_kick(task, learning::KickLearnerConfig{}, options.seed, options.episodes, progress);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  agent::write_kick_policy_file(options.output, training.policy);
+  const learning::KickTrainSummary summary =
+      learning::train_kick_and_store(train, database_path(options.database), progress);
+  const learning::KickSummary& last = summary.last_episodes;
   if (options.json) {
-    std::cout << nlohmann::json{{"episodes", options.episodes}, {"seed", options.seed}, {"noise", options.noise},
-                                {"wall_seconds", wall}, {"nodes", training.policy.network.size()},
-                                {"policy", options.output}}
-                     .dump(2)
-              << '\n';
-  } else {
-    std::cout << "trained " << options.episodes << " episodes of the kick task (seed " << options.seed << ", noise x"
-              << base::fixed_text(options.noise, 2) << ") in " << base::fixed_text(wall, 1) << " s; GNG "
-              << training.policy.network.size() << " nodes; policy written to " << options.output << '\n';
+    nlohmann::json result{{"episodes", train.episodes},
+                          {"seed", train.seed},
+                          {"noise", train.noise},
+                          {"wall_seconds", summary.wall_seconds},
+                          {"last_episodes", last.to_json()},
+                          {"nodes", summary.nodes},
+                          {"max_nodes", summary.max_nodes},
+                          {"policy", train.output}};
+    if (!summary.database_run.empty()) result["database_run"] = summary.database_run;
+    std::cout << result.dump(2) << '\n';
+    return kExitOk;
+  }
+  std::cout << "trained " << train.episodes << " episodes of the kick task (seed " << train.seed << ", noise x"
+            << base::fixed_text(train.noise, 2) << ") in " << base::fixed_text(summary.wall_seconds, 1) << " s\n"
+            << "  last " << last.episodes << " training episodes (exploring): " << percent(last.success_rate)
+            << " kicked, mean time to kick " << base::fixed_text(last.mean_time_to_kick, 2) << " s\n"
+            << "  GNG: " << summary.nodes << " nodes (bound " << summary.max_nodes << ")\n"
+            << "  kick policy written to " << train.output << '\n';
+  if (!train.curve_path.empty()) std::cout << "  learning curve drawn to " << train.curve_path << '\n';
+  if (!summary.database_run.empty()) {
+    std::cout << "  stored as learning run '" << summary.database_run << "' in " << options.database << '\n';
   }
   return kExitOk;
 }
@@ -220,8 +226,11 @@ int run_evaluate_kick(const EvaluateKickOptions& options) {
     double noise;
     learning::KickSummary hand_coded;
     learning::KickSummary learned;
+    // still balls: a perfect player's mean time on the starts each kicked from
+    double hand_coded_floor = 0;
+    double learned_floor = 0;
   };
-  std::vector<Row> rows{{"still", 1, {}, {}}, {"rolling", 1, {}, {}}, {"still", 10, {}, {}}, {"rolling", 10, {}, {}}};
+  std::vector<Row> rows{{"still", 1}, {"rolling", 1}, {"still", 10}, {"rolling", 10}};
   for (Row& row : rows) {
     learning::KickTaskConfig config;
     config.still = std::string_view(row.ball) == "still";
@@ -230,9 +239,13 @@ int run_evaluate_kick(const EvaluateKickOptions& options) {
       std::cerr << "learn: kick task, " << row.ball << " ball, noise x" << row.noise << ": " << options.episodes
                 << " episodes\n";
     }
-    row.hand_coded = learning::summarise(learning::evaluate_hand_coded_kick(config, options.seed, options.episodes));
+    const auto hand_coded = learning::evaluate_hand_coded_kick(config, options.seed, options.episodes);
+    row.hand_coded = learning::summarise(hand_coded);
+    if (config.still) row.hand_coded_floor = learning::mean_still_kick_floor(config, options.seed, hand_coded);
     if (policy) {
-      row.learned = learning::summarise(learning::evaluate_kick_policy(config, policy, options.seed, options.episodes));
+      const auto learned = learning::evaluate_kick_policy(config, policy, options.seed, options.episodes);
+      row.learned = learning::summarise(learned);
+      if (config.still) row.learned_floor = learning::mean_still_kick_floor(config, options.seed, learned);
     }
   }
   if (options.json) {
@@ -240,6 +253,10 @@ int run_evaluate_kick(const EvaluateKickOptions& options) {
     for (const Row& row : rows) {
       nlohmann::json out{{"ball", row.ball}, {"noise", row.noise}, {"hand_coded", row.hand_coded.to_json()}};
       if (policy) out["learned"] = row.learned.to_json();
+      if (std::string_view(row.ball) == "still") {
+        out["hand_coded"]["floor_mean_time"] = row.hand_coded_floor;
+        if (policy) out["learned"]["floor_mean_time"] = row.learned_floor;
+      }
       json["rows"].push_back(out);
     }
     std::cout << json.dump(2) << '\n';
@@ -259,6 +276,11 @@ int run_evaluate_kick(const EvaluateKickOptions& options) {
     if (policy) print(row, "learned", row.learned);
     print(row, "hand-coded", row.hand_coded);
   }
+  std::cout << "  floor on the still-ball starts kicked at noise x1 (a perfect player: first command at 0.4 s, the\n"
+            << "  shortest way to the kick spot at top speed, no braking, no lining up): hand-coded's "
+            << base::fixed_text(rows[0].hand_coded_floor, 2) << " s";
+  if (policy) std::cout << ", learned's " << base::fixed_text(rows[0].learned_floor, 2) << " s";
+  std::cout << '\n';
   return kExitOk;
 }
 
@@ -300,7 +322,8 @@ void setup_evaluate(CLI::App& sub, EvaluateOptions& all) {
   sub.add_flag("--json", all.json, "Print the results as JSON");
 }
 
-void setup_kick(CLI::App& sub, KickOptions& options) {
+void setup_kick(CLI::App& sub, KickOptions& all) {
+  learning::KickTrainOptions& options = all.train;
   sub.add_option("--episodes", options.episodes, "Training episodes")->capture_default_str()->check(CLI::Range(1, 100000000));
   sub.add_option("--seed", options.seed, "Run seed (the same seed gives a bit-identical policy)")
       ->check(kSeed)
@@ -310,7 +333,14 @@ void setup_kick(CLI::App& sub, KickOptions& options) {
       ->check(CLI::Range(0.0, 100.0));
   sub.add_option("-o,--output", options.output, "Write the kick policy (JSON, docs/FILE-FORMATS.md) to this file")
       ->required();
-  sub.add_flag("--json", options.json, "Print the summary as JSON");
+  sub.add_option("--curve", options.curve_path, "Draw the learning curve to this PNG");
+  sub.add_option("--curve-window", options.curve_window, "Training episodes per point of the curve")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  sub.add_option("--db", all.database, "Store the learning run and every training episode in this database");
+  sub.add_option("--run-name", options.run_name,
+                 "Name of the learning run in the database (default kick-seed<S>-episodes<N>-noise<X>)");
+  sub.add_flag("--json", all.json, "Print the summary as JSON");
 }
 
 void setup_evaluate_kick(CLI::App& sub, EvaluateKickOptions& options) {

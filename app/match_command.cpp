@@ -74,7 +74,7 @@ Command match_command() {
             sub.add_option("--seed", options->seed, "Match seed (the same seed gives the same match)")
                 ->check(kSeed)
                 ->capture_default_str();
-            sub.add_option("--left", options->left, "Left team: idle | chaser | simple | mrb | a weights file (*.json) played by the mrb agent")->capture_default_str();
+            sub.add_option("--left", options->left, "Left team: idle | chaser | simple | mrb | mrb-learned (mrb with the learned kick) | a weights file (*.json) played by the mrb agent")->capture_default_str();
             sub.add_option("--right", options->right, "Right team, as --left")->capture_default_str();
             options->config.add_to(sub);
             sub.add_option("--record", options->record_path, "Write the match record (JSON) to this file");

@@ -57,8 +57,11 @@ int run_validate(const ValidateOptions& options) {
       run_name = run->name;
       config = tuner::stored_run_config(reader, run_id);
       const agent::TeamSpec team = agent::parse_team_spec(options.weights);
-      if (!team.decision_layer) throw std::invalid_argument("--weights = '" + options.weights + "': not a weights file (or mrb)");
+      if (!team.decision_layer) {
+        throw std::invalid_argument("--weights = '" + options.weights + "': not a weights file (or mrb, mrb-learned)");
+      }
       request.weights = team.weights;
+      request.kick_policy = team.kick_policy;
       request.label = options.weights;
     }
   }
@@ -90,7 +93,7 @@ Command validate_command() {
             auto* trial = sub.add_option("--trial", options->trial_id, "The trial, by id (see teamtune trials)");
             auto* run = sub.add_option("--run", options->run, "With --weights: the run whose seeds and opponents to use")
                             ->excludes(trial);
-            sub.add_option("--weights", options->weights, "With --run: a weights file (or mrb, the default weights)")
+            sub.add_option("--weights", options->weights, "With --run: a weights file (or mrb, the default weights; mrb-learned, them with the learned kick)")
                 ->needs(run)
                 ->excludes(trial);
             sub.add_option("--matches", options->matches, "Held-out matches")->capture_default_str();

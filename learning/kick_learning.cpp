@@ -56,7 +56,8 @@ nlohmann::json task_json(const KickTaskConfig& task) {
           {"still", task.still},
           {"time_limit", task.time_limit},
           {"target_min", task.target_min},
-          {"target_max", task.target_max}};
+          {"target_max", task.target_max},
+          {"direction_tolerance", task.direction_tolerance}};
 }
 
 }  // namespace
@@ -85,7 +86,7 @@ void KickLearnerConfig::check(const std::string& source) const {
     throw fail("reinforce.gng.dimension", reinforce.gng.dimension, "must be 6 (the kick features)");
   }
   if (reinforce.actions != agent::kKickActionCount) {
-    throw fail("reinforce.actions", reinforce.actions, "must be 2 (turn and speed)");
+    throw fail("reinforce.actions", reinforce.actions, "must be 2 (turn and gain)");
   }
 }
 
@@ -98,7 +99,8 @@ KickTraining train_kick(const KickTaskConfig& task, const KickLearnerConfig& lea
   KickTraining training{agent::KickPolicy{network.network(), {}}, {}};
   training.episodes.reserve(static_cast<std::size_t>(std::max(episodes, 0)));
   for (int i = 0; i < episodes; ++i) {
-    base::Random starts(episode_seed(seed, StreamPurpose::kKickTrainingStarts, i));
+    const std::uint64_t start_seed = episode_seed(seed, StreamPurpose::kKickTrainingStarts, i);
+    base::Random starts(start_seed);
     const KickStart start = draw_kick_start(task, starts);
     Learning learning{&network, &exploration, learner.shaping};
     const KickEpisode episode =
@@ -115,7 +117,8 @@ KickTraining train_kick(const KickTaskConfig& task, const KickLearnerConfig& lea
                                episode.seconds,
                                episode.seconds + (kicked ? 0.0 : learner.failure_penalty),
                                learning.decisions,
-                               network.network().size()};
+                               network.network().size(),
+                               start_seed};
     training.episodes.push_back(record);
     if (progress) progress(record);
   }

@@ -45,6 +45,7 @@ struct KickTrainingEpisode {
   double cost = 0;      // seconds, plus the penalty on a failure
   int decisions = 0;    // actions the learner chose
   int nodes = 0;        // GNG nodes after the episode
+  std::uint64_t seed = 0;  // the episode's start seed (episode_seed of kKickTrainingStarts)
 };
 
 struct KickTraining {

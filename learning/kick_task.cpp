@@ -7,10 +7,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/field_geometry.h"
+#include "base/statistics.h"
 #include "evaluator/individual_action.h"
+#include "evaluator/physics_model.h"
 #include "learning/approach_learning.h"
 #include "measure/skills_lab.h"
 #include "simcore/match.h"
+#include "simcore/match_config.h"
 #include "simcore/streams.h"
 
 namespace teamtune::learning {
@@ -40,12 +44,8 @@ std::vector<MeasuredKickStart> parse_kick_starts(const char* text) {
 
 Eigen::Vector2d unit(double radians) { return {std::cos(radians), std::sin(radians)}; }
 
-double median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
+// Where a start's ball and target may lie: inside the field's lines with a margin.
+bool inside_field(const Eigen::Vector2d& point) { return std::abs(point.x()) <= 48 && std::abs(point.y()) <= 30; }
 
 }  // namespace
 
@@ -59,15 +59,19 @@ KickStart draw_kick_start(const KickTaskConfig& config, base::Random& random) {
   const auto row = std::min(table.size() - 1, static_cast<std::size_t>(random.uniform() * static_cast<double>(table.size())));
   const MeasuredKickStart& measured = table[row];
   KickStart start;
-  start.player = {random.uniform(-30, 30), random.uniform(-20, 20)};
-  const double towards_ball = random.uniform(-std::numbers::pi, std::numbers::pi);
-  start.ball = start.player + unit(towards_ball) * measured.distance;
+  double towards_ball = 0;
+  // a ball outside the field would end the episode at once (a throw-in, not a kick)
+  do {
+    start.player = {random.uniform(-30, 30), random.uniform(-20, 20)};
+    towards_ball = random.uniform(-std::numbers::pi, std::numbers::pi);
+    start.ball = start.player + unit(towards_ball) * measured.distance;
+  } while (!inside_field(start.ball));
   const double speed = config.still ? 0.0 : measured.speed;
   start.ball_velocity = unit(towards_ball + measured.direction * std::numbers::pi / 180.0) * speed;
   do {
     start.target = start.ball + unit(random.uniform(-std::numbers::pi, std::numbers::pi)) *
                                     random.uniform(config.target_min, config.target_max);
-  } while (std::abs(start.target.x()) > 48 || std::abs(start.target.y()) > 30);
+  } while (!inside_field(start.target));
   return start;
 }
 
@@ -120,6 +124,16 @@ KickEpisode run_kick_episode(const KickTaskConfig& config, const KickStart& star
   return episode;
 }
 
+const char* kick_outcome_name(KickOutcome outcome) {
+  switch (outcome) {
+    case KickOutcome::kKicked: return "kicked";
+    case KickOutcome::kMisdirected: return "misdirected";
+    case KickOutcome::kTimeLimit: return "time_limit";
+    case KickOutcome::kBallOut: return "ball_out";
+  }
+  return "unknown";
+}
+
 KickSummary summarise(const std::vector<KickEpisode>& episodes) {
   KickSummary summary;
   summary.episodes = static_cast<int>(episodes.size());
@@ -151,7 +165,7 @@ KickSummary summarise(const std::vector<KickEpisode>& episodes) {
     double sum = 0;
     for (double t : times) sum += t;
     summary.mean_time_to_kick = sum / static_cast<double>(times.size());
-    summary.median_time_to_kick = median(times);
+    summary.median_time_to_kick = base::median(times);
   }
   return summary;
 }
@@ -168,6 +182,51 @@ nlohmann::json KickSummary::to_json() const {
           {"on_target_rate", on_target_rate},
           {"mean_time_to_kick", mean_time_to_kick},
           {"median_time_to_kick", median_time_to_kick}};
+}
+
+double still_kick_floor(const KickStart& start) {
+  constexpr double kFirstCommand = 0.4;  // s
+  const base::FieldGeometry& field = base::kStandardField;
+  const evaluator::model::Rolling rolling = evaluator::model::player_rolling(field.player_radius);
+  // horizontal distances between the centres (the ball's is below the player's): at
+  // contact, and behind the ball where a kick is in reach (the skill's reach: surfaces
+  // plus the kick margin, less 5 mm)
+  const double surfaces = field.player_radius + field.ball_radius;
+  const double drop = field.player_radius - field.ball_radius;
+  const double contact = std::sqrt(surfaces * surfaces - drop * drop);
+  const double reach = surfaces + simcore::KickConfig{}.margin - 0.005;
+  const double spot_distance = std::sqrt(reach * reach - drop * drop);
+  const Eigen::Vector2d direction = (start.target - start.ball).normalized();
+  const Eigen::Vector2d player = start.player - start.ball;  // ball frame
+  const Eigen::Vector2d spot = -direction * spot_distance;
+  // the straight way, unless it passes closer to the ball than contact
+  const Eigen::Vector2d way = spot - player;
+  const double along = std::clamp(-player.dot(way) / way.squaredNorm(), 0.0, 1.0);
+  double length = way.norm();
+  if ((player + along * way).norm() < contact) {
+    // tangent from the player, arc round the contact circle, tangent to the spot
+    const double d = player.norm();
+    const double gap = std::abs(std::remainder(std::atan2(player.y(), player.x()) - std::atan2(spot.y(), spot.x()),
+                                               2 * std::numbers::pi));
+    const double arc = gap - std::acos(std::min(1.0, contact / d)) - std::acos(contact / spot_distance);
+    length = std::sqrt(std::max(0.0, d * d - contact * contact)) +
+             std::sqrt(spot_distance * spot_distance - contact * contact) + contact * std::max(0.0, arc);
+  }
+  return kFirstCommand + length / rolling.terminal_speed() + rolling.tau;
+}
+
+double mean_still_kick_floor(const KickTaskConfig& config, std::uint64_t seed, const std::vector<KickEpisode>& kicked) {
+  KickTaskConfig still = config;
+  still.still = true;
+  double sum = 0;
+  int count = 0;
+  for (std::size_t i = 0; i < kicked.size(); ++i) {
+    if (kicked[i].outcome != KickOutcome::kKicked) continue;
+    base::Random random(episode_seed(seed, StreamPurpose::kKickStarts, static_cast<int>(i)));
+    sum += still_kick_floor(draw_kick_start(still, random));
+    ++count;
+  }
+  return count > 0 ? sum / count : 0;
 }
 
 std::vector<KickEpisode> evaluate_kick(const KickTaskConfig& config, std::uint64_t seed, int episodes,

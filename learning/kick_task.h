@@ -55,12 +55,15 @@ struct KickStart {
 };
 
 // A measured start drawn uniformly from the table, placed at a uniform spot and
-// orientation on the field (player within |x| <= 30, |y| <= 20).
+// orientation on the field (player within |x| <= 30, |y| <= 20; the ball and the target
+// within |x| <= 48, |y| <= 30, drawn again until they are).
 KickStart draw_kick_start(const KickTaskConfig& config, base::Random& random);
 
 // kKicked: a kick took effect and sent the ball within direction_tolerance of the target
 // direction; kMisdirected: it took effect but sent the ball elsewhere.
 enum class KickOutcome { kKicked, kMisdirected, kTimeLimit, kBallOut };
+// "kicked", "misdirected", "time_limit", "ball_out" (the database's episode stats)
+const char* kick_outcome_name(KickOutcome outcome);
 
 struct KickEpisode {
   KickOutcome outcome = KickOutcome::kTimeLimit;
@@ -92,6 +95,17 @@ struct KickSummary {
 };
 
 KickSummary summarise(const std::vector<KickEpisode>& episodes);
+
+// A lower bound on any approach's time to kick from a still-ball start (s): the agent's
+// first command takes effect after 0.4 s (its first percept at 0.2 s, its first action
+// 0.2 s later with the latency), then the shortest way from the player's centre to the
+// spot behind the ball where a kick towards the target is in reach (round the ball where
+// the straight line would cross it), at top speed, plus the time constant of starting
+// from rest; no braking, no lining up, no noise.
+double still_kick_floor(const KickStart& start);
+// The mean of still_kick_floor over the still-ball starts of `episodes` held-out episodes
+// (seed `seed`) where `kicked` (one per episode, e.g. a controller's results) is a success.
+double mean_still_kick_floor(const KickTaskConfig& config, std::uint64_t seed, const std::vector<KickEpisode>& kicked);
 
 // `episodes` held-out episodes (the evaluation streams of `seed`), in order, with the
 // approach `make_approach()` returns for each (it may return null: the hand-coded one).

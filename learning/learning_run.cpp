@@ -27,6 +27,8 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kAlgorithm = "reinforce-gng";
+constexpr const char* kKickAlgorithm = "reinforce-gng-kick";
+constexpr int kCurveReferenceEpisodes = 1000;
 
 void check_noise(double noise) {
   if (!(noise >= 0) || !std::isfinite(noise)) {
@@ -96,7 +98,10 @@ class TrainingStore {
   }
 
   void add(const EpisodeRecord& record, double noise) {
-    pending_.push_back(database_episode(record, db::EpisodePhase::kTrain, record.episode + 1, record.episode, noise));
+    add(database_episode(record, db::EpisodePhase::kTrain, record.episode + 1, record.episode, noise));
+  }
+  void add(db::LearningEpisode episode) {
+    pending_.push_back(std::move(episode));
     if (pending_.size() >= kBatch) flush();
   }
   void flush() {
@@ -190,7 +195,95 @@ void plot_evaluation(const std::string& path, const ApproachTaskConfig& task,
   plot_trajectories(path, task, panels);
 }
 
+db::LearningEpisode kick_database_episode(const KickTrainingEpisode& record, double noise) {
+  db::LearningEpisode episode;
+  episode.phase = db::EpisodePhase::kTrain;
+  episode.number = record.episode + 1;
+  episode.trained_episodes = record.episode;
+  episode.seed = record.seed;
+  episode.noise = noise;
+  episode.total_reward = -record.cost;
+  episode.success = record.outcome == KickOutcome::kKicked;
+  episode.steps = record.decisions;
+  if (episode.success) episode.time_to_kick = record.seconds;
+  episode.stats_json =
+      nlohmann::json{{"outcome", kick_outcome_name(record.outcome)}, {"seconds", record.seconds}, {"nodes", record.nodes}}
+          .dump();
+  return episode;
+}
+
 }  // namespace
+
+KickTrainSummary train_kick_and_store(const KickTrainOptions& options, const std::optional<fs::path>& database,
+                                      const KickTrainingProgress& progress) {
+  check_noise(options.noise);
+  KickTaskConfig task;
+  task.noise = options.noise;
+  const KickLearnerConfig learner;
+  base::check_writable(options.output, "kick policy file");
+  if (!options.curve_path.empty()) base::check_writable(options.curve_path, "learning curve");
+  std::optional<TrainingStore> store;
+  db::LearningRunSpec spec;
+  if (database) {
+    spec.name = options.run_name.empty() ? "kick-seed" + std::to_string(options.seed) + "-episodes" +
+                                               std::to_string(options.episodes) + "-noise" +
+                                               base::fixed_text(options.noise, 2)
+                                         : options.run_name;
+    spec.algorithm = kKickAlgorithm;
+    spec.seed = options.seed;
+    spec.config_json = nlohmann::json{{"task", {{"noise", task.noise}, {"direction_tolerance", task.direction_tolerance},
+                                                {"time_limit", task.time_limit}}},
+                                      {"learner", learner.to_json()},
+                                      {"episodes", options.episodes}}
+                           .dump();
+    store.emplace(*database, spec);
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  std::optional<KickTraining> trained;
+  try {
+    trained = train_kick(task, learner, options.seed, options.episodes, [&](const KickTrainingEpisode& episode) {
+      if (store) store->add(kick_database_episode(episode, options.noise));
+      if (progress) progress(episode);
+    });
+    if (store) store->flush();
+  } catch (...) {
+    if (store) store->set_status(db::RunStatus::kFailed);
+    throw;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  KickTraining& training = *trained;
+  if (store) training.policy.training["database_run"] = spec.name;
+  agent::write_kick_policy_file(options.output, training.policy);
+  if (!options.curve_path.empty()) {
+    std::vector<CurveEpisode> curve;
+    curve.reserve(training.episodes.size());
+    for (const KickTrainingEpisode& episode : training.episodes) {
+      curve.push_back({episode.outcome == KickOutcome::kKicked, episode.seconds});
+    }
+    // where the hand-coded skill stands on held-out starts of the training's kind
+    const KickSummary hand_coded = summarise(evaluate_hand_coded_kick(task, options.seed, kCurveReferenceEpisodes));
+    plot_learning_curve(options.curve_path, curve, options.curve_window,
+                        "ReinforceGng learning the kick, seed " + std::to_string(options.seed) + ", noise x" +
+                            base::fixed_text(options.noise, 2),
+                        CurveReference{"hand-coded kick_to, " + std::to_string(kCurveReferenceEpisodes) + " held-out starts",
+                                       hand_coded.success_rate, hand_coded.mean_time_to_kick});
+  }
+  if (store) store->set_status(db::RunStatus::kFinished);
+
+  KickTrainSummary summary;
+  summary.wall_seconds = wall;
+  const std::size_t tail = std::min(std::max<std::size_t>(1, training.episodes.size() / 10), training.episodes.size());
+  std::vector<KickEpisode> last;
+  for (std::size_t i = training.episodes.size() - tail; i < training.episodes.size(); ++i) {
+    last.push_back({training.episodes[i].outcome, training.episodes[i].seconds});
+  }
+  summary.last_episodes = summarise(last);
+  summary.nodes = training.policy.network.size();
+  summary.max_nodes = training.policy.network.config().max_nodes;
+  summary.database_run = store ? spec.name : "";
+  return summary;
+}
 
 TrainSummary train_and_store(const TrainOptions& options, const std::optional<fs::path>& database,
                              const TrainingProgress& progress) {

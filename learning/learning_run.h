@@ -15,6 +15,7 @@
 #include <string>
 
 #include "learning/approach_learning.h"
+#include "learning/kick_learning.h"
 
 namespace teamtune::learning {
 
@@ -79,5 +80,31 @@ struct EvaluationResult {
 // evaluations); that needs a policy trained with a database.
 EvaluationResult evaluate_and_store(const EvaluateOptions& options,
                                     const std::optional<std::filesystem::path>& database);
+
+// `learn kick`
+struct KickTrainOptions {
+  int episodes = 20000;
+  std::uint64_t seed = 1;
+  double noise = 1;          // the kick task's vision noise multiplier
+  std::string output;        // the kick policy file
+  std::string curve_path;    // the learning curve (PNG); "" for none
+  int curve_window = 1000;   // training episodes per point of the curve
+  std::string run_name;      // the learning run in the database; "" for kick-seed<S>-episodes<N>-noise<X>
+};
+
+struct KickTrainSummary {
+  double wall_seconds = 0;        // of the training, database writes included
+  KickSummary last_episodes;      // the last tenth of training (exploring): where it ended
+  int nodes = 0;
+  int max_nodes = 0;
+  std::string database_run;       // the learning run's name; "" without a database
+};
+
+// train_kick with the defaults of learning/kick_learning.h, the kick policy written (with
+// training.database_run) and the curve drawn; with `database`, as train_and_store: checked
+// before training, every training episode stored (phase train), the run 'finished' or
+// 'failed'.
+KickTrainSummary train_kick_and_store(const KickTrainOptions& options, const std::optional<std::filesystem::path>& database,
+                                      const KickTrainingProgress& progress = {});
 
 }  // namespace teamtune::learning

@@ -3,6 +3,7 @@
 #include <cairo.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -236,6 +237,14 @@ void plot_trajectories(const std::string& path, const ApproachTaskConfig& task,
 
 void plot_learning_curve(const std::string& path, const std::vector<EpisodeRecord>& episodes, int window,
                          const std::string& title) {
+  std::vector<CurveEpisode> curve;
+  curve.reserve(episodes.size());
+  for (const EpisodeRecord& episode : episodes) curve.push_back({episode.outcome == Outcome::kKicked, episode.seconds});
+  plot_learning_curve(path, curve, window, title);
+}
+
+void plot_learning_curve(const std::string& path, const std::vector<CurveEpisode>& episodes, int window,
+                         const std::string& title, const std::optional<CurveReference>& reference) {
   constexpr int kWidth = 900;
   constexpr int kHeight = 640;
   constexpr double kLeft = 80;
@@ -251,7 +260,7 @@ void plot_learning_curve(const std::string& path, const std::vector<EpisodeRecor
     int kicked = 0;
     double seconds = 0;
     for (std::size_t i = start; i < end; ++i) {
-      if (episodes[i].outcome == Outcome::kKicked) {
+      if (episodes[i].kicked) {
         ++kicked;
         seconds += episodes[i].seconds;
       }
@@ -260,7 +269,7 @@ void plot_learning_curve(const std::string& path, const std::vector<EpisodeRecor
     success.push_back(static_cast<double>(kicked) / static_cast<double>(end - start));
     time_to_kick.push_back(kicked > 0 ? seconds / kicked : std::numeric_limits<double>::quiet_NaN());
   }
-  double max_time = 1;
+  double max_time = reference ? reference->mean_time_to_kick : 1.0;
   for (const double t : time_to_kick) {
     if (std::isfinite(t)) max_time = std::max(max_time, t);
   }
@@ -283,9 +292,12 @@ void plot_learning_curve(const std::string& path, const std::vector<EpisodeRecor
     Colour colour;
     const char* tick_format;
   };
+  const std::array<double, 2> reference_levels{reference ? reference->success_rate : 0.0,
+                                               reference ? reference->mean_time_to_kick : 0.0};
   const std::vector<Axes> axes{
       {50, 320, 1.0, "success rate", &success, kRobot, "%.1f"},
-      {370, 590, std::ceil(max_time), "mean time to kick (s)", &time_to_kick, kBall, "%.0f"},
+      // headroom above the highest point for the axes' label
+      {370, 590, std::ceil(1.15 * max_time), "mean time to kick (s)", &time_to_kick, kBall, "%.0f"},
   };
   for (const Axes& a : axes) {
     auto x_of = [&](double episode) { return kLeft + (kWidth - kLeft - kRight) * episode / episodes_span; };
@@ -327,6 +339,22 @@ void plot_learning_curve(const std::string& path, const std::vector<EpisodeRecor
       }
     }
     cairo_stroke(cr);
+    if (reference) {
+      const double level = reference_levels[static_cast<std::size_t>(&a - axes.data())];
+      cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+      cairo_set_line_width(cr, 1.5);
+      const double dashes[] = {6.0, 4.0};
+      cairo_set_dash(cr, dashes, 2, 0);
+      cairo_move_to(cr, kLeft, y_of(level));
+      cairo_line_to(cr, kWidth - kRight, y_of(level));
+      cairo_stroke(cr);
+      // the legend, bottom right, clear of curves near the top
+      cairo_move_to(cr, kWidth - kRight - 300, a.bottom - 14);
+      cairo_line_to(cr, kWidth - kRight - 270, a.bottom - 14);
+      cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0);
+      text(cr, kWidth - kRight - 262, a.bottom - 10, reference->label, 11);
+    }
     set_colour(cr, kText);
     text(cr, kLeft + 8, a.top + 16, a.label + " per " + std::to_string(window) + " training episodes", 12);
   }

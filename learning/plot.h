@@ -2,6 +2,7 @@
 // of the Mainz Rolling Brains team description (RoboCup 2005), and learning curves.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,8 +39,25 @@ std::vector<TrajectoryPanel> figure_panels(const ApproachTaskConfig& task, const
 void plot_trajectories(const std::string& path, const ApproachTaskConfig& task,
                        const std::vector<TrajectoryPanel>& panels, double every = 0.1);
 
+// A training episode as the learning curve sees it, of either task.
+struct CurveEpisode {
+  bool kicked = false;
+  double seconds = 0;  // s to the kick, when kicked
+};
+
+// A level to compare the curve with, drawn dashed across both panels: e.g. the
+// hand-coded skill's success rate and mean time to kick on held-out episodes.
+struct CurveReference {
+  std::string label;
+  double success_rate = 0;
+  double mean_time_to_kick = 0;  // s
+};
+
 // The learning curve: the success rate and the mean time to kick (of the kicked
 // episodes) over consecutive windows of `window` training episodes.
+void plot_learning_curve(const std::string& path, const std::vector<CurveEpisode>& episodes, int window,
+                         const std::string& title, const std::optional<CurveReference>& reference = std::nullopt);
+// ... of the approach task's training episodes.
 void plot_learning_curve(const std::string& path, const std::vector<EpisodeRecord>& episodes, int window,
                          const std::string& title);
 

@@ -12,8 +12,9 @@
 namespace teamtune::tuner {
 
 std::vector<MatchTask> plan_tasks(const std::vector<MatchSlot>& plan, const std::vector<agent::TeamSpec>& opponents,
-                                  const evaluator::Weights& weights, const std::string& what) {
-  const agent::TeamSpec tuned{kTunedTeam, true, weights};
+                                  const evaluator::Weights& weights, const std::string& what,
+                                  std::shared_ptr<const agent::KickPolicy> kick) {
+  const agent::TeamSpec tuned{kTunedTeam, true, weights, std::move(kick)};
   std::vector<MatchTask> tasks;
   tasks.reserve(plan.size());
   for (std::size_t i = 0; i < plan.size(); ++i) {

@@ -30,10 +30,11 @@ namespace teamtune::tuner {
 // The tuned team's name in its matches.
 inline constexpr const char* kTunedTeam = "tuned";
 
-// The tasks of one trial or validation: `weights` on `plan`; labels start with `what`
-// (e.g. "trial 12").
+// The tasks of one trial or validation: `weights` on `plan` (their kick_to approaching by
+// `kick`, when given: agent/team.h); labels start with `what` (e.g. "trial 12").
 std::vector<MatchTask> plan_tasks(const std::vector<MatchSlot>& plan, const std::vector<agent::TeamSpec>& opponents,
-                                  const evaluator::Weights& weights, const std::string& what);
+                                  const evaluator::Weights& weights, const std::string& what,
+                                  std::shared_ptr<const agent::KickPolicy> kick = nullptr);
 
 // A played match as the database stores it (from the tuned team's side).
 db::MatchRow match_row(const MatchSlot& slot, const std::string& opponent, const PlayedMatch& played);

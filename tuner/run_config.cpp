@@ -28,14 +28,27 @@ constexpr std::uint64_t kSeedLimit = std::uint64_t{1} << 63;
 template <class Fields, class Team>
 void bind_team(Fields& f, Team& team) {
   f.field("name", team.name, base::kRequired);
+  // the learned kick (the compiled-in policy) when it plays; absent: the hand-coded kick_to
+  if constexpr (Fields::kReading) {
+    if (f.has("kick")) {
+      std::string kick;
+      f.field("kick", kick);
+      if (kick != "learned") f.fail("kick", "'" + kick + "' is not a kick (expected learned)");
+      team.kick_policy = agent::builtin_kick_policy();
+    }
+  } else if (team.kick_policy) {
+    f.put("kick", "learned");  // the only policy a team plays (agent/team.h)
+  }
   if constexpr (Fields::kReading) {
     team.decision_layer = f.has("weights");
     if (team.decision_layer) {
       f.section("weights", [&] { evaluator::bind_fields(f, team.weights); });
     } else {
       f.raw("weights");
+      if (team.kick_policy) f.fail("kick", "a team without weights has no learned kick (the mrb agent's)");
       const auto& builtin = agent::builtin_team_names();
-      if (std::find(builtin.begin(), builtin.end(), team.name) == builtin.end() || team.name == "mrb") {
+      if (std::find(builtin.begin(), builtin.end(), team.name) == builtin.end() || team.name == "mrb" ||
+          team.name == "mrb-learned") {
         f.fail("name", "'" + team.name + "' is not a built-in team without weights");
       }
       team.weights = evaluator::Weights::defaults();

@@ -20,6 +20,7 @@ struct ValidationRequest {
   evaluator::Weights weights;
   std::optional<std::int64_t> trial_id;  // the stored trial the weights are from, if any
   int matches = 100;
+  std::shared_ptr<const agent::KickPolicy> kick_policy;  // the learned kick (mrb-learned's), or none
 };
 
 struct ValidationResult {

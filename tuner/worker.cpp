@@ -23,7 +23,10 @@ std::string RequestWriter::line(long id, const MatchTask& task) {
 
 const std::string& RequestWriter::team_text(const agent::TeamSpec& team) {
   for (const auto& [known, text] : teams_) {
-    if (known.name == team.name && known.decision_layer == team.decision_layer && known.weights == team.weights) return text;
+    if (known.name == team.name && known.decision_layer == team.decision_layer && known.weights == team.weights &&
+        known.kick_policy == team.kick_policy) {
+      return text;
+    }
   }
   return teams_.emplace_back(team, team_to_json(team).dump()).second;
 }

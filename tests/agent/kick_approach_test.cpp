@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "agent/kick_policy.h"
+#include "agent/team.h"
 #include "tests/agent/exact_percept.h"
 
 namespace teamtune::agent {
@@ -37,19 +38,21 @@ TEST(KickApproachTest, FeaturesPlaceThePlayerRoundTheBallInTheFrameOfTheKickLine
   EXPECT_GT(kick_shaping_potential(f, behind), kick_shaping_potential(kick_features(seeing({2, 0}, ball), target), behind));
 }
 
-TEST(KickApproachTest, AnActionTurnsTheHandCodedWaypointRoundTheBallAndSetsTheSpeed) {
+TEST(KickApproachTest, AnActionTurnsTheHandCodedWaypointRoundTheBallAndScalesItsGain) {
   const Eigen::Vector2d ball(1, 0);
-  const ApproachPlan hand_coded{{0.65, 0}, 0};  // 0.35 m behind the ball on a kick line along +x
-  const ApproachPlan same = refined_approach(hand_coded, ball, {0, 1}, 1.6);
+  const ApproachPlan hand_coded{{0.65, 0}, 0.8, 1.6};  // 0.35 m behind the ball on a kick line along +x
+  const ApproachPlan same = refined_approach(hand_coded, ball, {0, 0});
   EXPECT_NEAR((same.waypoint - hand_coded.waypoint).norm(), 0, 1e-12);
-  EXPECT_DOUBLE_EQ(same.speed, 1.6);
-  const ApproachPlan turned = refined_approach(hand_coded, ball, {1, -1}, 1.6);
+  EXPECT_DOUBLE_EQ(same.speed, 0.8) << "the hand-coded arrival speed";
+  EXPECT_DOUBLE_EQ(same.gain, 1.6) << "action 0: the hand-coded gain";
+  const ApproachPlan turned = refined_approach(hand_coded, ball, {1, -1});
   const double r = 0.35 / std::sqrt(2.0);
   EXPECT_NEAR(turned.waypoint.x(), 1 - r, 1e-12);
   EXPECT_NEAR(turned.waypoint.y(), -r, 1e-12) << "45 degrees counter-clockwise round the ball";
-  EXPECT_DOUBLE_EQ(turned.speed, 0);
-  EXPECT_NEAR(refined_approach(hand_coded, ball, {-2, 0}, 1.6).waypoint.y(), r, 1e-12) << "clipped to -1";
-  EXPECT_DOUBLE_EQ(refined_approach(hand_coded, ball, {0, 0}, 1.6).speed, 0.8);
+  EXPECT_DOUBLE_EQ(turned.gain, 0.8) << "half the gain";
+  EXPECT_DOUBLE_EQ(refined_approach(hand_coded, ball, {0, 1}).gain, 3.2) << "twice the gain";
+  EXPECT_NEAR(refined_approach(hand_coded, ball, {-2, 0}).waypoint.y(), r, 1e-12) << "clipped to -1";
+  EXPECT_DOUBLE_EQ(refined_approach(hand_coded, ball, {0, 5}).gain, 3.2) << "clipped to 1";
 }
 
 // A two-node network: node 0 at the origin, node 1 20 RBF widths away, so at the origin
@@ -110,6 +113,20 @@ TEST(KickPolicyTest, BadFilesNameTheKeyAndValue) {
   nlohmann::json bad_edge = good;
   bad_edge["network"]["edges"] = {{0, 5, 0}};
   EXPECT_NE(message(bad_edge).find("p.json: network:"), std::string::npos) << message(bad_edge);
+}
+
+// `mrb-learned` is the default team whose kick_to approaches by the compiled-in policy,
+// which is a trained one (agent/data/kick_policy.json, written by `teamtune learn kick`).
+TEST(KickPolicyTest, TheTeamMrbLearnedPlaysTheCompiledInPolicy) {
+  const TeamSpec learned = parse_team_spec("mrb-learned");
+  EXPECT_TRUE(learned.decision_layer);
+  EXPECT_EQ(learned.weights.values(), evaluator::Weights::defaults().values());
+  ASSERT_NE(learned.kick_policy, nullptr);
+  EXPECT_EQ(learned.kick_policy, builtin_kick_policy()) << "read once, shared";
+  EXPECT_EQ(learned.kick_policy->network.size(), learned.kick_policy->network.config().max_nodes);
+  EXPECT_GT(learned.kick_policy->training.at("episodes").get<int>(), 0);
+  EXPECT_EQ(parse_team_spec("mrb").kick_policy, nullptr);
+  EXPECT_EQ(parse_team_spec("simple").kick_policy, nullptr);
 }
 
 }  // namespace

@@ -220,5 +220,42 @@ TEST_F(LearnCommandTest, DatabaseKeepsTheRunItsTrainingAndItsEvaluations) {
   EXPECT_EQ(db::Reader(database).learning_runs()[0].train_episodes, 120);
 }
 
+// learn kick's database and curve: the run with every training episode, its outcome and
+// time, the policy naming its run; a second run of that name is refused before training.
+TEST_F(LearnCommandTest, LearnKickStoresItsTrainingAndDrawsTheCurve) {
+  const std::string database = path("kick.db");
+  const CommandOutput trained = teamtune("learn kick --episodes 30 --seed 3 --db " + database + " -o " + path("k.json") +
+                                         " --curve " + path("curve.png") + " --curve-window 10");
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  EXPECT_NE(trained.out.find("learning curve drawn to " + path("curve.png")), std::string::npos) << trained.out;
+  EXPECT_EQ(read_file(path("curve.png")).substr(1, 3), "PNG");
+  EXPECT_EQ(nlohmann::json::parse(read_file(path("k.json")))["training"]["database_run"], "kick-seed3-episodes30-noise1.00");
+  const db::Reader reader(database);
+  const std::vector<db::LearningRunSummary> runs = reader.learning_runs();
+  ASSERT_EQ(runs.size(), 1U);
+  EXPECT_EQ(runs[0].algorithm, "reinforce-gng-kick");
+  EXPECT_EQ(runs[0].status, db::RunStatus::kFinished);
+  EXPECT_EQ(runs[0].train_episodes, 30);
+  int kicked = 0;
+  for (const db::LearningEpisode& episode : reader.learning_episodes(runs[0].id)) {
+    const nlohmann::json stats = nlohmann::json::parse(episode.stats_json);
+    EXPECT_EQ(episode.success, stats["outcome"] == "kicked") << episode.stats_json;
+    EXPECT_EQ(episode.success, episode.time_to_kick.has_value());
+    EXPECT_EQ(episode.noise, 1.0);
+    kicked += episode.success ? 1 : 0;
+  }
+  EXPECT_GT(kicked, 0);
+
+  const CommandOutput again = teamtune("learn kick --episodes 30 --seed 3 --db " + database + " -o " + path("k2.json"));
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find("already stored"), std::string::npos) << again.err;
+  EXPECT_FALSE(std::filesystem::exists(path("k2.json")));
+  const CommandOutput no_curve =
+      teamtune("learn kick --episodes 30 -o " + path("k3.json") + " --curve " + path("nodir/c.png"));
+  EXPECT_EQ(no_curve.exit_code, 2);
+  EXPECT_NE(no_curve.err.find("nodir/c.png"), std::string::npos) << no_curve.err;
+  EXPECT_FALSE(std::filesystem::exists(path("k3.json")));
+}
+
 }  // namespace
 }  // namespace teamtune::app::testing

@@ -123,5 +123,36 @@ TEST(KickTaskTest, TheSameSeedGivesTheSameEpisodesAndHarshNoiseCostsKicks) {
   EXPECT_LE(clean.median_time_to_kick, config.time_limit);
 }
 
+// The floor: straight behind the ball it is the run to the kick spot; from in front, the
+// way round the ball is longer; and no hand-coded episode beats it.
+TEST(KickTaskTest, TheStillBallFloorIsTheShortestWayAndNoEpisodeBeatsIt) {
+  KickStart behind;
+  behind.player = {-5, 0};
+  behind.target = {10, 0};
+  const double straight = still_kick_floor(behind);
+  EXPECT_GT(straight, 0.4 + (5 - 0.4) / 1.62);
+  EXPECT_LT(straight, 0.4 + (5 - 0.3) / 1.61 + 0.41);
+  KickStart in_front = behind;
+  in_front.player = {5, 0};
+  EXPECT_GT(still_kick_floor(in_front), straight + 0.4 / 1.62) << "round the ball: half a circle more";
+  KickStart beside = behind;
+  beside.player = {0, 5};
+  EXPECT_GT(still_kick_floor(beside), straight - 0.01);
+  EXPECT_LT(still_kick_floor(beside), still_kick_floor(in_front));
+
+  KickTaskConfig config;
+  config.still = true;
+  const std::vector<KickEpisode> episodes = evaluate_hand_coded_kick(config, 3, 40);
+  int kicked = 0;
+  for (std::size_t i = 0; i < episodes.size(); ++i) {
+    if (episodes[i].outcome != KickOutcome::kKicked) continue;
+    base::Random random(episode_seed(3, StreamPurpose::kKickStarts, static_cast<int>(i)));
+    EXPECT_GE(episodes[i].seconds, still_kick_floor(draw_kick_start(config, random))) << "episode " << i;
+    ++kicked;
+  }
+  EXPECT_GT(kicked, 30);
+  EXPECT_GT(mean_still_kick_floor(config, 3, episodes), 1.0);
+}
+
 }  // namespace
 }  // namespace teamtune::learning

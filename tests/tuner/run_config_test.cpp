@@ -59,6 +59,35 @@ TEST(RunConfig, JsonRoundTripIsExact) {
   EXPECT_EQ(back.opponents[0].weights.values(), evaluator::Weights::defaults().values());
 }
 
+TEST(RunConfig, AnOpponentWithTheLearnedKickKeepsItAndBadKicksAreRefused) {
+  RunConfig config = sample();
+  config.opponents = {agent::parse_team_spec("mrb-learned"), agent::parse_team_spec("mrb")};
+  const nlohmann::json stored = config.to_json();
+  EXPECT_EQ(stored.at("objective").at("opponents").at(0).at("kick"), "learned");
+  EXPECT_FALSE(stored.at("objective").at("opponents").at(1).contains("kick"));
+  const RunConfig back = RunConfig::from_json(stored, "test");
+  EXPECT_EQ(back.opponents[0].kick_policy, agent::builtin_kick_policy());
+  EXPECT_EQ(back.opponents[1].kick_policy, nullptr);
+  EXPECT_EQ(back.to_json(), stored);
+
+  nlohmann::json bad = stored;
+  bad["objective"]["opponents"][0]["kick"] = "fast";
+  EXPECT_THROW(
+      {
+        try {
+          RunConfig::from_json(bad, "run.json");
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find("objective.opponents[0].kick"), std::string::npos) << e.what();
+          EXPECT_NE(std::string(e.what()).find("fast"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      std::invalid_argument);
+  nlohmann::json chaser_kick = stored;
+  chaser_kick["objective"]["opponents"][1] = {{"name", "chaser"}, {"kick", "learned"}};
+  EXPECT_THROW(RunConfig::from_json(chaser_kick, "run.json"), std::invalid_argument);
+}
+
 TEST(RunConfig, DifferencesNameTheSettings) {
   RunConfig other = sample();
   other.algorithm = "LN_BOBYQA";

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "measure/play_match.h"
+#include "simcore/match.h"
 #include "tuner/objective.h"
 #include "tuner/run_config.h"
 
@@ -67,6 +68,24 @@ TEST(RequestWriter, ARecordedMatchComesBackWithItsRecordAndTheSameResult) {
   EXPECT_GT(recorded.played->record->at("frames").size(), 10U);
   EXPECT_EQ(recorded.played->hash, plain.played->hash);
   EXPECT_EQ(recorded.played->score, plain.played->score);
+}
+
+// The learned kick goes to the worker with its team: the worker's match is the
+// in-process one, and it is not the hand-coded team's.
+TEST(RequestWriter, TheLearnedKickTravelsWithItsTeam) {
+  simcore::MatchConfig config;
+  config.referee.half_seconds = 20;
+  RequestWriter writer(config);
+  const MatchTask learned{3, agent::parse_team_spec("mrb-learned"), agent::parse_team_spec("simple"), "", 0};
+  const MatchTask hand_coded{3, agent::parse_team_spec("mrb"), agent::parse_team_spec("simple"), "", 0};
+  const std::string line = writer.line(1, learned);
+  EXPECT_EQ(nlohmann::json::parse(line).at("left").at("kick"), "learned");
+  EXPECT_FALSE(nlohmann::json::parse(writer.line(2, hand_coded)).at("left").contains("kick"));
+  const Answer worker = read_answer(answer_request(line), 1);
+  ASSERT_TRUE(worker.played) << worker.failure;
+  const simcore::MatchResult here = simcore::Match(config, 3, learned.left, learned.right).run();
+  EXPECT_EQ(worker.played->hash, here.hash);
+  EXPECT_NE(here.hash, simcore::Match(config, 3, hand_coded.left, hand_coded.right).run().hash);
 }
 
 TEST(ReadAnswer, TellsAPlayedMatchFromEveryKindOfFailure) {
