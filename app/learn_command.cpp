@@ -284,6 +284,19 @@ int run_evaluate_kick(const EvaluateKickOptions& options) {
   return kExitOk;
 }
 
+// What a training leaves besides its policy, alike for both tasks: the curve and the
+// learning run in a database (named <task>-seed<S>-episodes<N>-noise<X> by default).
+void add_training_outputs(CLI::App& sub, std::string& curve_path, int& curve_window, std::string& database,
+                          std::string& run_name, const std::string& task) {
+  sub.add_option("--curve", curve_path, "Draw the learning curve to this PNG");
+  sub.add_option("--curve-window", curve_window, "Training episodes per point of the curve")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  sub.add_option("--db", database, "Store the learning run and every training episode in this database");
+  sub.add_option("--run-name", run_name,
+                 "Name of the learning run in the database (default " + task + "-seed<S>-episodes<N>-noise<X>)");
+}
+
 void setup_approach(CLI::App& sub, ApproachOptions& all) {
   learning::TrainOptions& options = all.train;
   sub.add_option("--episodes", options.episodes, "Training episodes")->capture_default_str()->check(CLI::Range(1, 100000000));
@@ -296,13 +309,7 @@ void setup_approach(CLI::App& sub, ApproachOptions& all) {
                  "JSON {\"task\": {...}, \"learner\": {...}} overriding the defaults (docs/LEARNING.md)");
   sub.add_option("-o,--output", options.output, "Write the policy (JSON, docs/FILE-FORMATS.md) to this file")
       ->required();
-  sub.add_option("--curve", options.curve_path, "Draw the learning curve to this PNG");
-  sub.add_option("--curve-window", options.curve_window, "Training episodes per point of the curve")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000000));
-  sub.add_option("--db", all.database, "Store the learning run and every training episode in this database");
-  sub.add_option("--run-name", options.run_name,
-                 "Name of the learning run in the database (default approach-seed<S>-episodes<N>-noise<X>)");
+  add_training_outputs(sub, options.curve_path, options.curve_window, all.database, options.run_name, "approach");
   sub.add_flag("--json", all.json, "Print the summary as JSON");
 }
 
@@ -333,13 +340,7 @@ void setup_kick(CLI::App& sub, KickOptions& all) {
       ->check(CLI::Range(0.0, 100.0));
   sub.add_option("-o,--output", options.output, "Write the kick policy (JSON, docs/FILE-FORMATS.md) to this file")
       ->required();
-  sub.add_option("--curve", options.curve_path, "Draw the learning curve to this PNG");
-  sub.add_option("--curve-window", options.curve_window, "Training episodes per point of the curve")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000000));
-  sub.add_option("--db", all.database, "Store the learning run and every training episode in this database");
-  sub.add_option("--run-name", options.run_name,
-                 "Name of the learning run in the database (default kick-seed<S>-episodes<N>-noise<X>)");
+  add_training_outputs(sub, options.curve_path, options.curve_window, all.database, options.run_name, "kick");
   sub.add_flag("--json", all.json, "Print the summary as JSON");
 }
 
