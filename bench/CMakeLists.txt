@@ -42,3 +42,9 @@ target_include_directories(mpi_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(mpi_bench PRIVATE teamtune_tuner teamtune_measure nlohmann_json::nlohmann_json teamtune_options)
 target_compile_definitions(mpi_bench PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
 add_dependencies(mpi_bench teamtune)
+
+# A kick policy file played against the default team on held-out full matches (the
+# policies `teamtune learn kick` writes besides the compiled-in one; docs/LEARNING.md,
+# "The learned kick in matches").
+add_executable(kick_policy_matches kick_policy_matches.cpp)
+target_link_libraries(kick_policy_matches PRIVATE teamtune_simcore teamtune_agent teamtune_options)
