@@ -14,9 +14,14 @@ const std::vector<std::string>& builtin_team_names() {
   return kNames;
 }
 
+namespace {
+
+// The learned-kick policy the built-in team of this name plays (mrb-learned's), or none.
 std::shared_ptr<const KickPolicy> kick_policy_of_team(std::string_view name) {
   return name == "mrb-learned" ? builtin_kick_policy() : nullptr;
 }
+
+}  // namespace
 
 TeamSpec parse_team_spec(std::string_view text) {
   for (const std::string& name : builtin_team_names()) {

@@ -23,9 +23,6 @@ struct TeamSpec {
   std::shared_ptr<const KickPolicy> kick_policy;  // who drives kick_to's approach; none: the hand-coded one
 };
 
-// The learned-kick policy a team of this name plays (mrb-learned's), or none.
-std::shared_ptr<const KickPolicy> kick_policy_of_team(std::string_view name);
-
 // The built-in team names, in the order --help lists them.
 const std::vector<std::string>& builtin_team_names();
 

@@ -37,7 +37,11 @@ void bind_team(Fields& f, Team& team) {
       team.kick_policy = agent::builtin_kick_policy();
     }
   } else if (team.kick_policy) {
-    f.put("kick", "learned");  // the only policy a team plays (agent/team.h)
+    // a run is reproduced from its config alone: a policy read from a file is not stored
+    if (team.kick_policy != agent::builtin_kick_policy()) {
+      throw std::invalid_argument("team '" + team.name + "': only the compiled-in learned kick (mrb-learned's) can be stored");
+    }
+    f.put("kick", "learned");
   }
   if constexpr (Fields::kReading) {
     team.decision_layer = f.has("weights");

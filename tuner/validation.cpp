@@ -17,7 +17,8 @@ ValidationResult validate(db::Writer& writer, std::int64_t run_id, const RunConf
   }
   const std::vector<MatchSlot> plan =
       match_plan(config.validation_seeds(request.matches), static_cast<int>(config.opponents.size()), request.matches);
-  const std::vector<MatchTask> tasks = plan_tasks(plan, config.opponents, request.weights, "validation '" + request.label + "'", request.kick_policy);
+  const std::vector<MatchTask> tasks =
+      plan_tasks(plan, config.opponents, request.weights, "validation '" + request.label + "'", request.kick_policy);
   const auto start = std::chrono::steady_clock::now();
   const std::vector<MatchOutcome> outcomes = executor.play(config.match_config, tasks);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -83,6 +83,12 @@ TEST(RunConfig, AnOpponentWithTheLearnedKickKeepsItAndBadKicksAreRefused) {
         }
       },
       std::invalid_argument);
+  // a policy that is not the compiled-in one (e.g. read from a file) cannot be stored:
+  // workers and resumed runs would play another
+  agent::TeamSpec from_file = agent::parse_team_spec("mrb");
+  from_file.kick_policy = std::make_shared<const agent::KickPolicy>(*agent::builtin_kick_policy());
+  EXPECT_THROW(team_to_json(from_file), std::invalid_argument);
+
   nlohmann::json chaser_kick = stored;
   chaser_kick["objective"]["opponents"][1] = {{"name", "chaser"}, {"kick", "learned"}};
   EXPECT_THROW(RunConfig::from_json(chaser_kick, "run.json"), std::invalid_argument);
