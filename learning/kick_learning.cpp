@@ -9,6 +9,11 @@
 #include "learning/approach_learning.h"
 
 namespace teamtune::learning {
+
+// agent/ reads the networks trained here; it cannot see ReinforceGng's layout
+static_assert(ReinforceGng::outputs_for(agent::kKickActionCount) == agent::kKickPolicyOutputs,
+              "the kick policy file's node outputs are ReinforceGng's");
+
 namespace {
 
 // What the learner's approach and the episode loop share while an episode runs.
@@ -50,15 +55,6 @@ class LearningKickApproach final : public agent::KickApproach {
  private:
   Learning* learning_;
 };
-
-nlohmann::json task_json(const KickTaskConfig& task) {
-  return {{"noise", task.noise},
-          {"still", task.still},
-          {"time_limit", task.time_limit},
-          {"target_min", task.target_min},
-          {"target_max", task.target_max},
-          {"direction_tolerance", task.direction_tolerance}};
-}
 
 }  // namespace
 
@@ -125,7 +121,7 @@ KickTraining train_kick(const KickTaskConfig& task, const KickLearnerConfig& lea
   training.policy.network = network.network();
   training.policy.training = {{"seed", seed},
                               {"episodes", episodes},
-                              {"task", task_json(task)},
+                              {"task", task.to_json()},
                               {"learner", learner.to_json()}};
   return training;
 }

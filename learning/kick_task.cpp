@@ -170,6 +170,15 @@ KickSummary summarise(const std::vector<KickEpisode>& episodes) {
   return summary;
 }
 
+nlohmann::json KickTaskConfig::to_json() const {
+  return {{"noise", noise},
+          {"still", still},
+          {"time_limit", time_limit},
+          {"target_min", target_min},
+          {"target_max", target_max},
+          {"direction_tolerance", direction_tolerance}};
+}
+
 nlohmann::json KickSummary::to_json() const {
   return {{"episodes", episodes},
           {"kicked", kicked},

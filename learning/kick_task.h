@@ -44,6 +44,10 @@ struct KickTaskConfig {
   double direction_tolerance = 10;  // deg: a kick succeeds if the ball leaves this close to the target direction
   double on_target_radius = 1.5;  // m: a kick is on target if the ball passes this close to it
   double follow_seconds = 8;    // s after the kick to see whether it is on target
+
+  // What shapes a training episode (all but the on-target judgement, which training
+  // skips): the kick policy's training.task and a learning run's config.
+  nlohmann::json to_json() const;
 };
 
 // One episode's start, world frame (the left team's): the player at rest.

@@ -118,11 +118,17 @@ class TrainingStore {
   std::vector<db::LearningEpisode> pending_;
 };
 
+// --run-name, or <task>-seed<S>-episodes<N>-noise<X>
+std::string run_name_or_default(const std::string& given, const std::string& task, std::uint64_t seed, int episodes,
+                                double noise) {
+  if (!given.empty()) return given;
+  return task + "-seed" + std::to_string(seed) + "-episodes" + std::to_string(episodes) + "-noise" +
+         base::fixed_text(noise, 2);
+}
+
 db::LearningRunSpec learning_run_spec(const TrainOptions& options, const TrainingSetup& setup) {
   db::LearningRunSpec spec;
-  spec.name = options.run_name.empty() ? "approach-seed" + std::to_string(options.seed) + "-episodes" +
-                                             std::to_string(options.episodes) + "-noise" + base::fixed_text(options.noise, 2)
-                                       : options.run_name;
+  spec.name = run_name_or_default(options.run_name, "approach", options.seed, options.episodes, options.noise);
   spec.algorithm = kAlgorithm;
   spec.seed = options.seed;
   spec.config_json = nlohmann::json{
@@ -225,17 +231,11 @@ KickTrainSummary train_kick_and_store(const KickTrainOptions& options, const std
   std::optional<TrainingStore> store;
   db::LearningRunSpec spec;
   if (database) {
-    spec.name = options.run_name.empty() ? "kick-seed" + std::to_string(options.seed) + "-episodes" +
-                                               std::to_string(options.episodes) + "-noise" +
-                                               base::fixed_text(options.noise, 2)
-                                         : options.run_name;
+    spec.name = run_name_or_default(options.run_name, "kick", options.seed, options.episodes, options.noise);
     spec.algorithm = kKickAlgorithm;
     spec.seed = options.seed;
-    spec.config_json = nlohmann::json{{"task", {{"noise", task.noise}, {"direction_tolerance", task.direction_tolerance},
-                                                {"time_limit", task.time_limit}}},
-                                      {"learner", learner.to_json()},
-                                      {"episodes", options.episodes}}
-                           .dump();
+    spec.config_json =
+        nlohmann::json{{"task", task.to_json()}, {"learner", learner.to_json()}, {"episodes", options.episodes}}.dump();
     store.emplace(*database, spec);
   }
 

@@ -140,19 +140,6 @@ ReinforceGng::Output ReinforceGng::evaluate(std::span<const double> x) const {
   return output;
 }
 
-void ReinforceGng::evaluate_means(std::span<const double> x, std::span<double> means) const {
-  if (means.size() != static_cast<std::size_t>(config_.actions)) {
-    throw std::invalid_argument("reinforce_gng: an action has " + std::to_string(config_.actions) + " components");
-  }
-  std::vector<double> phi;
-  network_.activations(x, phi);
-  std::fill(means.begin(), means.end(), 0.0);
-  for (int i = 0; i < network_.size(); ++i) {
-    const std::span<const double> w = network_.outputs(i);
-    for (int a = 0; a < config_.actions; ++a) means[a] += phi[i] * w[mean_channel(a)];
-  }
-}
-
 void ReinforceGng::set_current(std::span<const double> x) {
   const auto actions = static_cast<std::size_t>(config_.actions);
   current_value_ = 0;

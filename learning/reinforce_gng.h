@@ -90,8 +90,6 @@ class ReinforceGng {
     double value = 0;
   };
   Output evaluate(std::span<const double> x) const;  // the first component's mean and sigma
-  // The A means mu(x) (the greedy action).
-  void evaluate_means(std::span<const double> x, std::span<double> means) const;
 
   // One episode of learning: begin at x0, then per decision sample an action, act, and
   // learn from the reward and the next state (empty at the end of the episode).
