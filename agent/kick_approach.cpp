@@ -79,7 +79,7 @@ ApproachPlan refined_approach(const ApproachPlan& hand_coded, const Eigen::Vecto
   const Eigen::Vector2d offset = hand_coded.waypoint - ball;
   const Eigen::Vector2d turned(std::cos(turn) * offset.x() - std::sin(turn) * offset.y(),
                                std::sin(turn) * offset.x() + std::cos(turn) * offset.y());
-  return {ball + turned, hand_coded.speed, hand_coded.gain * std::exp2(std::clamp(action[1], -1.0, 1.0))};
+  return {ball + turned, hand_coded.speed, hand_coded.horizon * std::exp2(0.5 * std::clamp(action[1], -1.0, 1.0))};
 }
 
 double kick_shaping_potential(const KickFeatures& features, const WorldModel& world) {

@@ -1,8 +1,9 @@
 // The approach half of kick_to refined by a policy (docs/LEARNING.md, "The learned kick").
 // The kick itself stays the skill's own rule (in reach, behind the ball, aligned with the
-// target within the skill's tolerance); what a policy chooses each cycle until then is a
-// change of the hand-coded approach's plan: its waypoint turned round the ball, and the
-// speed to pass it at.
+// target within the skill's tolerance), judged on the ball as last seen relative to the
+// player rather than on the world-frame estimate; what a policy chooses each cycle until
+// then is a change of the hand-coded approach's plan: its waypoint turned round the ball,
+// and how hard to stop where the plan stops.
 //
 // Everything a policy sees is the player's own world model, at the time its command takes
 // effect; nothing of the simulator's truth.
@@ -32,19 +33,21 @@ using KickFeatures = std::array<double, kKickFeatureCount>;
 // An action, each component in [-1, 1]:
 //   0  the hand-coded waypoint turned round the ball by component x 45 degrees
 //      (counter-clockwise positive)
-//   1  how hard to close in: go_to's gain (the speed asked for per metre still to go) is
-//      the hand-coded one's times 2^component (the hand-coded plan closes in at 1.6 m/s
-//      per metre, arriving at rest behind the ball or swinging round it at 0.8 m/s)
+//   1  how hard to stop at a waypoint the plan stops at (behind the ball, and on the kick
+//      line): Skills::stop_at's horizon is 0.2 s x 2^(component / 2), 0.14-0.28 s (a
+//      shorter one asks for more force per metre and per m/s still to lose). Waypoints
+//      the plan swings past at speed are driven to as the hand-coded skill does.
 inline constexpr int kKickActionCount = 2;
 using KickAction = std::array<double, kKickActionCount>;
 
 KickFeatures kick_features(const WorldModel& world, const Eigen::Vector2d& target);
 
-// Where to go, how fast to pass there and how hard to close in (Skills::go_to's arguments).
+// Where to go and how: pass `waypoint` at `speed` (Skills::go_to), or, at speed 0, come to
+// rest there with Skills::stop_at over `horizon`.
 struct ApproachPlan {
   Eigen::Vector2d waypoint = Eigen::Vector2d::Zero();  // m
   double speed = 0;                                     // m/s
-  double gain = 0;                                      // 1/s
+  double horizon = 0;                                   // s
 };
 
 // The hand-coded plan changed by `action` round the ball at `ball`.

@@ -18,7 +18,7 @@
 namespace teamtune::agent {
 
 inline constexpr const char* kKickPolicyFormat = "teamtune-kick-policy";
-inline constexpr int kKickPolicyVersion = 2;
+inline constexpr int kKickPolicyVersion = 3;
 // Node outputs: the means, the log sigmas, the value (ReinforceGng's layout).
 inline constexpr int kKickPolicyOutputs = 2 * kKickActionCount + 1;
 

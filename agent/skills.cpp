@@ -13,6 +13,7 @@ namespace {
 
 using evaluator::KickStyle;
 
+constexpr double kPositionGain = 1.6;        // 1/s: desired speed per metre to the target
 constexpr double kVelocityGain = 420.0;      // N per m/s of velocity error
 constexpr double kStandOff = 0.35;           // m, horizontal distance behind the ball when kicking
 constexpr double kLineTolerance = 0.15;      // m beside the kick line still counted as on it
@@ -33,15 +34,36 @@ Eigen::Vector2d unit_or(const Eigen::Vector2d& v, const Eigen::Vector2d& fallbac
 
 }  // namespace
 
-Commands Skills::go_to(const Eigen::Vector2d& point, double arrival_speed, double gain) const {
+Commands Skills::go_to(const Eigen::Vector2d& point, double arrival_speed) const {
   // plan from where we will be when the command takes effect
   const double t = world_.action_time();
   const Eigen::Vector2d offset = point - world_.self_position_at(t);
   const double distance = offset.norm();
   const double max_speed = world_.rolling().terminal_speed();
-  const double speed = std::min(max_speed, arrival_speed + gain * distance);
+  const double speed = std::min(max_speed, arrival_speed + kPositionGain * distance);
   const Eigen::Vector2d desired = distance > 1e-6 ? Eigen::Vector2d(offset * (speed / distance)) : Eigen::Vector2d::Zero();
   return drive_at(desired);
+}
+
+Commands Skills::stop_at(const Eigen::Vector2d& point, double horizon) const {
+  // Two constant forces F1, F2 held `horizon` h each, the rolling model
+  //   v(h) = u + (v0 - u) E,  x(h) = x0 + u (h - k) + (v0 - u) k,  u = F / R,
+  //   E = e^(-h / tau), k = tau (1 - E),
+  // with x(2h) = 0 and v(2h) = 0 solved for the first terminal velocity u1.
+  const double t = world_.action_time();
+  const evaluator::model::Rolling& rolling = world_.rolling();
+  const double e = std::exp(-horizon / rolling.tau);
+  const double k = rolling.tau * (1 - e);
+  const double c = k - e * (horizon - k) / (1 - e);
+  const Eigen::Vector2d offset = world_.self_position_at(t) - point;
+  const Eigen::Vector2d velocity = world_.self_velocity_at(t);
+  const Eigen::Vector2d terminal = -(offset + velocity * (k + c * e)) / ((horizon - k) + c * (1 - e));
+  Eigen::Vector2d force = rolling.resistance * terminal;
+  const double norm = force.norm();
+  if (norm > evaluator::model::kMaxDriveForce) force *= evaluator::model::kMaxDriveForce / norm;
+  Commands commands;
+  commands.set_drive({force.x() / evaluator::model::kForcePerDrive, force.y() / evaluator::model::kForcePerDrive, 0});
+  return commands;
 }
 
 Commands Skills::drive_at(const Eigen::Vector2d& desired) const {
@@ -106,7 +128,16 @@ Commands Skills::kick_to(const Eigen::Vector2d& target, KickStyle style) const {
   const GameState& game = world_.game();
   const double t = world_.action_time();
   const Eigen::Vector2d self = world_.self_position_at(t);
-  const Eigen::Vector3d ball3 = world_.ball_position_at(t);
+  Eigen::Vector3d ball3 = world_.ball_position_at(t);
+  if (approach_ != nullptr && world_.ball_seen_relative_at() == world_.vision_time()) {
+    // the learned kick: the ball where the latest sighting puts it relative to us, moved
+    // on by both estimated motions since (docs/LEARNING.md, "The learned kick")
+    const double seen_at = world_.vision_time();
+    const Eigen::Vector3d ball_moved = ball3 - world_.ball_position_at(seen_at);
+    const Eigen::Vector2d self_moved = self - world_.self_position_at(seen_at);
+    const Eigen::Vector3d seen = world_.ball_seen_relative();
+    ball3.head<2>() = self + seen.head<2>() + ball_moved.head<2>() - self_moved;
+  }
   const Eigen::Vector2d ball = ball3.head<2>();
   const Eigen::Vector2d to_target = target - ball;
   const double distance = to_target.norm();
@@ -148,9 +179,9 @@ Commands Skills::kick_to(const Eigen::Vector2d& target, KickStyle style) const {
   const Eigen::Vector2d lead = ball_velocity * std::min(0.5, time_to_reach(waypoint));
   waypoint += lead;
   if (approach_ != nullptr) {
-    const ApproachPlan plan = refined_approach({waypoint, speed, kPositionGain}, ball + lead,
+    const ApproachPlan plan = refined_approach({waypoint, speed, kStopHorizon}, ball + lead,
                                                approach_->act(kick_features(world_, target), world_));
-    return go_to(plan.waypoint, plan.speed, plan.gain);
+    return plan.speed > 0 ? go_to(plan.waypoint, plan.speed) : stop_at(plan.waypoint, plan.horizon);
   }
   commands = go_to(waypoint, speed);
   return commands;

@@ -29,12 +29,16 @@ class Skills {
                   KickApproach* approach = nullptr)
       : world_(world), kicks_(kicks), approach_(approach) {}
 
-  // The speed go_to asks for per metre still to go (1/s), beyond its arrival speed.
-  static constexpr double kPositionGain = 1.6;
-
   // Drive to `point`, arriving at rest (or passing through at `arrival_speed` m/s); the
-  // speed asked for falls by `gain` m/s per metre nearer to it.
-  Commands go_to(const Eigen::Vector2d& point, double arrival_speed = 0, double gain = kPositionGain) const;
+  // speed asked for falls by 1.6 m/s per metre nearer to it.
+  Commands go_to(const Eigen::Vector2d& point, double arrival_speed = 0) const;
+  // The hold of one command: a vision interval (s).
+  static constexpr double kStopHorizon = 0.2;
+  // Drive so as to come to rest at `point` after two commands held `horizon` s each, as the
+  // rolling model predicts from our state at the action time (a two-step deadbeat plan,
+  // made again every cycle), within the drive's force limit. Nearer than go_to's gain
+  // lets it come, it arrives in a few cycles rather than exponentially slowly.
+  Commands stop_at(const Eigen::Vector2d& point, double horizon = kStopHorizon) const;
   // Drive so as to move at `velocity` (m/s), within the drive's force limit.
   Commands drive_at(const Eigen::Vector2d& velocity) const;
   // The earliest point on the ball's predicted path we can reach in time.

@@ -245,6 +245,8 @@ void WorldModel::track_ball(const Vision& vision) {
   if (!vision.ball_seen || !localised_) return;
   const double t = vision.taken_at;
   const Eigen::Vector3d relative = to_cartesian(vision.ball);
+  ball_relative_ = relative;
+  ball_relative_at_ = t;
   const Eigen::Vector3d seen(self_state_.x() + relative.x(), self_state_.y() + relative.y(),
                              game_.field.player_radius + relative.z());
   const double variance = noise_variance_ * sighting_variance(relative.norm()) + position_sigma() * position_sigma() +

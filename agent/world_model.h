@@ -69,6 +69,12 @@ class WorldModel {
   bool ball_in_flight() const { return ball_.flight; }
   double ball_segment_start() const { return ball_.t0; }  // time of the last seen kick
   Eigen::Vector3d ball_last_seen() const { return ball_.last_seen; }
+  // The ball's latest sighting as the vision reported it, relative to our own centre (team
+  // frame, m), and its vision time (negative before the first). It carries none of the
+  // self-localisation's error, which the world-frame ball estimate does: close to the
+  // ball, that error is most of the estimate's (docs/LEARNING.md, "The learned kick").
+  Eigen::Vector3d ball_seen_relative() const { return ball_relative_; }
+  double ball_seen_relative_at() const { return ball_relative_at_; }
 
   // players by uniform number 1..11
   const PlayerEstimate& teammate(int unum) const { return teammates_[unum - 1]; }
@@ -129,6 +135,8 @@ class WorldModel {
   std::array<DriveChange, 8> drives_{};   // ring of the latest drive changes, oldest first
   int drive_count_ = 0;
   BallTrack ball_;
+  Eigen::Vector3d ball_relative_ = Eigen::Vector3d::Zero();
+  double ball_relative_at_ = -1;
   std::array<PlayerEstimate, kMaxPlayersPerTeam> teammates_{};
   std::array<PlayerEstimate, kMaxPlayersPerTeam> opponents_{};
 };

@@ -82,7 +82,7 @@ void KickLearnerConfig::check(const std::string& source) const {
     throw fail("reinforce.gng.dimension", reinforce.gng.dimension, "must be 6 (the kick features)");
   }
   if (reinforce.actions != agent::kKickActionCount) {
-    throw fail("reinforce.actions", reinforce.actions, "must be 2 (turn and gain)");
+    throw fail("reinforce.actions", reinforce.actions, "must be 2 (turn and stop horizon)");
   }
 }
 

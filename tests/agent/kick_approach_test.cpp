@@ -38,21 +38,21 @@ TEST(KickApproachTest, FeaturesPlaceThePlayerRoundTheBallInTheFrameOfTheKickLine
   EXPECT_GT(kick_shaping_potential(f, behind), kick_shaping_potential(kick_features(seeing({2, 0}, ball), target), behind));
 }
 
-TEST(KickApproachTest, AnActionTurnsTheHandCodedWaypointRoundTheBallAndScalesItsGain) {
+TEST(KickApproachTest, AnActionTurnsTheHandCodedWaypointRoundTheBallAndScalesItsStopHorizon) {
   const Eigen::Vector2d ball(1, 0);
-  const ApproachPlan hand_coded{{0.65, 0}, 0.8, 1.6};  // 0.35 m behind the ball on a kick line along +x
+  const ApproachPlan hand_coded{{0.65, 0}, 0, 0.2};  // 0.35 m behind the ball on a kick line along +x
   const ApproachPlan same = refined_approach(hand_coded, ball, {0, 0});
   EXPECT_NEAR((same.waypoint - hand_coded.waypoint).norm(), 0, 1e-12);
-  EXPECT_DOUBLE_EQ(same.speed, 0.8) << "the hand-coded arrival speed";
-  EXPECT_DOUBLE_EQ(same.gain, 1.6) << "action 0: the hand-coded gain";
+  EXPECT_DOUBLE_EQ(same.speed, 0) << "the hand-coded arrival speed";
+  EXPECT_DOUBLE_EQ(same.horizon, 0.2) << "action 0: one vision interval";
   const ApproachPlan turned = refined_approach(hand_coded, ball, {1, -1});
   const double r = 0.35 / std::sqrt(2.0);
   EXPECT_NEAR(turned.waypoint.x(), 1 - r, 1e-12);
   EXPECT_NEAR(turned.waypoint.y(), -r, 1e-12) << "45 degrees counter-clockwise round the ball";
-  EXPECT_DOUBLE_EQ(turned.gain, 0.8) << "half the gain";
-  EXPECT_DOUBLE_EQ(refined_approach(hand_coded, ball, {0, 1}).gain, 3.2) << "twice the gain";
+  EXPECT_DOUBLE_EQ(turned.horizon, 0.2 / std::sqrt(2.0)) << "a harder stop";
+  EXPECT_DOUBLE_EQ(refined_approach(hand_coded, ball, {0, 1}).horizon, 0.2 * std::sqrt(2.0)) << "a softer one";
   EXPECT_NEAR(refined_approach(hand_coded, ball, {-2, 0}).waypoint.y(), r, 1e-12) << "clipped to -1";
-  EXPECT_DOUBLE_EQ(refined_approach(hand_coded, ball, {0, 5}).gain, 3.2) << "clipped to 1";
+  EXPECT_DOUBLE_EQ(refined_approach(hand_coded, ball, {0, 5}).horizon, 0.2 * std::sqrt(2.0)) << "clipped to 1";
 }
 
 // A two-node network: node 0 at the origin, node 1 20 RBF widths away, so at the origin
