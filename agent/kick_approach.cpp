@@ -74,12 +74,12 @@ KickFeatures kick_features(const WorldModel& world, const Eigen::Vector2d& targe
           ball_feature(line.ball_velocity.dot(side))};
 }
 
-ApproachPlan refined_approach(const ApproachPlan& hand_coded, const Eigen::Vector2d& ball, const KickAction& action) {
-  const double turn = std::clamp(action[0], -1.0, 1.0) * std::numbers::pi / 4;
-  const Eigen::Vector2d offset = hand_coded.waypoint - ball;
+ApproachPlan refined_approach(const ApproachPlan& plan, const Eigen::Vector2d& ball, const KickAction& action) {
+  const double turn = plan.speed > 0 ? std::clamp(action[0], -1.0, 1.0) * std::numbers::pi / 4 : 0.0;
+  const Eigen::Vector2d offset = plan.waypoint - ball;
   const Eigen::Vector2d turned(std::cos(turn) * offset.x() - std::sin(turn) * offset.y(),
                                std::sin(turn) * offset.x() + std::cos(turn) * offset.y());
-  return {ball + turned, hand_coded.speed, hand_coded.horizon * std::exp2(0.5 * std::clamp(action[1], -1.0, 1.0))};
+  return {ball + turned, plan.speed, plan.horizon * std::exp2(0.5 * std::clamp(action[1], -1.0, 1.0))};
 }
 
 double kick_shaping_potential(const KickFeatures& features, const WorldModel& world) {

@@ -2,8 +2,9 @@
 // The kick itself stays the skill's own rule (in reach, behind the ball, aligned with the
 // target within the skill's tolerance), judged on the ball as last seen relative to the
 // player rather than on the world-frame estimate; what a policy chooses each cycle until
-// then is a change of the hand-coded approach's plan: its waypoint turned round the ball,
-// and how hard to stop where the plan stops.
+// then is a change of the learned kick's plan (Skills::kick_to: straight to the kick spot
+// from behind the ball, a tight swing round it from elsewhere): its waypoint turned round
+// the ball, and how hard to stop at the spot.
 //
 // Everything a policy sees is the player's own world model, at the time its command takes
 // effect; nothing of the simulator's truth.
@@ -31,27 +32,28 @@ inline constexpr int kKickFeatureCount = 6;
 using KickFeatures = std::array<double, kKickFeatureCount>;
 
 // An action, each component in [-1, 1]:
-//   0  the hand-coded waypoint turned round the ball by component x 45 degrees
-//      (counter-clockwise positive)
-//   1  how hard to stop at a waypoint the plan stops at (behind the ball, and on the kick
-//      line): Skills::stop_at's horizon is 0.2 s x 2^(component / 2), 0.14-0.28 s (a
-//      shorter one asks for more force per metre and per m/s still to lose). Waypoints
-//      the plan swings past at speed are driven to as the hand-coded skill does.
+//   0  the waypoint of a swing round the ball turned round it by component x 45 degrees
+//      (counter-clockwise positive); the kick spot, where the plan stops, is not turned
+//      (off the kick line no kick is due)
+//   1  how hard to stop at the kick spot behind the ball: Skills::stop_from's horizon is
+//      0.2 s x 2^(component / 2), 0.14-0.28 s (a shorter one asks for more force per metre
+//      and per m/s still to lose). Waypoints the plan swings past at speed are driven to by
+//      go_to, as the hand-coded skill does.
 inline constexpr int kKickActionCount = 2;
 using KickAction = std::array<double, kKickActionCount>;
 
 KickFeatures kick_features(const WorldModel& world, const Eigen::Vector2d& target);
 
 // Where to go and how: pass `waypoint` at `speed` (Skills::go_to), or, at speed 0, come to
-// rest there with Skills::stop_at over `horizon`.
+// rest there with Skills::stop_from over `horizon`.
 struct ApproachPlan {
   Eigen::Vector2d waypoint = Eigen::Vector2d::Zero();  // m
   double speed = 0;                                     // m/s
   double horizon = 0;                                   // s
 };
 
-// The hand-coded plan changed by `action` round the ball at `ball`.
-ApproachPlan refined_approach(const ApproachPlan& hand_coded, const Eigen::Vector2d& ball, const KickAction& action);
+// The plan changed by `action` round the ball at `ball`.
+ApproachPlan refined_approach(const ApproachPlan& plan, const Eigen::Vector2d& ball, const KickAction& action);
 
 // The potential-based shaping of learning the approach (Ng, Harada & Russell 1999): minus
 // a rough estimate of the seconds still needed, from the features: close the gap, go round

@@ -17,6 +17,8 @@ constexpr double kPositionGain = 1.6;        // 1/s: desired speed per metre to 
 constexpr double kVelocityGain = 420.0;      // N per m/s of velocity error
 constexpr double kStandOff = 0.35;           // m, horizontal distance behind the ball when kicking
 constexpr double kLineTolerance = 0.15;      // m beside the kick line still counted as on it
+constexpr double kSwingSpeed = 0.8;          // m/s past the waypoint of a swing round the ball
+constexpr double kTightSwing = 0.5;          // m behind and beside the ball: the learned kick's swing
 constexpr double kInterceptHorizon = 6.0;    // s looked ahead for interception
 constexpr double kInterceptStep = 0.05;      // s
 constexpr double kGoalieArc = 1.2;           // m in front of the goal centre
@@ -45,19 +47,20 @@ Commands Skills::go_to(const Eigen::Vector2d& point, double arrival_speed) const
   return drive_at(desired);
 }
 
-Commands Skills::stop_at(const Eigen::Vector2d& point, double horizon) const {
-  // Two constant forces F1, F2 held `horizon` h each, the rolling model
+Commands Skills::stop_from(const Eigen::Vector2d& offset, const Eigen::Vector2d& velocity, double horizon,
+                           const Eigen::Vector2d& point_velocity) const {
+  // Two constant forces F1, F2 held `horizon` h each, the rolling model relative to the
+  // point (velocities less point_velocity, which the point keeps)
   //   v(h) = u + (v0 - u) E,  x(h) = x0 + u (h - k) + (v0 - u) k,  u = F / R,
   //   E = e^(-h / tau), k = tau (1 - E),
   // with x(2h) = 0 and v(2h) = 0 solved for the first terminal velocity u1.
-  const double t = world_.action_time();
   const evaluator::model::Rolling& rolling = world_.rolling();
   const double e = std::exp(-horizon / rolling.tau);
   const double k = rolling.tau * (1 - e);
   const double c = k - e * (horizon - k) / (1 - e);
-  const Eigen::Vector2d offset = world_.self_position_at(t) - point;
-  const Eigen::Vector2d velocity = world_.self_velocity_at(t);
-  const Eigen::Vector2d terminal = -(offset + velocity * (k + c * e)) / ((horizon - k) + c * (1 - e));
+  const Eigen::Vector2d relative = velocity - point_velocity;
+  const Eigen::Vector2d terminal =
+      point_velocity - (offset + relative * (k + c * e)) / ((horizon - k) + c * (1 - e));
   Eigen::Vector2d force = rolling.resistance * terminal;
   const double norm = force.norm();
   if (norm > evaluator::model::kMaxDriveForce) force *= evaluator::model::kMaxDriveForce / norm;
@@ -129,14 +132,15 @@ Commands Skills::kick_to(const Eigen::Vector2d& target, KickStyle style) const {
   const double t = world_.action_time();
   const Eigen::Vector2d self = world_.self_position_at(t);
   Eigen::Vector3d ball3 = world_.ball_position_at(t);
-  if (approach_ != nullptr && world_.ball_seen_relative_at() == world_.vision_time()) {
-    // the learned kick: the ball where the latest sighting puts it relative to us, moved
-    // on by both estimated motions since (docs/LEARNING.md, "The learned kick")
-    const double seen_at = world_.vision_time();
-    const Eigen::Vector3d ball_moved = ball3 - world_.ball_position_at(seen_at);
-    const Eigen::Vector2d self_moved = self - world_.self_position_at(seen_at);
-    const Eigen::Vector3d seen = world_.ball_seen_relative();
-    ball3.head<2>() = self + seen.head<2>() + ball_moved.head<2>() - self_moved;
+  Eigen::Vector2d velocity = world_.self_velocity_at(t);
+  if (approach_ != nullptr) {
+    // the learned kick: the ball relative to us, and our velocity, as the sightings of the
+    // ball show them (docs/LEARNING.md, "The learned kick")
+    const WorldModel::SeenBall seen = world_.ball_as_seen_at(t);
+    if (seen.fresh) {
+      ball3.head<2>() = self + seen.relative;
+      velocity = seen.self_velocity;
+    }
   }
   const Eigen::Vector2d ball = ball3.head<2>();
   const Eigen::Vector2d to_target = target - ball;
@@ -165,14 +169,24 @@ Commands Skills::kick_to(const Eigen::Vector2d& target, KickStyle style) const {
   const Eigen::Vector2d side = Eigen::Vector2d(-direction.y(), direction.x()) * (beside >= 0 ? 1.0 : -1.0);
   Eigen::Vector2d waypoint;
   double speed = 0;
-  if (along < -0.05 && std::abs(beside) < kLineTolerance) {
+  if (approach_ != nullptr) {
+    // the learned kick's plan, which stops in a few cycles: from anywhere behind the ball
+    // straight to the kick spot; from beside or in front, round the ball closer than the
+    // hand-coded swing (docs/LEARNING.md, "The learned kick")
+    if (along < -0.05) {
+      waypoint = ball - direction * kStandOff;
+    } else {
+      waypoint = ball + (side - direction) * kTightSwing;
+      speed = kSwingSpeed;
+    }
+  } else if (along < -0.05 && std::abs(beside) < kLineTolerance) {
     waypoint = ball - direction * kStandOff;  // on the line: close in and stop
   } else if (along < -0.05) {
     waypoint = ball - direction * (kStandOff + 0.4);  // behind: get onto the line first
   } else {
     // beside or in front: swing round at a safe distance
     waypoint = ball - direction * 0.6 + side * 0.8;
-    speed = 0.8;
+    speed = kSwingSpeed;
   }
   // a moving ball: aim where it will be when we arrive
   const Eigen::Vector2d ball_velocity = world_.ball_velocity_at(t);
@@ -181,7 +195,9 @@ Commands Skills::kick_to(const Eigen::Vector2d& target, KickStyle style) const {
   if (approach_ != nullptr) {
     const ApproachPlan plan = refined_approach({waypoint, speed, kStopHorizon}, ball + lead,
                                                approach_->act(kick_features(world_, target), world_));
-    return plan.speed > 0 ? go_to(plan.waypoint, plan.speed) : stop_at(plan.waypoint, plan.horizon);
+    if (plan.speed > 0) return go_to(plan.waypoint, plan.speed);
+    // the spot moves with the ball: no lead, its velocity instead
+    return stop_from(self - (plan.waypoint - lead), velocity, plan.horizon, ball_velocity);
   }
   commands = go_to(waypoint, speed);
   return commands;

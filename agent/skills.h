@@ -34,11 +34,14 @@ class Skills {
   Commands go_to(const Eigen::Vector2d& point, double arrival_speed = 0) const;
   // The hold of one command: a vision interval (s).
   static constexpr double kStopHorizon = 0.2;
-  // Drive so as to come to rest at `point` after two commands held `horizon` s each, as the
-  // rolling model predicts from our state at the action time (a two-step deadbeat plan,
-  // made again every cycle), within the drive's force limit. Nearer than go_to's gain
-  // lets it come, it arrives in a few cycles rather than exponentially slowly.
-  Commands stop_at(const Eigen::Vector2d& point, double horizon = kStopHorizon) const;
+  // Drive so as to be at a point, moving with it at its `point_velocity`, after two
+  // commands held `horizon` s each, as the rolling model predicts from `offset` (our
+  // position minus the point's) and our `velocity` at the action time (a two-step deadbeat
+  // plan, made again every cycle), within the drive's force limit. Where go_to's gain slows
+  // down a metre before the point and crawls the last decimetres, this arrives in a few
+  // cycles.
+  Commands stop_from(const Eigen::Vector2d& offset, const Eigen::Vector2d& velocity, double horizon = kStopHorizon,
+                     const Eigen::Vector2d& point_velocity = Eigen::Vector2d::Zero()) const;
   // Drive so as to move at `velocity` (m/s), within the drive's force limit.
   Commands drive_at(const Eigen::Vector2d& velocity) const;
   // The earliest point on the ball's predicted path we can reach in time.

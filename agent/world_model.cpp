@@ -87,6 +87,33 @@ Eigen::Vector2d WorldModel::self_velocity_at(double t) const {
   return advance(self_state_, vision_time_, t).tail<2>();
 }
 
+WorldModel::SeenBall WorldModel::ball_as_seen_at(double t) const {
+  constexpr double kLongestGap = 0.5;  // s between the two sightings a velocity is taken from
+  SeenBall seen;
+  if (ball_relative_at_ != vision_time_) return seen;
+  seen.fresh = true;
+  Eigen::Vector2d velocity = self_state_.tail<2>();
+  const double before = previous_ball_relative_at_;
+  if (before >= 0 && vision_time_ - before < kLongestGap && ball_.t0 <= before) {
+    // our displacement between the sightings: the ball's, less the change of the sighting;
+    // it is linear in our velocity v at `before`: d = d(v = 0) + v tau (1 - e^(-dt / tau))
+    const Eigen::Vector2d ball_moved = (ball_position_at(vision_time_) - ball_position_at(before)).head<2>();
+    const Eigen::Vector2d self_moved = ball_moved - (ball_relative_ - previous_ball_relative_).head<2>();
+    const Vector4 from_rest = advance(Vector4::Zero(), before, vision_time_);
+    const double k = rolling_.tau * (1 - std::exp(-(vision_time_ - before) / rolling_.tau));
+    Vector4 start = Vector4::Zero();
+    start.tail<2>() = (self_moved - from_rest.head<2>()) / k;
+    velocity = advance(start, before, vision_time_).tail<2>();
+  }
+  Vector4 state = Vector4::Zero();
+  state.tail<2>() = velocity;
+  const Vector4 ahead = advance(state, vision_time_, t);
+  const Eigen::Vector2d ball_moved = (ball_position_at(t) - ball_position_at(vision_time_)).head<2>();
+  seen.relative = ball_relative_.head<2>() + ball_moved - ahead.head<2>();
+  seen.self_velocity = ahead.tail<2>();
+  return seen;
+}
+
 double WorldModel::position_sigma() const { return std::sqrt(0.5 * (self_cov_(0, 0) + self_cov_(1, 1))); }
 
 double WorldModel::noise_level() const { return std::sqrt(noise_variance_); }
@@ -245,6 +272,8 @@ void WorldModel::track_ball(const Vision& vision) {
   if (!vision.ball_seen || !localised_) return;
   const double t = vision.taken_at;
   const Eigen::Vector3d relative = to_cartesian(vision.ball);
+  previous_ball_relative_ = ball_relative_;
+  previous_ball_relative_at_ = ball_relative_at_;
   ball_relative_ = relative;
   ball_relative_at_ = t;
   const Eigen::Vector3d seen(self_state_.x() + relative.x(), self_state_.y() + relative.y(),

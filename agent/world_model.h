@@ -69,12 +69,19 @@ class WorldModel {
   bool ball_in_flight() const { return ball_.flight; }
   double ball_segment_start() const { return ball_.t0; }  // time of the last seen kick
   Eigen::Vector3d ball_last_seen() const { return ball_.last_seen; }
-  // The ball's latest sighting as the vision reported it, relative to our own centre (team
-  // frame, m), and its vision time (negative before the first). It carries none of the
-  // self-localisation's error, which the world-frame ball estimate does: close to the
-  // ball, that error is most of the estimate's (docs/LEARNING.md, "The learned kick").
-  Eigen::Vector3d ball_seen_relative() const { return ball_relative_; }
-  double ball_seen_relative_at() const { return ball_relative_at_; }
+  // The ball relative to us as its sightings show it (docs/LEARNING.md, "The learned
+  // kick"): at `t`, the latest sighting moved on by the ball's estimated motion and ours;
+  // our velocity at `t` from how the last two sightings (up to 0.5 s apart, no kick seen
+  // between them) changed, under our own drive commands, else the filter's. Neither
+  // carries the self-localisation's error, which the world-frame estimates do: close to
+  // the ball, that error is most of theirs. Not `fresh` when the latest vision did not
+  // see the ball.
+  struct SeenBall {
+    bool fresh = false;
+    Eigen::Vector2d relative = Eigen::Vector2d::Zero();       // m, ball - self (team frame)
+    Eigen::Vector2d self_velocity = Eigen::Vector2d::Zero();  // m/s
+  };
+  SeenBall ball_as_seen_at(double t) const;
 
   // players by uniform number 1..11
   const PlayerEstimate& teammate(int unum) const { return teammates_[unum - 1]; }
@@ -135,8 +142,11 @@ class WorldModel {
   std::array<DriveChange, 8> drives_{};   // ring of the latest drive changes, oldest first
   int drive_count_ = 0;
   BallTrack ball_;
+  // the latest two ball sightings relative to us, and their vision times (-1: none)
   Eigen::Vector3d ball_relative_ = Eigen::Vector3d::Zero();
   double ball_relative_at_ = -1;
+  Eigen::Vector3d previous_ball_relative_ = Eigen::Vector3d::Zero();
+  double previous_ball_relative_at_ = -1;
   std::array<PlayerEstimate, kMaxPlayersPerTeam> teammates_{};
   std::array<PlayerEstimate, kMaxPlayersPerTeam> opponents_{};
 };

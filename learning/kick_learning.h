@@ -1,7 +1,7 @@
 // Learning kick_to's approach on the kick task (docs/LEARNING.md, "The learned kick"): the
 // learner of the approach task, ReinforceGng (REINFORCE with the extended Growing Neural
 // Gas, actor and critic), on the six kick features of agent/kick_approach.h with a
-// two-component action (a turn of the hand-coded waypoint and how hard to stop), trained
+// two-component action (a turn of the swing's waypoint and how hard to stop), trained
 // on episodes of the kick task in the match simulator.
 //
 // Per episode: every cycle the player is approaching, the learner sees the features and

@@ -66,12 +66,13 @@ KickStart draw_kick_start(const KickTaskConfig& config, base::Random& random) {
     towards_ball = random.uniform(-std::numbers::pi, std::numbers::pi);
     start.ball = start.player + unit(towards_ball) * measured.distance;
   } while (!inside_field(start.ball));
-  const double speed = config.still ? 0.0 : measured.speed;
-  start.ball_velocity = unit(towards_ball + measured.direction * std::numbers::pi / 180.0) * speed;
   do {
     start.target = start.ball + unit(random.uniform(-std::numbers::pi, std::numbers::pi)) *
                                     random.uniform(config.target_min, config.target_max);
   } while (!inside_field(start.target));
+  const bool still = config.still || (config.still_share > 0 && random.uniform() < config.still_share);
+  const double speed = still ? 0.0 : measured.speed;
+  start.ball_velocity = unit(towards_ball + measured.direction * std::numbers::pi / 180.0) * speed;
   return start;
 }
 
@@ -173,6 +174,7 @@ KickSummary summarise(const std::vector<KickEpisode>& episodes) {
 nlohmann::json KickTaskConfig::to_json() const {
   return {{"noise", noise},
           {"still", still},
+          {"still_share", still_share},
           {"time_limit", time_limit},
           {"target_min", target_min},
           {"target_max", target_max},

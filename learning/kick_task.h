@@ -38,6 +38,7 @@ std::span<const MeasuredKickStart> measured_kick_starts();
 struct KickTaskConfig {
   double noise = 1;             // vision noise multiplier (the match config's vision.noise)
   bool still = false;           // the ball at rest at the measured distance (speed 0)
+  double still_share = 0;       // else: the share of starts whose ball is at rest, drawn per start
   double time_limit = 15;       // s: no kick by then is a failure
   double target_min = 5;        // m from the ball, uniform in [min, max], uniform direction,
   double target_max = 25;       //   inside the field

@@ -225,6 +225,7 @@ KickTrainSummary train_kick_and_store(const KickTrainOptions& options, const std
   check_noise(options.noise);
   KickTaskConfig task;
   task.noise = options.noise;
+  task.still_share = options.still_share;
   const KickLearnerConfig learner;
   base::check_writable(options.output, "kick policy file");
   if (!options.curve_path.empty()) base::check_writable(options.curve_path, "learning curve");

@@ -86,6 +86,7 @@ struct KickTrainOptions {
   int episodes = 20000;
   std::uint64_t seed = 1;
   double noise = 1;          // the kick task's vision noise multiplier
+  double still_share = 0.5;  // the share of training starts with the ball at rest
   std::string output;        // the kick policy file
   std::string curve_path;    // the learning curve (PNG); "" for none
   int curve_window = 1000;   // training episodes per point of the curve

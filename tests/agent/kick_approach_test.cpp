@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "agent/kick_policy.h"
+#include "agent/skills.h"
 #include "agent/team.h"
 #include "tests/agent/exact_percept.h"
 
@@ -38,21 +39,43 @@ TEST(KickApproachTest, FeaturesPlaceThePlayerRoundTheBallInTheFrameOfTheKickLine
   EXPECT_GT(kick_shaping_potential(f, behind), kick_shaping_potential(kick_features(seeing({2, 0}, ball), target), behind));
 }
 
-TEST(KickApproachTest, AnActionTurnsTheHandCodedWaypointRoundTheBallAndScalesItsStopHorizon) {
+TEST(KickApproachTest, AnActionTurnsASwingWaypointRoundTheBallAndScalesTheStopHorizon) {
   const Eigen::Vector2d ball(1, 0);
-  const ApproachPlan hand_coded{{0.65, 0}, 0, 0.2};  // 0.35 m behind the ball on a kick line along +x
-  const ApproachPlan same = refined_approach(hand_coded, ball, {0, 0});
-  EXPECT_NEAR((same.waypoint - hand_coded.waypoint).norm(), 0, 1e-12);
-  EXPECT_DOUBLE_EQ(same.speed, 0) << "the hand-coded arrival speed";
+  const ApproachPlan swing{{0.65, 0}, 0.8, 0.2};  // passed at 0.8 m/s, 0.35 m behind the ball on a kick line along +x
+  const ApproachPlan same = refined_approach(swing, ball, {0, 0});
+  EXPECT_NEAR((same.waypoint - swing.waypoint).norm(), 0, 1e-12);
+  EXPECT_DOUBLE_EQ(same.speed, 0.8) << "the plan's arrival speed";
   EXPECT_DOUBLE_EQ(same.horizon, 0.2) << "action 0: one vision interval";
-  const ApproachPlan turned = refined_approach(hand_coded, ball, {1, -1});
+  const ApproachPlan turned = refined_approach(swing, ball, {1, -1});
   const double r = 0.35 / std::sqrt(2.0);
   EXPECT_NEAR(turned.waypoint.x(), 1 - r, 1e-12);
   EXPECT_NEAR(turned.waypoint.y(), -r, 1e-12) << "45 degrees counter-clockwise round the ball";
   EXPECT_DOUBLE_EQ(turned.horizon, 0.2 / std::sqrt(2.0)) << "a harder stop";
-  EXPECT_DOUBLE_EQ(refined_approach(hand_coded, ball, {0, 1}).horizon, 0.2 * std::sqrt(2.0)) << "a softer one";
-  EXPECT_NEAR(refined_approach(hand_coded, ball, {-2, 0}).waypoint.y(), r, 1e-12) << "clipped to -1";
-  EXPECT_DOUBLE_EQ(refined_approach(hand_coded, ball, {0, 5}).horizon, 0.2 * std::sqrt(2.0)) << "clipped to 1";
+  EXPECT_DOUBLE_EQ(refined_approach(swing, ball, {0, 1}).horizon, 0.2 * std::sqrt(2.0)) << "a softer one";
+  EXPECT_NEAR(refined_approach(swing, ball, {-2, 0}).waypoint.y(), r, 1e-12) << "clipped to -1";
+  EXPECT_DOUBLE_EQ(refined_approach(swing, ball, {0, 5}).horizon, 0.2 * std::sqrt(2.0)) << "clipped to 1";
+  // the kick spot, where the plan stops, stays on the kick line
+  const ApproachPlan spot{{0.65, 0}, 0, 0.2};
+  EXPECT_NEAR((refined_approach(spot, ball, {1, 0}).waypoint - spot.waypoint).norm(), 0, 1e-12);
+}
+
+// stop_from's two commands bring the rolling model to the point, moving with it.
+TEST(KickApproachTest, StopFromReachesAMovingPointInTwoCommands) {
+  const WorldModel world = seeing({0, 0}, {1, 0});
+  const Skills skills(world);
+  const evaluator::model::Rolling& rolling = world.rolling();
+  Eigen::Vector2d offset(-0.02, 0.01);  // m from the point
+  Eigen::Vector2d velocity(0.25, -0.05);  // m/s, ours
+  const Eigen::Vector2d point_velocity(0.3, -0.1);
+  for (int command = 0; command < 2; ++command) {
+    const Commands c = skills.stop_from(offset, velocity, Skills::kStopHorizon, point_velocity);
+    const Eigen::Vector2d force = c.drive.head<2>() * evaluator::model::kForcePerDrive;
+    ASSERT_LT(force.norm(), evaluator::model::kMaxDriveForce) << "within the limit: the plan is exact";
+    offset += rolling.displacement(velocity, force, Skills::kStopHorizon) - point_velocity * Skills::kStopHorizon;
+    velocity = rolling.velocity_after(velocity, force, Skills::kStopHorizon);
+  }
+  EXPECT_NEAR(offset.norm(), 0, 1e-9);
+  EXPECT_NEAR((velocity - point_velocity).norm(), 0, 1e-9);
 }
 
 // A two-node network: node 0 at the origin, node 1 20 RBF widths away, so at the origin

@@ -39,16 +39,16 @@ TEST(KickLearningTest, TrainingStartsAreNotTheHeldOutStarts) {
   EXPECT_NE(draw_kick_start(task, training).ball, draw_kick_start(task, held_out).ball);
 }
 
-// The untrained policy's mean action is 0 everywhere: the hand-coded plan, stopping over
-// one vision interval. What training adds is on rolling balls (docs/LEARNING.md, "The
-// learned kick": on still ones the untrained form is as fast); the compiled-in policy,
-// 20 000 episodes of seed 1, against it on held-out rolling starts.
+// The untrained policy's mean action is 0 everywhere: the learned kick's plan as it is,
+// stopping over one vision interval. Training adds little to that plan (docs/LEARNING.md,
+// "The learned kick": 0.02-0.06 s on 1 000 starts), but it must not take from it: the
+// compiled-in policy, 20 000 episodes of seed 1, against it on held-out rolling starts.
 TEST(KickLearningTest, TheCompiledInPolicyKicksRollingBallsSoonerThanTheUntrainedOneAsOften) {
   const KickTaskConfig task;
   const auto untrained = std::make_shared<const agent::KickPolicy>(train_kick(task, KickLearnerConfig{}, 2, 0).policy);
   const KickSummary before = summarise(evaluate_kick_policy(task, untrained, 9, 200));
   const KickSummary after = summarise(evaluate_kick_policy(task, agent::builtin_kick_policy(), 9, 200));
-  EXPECT_LT(after.mean_time_to_kick, before.mean_time_to_kick - 0.2)
+  EXPECT_LT(after.mean_time_to_kick, before.mean_time_to_kick)
       << before.mean_time_to_kick << " s -> " << after.mean_time_to_kick << " s";
   EXPECT_GE(after.success_rate, before.success_rate - 0.03) << before.success_rate << " -> " << after.success_rate;
 }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "learning/approach_learning.h"
@@ -67,6 +68,26 @@ TEST(KickTaskTest, ADrawnStartPlacesAMeasuredRow) {
   EXPECT_EQ(still_start.ball, rolling_start.ball);
   EXPECT_EQ(still_start.target, rolling_start.target);
   EXPECT_EQ(still_start.ball_velocity, Eigen::Vector2d::Zero());
+  // training's mix (still_share): each start still or rolling, at about that share; the
+  // place and target as without it
+  KickTaskConfig mixed;
+  mixed.still_share = 0.5;
+  int still_count = 0;
+  int moving_rows = 0;
+  for (int i = 0; i < 200; ++i) {
+    base::Random m(episode_seed(7, StreamPurpose::kKickStarts, i));
+    base::Random r(episode_seed(7, StreamPurpose::kKickStarts, i));
+    const KickStart mixed_start = draw_kick_start(mixed, m);
+    const KickStart plain = draw_kick_start(rolling, r);
+    EXPECT_EQ(mixed_start.ball, plain.ball);
+    EXPECT_EQ(mixed_start.target, plain.target);
+    if (plain.ball_velocity.norm() == 0) continue;
+    ++moving_rows;
+    if (mixed_start.ball_velocity.norm() == 0) ++still_count;
+    else EXPECT_EQ(mixed_start.ball_velocity, plain.ball_velocity);
+  }
+  EXPECT_NEAR(static_cast<double>(still_count) / moving_rows, 0.5, 0.1) << still_count << " of " << moving_rows;
+  EXPECT_EQ(mixed.to_json().at("still_share"), 0.5);
 }
 
 TEST(KickTaskTest, ABallJustInFrontOnTheKickLineIsKickedSoonAndOnTarget) {
