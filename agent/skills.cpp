@@ -132,7 +132,7 @@ Commands Skills::kick_to(const Eigen::Vector2d& target, KickStyle style) const {
   const double t = world_.action_time();
   const Eigen::Vector2d self = world_.self_position_at(t);
   Eigen::Vector3d ball3 = world_.ball_position_at(t);
-  Eigen::Vector2d velocity = world_.self_velocity_at(t);
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // ours at the action time: only the learned kick stops by it
   if (approach_ != nullptr) {
     // the learned kick: the ball relative to us, and our velocity, as the sightings of the
     // ball show them (docs/LEARNING.md, "The learned kick")
@@ -140,6 +140,8 @@ Commands Skills::kick_to(const Eigen::Vector2d& target, KickStyle style) const {
     if (seen.fresh) {
       ball3.head<2>() = self + seen.relative;
       velocity = seen.self_velocity;
+    } else {
+      velocity = world_.self_velocity_at(t);
     }
   }
   const Eigen::Vector2d ball = ball3.head<2>();

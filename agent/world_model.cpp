@@ -92,12 +92,13 @@ WorldModel::SeenBall WorldModel::ball_as_seen_at(double t) const {
   SeenBall seen;
   if (ball_relative_at_ != vision_time_) return seen;
   seen.fresh = true;
+  const Eigen::Vector2d ball_seen_at = ball_position_at(vision_time_).head<2>();
   Eigen::Vector2d velocity = self_state_.tail<2>();
   const double before = previous_ball_relative_at_;
   if (before >= 0 && vision_time_ - before < kLongestGap && ball_.t0 <= before) {
     // our displacement between the sightings: the ball's, less the change of the sighting;
     // it is linear in our velocity v at `before`: d = d(v = 0) + v tau (1 - e^(-dt / tau))
-    const Eigen::Vector2d ball_moved = (ball_position_at(vision_time_) - ball_position_at(before)).head<2>();
+    const Eigen::Vector2d ball_moved = ball_seen_at - ball_position_at(before).head<2>();
     const Eigen::Vector2d self_moved = ball_moved - (ball_relative_ - previous_ball_relative_).head<2>();
     const Vector4 from_rest = advance(Vector4::Zero(), before, vision_time_);
     const double k = rolling_.tau * (1 - std::exp(-(vision_time_ - before) / rolling_.tau));
@@ -108,7 +109,7 @@ WorldModel::SeenBall WorldModel::ball_as_seen_at(double t) const {
   Vector4 state = Vector4::Zero();
   state.tail<2>() = velocity;
   const Vector4 ahead = advance(state, vision_time_, t);
-  const Eigen::Vector2d ball_moved = (ball_position_at(t) - ball_position_at(vision_time_)).head<2>();
+  const Eigen::Vector2d ball_moved = ball_position_at(t).head<2>() - ball_seen_at;
   seen.relative = ball_relative_.head<2>() + ball_moved - ahead.head<2>();
   seen.self_velocity = ahead.tail<2>();
   return seen;
