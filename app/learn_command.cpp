@@ -299,7 +299,7 @@ void add_training_outputs(CLI::App& sub, std::string& curve_path, int& curve_win
 
 void setup_approach(CLI::App& sub, ApproachOptions& all) {
   learning::TrainOptions& options = all.train;
-  sub.add_option("--episodes", options.episodes, "Training episodes")->capture_default_str()->check(CLI::Range(1, 100000000));
+  bounded(sub.add_option("--episodes", options.episodes, "Training episodes"), kEpisodeCount)->capture_default_str();
   sub.add_option("--seed", options.seed, "Run seed (the same seed gives a bit-identical policy)")
       ->check(kSeed)
       ->capture_default_str();
@@ -316,7 +316,7 @@ void setup_approach(CLI::App& sub, ApproachOptions& all) {
 void setup_evaluate(CLI::App& sub, EvaluateOptions& all) {
   learning::EvaluateOptions& options = all.evaluate;
   sub.add_option("--policy", options.policy_path, "Policy file from `learn approach` (without it: only the hand-coded controller)");
-  sub.add_option("--episodes", options.episodes, "Held-out episodes")->capture_default_str()->check(CLI::Range(1, 100000000));
+  bounded(sub.add_option("--episodes", options.episodes, "Held-out episodes"), kEpisodeCount)->capture_default_str();
   sub.add_option("--seed", options.seed, "Seed of the held-out episodes (a stream training never uses)")
       ->check(kSeed)
       ->capture_default_str();
@@ -331,7 +331,7 @@ void setup_evaluate(CLI::App& sub, EvaluateOptions& all) {
 
 void setup_kick(CLI::App& sub, KickOptions& all) {
   learning::KickTrainOptions& options = all.train;
-  sub.add_option("--episodes", options.episodes, "Training episodes")->capture_default_str()->check(CLI::Range(1, 100000000));
+  bounded(sub.add_option("--episodes", options.episodes, "Training episodes"), kEpisodeCount)->capture_default_str();
   sub.add_option("--seed", options.seed, "Run seed (the same seed gives a bit-identical policy)")
       ->check(kSeed)
       ->capture_default_str();
@@ -347,9 +347,7 @@ void setup_kick(CLI::App& sub, KickOptions& all) {
 void setup_evaluate_kick(CLI::App& sub, EvaluateKickOptions& options) {
   sub.add_option("--policy", options.policy_path,
                  "Kick policy file from `learn kick` (without it: only the hand-coded kick_to)");
-  sub.add_option("--episodes", options.episodes, "Held-out starts per row")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000000));
+  bounded(sub.add_option("--episodes", options.episodes, "Held-out starts per row"), kEpisodeCount)->capture_default_str();
   sub.add_option("--seed", options.seed, "Seed of the held-out starts and of their matches' noise")
       ->check(kSeed)
       ->capture_default_str();

@@ -43,4 +43,25 @@ const CLI::Validator kSeed(
     },
     "SEED");
 
+std::string count_refusal(std::string_view text, const CountBound& bound) {
+  const std::string shown = base::shortened(std::string(text), 40);
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string_view::npos) {
+    return "'" + shown + "' is not a count: decimal digits only";
+  }
+  std::uint64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, value);
+  if (error != std::errc() || stop != end || value > static_cast<std::uint64_t>(bound.most)) {
+    return shown + ": must be at most " + std::to_string(bound.most) + " (" + bound.why + ")";
+  }
+  if (value < static_cast<std::uint64_t>(bound.least)) return shown + ": must be at least " + std::to_string(bound.least);
+  return "";
+}
+
+CLI::Option* bounded(CLI::Option* option, const CountBound& bound) {
+  option->check(CLI::Validator([bound](std::string& text) { return count_refusal(text, bound); }, "", "count"));
+  option->description(option->get_description() + " (at most " + std::to_string(bound.most) + ": " + bound.why + ")");
+  return option;
+}
+
 }  // namespace teamtune::app

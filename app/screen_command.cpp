@@ -87,10 +87,12 @@ Command screen_command() {
             sub.add_option("--db", options->db_path, "The trial database (created if missing)")->capture_default_str();
             sub.add_option("--run", options->run, "The screen's name; the same command with the same settings resumes it")
                 ->required();
-            sub.add_option("--trajectories", options->trajectories,
-                           "r: Morris trajectories, each k + 1 points for k weights")
+            bounded(sub.add_option("--trajectories", options->trajectories,
+                                   "r: Morris trajectories, each k + 1 points for k weights"),
+                    kTrajectoryCount)
                 ->capture_default_str();
-            sub.add_option("--levels", options->levels, "p: grid levels per weight (even)")->capture_default_str();
+            bounded(sub.add_option("--levels", options->levels, "p: grid levels per weight (even)"), kLevelCount)
+                ->capture_default_str();
             sub.add_option("--seed", options->seed, "The design's seed")->check(kSeed)->capture_default_str();
             sub.add_option("--weights", options->weights_path,
                            "Weights file whose fixed weights and row scales the screen keeps (default: the default weights)");

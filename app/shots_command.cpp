@@ -209,11 +209,13 @@ Command shots_command() {
             CLI::App* fit = sub.add_subcommand("fit", "Play matches, fit the model on their shot attempts, "
                                                       "and show its calibration on held-out matches");
             fit->add_option("--pairings", options->pairings, "TEAM:TEAM,... played on both sides")->capture_default_str();
-            fit->add_option("--matches", options->matches, "Fitting matches per pairing")->capture_default_str();
+            bounded(fit->add_option("--matches", options->matches, "Fitting matches per pairing"), kMatchCount)
+                ->capture_default_str();
             fit->add_option("--first-seed", options->first_seed, "First seed of the fitting matches")
                 ->check(kSeed)
                 ->capture_default_str();
-            fit->add_option("--held-out-matches", options->held_out_matches, "Held-out matches per pairing")
+            bounded(fit->add_option("--held-out-matches", options->held_out_matches, "Held-out matches per pairing"),
+                    kMatchCount)
                 ->capture_default_str();
             fit->add_option("--held-out-first-seed", options->held_out_first_seed, "First seed of the held-out matches")
                 ->check(kSeed)

@@ -237,8 +237,10 @@ Command tune_command() {
                            "CMAES (pagmo's CMA-ES) or an NLopt algorithm, e.g. LN_COBYLA, LN_SBPLX, LN_BOBYQA, GN_ISRES "
                            "(docs/TUNING.md compares them)")
                 ->capture_default_str();
-            sub.add_option("--population", options->population,
-                           "CMAES: points per generation, played as one batch (default 4 + floor(3 ln n), at least 5)");
+            bounded(sub.add_option("--population", options->population,
+                                   "CMAES: points per generation, played as one batch (default 4 + floor(3 ln n), at "
+                                   "least 5)"),
+                    kPopulationCount);
             sub.add_option("--local-algorithm", options->local_algorithm,
                            "The local algorithm inside MLSL and AUGLAG")
                 ->capture_default_str();
@@ -259,22 +261,26 @@ Command tune_command() {
                            "First held-out match seed (must not meet the training seeds)")
                 ->check(kSeed)
                 ->capture_default_str();
-            sub.add_option("--validation-matches", options->validation_matches,
-                           "Held-out matches for best and default weights at the end (0: none)")
+            bounded(sub.add_option("--validation-matches", options->validation_matches,
+                                   "Held-out matches for best and default weights at the end (0: none)"),
+                    kValidationMatchCount)
                 ->capture_default_str();
             CLI::Option* race = sub.add_option("--race", options->race,
                            "Race at this one-sided level (e.g. 0.05): challengers meet the incumbent on common seed "
                            "blocks, a final race on fresh seeds chooses the best (docs/TUNING.md, \"Racing\")");
-            sub.add_option("--race-max-blocks", options->race_rules.max_blocks,
-                           "With --race: training blocks an incumbent plays at most")
+            bounded(sub.add_option("--race-max-blocks", options->race_rules.max_blocks,
+                                   "With --race: training blocks an incumbent plays at most"),
+                    kBlockCount)
                 ->needs(race)
                 ->capture_default_str();
-            sub.add_option("--final-candidates", options->race_rules.final_candidates,
-                           "With --race: candidates of the final race (the incumbent and the best trials)")
+            bounded(sub.add_option("--final-candidates", options->race_rules.final_candidates,
+                                   "With --race: candidates of the final race (the incumbent and the best trials)"),
+                    kBlockCount)
                 ->needs(race)
                 ->capture_default_str();
-            sub.add_option("--final-blocks", options->race_rules.final_blocks,
-                           "With --race: fresh blocks the final race plays at most")
+            bounded(sub.add_option("--final-blocks", options->race_rules.final_blocks,
+                                   "With --race: fresh blocks the final race plays at most"),
+                    kBlockCount)
                 ->needs(race)
                 ->capture_default_str();
             sub.add_option("--final-first-seed", options->race_rules.first_seed,
@@ -282,9 +288,10 @@ Command tune_command() {
                 ->check(kSeed)
                 ->needs(race)
                 ->capture_default_str();
-            sub.add_option("--max-evals", options->max_evals,
-                           "Stop after this many trials in all (default 100 when neither --max-time nor --max-matches "
-                           "is given)");
+            bounded(sub.add_option("--max-evals", options->max_evals,
+                                   "Stop after this many trials in all (default 100 when neither --max-time nor "
+                                   "--max-matches is given)"),
+                    kTrialCount);
             sub.add_option("--max-matches", options->max_matches,
                            "Stop before trials and races would play more matches than this in all (with --race, the "
                            "final race's matches are kept aside from it)");

@@ -67,7 +67,8 @@ void TrialMatchOptions::add_to(CLI::App& sub, const std::string& what) {
                  "Terms and weights of the objective, e.g. goals, xg=1,goals=0.5 (terms: goals, xg, shots_on_target, "
                  "territory, possession, tie_break; docs/TUNING.md)")
       ->capture_default_str();
-  sub.add_option("--matches", matches, "K: matches per " + what + " (seeds x opponents x both sides)")->capture_default_str();
+  bounded(sub.add_option("--matches", matches, "K: matches per " + what + " (seeds x opponents x both sides)"), kMatchCount)
+      ->capture_default_str();
   sub.add_option("--opponents", opponents, "Opponent pool, comma-separated: built-in teams or weights files")
       ->delimiter(',')
       ->capture_default_str();

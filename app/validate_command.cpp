@@ -96,7 +96,7 @@ Command validate_command() {
             sub.add_option("--weights", options->weights, "With --run: a weights file (or mrb, the default weights; mrb-learned, them with the learned kick)")
                 ->needs(run)
                 ->excludes(trial);
-            sub.add_option("--matches", options->matches, "Held-out matches")->capture_default_str();
+            bounded(sub.add_option("--matches", options->matches, "Held-out matches"), kMatchCount)->capture_default_str();
             sub.add_option("--label", options->label, "The validation's label (default: 'trial N' or the file)");
             options->executor.add_to(sub);
             return [options] { return run_validate(*options); };

@@ -1,6 +1,7 @@
 #include "tuner/run_config.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -299,19 +300,28 @@ SweepAxis parse_sweep_axis(std::string_view text, std::string_view flag) {
   std::tie(axis.situation, axis.goal) = parse_weight_name(text.substr(0, equals), flag);
   const std::string range(text.substr(equals + 1));
   double from = 0, to = 0;
-  int count = 0;
   char end = 0;
-  if (std::sscanf(range.c_str(), "%lf:%lf:%d%c", &from, &to, &count, &end) != 3) {
+  // N as what it is, a count: read as 64 bits, so 4294967299 is not taken for 3
+  const std::size_t last_colon = range.rfind(':');
+  const std::string count_text = last_colon == std::string::npos ? "" : range.substr(last_colon + 1);
+  std::uint64_t count_read = 0;
+  const auto [count_end, count_error] =
+      std::from_chars(count_text.data(), count_text.data() + count_text.size(), count_read);
+  if (last_colon == std::string::npos ||
+      std::sscanf(range.substr(0, last_colon).c_str(), "%lf:%lf%c", &from, &to, &end) != 2 || count_text.empty() ||
+      count_end != count_text.data() + count_text.size() ||
+      (count_error != std::errc() && count_error != std::errc::result_out_of_range)) {
     throw std::invalid_argument(shown + ": the range must be FROM:TO:N, e.g. 0:2:9");
   }
+  if (count_error == std::errc::result_out_of_range || count_read > static_cast<std::uint64_t>(kMaxSweepValues)) {
+    throw std::invalid_argument(shown + ": N must be at most " + std::to_string(kMaxSweepValues) + " values");
+  }
+  const int count = static_cast<int>(count_read);
   if (!(std::isfinite(from) && std::isfinite(to) && from >= 0)) {
     throw std::invalid_argument(shown + ": FROM and TO must be finite weights >= 0");
   }
   if (!(from < to)) throw std::invalid_argument(shown + ": the range is empty (FROM must be below TO)");
   if (count < 2) throw std::invalid_argument(shown + ": N must be at least 2 values");
-  if (count > kMaxSweepValues) {
-    throw std::invalid_argument(shown + ": N must be at most " + std::to_string(kMaxSweepValues) + " values");
-  }
   for (int i = 0; i < count; ++i) {
     axis.values.push_back(i + 1 == count ? to : from + (to - from) * i / (count - 1));
   }

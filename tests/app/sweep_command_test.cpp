@@ -192,6 +192,11 @@ TEST(SweepCommand, BadInputIsOneLineExitTwoAndCreatesNoFile) {
       {"--weight ours_attack.shot_chance=1:1:5", "the range is empty"},
       {"--weight ours_attack.shot_chance=0:1:1", "N must be at least 2 values"},
       {"--weight ours_attack.shot_chance=0:1:2000000000", "N must be at most 1000 values"},
+      // read as 32 bits, 4294967299 was a 3-point sweep and 2147483648 "at least 2"
+      {"--weight ours_attack.shot_chance=0:1:4294967299", "N must be at most 1000 values"},
+      {"--weight ours_attack.shot_chance=0:1:2147483648", "N must be at most 1000 values"},
+      {"--weight ours_attack.shot_chance=0:1:99999999999999999999999", "N must be at most 1000 values"},
+      {"--weight ours_attack.shot_chance=0:1:-3", "the range must be FROM:TO:N"},
       {"--weight ours_attack.shot_chance=-1:1:3", "FROM and TO must be finite weights >= 0"},
       {"--weight ours_attack.shot_chance=0:1:3 --weight ours_attack.shot_chance=0:2:3", "is given twice"},
       {"--weight ours_attack.shot_chance=0:1:3 --weight ours_defence.possession=0:1:3 --weight loose_attack.possession=0:1:3",
