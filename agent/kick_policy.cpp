@@ -144,7 +144,7 @@ KickPolicy kick_policy_from_json(const nlohmann::json& document, const std::stri
 }
 
 KickPolicy read_kick_policy_file(const std::string& path) {
-  return kick_policy_from_json(base::read_json_file(path, "the kick policy file"), path);
+  return kick_policy_from_json(base::read_json_file(path, "the kick policy file", kMaxPolicyFileBytes), path);
 }
 
 void write_kick_policy_file(const std::string& path, const KickPolicy& policy) {

@@ -8,6 +8,7 @@
 // written.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -21,6 +22,10 @@ inline constexpr const char* kKickPolicyFormat = "teamtune-kick-policy";
 inline constexpr int kKickPolicyVersion = 3;
 // Node outputs: the means, the log sigmas, the value (ReinforceGng's layout).
 inline constexpr int kKickPolicyOutputs = 2 * kKickActionCount + 1;
+// The largest policy file read (kick and approach policies): a network at its bound of
+// 100 000 nodes is some 40 MB of JSON. A larger file is refused before it is read, not
+// after a document of it has been built (1 M nodes: 1.2 GB).
+inline constexpr std::uintmax_t kMaxPolicyFileBytes = std::uintmax_t{64} << 20;
 
 struct KickPolicy {
   base::GrowingNeuralGas network;  // dimension kKickFeatureCount, kKickPolicyOutputs per node

@@ -18,9 +18,7 @@ struct BestOptions {
 };
 
 int run_best(const BestOptions& options) {
-  if (!options.output.empty()) {
-    base::check_output_is_not_input(options.output, "-o", base::database_inputs(options.db_path, "--db"));
-  }
+  base::check_command_files({{options.output, "-o"}}, base::database_inputs(options.db_path, "--db"));
   const db::Reader reader(options.db_path);
   const auto run = reader.find_run(options.run);
   if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + options.run + "'");

@@ -45,8 +45,9 @@ int run_match(const MatchOptions& options) {
   const std::vector<base::InputFile> inputs{{options.config.config_path, "given as --config"},
                                             {team_file(options.left), "given as --left"},
                                             {team_file(options.right), "given as --right"}};
-  if (!options.record_path.empty()) base::check_output_is_not_input(options.record_path, "--record", inputs);
-  if (!options.replay_path.empty()) base::check_output_is_not_input(options.replay_path, "--replay", inputs);
+  base::check_command_files({{options.record_path, "--record"}, {options.replay_path, "--replay"}}, inputs);
+  if (!options.record_path.empty()) base::check_writable(options.record_path, "match record");
+  if (!options.replay_path.empty()) base::check_writable(options.replay_path, "replay viewer");
   simcore::RecordOptions record;
   record.record = !options.record_path.empty() || !options.replay_path.empty();
   const measure::MatchOutput played = measure::play_match(config, options.seed, left, right, record);

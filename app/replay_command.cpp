@@ -26,7 +26,7 @@ struct ReplayOptions {
 };
 
 int run_replay(const ReplayOptions& options) {
-  base::check_output_is_not_input(options.output, "-o", {{options.record_path, "given as --record"}});
+  base::check_command_files({{options.output, "-o"}}, {{options.record_path, "given as --record"}});
   const nlohmann::json record = reports::read_match_record(options.record_path);
   const std::filesystem::path record_path(options.record_path);
   reports::write_replay(record, record_path.filename().string(), options.output);

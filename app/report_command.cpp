@@ -1,5 +1,6 @@
 // teamtune report: one self-contained HTML report of a trial database (docs/REPORTS.md).
 #include "app/command.h"
+#include "app/options.h"
 #include "base/files.h"
 #include "reports/support.h"
 
@@ -41,7 +42,7 @@ std::string utc_now() {
 }
 
 int run_report(const ReportCommandOptions& options) {
-  base::check_output_is_not_input(options.output, "-o", base::database_inputs(options.db_path, "--db"));
+  base::check_command_files({{options.output, "-o"}}, base::database_inputs(options.db_path, "--db"));
   const db::Reader reader(options.db_path);
   reports::ReportOptions report = catalogue_report_options();
   report.runs = options.runs;
@@ -63,8 +64,7 @@ Command report_command() {
                 ->required();
             sub.add_option("--run", options->runs,
                            "A run by name or id; repeat for several runs side by side (default: every run)");
-            sub.add_option("--top", options->top, "Rows of each run's top-trials table")
-                ->check(CLI::Range(1, std::numeric_limits<int>::max()))
+            bounded(sub.add_option("--top", options->top, "Rows of each run's top-trials table"), kRowCount)
                 ->capture_default_str();
             sub.add_option("-o,--output", options->output, "The HTML file to write (replaced atomically)")->required();
             return [options] { return run_report(*options); };

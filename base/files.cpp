@@ -1,6 +1,10 @@
 #include "base/files.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <set>
@@ -9,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "base/field_error.h"
 #include "base/text.h"
 
 namespace teamtune::base {
@@ -79,39 +84,40 @@ bool non_finite_number_at(std::string_view text, std::size_t at) {
 // hostile file of some 100 000 levels.
 constexpr std::size_t kMaxJsonDepth = 100;
 
-// The checks nlohmann's parser leaves to its caller, made while it parses: the nesting
-// depth, and keys given twice in one object (the library keeps the last, silently).
-class ParseGuard {
+// The checks nlohmann's parser leaves to its caller, made in a pass of its own before the
+// document is built: the nesting depth, and keys given twice in one object (the library
+// keeps the last, silently). A SAX pass, not the library's parser callback: with a
+// callback, version 3.11 searches the enclosing array at the end of every object, so an
+// array of n objects took time in n^2 (a kick policy of 1 M nodes: 161 s).
+class ParseGuard : public nlohmann::json_sax<nlohmann::json> {
  public:
   explicit ParseGuard(std::string_view source) : source_(source) {}
 
-  template <class Json>
-  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, Json& parsed) {
-    using Event = nlohmann::json::parse_event_t;
-    switch (event) {
-      case Event::object_start:
-      case Event::array_start:
-        if (open_.size() >= kMaxJsonDepth) {
-          throw std::invalid_argument(prefix() + "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-        }
-        open_.push_back({});
-        break;
-      case Event::object_end:
-      case Event::array_end:
-        open_.pop_back();
-        break;
-      case Event::key: {
-        Open& object = open_.back();
-        object.key = parsed.template get<std::string>();
-        if (!object.keys.insert(object.key).second) {
-          throw std::invalid_argument(prefix() + "the key is given twice in one object");
-        }
-        break;
-      }
-      case Event::value:
-        break;
+  bool null() override { return true; }
+  bool boolean(bool /*value*/) override { return true; }
+  bool number_integer(number_integer_t /*value*/) override { return true; }
+  bool number_unsigned(number_unsigned_t /*value*/) override { return true; }
+  bool number_float(number_float_t /*value*/, const string_t& /*text*/) override { return true; }
+  bool string(string_t& /*value*/) override { return true; }
+  bool binary(binary_t& /*value*/) override { return true; }
+  bool start_object(std::size_t /*elements*/) override { return open(); }
+  bool start_array(std::size_t /*elements*/) override { return open(); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool key(string_t& key) override {
+    Open& object = open_.back();
+    object.key = key;
+    if (!object.keys.insert(object.key).second) {
+      throw std::invalid_argument(prefix() + "the key is given twice in one object");
     }
     return true;
+  }
+  // the parser's own errors, thrown as the library throws them when it builds a document
+  [[noreturn]] bool parse_error(std::size_t /*position*/, const std::string& /*last_token*/,
+                                const nlohmann::detail::exception& error) override {
+    if (const auto* syntax = dynamic_cast<const nlohmann::json::parse_error*>(&error)) throw *syntax;
+    if (const auto* range = dynamic_cast<const nlohmann::json::out_of_range*>(&error)) throw *range;
+    throw std::invalid_argument(std::string(source_) + ": not valid JSON (" + error.what() + ")");
   }
 
  private:
@@ -119,6 +125,18 @@ class ParseGuard {
     std::set<std::string> keys;
     std::string key;  // the last key (empty in an array)
   };
+
+  bool open() {
+    if (open_.size() >= kMaxJsonDepth) {
+      throw std::invalid_argument(prefix() + "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    }
+    open_.push_back({});
+    return true;
+  }
+  bool close() {
+    open_.pop_back();
+    return true;
+  }
 
   // "<source>: <dotted key>: "
   std::string prefix() const {
@@ -142,7 +160,9 @@ Json parse_guarded(std::string_view text, std::string_view source) {
                                 "not valid JSON (byte " + std::to_string(nul + 1) + ": a NUL byte)");
   }
   try {
-    return Json::parse(text, ParseGuard(source));
+    ParseGuard guard(source);
+    nlohmann::json::sax_parse(text, &guard);
+    return Json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     const std::string key = key_path_at(text, e.byte);
     std::string message = std::string(source) + ": " + (key.empty() ? "" : shortened(key, 200) + ": ") +
@@ -163,14 +183,66 @@ Json parse_guarded(std::string_view text, std::string_view source) {
   }
 }
 
+bool is_character_device(const std::filesystem::path& path) {
+  std::error_code error;
+  return std::filesystem::is_character_file(path, error);
+}
+
+// Where an output goes, by the one rule of write_file_atomically.
+struct OutputTarget {
+  std::filesystem::path path;  // the file written: `path`, or the file its links lead to
+  bool direct = false;         // a character device or a FIFO: written to, never replaced
+};
+
+OutputTarget output_target(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  const auto refuse = [&](const std::string& why) {
+    return std::invalid_argument(path.string() + ": cannot write the output there: " + why);
+  };
+  std::error_code error;
+  const bool link = fs::is_symlink(fs::symlink_status(path, error));
+  // what open() would reach: through links, /dev/stdout's to a pipe included
+  std::error_code followed;
+  const fs::file_status status = fs::status(path, followed);
+  if (link && !fs::exists(status)) {
+    throw refuse(followed.value() == ELOOP ? "a symbolic link that loops"
+                                           : "a symbolic link to a file that does not exist (" +
+                                                 shortened(fs::read_symlink(path, error).string(), 100) +
+                                                 "); give the file itself");
+  }
+  switch (status.type()) {
+    case fs::file_type::not_found:
+      return {path, false};
+    case fs::file_type::regular: {
+      // a link's target is replaced where it is, and the link stays
+      const fs::path target = link ? fs::canonical(path, error) : path;
+      if (error) throw refuse("cannot follow its symbolic link (" + error.message() + ")");
+      return {target, false};
+    }
+    case fs::file_type::character:
+    case fs::file_type::fifo:
+      return {path, true};
+    case fs::file_type::directory:
+      throw refuse("it is a directory");
+    case fs::file_type::block:
+      throw refuse("a block device (a disk), which teamtune never writes");
+    default:
+      throw refuse("not a regular file, a character device or a FIFO");
+  }
+}
+
 }  // namespace
 
-std::string read_text_file(const std::filesystem::path& path, std::string_view what) {
+std::string read_text_file(const std::filesystem::path& path, std::string_view what, std::uintmax_t max_bytes) {
   std::error_code error;
   const std::filesystem::file_status status = std::filesystem::status(path, error);
   if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
     throw std::invalid_argument(path.string() + ": cannot read " + std::string(what) + " from it: " +
                                 (std::filesystem::is_directory(status) ? "it is a directory" : "it is not a regular file"));
+  }
+  if (const std::uintmax_t size = std::filesystem::file_size(path, error); !error && size > max_bytes) {
+    throw std::invalid_argument(path.string() + ": " + std::to_string(size) + " bytes, more than " + std::string(what) +
+                                " can be (at most " + std::to_string(max_bytes) + " bytes); not read");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path.string() + ": cannot open " + std::string(what));
@@ -187,12 +259,20 @@ nlohmann::ordered_json parse_ordered_json_text(std::string_view text, std::strin
   return parse_guarded<nlohmann::ordered_json>(text, source);
 }
 
-nlohmann::json read_json_file(const std::filesystem::path& path, std::string_view what) {
-  return parse_json_text(read_text_file(path, what), path.string());
+nlohmann::json read_json_file(const std::filesystem::path& path, std::string_view what, std::uintmax_t max_bytes) {
+  return parse_json_text(read_text_file(path, what, max_bytes), path.string());
 }
 
 void check_writable(const std::filesystem::path& path, std::string_view what) {
-  std::filesystem::path probe_path = path;
+  const OutputTarget target = output_target(path);
+  if (target.direct) {
+    if (::access(target.path.c_str(), W_OK) != 0) {
+      throw std::invalid_argument(path.string() + ": cannot write the " + std::string(what) + " (" +
+                                  std::strerror(errno) + ")");
+    }
+    return;
+  }
+  std::filesystem::path probe_path = target.path;
   probe_path += ".tmp";
   std::ofstream probe(probe_path, std::ios::app);
   if (!probe) {
@@ -206,6 +286,7 @@ void check_writable(const std::filesystem::path& path, std::string_view what) {
 
 void check_output_is_not_input(const std::filesystem::path& output, std::string_view output_option,
                                const std::vector<InputFile>& inputs) {
+  if (output.empty() || is_character_device(output)) return;
   for (const InputFile& input : inputs) {
     if (input.path.empty()) continue;  // an input the command was not given
     // by identity where both exist; otherwise by name (a database's -wal may be absent now
@@ -224,31 +305,55 @@ void check_output_is_not_input(const std::filesystem::path& output, std::string_
 }
 
 std::vector<InputFile> database_inputs(const std::filesystem::path& path, std::string_view option) {
-  std::filesystem::path wal = path;
+  // SQLite keeps the -wal and -shm beside the file a link leads to
+  std::error_code error;
+  std::filesystem::path file = std::filesystem::is_symlink(path, error) ? std::filesystem::canonical(path, error) : path;
+  if (error) file = path;
+  std::filesystem::path wal = file;
   wal += "-wal";
-  std::filesystem::path shm = path;
+  std::filesystem::path shm = file;
   shm += "-shm";
   return {{path, "given as " + std::string(option)},
           {wal, "the write-ahead log of " + std::string(option)},
           {shm, "the shared-memory index of " + std::string(option)}};
 }
 
+void check_command_files(const std::vector<OutputFile>& outputs, const std::vector<InputFile>& inputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    if (outputs[i].path.empty()) continue;
+    check_output_is_not_input(outputs[i].path, outputs[i].option, inputs);
+    std::vector<InputFile> earlier;
+    for (std::size_t j = 0; j < i; ++j) earlier.push_back({outputs[j].path, "given as " + outputs[j].option});
+    check_output_is_not_input(outputs[i].path, outputs[i].option, earlier);
+  }
+}
+
 void write_file_atomically(const std::filesystem::path& path, std::string_view text) {
-  std::filesystem::path temporary = path;
+  const OutputTarget target = output_target(path);
+  if (target.direct) {
+    // a device or a FIFO: renaming a file onto it would replace it (as root, /dev/null)
+    std::ofstream out(target.path, std::ios::binary);
+    if (!out) throw std::invalid_argument(path.string() + ": cannot write it (" + std::strerror(errno) + ")");
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    if (!out.flush()) throw Failure(path.string() + ": writing failed (" + std::strerror(errno) + ")");
+    return;
+  }
+  std::filesystem::path temporary = target.path;
   temporary += ".tmp";
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) throw std::invalid_argument(path.string() + ": cannot write the file (is the directory there and writable?)");
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
     if (!out.flush()) {
+      const int cause = errno;
       out.close();
       std::error_code ignored;
       std::filesystem::remove(temporary, ignored);
-      throw std::invalid_argument(path.string() + ": writing failed (disk full?)");
+      throw Failure(path.string() + ": writing failed (" + std::strerror(cause) + "); the old file is kept");
     }
   }
   std::error_code error;
-  std::filesystem::rename(temporary, path, error);
+  std::filesystem::rename(temporary, target.path, error);
   if (error) {
     std::error_code ignored;
     std::filesystem::remove(temporary, ignored);

@@ -10,6 +10,9 @@
 #include <memory>
 #include <numbers>
 #include <stdexcept>
+#include <string>
+
+#include "base/files.h"
 
 namespace teamtune::learning {
 namespace {
@@ -37,11 +40,20 @@ void text(cairo_t* cr, double x, double y, const std::string& s, double size, do
   cairo_show_text(cr, s.c_str());
 }
 
+// Encoded in memory, then written by the rule of every output (base/files.h): cairo's own
+// file writer would write through whatever stands at the path, and leave half a picture
+// when the disk fills.
 void write_png(cairo_surface_t* surface, const std::string& path) {
   cairo_surface_flush(surface);
-  if (cairo_surface_write_to_png(surface, path.c_str()) != CAIRO_STATUS_SUCCESS) {
-    throw std::invalid_argument(path + ": cannot write the PNG (is the directory there and writable?)");
+  std::string png;
+  const auto append = [](void* closure, const unsigned char* data, unsigned int length) {
+    static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+    return CAIRO_STATUS_SUCCESS;
+  };
+  if (cairo_surface_write_to_png_stream(surface, append, &png) != CAIRO_STATUS_SUCCESS) {
+    throw std::runtime_error(path + ": cannot encode the PNG");
   }
+  base::write_file_atomically(path, png);
 }
 
 std::string format(const char* pattern, double value) {

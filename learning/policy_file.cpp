@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "agent/kick_policy.h"
 #include "base/field_error.h"
 #include "base/files.h"
 #include "base/json_fields.h"
@@ -121,7 +122,7 @@ void write_policy_file(const std::string& path, const ApproachPolicy& policy) {
 }
 
 ApproachPolicy read_policy_file(const std::string& path) {
-  return policy_from_json(base::read_json_file(path, "the policy file"), path);
+  return policy_from_json(base::read_json_file(path, "the policy file", agent::kMaxPolicyFileBytes), path);
 }
 
 }  // namespace teamtune::learning
