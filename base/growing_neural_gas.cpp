@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/text.h"
+
 namespace teamtune::base {
 
 GrowingNeuralGas::GrowingNeuralGas(const GrowingNeuralGasConfig& config, std::span<const double> first,
@@ -76,6 +78,16 @@ double GrowingNeuralGas::squared_distance(int node, std::span<const double> x) c
   return sum;
 }
 
+// A NaN has no nearest node: nearest_two would return -1, which adapt would use as an index.
+void GrowingNeuralGas::check_finite(std::span<const double> x) {
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i])) {
+      throw std::invalid_argument("growing neural gas: signal coordinate " + std::to_string(i + 1) + " = " +
+                                  exact_text(x[i]) + ": must be a finite number");
+    }
+  }
+}
+
 std::pair<int, int> GrowingNeuralGas::nearest_two(std::span<const double> x) const {
   int first = -1;
   int second = -1;
@@ -121,9 +133,16 @@ int GrowingNeuralGas::adapt(std::span<const double> signal) {
     throw std::invalid_argument("growing neural gas: a signal must have " + std::to_string(config_.dimension) +
                                 " coordinates");
   }
+  check_finite(signal);
+  auto [s1, s2] = nearest_two(signal);
+  // finite coordinates whose squared distance to every node overflows (1e200) leave no
+  // nearest node; refused before anything changes
+  if (s1 < 0 || s2 < 0) {
+    throw std::invalid_argument("growing neural gas: the signal is too far from every node (its squared distance "
+                                "is beyond a double's range)");
+  }
   ++signals_;
   widths_stale_ = true;
-  auto [s1, s2] = nearest_two(signal);
 
   // age the winner's edges, accumulate its quantisation error
   for (Edge& edge : edges_) {
@@ -246,6 +265,7 @@ double GrowingNeuralGas::width(int node) const {
 }
 
 void GrowingNeuralGas::activations(std::span<const double> x, std::vector<double>& phi) const {
+  check_finite(x);
   if (widths_stale_) refresh_widths();
   const int n = size();
   phi.resize(n);

@@ -60,12 +60,15 @@ class GrowingNeuralGas {
                    std::vector<double> outputs, std::vector<Edge> edges, std::int64_t signals);
 
   // Fritzke's steps 1-8 for one input signal; returns the winner s1 (its index after any
-  // removal in this step).
+  // removal in this step). A signal with a non-finite coordinate, or so far from every
+  // node that the squared distances overflow, throws std::invalid_argument and changes
+  // nothing.
   int adapt(std::span<const double> signal);
 
   // The nearest and second nearest node (squared Euclidean distance, lower index on ties).
   std::pair<int, int> nearest_two(std::span<const double> x) const;
-  // The normalised Gaussian activations phi_i(x) (they sum to 1), one per node.
+  // The normalised Gaussian activations phi_i(x) (they sum to 1), one per node; a
+  // non-finite x throws std::invalid_argument.
   void activations(std::span<const double> x, std::vector<double>& phi) const;
 
   const GrowingNeuralGasConfig& config() const { return config_; }
@@ -86,6 +89,7 @@ class GrowingNeuralGas {
   const std::vector<double>& all_outputs() const { return outputs_; }
 
  private:
+  static void check_finite(std::span<const double> x);
   double squared_distance(int node, std::span<const double> x) const;
   int find_edge(int a, int b) const;
   void remove_node(int node);

@@ -80,10 +80,15 @@ void ApproachLearnerConfig::check(const std::string& source, std::string_view pr
   const auto fail = [&](std::string_view key, double value, std::string_view reason) {
     return base::field_error(source, std::string(prefix) + std::string(key), base::exact_text(value), reason);
   };
-  if (!(shaping >= 0)) throw fail("shaping", shaping, "must be >= 0");
-  if (!(features.gap > 0)) throw fail("features.gap", features.gap, "must be positive");
-  if (!(features.speed_weight >= 0)) throw fail("features.speed_weight", features.speed_weight, "must be >= 0");
-  if (!(features.speed > 0)) throw fail("features.speed", features.speed, "must be positive");
+  // the features divide by gap and speed and multiply by speed_weight: bounded, so that
+  // they stay finite (features.speed 1e-300 made them overflow)
+  const auto in_range = [&](const char* key, double value, double lo, double hi) {
+    if (!(value >= lo && value <= hi)) throw fail(key, value, base::bounds_rule(base::Bounds{lo, hi}));
+  };
+  in_range("shaping", shaping, 0, 100);
+  in_range("features.gap", features.gap, 1e-3, 1e3);
+  in_range("features.speed_weight", features.speed_weight, 0, 100);
+  in_range("features.speed", features.speed, 1e-3, 1e3);
   reinforce.check(source, std::string(prefix) + "reinforce.");
   if (reinforce.gng.dimension != kFeatureCount) {
     throw fail("reinforce.gng.dimension", reinforce.gng.dimension,

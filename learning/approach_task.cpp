@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <stdexcept>
@@ -86,28 +87,36 @@ void ApproachTaskConfig::check(const std::string& source, std::string_view prefi
   const auto fail = [&](std::string_view key, double value, std::string_view reason) {
     return base::field_error(source, std::string(prefix) + std::string(key), base::exact_text(value), reason);
   };
-  auto positive = [&](const char* key, double value) {
+  // Upper bounds far beyond any robot, ball or noise of the task: past them the features
+  // and their squares overflow, and the learner met NaN (heap corruption at noise 1e200).
+  const auto at_most = [&](const char* key, double value, double most) {
+    if (value > most) throw fail(key, value, "must be at most " + base::exact_text(most));
+  };
+  auto positive = [&](const char* key, double value, double most) {
     if (!(value > 0) || !std::isfinite(value)) throw fail(key, value, "must be positive");
+    at_most(key, value, most);
   };
-  auto non_negative = [&](const char* key, double value) {
+  auto non_negative = [&](const char* key, double value, double most) {
     if (!(value >= 0) || !std::isfinite(value)) throw fail(key, value, "must be >= 0");
+    at_most(key, value, most);
   };
-  positive("robot_radius", robot_radius);
-  positive("wheel_base", wheel_base);
-  positive("max_wheel_speed", max_wheel_speed);
-  positive("ball_radius", ball_radius);
-  positive("ball_time_constant", ball_time_constant);
-  non_negative("kick_margin", kick_margin);
-  positive("kick_angle", kick_angle);
-  positive("target_tolerance", target_tolerance);
+  positive("robot_radius", robot_radius, 10);
+  positive("wheel_base", wheel_base, 10);
+  positive("max_wheel_speed", max_wheel_speed, 100);
+  positive("ball_radius", ball_radius, 10);
+  positive("ball_time_constant", ball_time_constant, 1000);
+  non_negative("kick_margin", kick_margin, 10);
+  positive("kick_angle", kick_angle, std::numeric_limits<double>::max());
+  positive("target_tolerance", target_tolerance, std::numeric_limits<double>::max());
   if (kick_angle > 180) throw fail("kick_angle", kick_angle, "must be <= 180 degrees");
   if (target_tolerance > 180) {
     throw fail("target_tolerance", target_tolerance, "must be <= 180 degrees");
   }
-  positive("physics_step", physics_step);
-  positive("decision_interval", decision_interval);
-  positive("time_limit", time_limit);
-  non_negative("failure_penalty", failure_penalty);
+  positive("physics_step", physics_step, 1);
+  if (physics_step < 1e-4) throw fail("physics_step", physics_step, "must be at least 0.0001");
+  positive("decision_interval", decision_interval, 10);
+  positive("time_limit", time_limit, 3600);
+  non_negative("failure_penalty", failure_penalty, 1e6);
   const double steps = decision_interval / physics_step;
   if (std::abs(steps - std::round(steps)) > 1e-9 * steps) {
     throw fail("decision_interval", decision_interval, "must be a whole number of physics steps");
@@ -124,17 +133,19 @@ void ApproachTaskConfig::check(const std::string& source, std::string_view prefi
   if (!(ball_distance_max >= ball_distance_min)) {
     throw fail("ball_distance_max", ball_distance_max, "must be >= ball_distance_min");
   }
-  non_negative("ball_speed_max", ball_speed_max);
-  positive("target_distance", target_distance);
+  at_most("ball_distance_max", ball_distance_max, 1000);
+  non_negative("ball_speed_max", ball_speed_max, 100);
+  positive("target_distance", target_distance, 1000);
   if (!(region_radius > ball_distance_max)) {
     throw fail("region_radius", region_radius, "must exceed ball_distance_max");
   }
-  non_negative("noise.level", noise.level);
-  non_negative("noise.position_sigma", noise.position_sigma);
-  non_negative("noise.position_sigma_per_metre", noise.position_sigma_per_metre);
-  non_negative("noise.velocity_sigma", noise.velocity_sigma);
-  non_negative("noise.heading_sigma", noise.heading_sigma);
-  non_negative("noise.wheel_sigma", noise.wheel_sigma);
+  at_most("region_radius", region_radius, 1000);
+  non_negative("noise.level", noise.level, 100);
+  non_negative("noise.position_sigma", noise.position_sigma, 10);
+  non_negative("noise.position_sigma_per_metre", noise.position_sigma_per_metre, 10);
+  non_negative("noise.velocity_sigma", noise.velocity_sigma, 100);
+  non_negative("noise.heading_sigma", noise.heading_sigma, 360);
+  non_negative("noise.wheel_sigma", noise.wheel_sigma, 10);
 }
 
 int ApproachTaskConfig::steps_per_decision() const {

@@ -30,10 +30,23 @@ constexpr const char* kAlgorithm = "reinforce-gng";
 constexpr const char* kKickAlgorithm = "reinforce-gng-kick";
 constexpr int kCurveReferenceEpisodes = 1000;
 
+// the task's noise.level, whose bound it shares (learning/approach_task.h)
 void check_noise(double noise) {
   if (!(noise >= 0) || !std::isfinite(noise)) {
-    throw base::field_error("", "--noise", std::to_string(noise), "must be >= 0");
+    throw base::field_error("", "--noise", base::exact_text(noise), "must be >= 0");
   }
+  if (noise > 100) throw base::field_error("", "--noise", base::exact_text(noise), "must be at most 100");
+}
+
+// The one check of a command's files (base/files.h), before anything is read or written:
+// no output may be an input (the database with its -wal and -shm) or another output.
+void check_files(const std::vector<base::OutputFile>& outputs, std::vector<base::InputFile> inputs,
+                 const std::optional<fs::path>& database) {
+  if (database) {
+    const std::vector<base::InputFile> files = base::database_inputs(*database, "--db");
+    inputs.insert(inputs.end(), files.begin(), files.end());
+  }
+  base::check_command_files(outputs, inputs);
 }
 
 // fails before a long training rather than after it
@@ -222,6 +235,7 @@ db::LearningEpisode kick_database_episode(const KickTrainingEpisode& record, dou
 
 KickTrainSummary train_kick_and_store(const KickTrainOptions& options, const std::optional<fs::path>& database,
                                       const KickTrainingProgress& progress) {
+  check_files({{options.output, "-o"}, {options.curve_path, "--curve"}}, {}, database);
   check_noise(options.noise);
   KickTaskConfig task;
   task.noise = options.noise;
@@ -288,6 +302,8 @@ KickTrainSummary train_kick_and_store(const KickTrainOptions& options, const std
 
 TrainSummary train_and_store(const TrainOptions& options, const std::optional<fs::path>& database,
                              const TrainingProgress& progress) {
+  check_files({{options.output, "-o"}, {options.curve_path, "--curve"}}, {{options.config_path, "given as --config"}},
+              database);
   const TrainingSetup setup = training_setup(options);
   // the database before training: a bad file or a name taken by another run fails now
   std::optional<TrainingStore> store;
@@ -317,7 +333,9 @@ TrainSummary train_and_store(const TrainOptions& options, const std::optional<fs
 }
 
 EvaluationResult evaluate_and_store(const EvaluateOptions& options, const std::optional<fs::path>& database) {
+  check_files({{options.plot_path, "--plot"}}, {{options.policy_path, "given as --policy"}}, database);
   check_noise(options.noise);
+  if (!options.plot_path.empty()) base::check_writable(options.plot_path, "trajectory plot");
   std::optional<ApproachPolicy> policy;
   if (!options.policy_path.empty()) policy.emplace(read_policy_file(options.policy_path));
   ApproachTaskConfig task = policy ? policy->task : ApproachTaskConfig{};

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "base/random.h"
@@ -236,6 +237,30 @@ TEST(GrowingNeuralGasTest, RejectsInconsistentRestoredNetworks) {
   EXPECT_THROW(GrowingNeuralGas(config, std::vector<double>{0, 0, 1}, std::vector<double>{0, 0},
                                 std::vector<double>{0, 0}, {}, 0),
                std::invalid_argument);
+}
+
+// A NaN signal found no nearest node (-1), which adapt used as an index: heap corruption
+// in `learn approach --noise 1e200`. A non-finite signal is refused, and so is one so far
+// away that every squared distance overflows; the network is left as it was.
+TEST(GrowingNeuralGasTest, RefusesANonFiniteSignalOrOneBeyondEveryDistance) {
+  const GrowingNeuralGasConfig config = plain_config();
+  GrowingNeuralGas gng = network_of(config, {{0, 0}, {1, 0}, {0, 3}}, {{0, 1, 0}});
+  for (const std::vector<double>& signal : std::vector<std::vector<double>>{
+           {std::nan(""), 0}, {0, std::numeric_limits<double>::infinity()}, {1e200, 0}, {-1e300, 1e300}}) {
+    EXPECT_THROW(gng.adapt(signal), std::invalid_argument) << signal[0] << ", " << signal[1];
+  }
+  EXPECT_EQ(gng.size(), 3);
+  EXPECT_EQ(gng.signals(), 0);
+  EXPECT_DOUBLE_EQ(gng.position(0)[0], 0.0);
+  EXPECT_EQ(age_of(gng, 0, 1), 0);
+  try {
+    gng.adapt(std::vector<double>{0, std::nan("")});
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "growing neural gas: signal coordinate 2 = nan: must be a finite number");
+  }
+  std::vector<double> phi;
+  EXPECT_THROW(gng.activations(std::vector<double>{std::nan(""), 0}, phi), std::invalid_argument);
+  EXPECT_EQ(gng.adapt(std::vector<double>{0.1, 0}), 0);  // and it still learns
 }
 
 }  // namespace
