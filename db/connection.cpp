@@ -13,6 +13,7 @@
 #include <system_error>
 #include <vector>
 
+#include "base/field_error.h"
 #include "base/text.h"
 #include "db/schema.h"
 
@@ -69,6 +70,21 @@ void check_directory(const fs::path& file) {
     refuse(file, "directory " + directory.string() + " is not writable (" + std::strerror(errno) +
                      "); SQLite keeps its -wal and -shm files beside the database");
   }
+}
+
+// A database given as a symbolic link is the file it leads to, as for the sqlite3 shell
+// (SQLite keeps the -wal and -shm beside that file). The file itself is opened by that
+// name: the raw header read below goes through SQLite's OS layer, which does not follow a
+// link. A link to nothing is refused before anything is created: a writer would make the
+// file it points at and leave it behind.
+fs::path followed_link(const fs::path& file) {
+  std::error_code error;
+  if (!fs::is_symlink(fs::symlink_status(file, error))) return file;
+  const fs::path target = fs::canonical(file, error);
+  if (!error) return target;
+  if (error.value() == ELOOP) refuse(file, "a symbolic link that loops; not opened");
+  refuse(file, "a symbolic link to " + base::shortened(fs::read_symlink(file, error).string(), 100) +
+                   ", which does not exist; not opened (give the database file itself)");
 }
 
 // kSqlite: a SQLite header that passed the raw checks; the rest is asked through SQLite
@@ -214,6 +230,12 @@ void check_writable(const fs::path& file, Contents contents) {
   const std::string message = file.string() + ": " + what + ": " + error.what();
   const int primary = error.getErrorCode() & 0xff;
   if (primary == SQLITE_CONSTRAINT) throw std::invalid_argument(message);
+  // a failure outside the code, not a bug: SQLite rolled the transaction back, so every
+  // earlier commit is intact and the same command can go on once there is space
+  if (primary == SQLITE_FULL) {
+    throw base::Failure(file.string() + ": the disk is full (" + what + ": " + error.what() +
+                        "); everything committed before is kept: free some space and run the command again");
+  }
   // a damaged file is bad input, like any other unreadable one; SQLite has not changed it
   if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB) {
     throw std::invalid_argument(file.string() + ": the database is damaged (" + what + ": " + error.what() +
@@ -223,7 +245,8 @@ void check_writable(const fs::path& file, Contents contents) {
   throw std::runtime_error(message);
 }
 
-SQLite::Database open_database(const fs::path& file, OpenMode mode) {
+SQLite::Database open_database(const fs::path& given, OpenMode mode) {
+  const fs::path file = followed_link(given);
   const Contents header = check_header(file);
   if (mode == OpenMode::kRead) {
     if (header == Contents::kMissing) refuse(file, "no such database file");

@@ -2,12 +2,14 @@
 // refused file is left exactly as it was (docs/SCHEMA.md, issue 5 "Must show").
 #include <SQLiteCpp/Database.h>
 #include <gtest/gtest.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <stdexcept>
 
+#include "base/field_error.h"
 #include "db/reader.h"
 #include "db/schema.h"
 #include "db/writer.h"
@@ -353,6 +355,75 @@ TEST_F(OpenTest, AReaderReadsADatabaseInADirectoryItCannotWrite) {
             }),
             "archived 1");
   EXPECT_EQ(directory_listing(dir_.path()), listing);
+}
+
+// A database given as a symbolic link is the file it leads to, for the reader and the
+// writer alike (before: "cannot read: Too many levels of symbolic links"); a link to
+// nothing, or a loop, is refused and nothing is created (before: the writer made the
+// file the link named, then refused it).
+TEST_F(OpenTest, ADatabaseLinkIsFollowedAndALinkToNothingIsRefused) {
+  const auto file = dir_ / "real.db";
+  {
+    Writer writer(file);
+    writer.create_or_find_run(sample::run("a", 2));
+  }
+  std::filesystem::create_directories(dir_ / "links");
+  std::filesystem::create_symlink("../real.db", dir_ / "links" / "link.db");
+  {
+    Writer writer(dir_ / "links" / "link.db");
+    writer.create_or_find_run(sample::run("b", 2));
+  }
+  EXPECT_TRUE(std::filesystem::is_symlink(dir_ / "links" / "link.db"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "links" / "link.db-wal"));
+  EXPECT_EQ(Reader(dir_ / "links" / "link.db").runs().size(), 2U);
+
+  std::filesystem::create_symlink("missing.db", dir_ / "dangling.db");
+  std::filesystem::create_symlink("loop.db", dir_ / "loop.db");
+  const auto listing = directory_listing(dir_.path());
+  for (const bool writing : {true, false}) {
+    const auto open = [&](const std::filesystem::path& path) {
+      return writing ? refusal([&] { Writer writer(path); }) : refusal([&] { Reader reader(path); });
+    };
+    EXPECT_EQ(open(dir_ / "dangling.db"), (dir_ / "dangling.db").string() +
+                                              ": a symbolic link to missing.db, which does not exist; not opened "
+                                              "(give the database file itself)");
+    EXPECT_EQ(open(dir_ / "loop.db"), (dir_ / "loop.db").string() + ": a symbolic link that loops; not opened");
+  }
+  EXPECT_EQ(directory_listing(dir_.path()), listing);
+}
+
+// SQLITE_FULL was an internal error (exit 3): it is base::Failure (exit 1) naming the
+// file, and the transaction that met it is rolled back, so nothing committed is lost. A
+// small tmpfs, as root.
+TEST_F(OpenTest, AFullDiskIsAFailureNamingTheFileAndKeepsWhatWasCommitted) {
+  if (::geteuid() != 0) GTEST_SKIP() << "mounting a small tmpfs needs root";
+  const auto small = dir_ / "small";
+  std::filesystem::create_directories(small);
+  if (::mount("tmpfs", small.c_str(), "tmpfs", 0, "size=200k") != 0) GTEST_SKIP() << "cannot mount a tmpfs here";
+  struct Unmount {
+    std::filesystem::path at;
+    ~Unmount() { ::umount2(at.c_str(), MNT_DETACH); }
+  } unmount{small};
+  const auto file = small / "t.db";
+  int committed = 0;
+  std::string failure;
+  {
+    Writer writer(file);
+    const RunHandle run = writer.create_or_find_run(sample::run("a", 40));
+    try {
+      for (int number = 1; number <= 1000; ++number) {
+        writer.record_trial(run.id, sample::trial(number, 40));
+        committed = number;
+      }
+    } catch (const base::Failure& e) {
+      failure = e.what();
+    }
+  }
+  EXPECT_GT(committed, 0);
+  EXPECT_EQ(failure.rfind(file.string() + ": the disk is full (recording ", 0), 0U) << failure;
+  EXPECT_NE(failure.find("everything committed before is kept"), std::string::npos) << failure;
+  const Reader reader(file);
+  EXPECT_EQ(reader.runs().front().trial_count, committed);
 }
 
 }  // namespace
