@@ -10,9 +10,11 @@
 #include "base/files.h"
 #include "base/text.h"
 #include "app/command.h"
+#include "app/options.h"
 #include "app/tabular.h"
 #include "db/reader.h"
 #include "tuner/profile.h"
+#include "tuner/run_config.h"
 
 namespace teamtune::app {
 namespace {
@@ -276,6 +278,9 @@ int show_trial(const db::Reader& reader, const TrialsOptions& options) {
   // are shown with --matches in a table or JSON (CSV keeps the one table of before)
   const std::vector<db::StoredBlock> blocks = reader.blocks(trial->summary.id, options.matches);
   const std::string source = reader.file().string() + ": trial " + std::to_string(trial->summary.id);
+  // every trial is stored with all its weights; one without some of them (the file changed
+  // by hand) is named as reproduce names it, not shown with holes
+  tuner::weights_of(trial->params, tuner::RunConfig{}, source);
   // A table shows damaged stored statistics as their text (to look at them), so there
   // a profile that cannot be read is a note in its place; CSV and JSON refuse it.
   ProfileView profile;
@@ -345,8 +350,7 @@ Command trials_command() {
             sub.add_option("--db", options->db_path, "The trial database (never created by this command)")
                 ->required();
             auto* run = sub.add_option("--run", options->run, "The run, by name or id (see teamtune runs)");
-            auto* top = sub.add_option("--top", options->top, "Only the first K trials of the order")
-                            ->check(CLI::Range(1, std::numeric_limits<int>::max()));
+            auto* top = bounded(sub.add_option("--top", options->top, "Only the first K trials of the order"), kRowCount);
             auto* order = sub.add_option("--order", options->order,
                                          "objective: highest first, failed last, ties by number; number: as run")
                               ->check(CLI::IsMember({"objective", "number"}))

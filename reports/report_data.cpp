@@ -280,6 +280,18 @@ RunTrials read_trials(const db::Reader& reader, std::int64_t run_id) {
   reader.visit_run_weights(run_id, [&](std::int64_t trial_id, std::string_view situation, std::string_view goal, double value) {
     if (ok.count(trial_id) != 0) trials.weights.add(trial_id, situation, goal, value);
   });
+  // every trial of a run is stored with the same weights; one without some of them (the
+  // file changed by hand) is named as `reproduce` names it, not shown with holes
+  for (const db::TrialSummary* trial : trials.ok) {
+    const auto row = trials.weights.rows.find(trial->id);
+    for (std::size_t c = 0; c < trials.weights.names.size(); ++c) {
+      if (row == trials.weights.rows.end() || c >= row->second.size() || std::isnan(row->second[c])) {
+        const auto& [situation, goal] = trials.weights.names[c];
+        throw std::invalid_argument(reader.file().string() + ": trial " + std::to_string(trial->id) + ": weight " +
+                                    situation + "." + goal + " is not stored");
+      }
+    }
+  }
   const std::optional<db::RunSummary> run = reader.find_run(std::to_string(run_id));
   if (run && run->chosen && run->best_trial_id) {
     for (const db::TrialSummary* trial : trials.ok) {
