@@ -54,7 +54,7 @@ Command serve_command() {
                 ->check(CLI::Range(0, 65535))
                 ->capture_default_str();
             sub.add_option("--threads", options->threads, "Requests answered at once (more wait their turn)")
-                ->check(CLI::Range(1, 256))
+                ->check(CLI::Range(1, serve::kMaxThreads))
                 ->capture_default_str();
             sub.add_option("--replays", options->replays.at_once,
                            "Stored matches played again at the same time for the replay viewer, each in its own "

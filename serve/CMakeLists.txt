@@ -9,6 +9,7 @@ find_package(ZLIB REQUIRED)
 set(web ${CMAKE_CURRENT_SOURCE_DIR}/web)
 add_library(teamtune_serve
   assets.cpp
+  deadline_server.cpp
   encoding.cpp
   live.cpp
   reader_pool.cpp

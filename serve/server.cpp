@@ -14,6 +14,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <semaphore>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -35,8 +36,9 @@
 #include "tuner/run_config.h"
 #include "tuner/validation.h"
 
-// last: it brings <resolv.h>, whose _res macro would rename a parameter of Eigen's
-#include <httplib.h>
+// last: it brings <httplib.h> and so <resolv.h>, whose _res macro would rename a
+// parameter of Eigen's
+#include "serve/deadline_server.h"
 
 namespace teamtune::serve {
 namespace {
@@ -326,10 +328,51 @@ constexpr std::size_t kGzipFrom = 1024;
 
 bool takes_gzip(const httplib::Request& request) { return accepts_gzip(request.get_header_value("Accept-Encoding")); }
 
+// A Range header against a body of `size` bytes: one range, within the body, or 416.
+// httplib (0.11) honours any number of ranges, overlapping ones too (800 ranges of
+// 0-999999 made 800 MB of a 7 KB request), and passes a range past the end on to the body
+// unchecked; so one range is kept, clamped to the body as RFC 9110 says, and anything else
+// refused. httplib applies request.ranges after the handler and gives the handler no other
+// way to change them; the Request is its own non-const object (Server::process_request),
+// so changing it here is defined.
+bool range_refused(const httplib::Request& request, httplib::Response& response, std::size_t size) {
+  auto& ranges = const_cast<httplib::Ranges&>(request.ranges);
+  if (ranges.empty()) return false;
+  const auto length = static_cast<ssize_t>(size);
+  std::string why;
+  if (ranges.size() > 1) {
+    why = "one range at a time";
+  } else if (auto& [first, last] = ranges.front(); first == -1 && last == -1) {
+    // "bytes=-": the whole body
+    ranges.clear();
+    return false;
+  } else if (first == -1) {  // the last `last` bytes
+    if (last > 0 && length > 0) {
+      first = std::max<ssize_t>(0, length - last);
+      last = length - 1;
+      return false;
+    }
+    why = "the range holds no byte of the body";
+  } else if (first < length) {
+    last = last == -1 ? length - 1 : std::min<ssize_t>(last, length - 1);
+    return false;
+  } else {
+    why = "the range starts past the end of the body";
+  }
+  ranges.clear();
+  response.status = 416;
+  response.set_header("Content-Range", "bytes */" + std::to_string(size));
+  response.set_header("Cache-Control", "no-store");
+  response.set_content("range not satisfiable: " + why + " (" + std::to_string(size) + " bytes)\n",
+                       "text/plain; charset=utf-8");
+  return true;
+}
+
 // `bytes` as the body, as they are: a content provider of known length is the one body
 // httplib does not compress again (serve/encoding.h). `owner` keeps them alive until sent.
-void send_bytes(httplib::Response& response, const std::string& content_type, std::string_view bytes,
-                std::shared_ptr<const void> owner, bool gzipped) {
+void send_bytes(const httplib::Request& request, httplib::Response& response, const std::string& content_type,
+                std::string_view bytes, std::shared_ptr<const void> owner, bool gzipped) {
+  if (range_refused(request, response, bytes.size())) return;
   response.set_header("Vary", "Accept-Encoding");
   if (gzipped) response.set_header("Content-Encoding", "gzip");
   if (bytes.empty()) {
@@ -339,7 +382,9 @@ void send_bytes(httplib::Response& response, const std::string& content_type, st
   response.set_content_provider(bytes.size(), content_type,
                                 [bytes, owner = std::move(owner)](std::size_t offset, std::size_t length,
                                                                   httplib::DataSink& sink) {
-                                  return sink.write(bytes.data() + offset, length);
+                                  // never past the body, whatever a range asked
+                                  if (offset >= bytes.size()) return false;
+                                  return sink.write(bytes.data() + offset, std::min(length, bytes.size() - offset));
                                 });
 }
 
@@ -348,7 +393,7 @@ void send_text(const httplib::Request& request, httplib::Response& response, con
                std::string text) {
   const bool gzipped = text.size() >= kGzipFrom && takes_gzip(request);
   auto bytes = std::make_shared<const std::string>(gzipped ? gzip(text) : std::move(text));
-  send_bytes(response, content_type, *bytes, bytes, gzipped);
+  send_bytes(request, response, content_type, *bytes, bytes, gzipped);
 }
 
 void send_json(const httplib::Request& request, httplib::Response& response, const json& body) {
@@ -380,6 +425,8 @@ std::string status_reason(int status) {
 bool is_api(const httplib::Request& request) { return request.path.rfind("/api/", 0) == 0; }
 
 void send_error(const httplib::Request& request, httplib::Response& response, int status, const std::string& message) {
+  // an error goes out whole, whatever range was asked (see range_refused)
+  const_cast<httplib::Ranges&>(request.ranges).clear();
   response.status = status;
   const std::string shown = base::shortened(message, 300);
   // set_content, not send_text: the error handler below tells errors already answered by
@@ -396,6 +443,11 @@ void send_error(const httplib::Request& request, httplib::Response& response, in
 
 }  // namespace
 
+// Connections read at once beyond --threads: each holds a thread only until its request
+// has arrived or its deadline passed (ServeOptions::request_seconds), so as many slow
+// clients as this cannot keep others waiting longer than that deadline.
+constexpr int kReadingConnections = 64;
+
 bool is_loopback(const std::string& host) {
   if (host == "localhost" || host == "::1") return true;
   in_addr address{};
@@ -407,28 +459,45 @@ struct Server::Impl {
       : options(std::move(given)),
         readers(options.db),
         stored(options.db),
-        reports_cache(std::string(assets::format_js()) + std::string(assets::live_js())) {}
+        reports_cache(std::string(assets::format_js()) + std::string(assets::live_js())),
+        working(std::clamp(options.threads, 1, kMaxThreads)),
+        http(std::chrono::milliseconds(static_cast<long long>(1000 * options.request_seconds))) {}
 
   std::shared_ptr<const db::Reader> reader() { return readers.take(); }
   View view(const db::Reader& db) { return {db, stored, stored.stamp()}; }
 
+  // A route whose handler holds one of the --threads work slots while it runs: the
+  // connection threads are more (kReadingConnections beyond them), so that clients slow
+  // to send their request wait for their own deadline, not for a thread, while at most
+  // --threads requests are worked on at once.
+  void get(const std::string& pattern, httplib::Server::Handler handler) {
+    http.Get(pattern, [this, handler = std::move(handler)](const httplib::Request& request, httplib::Response& response) {
+      working.acquire();
+      struct Release {
+        std::counting_semaphore<kMaxThreads>& slots;
+        ~Release() { slots.release(); }
+      } release{working};
+      handler(request, response);
+    });
+  }
+
   // the routes; every handler may throw HttpError, std::invalid_argument (the database
   // cannot be read as teamtune's: 503) or anything else (500), see the exception handler
   void add_routes() {
-    http.Get("/", [this](const httplib::Request& request, httplib::Response& response) {
+    get("/", [this](const httplib::Request& request, httplib::Response& response) {
       send_page(request, response, runs_page(options.db.string()));
     });
-    http.Get("/api/runs", [this](const httplib::Request& request, httplib::Response& response) {
+    get("/api/runs", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
       send_json(request, response, runs_json(view(*lease)));
     });
-    http.Get(R"(/api/runs/(\d{1,18})/activity)", [this](const httplib::Request& request, httplib::Response& response) {
+    get(R"(/api/runs/(\d{1,18})/activity)", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
       const db::Reader& db = *lease;
       const View now = view(db);
       send_json(request, response, run_json(now, run_with_id(now, id_of(request)), now_seconds()));
     });
-    http.Get(R"(/api/runs/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
+    get(R"(/api/runs/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
       const db::Reader& db = *lease;
       const View now = view(db);
@@ -436,9 +505,9 @@ struct Server::Impl {
           reports_cache.get(db, run_with_id(now, id_of(request)), options.report, now.stamp);
       response.set_header("Cache-Control", "no-store");
       const bool gzipped = takes_gzip(request);
-      send_bytes(response, "application/json", gzipped ? report->text_gzip() : report->text(), report, gzipped);
+      send_bytes(request, response, "application/json", gzipped ? report->text_gzip() : report->text(), report, gzipped);
     });
-    http.Get(R"(/runs/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
+    get(R"(/runs/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
       const db::Reader& db = *lease;
       const View now = view(db);
@@ -449,14 +518,14 @@ struct Server::Impl {
       page_headers(response);
       if (takes_gzip(request)) {
         auto page = std::make_shared<const std::string>(report->page_gzip(status_line(row)));
-        send_bytes(response, kPageType, *page, page, true);
+        send_bytes(request, response, kPageType, *page, page, true);
       } else {
         send_text(request, response, kPageType, report->page(status_line(row)));
       }
     });
     // several runs side by side: the report's own comparison (best-so-far curves overlaid,
     // best values side by side) above each run's section
-    http.Get("/compare", [this](const httplib::Request& request, httplib::Response& response) {
+    get("/compare", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
       const db::Reader& db = *lease;
       reports::ReportOptions report = options.report;
@@ -464,15 +533,15 @@ struct Server::Impl {
       const reports::ServedPage served{"", "<p><a href=\"/\">all runs</a></p>\n"};
       send_page(request, response, reports::render_report(reports::report_data(db, report), &served));
     });
-    http.Get(R"(/api/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
+    get(R"(/api/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
       const db::Reader& db = *lease;
       send_json(request, response, trial_json(db, trial_with_id(db, id_of(request))));
     });
-    http.Get(R"(/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
+    get(R"(/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
       send_page(request, response, trial_page(trial_with_id(*reader(), id_of(request))));
     });
-    http.Get(R"(/trials/(\d{1,18})/weights\.json)", [this](const httplib::Request& request, httplib::Response& response) {
+    get(R"(/trials/(\d{1,18})/weights\.json)", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
       const db::Reader& db = *lease;
       const db::TrialDetail trial = trial_with_id(db, id_of(request));
@@ -486,19 +555,19 @@ struct Server::Impl {
     });
 
     // a stored match played again: its page follows the replay, the API queues it
-    http.Get(R"(/trials/(\d{1,18})/matches/(\d{1,6}))", [this](const httplib::Request& request, httplib::Response& response) {
+    get(R"(/trials/(\d{1,18})/matches/(\d{1,6}))", [this](const httplib::Request& request, httplib::Response& response) {
       const auto lease = reader();
       const db::Reader& db = *lease;
       const ReplayKey key = replay_key(request);
       const db::TrialDetail trial = trial_with_id(db, key.trial);
       send_page(request, response, watch_page(trial, key, run_with_id(view(db), trial.summary.run_id), replays->options()));
     });
-    http.Get(R"(/api/trials/(\d{1,18})/matches/(\d{1,6})/replay)", [this](const httplib::Request& request,
+    get(R"(/api/trials/(\d{1,18})/matches/(\d{1,6})/replay)", [this](const httplib::Request& request,
                                                                           httplib::Response& response) {
       const ReplayKey key = replay_key(request);
       send_json(request, response, replay_json(key, replays->state(key, [&] { return replay_job(*reader(), key); })));
     });
-    http.Get(R"(/trials/(\d{1,18})/matches/(\d{1,6})/replay)", [this](const httplib::Request& request, httplib::Response& response) {
+    get(R"(/trials/(\d{1,18})/matches/(\d{1,6})/replay)", [this](const httplib::Request& request, httplib::Response& response) {
       const ReplayKey key = replay_key(request);
       const std::shared_ptr<const std::string> page = replays->page(key);
       if (!page) {
@@ -510,7 +579,7 @@ struct Server::Impl {
       if (takes_gzip(request)) {
         send_text(request, response, kPageType, *page);
       } else {
-        send_bytes(response, kPageType, *page, page, false);
+        send_bytes(request, response, kPageType, *page, page, false);
       }
     });
 
@@ -554,7 +623,8 @@ struct Server::Impl {
   StoredState stored;
   ReportCache reports_cache;
   std::unique_ptr<ReplayQueue> replays;
-  httplib::Server http;
+  std::counting_semaphore<kMaxThreads> working;  // the --threads work slots
+  DeadlineServer http;
 };
 
 Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
@@ -563,7 +633,12 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
     throw std::invalid_argument("--threads " + std::to_string(impl_->options.threads) + ": must be >= 1");
   }
   impl_->replays = std::make_unique<ReplayQueue>(impl_->options.replays);
-  const int threads = impl_->options.threads;
+  if (impl_->options.threads > kMaxThreads) {
+    throw std::invalid_argument("--threads " + std::to_string(impl_->options.threads) + ": must be at most " +
+                                std::to_string(kMaxThreads));
+  }
+  if (!(impl_->options.request_seconds > 0)) throw std::invalid_argument("the request time must be positive");
+  const int threads = impl_->options.threads + kReadingConnections;
   impl_->http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
   // one request per connection: a browser polling every 2 s must not hold a thread between polls
   impl_->http.set_keep_alive_max_count(1);

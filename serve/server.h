@@ -13,11 +13,18 @@
 
 namespace teamtune::serve {
 
+// The most --threads: requests worked on at once.
+inline constexpr int kMaxThreads = 256;
+
 struct ServeOptions {
   std::filesystem::path db;
   std::string host = "127.0.0.1";
   int port = 8080;                 // 0: a free port, which bind() returns
-  int threads = 8;                 // requests answered at once; more wait in the queue
+  int threads = 8;                 // requests answered at once (1 to kMaxThreads); more wait in the queue
+  // A request must arrive whole within this long of its connection being taken up, or the
+  // connection is closed: a client sending its headers a byte at a time holds a thread no
+  // longer (docs/SERVE.md, "Slow clients"). Each read also waits at most 5 s.
+  double request_seconds = 5;
   reports::ReportOptions report;   // a run page's settings (catalogue order, default weights)
   ReplayOptions replays;           // stored matches played again for the replay viewer
 };

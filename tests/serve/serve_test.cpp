@@ -1,7 +1,11 @@
 // teamtune serve: the live figures, and the real server on loopback answering a real
 // trial database (the report's fixture runs, one of them named like an XSS attempt) while
 // a writer adds trials to it.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -515,6 +519,112 @@ TEST_F(ServeTest, AFloodOfRequestsWhileARealTuneWritesTrials) {
   ASSERT_TRUE(run);
   EXPECT_EQ(run->trial_count, 12);
   EXPECT_EQ(get_json("/api/runs/" + std::to_string(run->id) + "/activity")["trials"], 12);
+}
+
+// A client that sends its request a byte every 100 ms, each within the read timeout, on a
+// socket of its own; returns how long the server kept the connection (or `give_up` when
+// it never closed it).
+std::chrono::duration<double> trickle(int port, std::chrono::duration<double> give_up) {
+  const int sock = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const auto start = std::chrono::steady_clock::now();
+  if (::connect(sock, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
+    ::close(sock);
+    return std::chrono::duration<double>(0);
+  }
+  const std::string request = "GET /api/runs HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: " + std::string(1000, 'a') + "\r\n\r\n";
+  for (const char byte : request) {
+    if (std::chrono::steady_clock::now() - start > give_up) break;
+    pollfd closed{sock, POLLIN, 0};
+    if (::poll(&closed, 1, 0) > 0 || ::send(sock, &byte, 1, MSG_NOSIGNAL) != 1) {
+      ::close(sock);
+      return std::chrono::steady_clock::now() - start;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ::close(sock);
+  return give_up;
+}
+
+// Eight trickling clients held every thread of the default --threads: ordinary requests
+// timed out. Now each loses its connection at the request deadline (5 s), and the others
+// are answered meanwhile, by the threads beyond --threads that read requests.
+TEST_F(ServeTest, TricklingClientsLoseTheirConnectionAndOthersAreAnswered) {
+  constexpr int kTricklers = 12;  // more than the default 8 threads
+  std::vector<std::chrono::duration<double>> kept(kTricklers);
+  std::vector<std::thread> tricklers;
+  for (int i = 0; i < kTricklers; ++i) {
+    tricklers.emplace_back([&, i] { kept[static_cast<std::size_t>(i)] = trickle(port_, std::chrono::seconds(15)); });
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  for (int i = 0; i < 3; ++i) {
+    httplib::Client ordinary("127.0.0.1", port_);
+    ordinary.set_connection_timeout(3);
+    ordinary.set_read_timeout(3);
+    const httplib::Result result = ordinary.Get("/api/runs");
+    ASSERT_TRUE(result) << "request " << i << ": " << httplib::to_string(result.error());
+    EXPECT_EQ(result->status, 200);
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
+  for (std::thread& t : tricklers) t.join();
+  for (const auto& seconds : kept) {
+    EXPECT_GT(seconds.count(), 4.0);   // the deadline, not sooner
+    EXPECT_LT(seconds.count(), 10.0);  // and not never
+  }
+}
+
+// One range, within the body, or 416: 800 overlapping ranges were honoured (800 MB for a
+// 7 KB request) and a range past the end was read past the body.
+TEST_F(ServeTest, RangesAreOneAtATimeAndNeverPastTheBody) {
+  // a body that stays the same from one request to the next (/api/runs says the time)
+  const std::string weights = "/trials/" + std::to_string(best_trial()) + "/weights.json";
+  const std::string body = client().Get(weights)->body;
+  ASSERT_GT(body.size(), 100U);
+  const auto ranged = [&](const std::string& range) { return client().Get(weights, httplib::Headers{{"Range", range}}); };
+  const httplib::Result first = ranged("bytes=0-9");
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->status, 206);
+  EXPECT_EQ(first->body, body.substr(0, 10));
+  EXPECT_EQ(first->get_header_value("Content-Range"), "bytes 0-9/" + std::to_string(body.size()));
+  const httplib::Result clamped = ranged("bytes=5-999999");
+  ASSERT_TRUE(clamped);
+  EXPECT_EQ(clamped->status, 206);
+  EXPECT_EQ(clamped->body, body.substr(5));
+  EXPECT_EQ(clamped->get_header_value("Content-Range"),
+            "bytes 5-" + std::to_string(body.size() - 1) + "/" + std::to_string(body.size()));
+  const httplib::Result tail = ranged("bytes=-4");
+  ASSERT_TRUE(tail);
+  EXPECT_EQ(tail->body, body.substr(body.size() - 4));
+  std::string many = "bytes=0-999999";
+  for (int i = 1; i < 800; ++i) many += ",0-999999";
+  for (const std::string& refused : {many, std::string("bytes=0-1,5-6"), std::string("bytes=999999-")}) {
+    const httplib::Result result = ranged(refused);
+    ASSERT_TRUE(result) << refused.substr(0, 40);
+    EXPECT_EQ(result->status, 416) << refused.substr(0, 40);
+    EXPECT_EQ(result->get_header_value("Content-Range"), "bytes */" + std::to_string(body.size()));
+    EXPECT_LT(result->body.size(), 200U);
+  }
+}
+
+// A trial without its weights: 500 "internal error: map::at" before; now the reason.
+TEST_F(ServeTest, ATrialWithoutItsWeightsIsNamedNotAnInternalError) {
+  const std::int64_t trial = best_trial();
+  const std::string remove = "sqlite3 " + db_.string() + " \"DELETE FROM trial_params WHERE trial_id = " +
+                             std::to_string(trial) + "\"";
+  ASSERT_EQ(std::system(remove.c_str()), 0) << remove;
+  const std::int64_t run = run_id("overnight");
+  const json error = get_json("/api/runs/" + std::to_string(run), 503);
+  EXPECT_NE(error["error"].get<std::string>().find("trial " + std::to_string(trial) + ": weight "), std::string::npos)
+      << error;
+  EXPECT_NE(error["error"].get<std::string>().find(" is not stored"), std::string::npos) << error;
+  const httplib::Result page = client().Get("/runs/" + std::to_string(run));
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 503);
+  EXPECT_NE(page->body.find(" is not stored"), std::string::npos) << page->body;
+  EXPECT_EQ(get_json("/api/runs")["runs"].size(), 2U);  // the rest is served as before
 }
 
 TEST_F(ServeTest, AReplayIsPlayedAgainAndAMismatchIsShown) {
