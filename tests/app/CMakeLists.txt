@@ -55,3 +55,11 @@ target_compile_definitions(app_mpi_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:t
   OTHER_BUILD="$<TARGET_FILE:mpi_other_build>" SILENT_PLAYER="$<TARGET_FILE:mpi_silent_player>"
   SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(app_mpi_test teamtune mpi_other_build mpi_silent_player)
+
+# What a hostile but realistic user tries (docs/RELIABILITY.md, cases 12-21): outputs at
+# devices, FIFOs and links, outputs that are inputs, extreme learning options, huge
+# counts, a database link, a full disk (a tmpfs, as root), a trial without its weights
+teamtune_test(app_outputs_and_bounds_test SOURCES outputs_and_bounds_test.cpp
+  LIBS SQLiteCpp SQLite::SQLite3 nlohmann_json::nlohmann_json TIMEOUT 300)
+target_compile_definitions(app_outputs_and_bounds_test PRIVATE TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>")
+add_dependencies(app_outputs_and_bounds_test teamtune)

@@ -29,13 +29,19 @@ inline std::string read_file(const std::string& path) {
   return text.str();
 }
 
+// The binary under test: the build's, or TEAMTUNE_TEST_BINARY when set (the same tests
+// run against another build, e.g. one from before a fix).
+inline std::string teamtune_binary() {
+  const char* other = std::getenv("TEAMTUNE_TEST_BINARY");
+  return other != nullptr && *other != '\0' ? other : TEAMTUNE_BINARY;
+}
+
 // `arguments` is a shell fragment appended to the binary's path.
 inline CommandOutput teamtune(const std::string& arguments) {
   static int counter = 0;
   const std::string base = ::testing::TempDir() + "/teamtune_cli_" + std::to_string(::getpid()) + "_" +
                            std::to_string(counter++);
-  const std::string command =
-      std::string(TEAMTUNE_BINARY) + " " + arguments + " > " + base + ".out 2> " + base + ".err";
+  const std::string command = teamtune_binary() + " " + arguments + " > " + base + ".out 2> " + base + ".err";
   const int status = std::system(command.c_str());
   CommandOutput output;
   output.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
