@@ -14,7 +14,6 @@
 #include "app/tabular.h"
 #include "db/reader.h"
 #include "tuner/profile.h"
-#include "tuner/run_config.h"
 
 namespace teamtune::app {
 namespace {
@@ -268,6 +267,24 @@ void print_trial_table(const db::TrialDetail& trial, const std::vector<db::Store
   }
 }
 
+// Every trial of a run is stored with the same weights (the tuner stores all of them); one
+// without some of them (the file changed by hand) is named as reproduce names it, not
+// shown with holes. Compared with another trial of its run.
+void check_weights_stored(const db::Reader& reader, const db::TrialDetail& trial, const std::string& source) {
+  for (const db::TrialSummary& other : reader.trials(trial.summary.run_id, db::TrialOrder::kNumber)) {
+    if (other.id == trial.summary.id) continue;
+    const auto another = reader.trial(other.id);
+    if (!another) return;
+    for (const db::TrialParam& weight : another->params) {
+      const bool stored = std::any_of(trial.params.begin(), trial.params.end(), [&](const db::TrialParam& param) {
+        return param.situation == weight.situation && param.goal == weight.goal;
+      });
+      if (!stored) throw std::invalid_argument(source + ": weight " + weight.situation + "." + weight.goal + " is not stored");
+    }
+    return;
+  }
+}
+
 int show_trial(const db::Reader& reader, const TrialsOptions& options) {
   const auto trial = reader.trial(*options.trial_id);
   if (!trial) {
@@ -278,9 +295,7 @@ int show_trial(const db::Reader& reader, const TrialsOptions& options) {
   // are shown with --matches in a table or JSON (CSV keeps the one table of before)
   const std::vector<db::StoredBlock> blocks = reader.blocks(trial->summary.id, options.matches);
   const std::string source = reader.file().string() + ": trial " + std::to_string(trial->summary.id);
-  // every trial is stored with all its weights; one without some of them (the file changed
-  // by hand) is named as reproduce names it, not shown with holes
-  tuner::weights_of(trial->params, tuner::RunConfig{}, source);
+  check_weights_stored(reader, *trial, source);
   // A table shows damaged stored statistics as their text (to look at them), so there
   // a profile that cannot be read is a note in its place; CSV and JSON refuse it.
   ProfileView profile;

@@ -145,7 +145,7 @@ TEST_F(LearningRunTest, EvaluationsAreStoredWithTheRunNumberedAfterTheEarlierOne
 TEST_F(LearningRunTest, BadInputNamesTheFlagOrTheFile) {
   TrainOptions noisy = train_options("p.json");
   noisy.noise = -1;
-  EXPECT_EQ(refusal([&] { train_and_store(noisy, database_); }), "--noise = -1.000000: must be >= 0");
+  EXPECT_EQ(refusal([&] { train_and_store(noisy, database_); }), "--noise = -1: must be >= 0");
   EXPECT_FALSE(std::filesystem::exists(database_));
 
   EvaluateOptions hand_coded_only = evaluate_options(0);

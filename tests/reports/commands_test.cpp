@@ -68,7 +68,7 @@ TEST_F(ReportCommandTest, BadInputExitsWith2InOneLineAndWritesNothing) {
       {"--db " + not_sqlite + " -o " + page(), not_sqlite + ": not a SQLite database"},
       {"--db " + db + " --run nightly -o " + page(), db + ": no run named or numbered 'nightly'"},
       {"--db " + db + " --run overnight --run 99 -o " + page(), db + ": no run named or numbered '99'"},
-      {"--db " + db + " --top 0 -o " + page(), "--top: Value 0 not in range"},
+      {"--db " + db + " --top 0 -o " + page(), "--top: 0: must be at least 1"},
   };
   for (const Case& c : cases) {
     const auto result = teamtune("report " + c.arguments);
