@@ -43,7 +43,6 @@ inline constexpr CountBound kTrialCount{1, 10000000, "a resumed run reads every 
 inline constexpr CountBound kBlockCount{1, 1000, "race blocks multiply the matches of a trial"};
 inline constexpr CountBound kPopulationCount{1, 10000, "a generation is played as one batch"};
 inline constexpr CountBound kRowCount{1, 1000000, "rows of a table"};
-inline constexpr CountBound kRepeatCount{1, 100000, "the measurements are kept in memory"};
 // Checks `option`'s text against `bound` as it is typed, before CLI11 converts it (read as
 // 64 bits: a value past an int is refused by the bound, never wrapped), so before
 // anything is allocated or created, and says the bound and its reason in --help.
