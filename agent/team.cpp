@@ -32,7 +32,7 @@ TeamSpec parse_team_spec(std::string_view text) {
     }
   }
   if (text.size() > 5 && text.substr(text.size() - 5) == ".json") {
-    return TeamSpec{std::string(text), true, evaluator::Weights::from_file(std::string(text))};
+    return TeamSpec{std::string(text), true, evaluator::Weights::from_file(std::string(text)), nullptr};
   }
   std::string choices;
   for (const std::string& name : builtin_team_names()) choices += (choices.empty() ? "" : ", ") + name;

@@ -709,13 +709,13 @@ std::vector<ValidationRequest> TuneSession::wanted_validations() const {
   if (best_.trial_id) {
     const auto trial = reader_.trial(*best_.trial_id);
     wanted.push_back({"best", weights_of(trial->params, config_, "trial " + std::to_string(*best_.trial_id)),
-                      best_.trial_id, config_.validation_matches});
+                      best_.trial_id, config_.validation_matches, nullptr});
   }
   const evaluator::Weights& defaults = evaluator::Weights::defaults();
-  wanted.push_back({"default", defaults, std::nullopt, config_.validation_matches});
+  wanted.push_back({"default", defaults, std::nullopt, config_.validation_matches, nullptr});
   if (config_.start.values() != defaults.values() ||
       config_.start.settings().expected_utility != defaults.settings().expected_utility) {
-    wanted.push_back({"start", config_.start, std::nullopt, config_.validation_matches});
+    wanted.push_back({"start", config_.start, std::nullopt, config_.validation_matches, nullptr});
   }
   return wanted;
 }
