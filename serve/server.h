@@ -23,7 +23,7 @@ struct ServeOptions {
   int threads = 8;                 // requests answered at once (1 to kMaxThreads); more wait in the queue
   // A request must arrive whole within this long of its connection being taken up, or the
   // connection is closed: a client sending its headers a byte at a time holds a thread no
-  // longer (docs/SERVE.md, "Slow clients"). Each read also waits at most 5 s.
+  // longer (docs/SERVE.md, "Safety"). Each read also waits at most 5 s.
   double request_seconds = 5;
   reports::ReportOptions report;   // a run page's settings (catalogue order, default weights)
   ReplayOptions replays;           // stored matches played again for the replay viewer
