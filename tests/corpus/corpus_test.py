@@ -228,15 +228,17 @@ def check_serve(serve, teamtune, expand):
             try:
                 connection.request("GET", request["path"], headers=request.get("headers", {}))
                 response = connection.getresponse()
-                body = response.read().decode("utf-8", "replace")
+                # no more than the case allows, and a little: an answer of 800 MB is read no further
+                limit = request.get("max_bytes", 1 << 24)
+                body = response.read(limit + 1).decode("utf-8", "replace")
                 if response.status != request["status"]:
                     problems.append("%s: status %d, expected %d" % (request["path"], response.status, request["status"]))
                 for word in request.get("words", []):
                     if word not in body:
                         problems.append("%s: the body lacks %r" % (request["path"], word))
-                if len(body) > request.get("max_bytes", 1 << 30):
-                    problems.append("%s: %d bytes answered" % (request["path"], len(body)))
-            except OSError as e:
+                if len(body) > limit:
+                    problems.append("%s: more than %d bytes answered" % (request["path"], limit))
+            except (OSError, http.client.HTTPException) as e:
                 problems.append("%s: not answered within %s s (%s)" % (request["path"], request.get("within", 10), e))
             finally:
                 connection.close()
@@ -272,7 +274,10 @@ def main():
                     skipped += 1
                     print("skip %s: %s" % (case["name"], without_root))
                     continue
-                problems = check(case, teamtune, files, work)
+                try:
+                    problems = check(case, teamtune, files, work)
+                except Exception as e:  # the runner's own trouble with what came back
+                    problems = ["the runner failed on it: %r" % e]
                 if problems:
                     failed += 1
                     print("FAIL %s: %s" % (case["name"], "; ".join(problems)))
