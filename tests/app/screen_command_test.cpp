@@ -112,7 +112,7 @@ TEST(ScreenCommand, BadInputIsOneLineExitTwoAndCreatesNoFile) {
   const std::vector<std::pair<std::string, std::string>> cases{
       {"--levels 5", "--levels 5: must be even and at least 2"},
       {"--trajectories 1", "--trajectories: 1: must be at least 2"},
-      {"--trajectories 5000000", "--trajectories 5000000: at most 1000"},
+      {"--trajectories 5000000", "--trajectories: 5000000: must be at most 1000"},
       {"--situations nowhere", "nowhere"},
       {"--max-matches 100", "--max-matches = 100: the screen's 10 trajectories x 100 points x 4 matches need 4000"},
       {"--lower 2 --upper 1", "--lower"},
