@@ -7,6 +7,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(TEAMTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The release preset (what dev.sh and CI build) turns warnings into errors, so that a new
+# warning fails CI instead of scrolling past; other compilers than Debian's may warn of
+# other things, so it is off by default.
+option(TEAMTUNE_WERROR "Treat compiler warnings as errors" OFF)
 # The fuzz preset: clang, every library instrumented for libFuzzer (and ASan + UBSan), and
 # the fuzz targets of tests/fuzz/ (docs/RELIABILITY.md, "Fuzzing").
 option(TEAMTUNE_FUZZ "Build the libFuzzer targets (clang)" OFF)
@@ -22,17 +26,22 @@ include(cmake/teamtune_options.cmake)
 include(cmake/teamtune_dependencies.cmake)
 
 add_subdirectory(base)
+add_subdirectory(pitch)
+add_subdirectory(gng)
 add_subdirectory(evaluator)
 add_subdirectory(agent)
 add_subdirectory(db)
 add_subdirectory(simcore)
 add_subdirectory(measure)
+add_subdirectory(learning)
+add_subdirectory(process)
+add_subdirectory(execution)
 add_subdirectory(tuner)
+add_subdirectory(analysis)
 if(TEAMTUNE_REPORTS)
   add_subdirectory(reports)
   add_subdirectory(serve)
 endif()
-add_subdirectory(learning)
 add_subdirectory(app)
 
 if(TEAMTUNE_BUILD_TESTS)

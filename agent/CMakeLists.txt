@@ -28,5 +28,5 @@ add_library(teamtune_agent
   ${CMAKE_CURRENT_BINARY_DIR}/kick_policy_data.cpp)
 target_include_directories(teamtune_agent PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_agent
-  PUBLIC teamtune_evaluator Eigen3::Eigen
-  PRIVATE teamtune_options nlohmann_json::nlohmann_json)
+  PUBLIC teamtune_evaluator teamtune_gng teamtune_pitch Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE teamtune_options)

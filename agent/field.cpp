@@ -6,7 +6,7 @@
 
 namespace teamtune::agent {
 
-Eigen::Vector2d flag_position(Flag flag, const base::FieldGeometry& field) {
+Eigen::Vector2d flag_position(Flag flag, const pitch::FieldGeometry& field) {
   const double x = field.length / 2;
   const double y = field.width / 2;
   const double post = field.goal_width / 2;

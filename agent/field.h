@@ -8,7 +8,7 @@
 namespace teamtune::agent {
 
 // The landmark's position in the own frame (z = 0, all flags lie on the ground).
-Eigen::Vector2d flag_position(Flag flag, const base::FieldGeometry& field);
+Eigen::Vector2d flag_position(Flag flag, const pitch::FieldGeometry& field);
 
 // Relative position (own frame, m) of a polar sighting.
 Eigen::Vector3d to_cartesian(const Polar& polar);

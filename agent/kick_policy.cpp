@@ -25,7 +25,7 @@ struct KickPolicyNode {
 
 struct KickPolicyFields {
   nlohmann::json training = nlohmann::json::object();
-  base::GrowingNeuralGasConfig gng;
+  gng::GrowingNeuralGasConfig gng;
   std::int64_t signals = 0;
   std::vector<KickPolicyNode> nodes;
   std::vector<std::array<int, 3>> edges;  // node a, node b, age
@@ -94,7 +94,7 @@ KickAction KickPolicy::mean_action(const KickFeatures& features) const {
 }
 
 nlohmann::json kick_policy_to_json(const KickPolicy& policy) {
-  const base::GrowingNeuralGas& network = policy.network;
+  const gng::GrowingNeuralGas& network = policy.network;
   KickPolicyFields d{policy.training, network.config(), network.signals(), {}, {}};
   for (int i = 0; i < network.size(); ++i) {
     const std::span<const double> position = network.position(i);
@@ -107,7 +107,7 @@ nlohmann::json kick_policy_to_json(const KickPolicy& policy) {
     node.value = outputs[2 * kKickActionCount];
     d.nodes.push_back(node);
   }
-  for (const base::GrowingNeuralGas::Edge& edge : network.edges()) d.edges.push_back({edge.a, edge.b, edge.age});
+  for (const gng::GrowingNeuralGas::Edge& edge : network.edges()) d.edges.push_back({edge.a, edge.b, edge.age});
   return base::write_document(d);
 }
 
@@ -129,13 +129,13 @@ KickPolicy kick_policy_from_json(const nlohmann::json& document, const std::stri
     outputs.insert(outputs.end(), node.log_sigma.begin(), node.log_sigma.end());
     outputs.push_back(node.value);
   }
-  std::vector<base::GrowingNeuralGas::Edge> edges;
+  std::vector<gng::GrowingNeuralGas::Edge> edges;
   for (const auto& [a, b, age] : d.edges) edges.push_back({a, b, age});
-  base::GrowingNeuralGasConfig gng = d.gng;
+  gng::GrowingNeuralGasConfig gng = d.gng;
   gng.dimension = kKickFeatureCount;
   gng.outputs = kKickPolicyOutputs;
   try {
-    return KickPolicy{base::GrowingNeuralGas(gng, std::move(positions), std::move(errors), std::move(outputs),
+    return KickPolicy{gng::GrowingNeuralGas(gng, std::move(positions), std::move(errors), std::move(outputs),
                                              std::move(edges), d.signals),
                       d.training};
   } catch (const std::invalid_argument& e) {

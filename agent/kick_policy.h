@@ -13,7 +13,7 @@
 #include <string>
 
 #include "agent/kick_approach.h"
-#include "base/growing_neural_gas.h"
+#include "gng/growing_neural_gas.h"
 
 namespace teamtune::agent {
 
@@ -23,7 +23,7 @@ inline constexpr int kKickPolicyVersion = 3;
 inline constexpr int kKickPolicyOutputs = 2 * kKickActionCount + 1;
 
 struct KickPolicy {
-  base::GrowingNeuralGas network;  // dimension kKickFeatureCount, kKickPolicyOutputs per node
+  gng::GrowingNeuralGas network;  // dimension kKickFeatureCount, kKickPolicyOutputs per node
   nlohmann::json training;         // how it was trained: an object, as learning/ wrote it
 
   KickAction mean_action(const KickFeatures& features) const;

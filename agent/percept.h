@@ -9,7 +9,7 @@
 #include <array>
 #include <cstdint>
 
-#include "base/field_geometry.h"
+#include "pitch/field_geometry.h"
 
 namespace teamtune::agent {
 
@@ -80,7 +80,7 @@ struct GameState {
   bool left_side = true;     // informational only: the frame is already our own
   int unum = 1;              // our uniform number; 1 is the goalie
   int players_per_team = 11;
-  base::FieldGeometry field;         // the pitch as drawn for this match
+  pitch::FieldGeometry field;         // the pitch as drawn for this match
   double kick_margin = 0.07;         // m, kickable if centre distance <= radii + margin
   double step = 0.01;                // s, simulator step
   double action_latency = 0.1;       // s from sending a command to its effect

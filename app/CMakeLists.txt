@@ -22,7 +22,7 @@ add_library(teamtune_app_commands STATIC
   worker_command.cpp)
 target_include_directories(teamtune_app_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_app_commands
-  PUBLIC teamtune_simcore teamtune_measure teamtune_agent teamtune_learning teamtune_db teamtune_tuner CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC teamtune_simcore teamtune_measure teamtune_agent teamtune_learning teamtune_db teamtune_tuner teamtune_analysis CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE teamtune_options)
 # Without reports/ (TEAMTUNE_REPORTS=OFF) report, replay and match --replay refuse to run
 # (reports/support.h). Only this target sees the definition, so toggling the option

@@ -5,7 +5,7 @@
 #include "app/command.h"
 #include "base/files.h"
 #include "db/reader.h"
-#include "tuner/progress.h"
+#include "process/progress.h"
 #include "tuner/run_config.h"
 
 namespace teamtune::app {
@@ -39,7 +39,7 @@ int run_best(const BestOptions& options) {
   base::write_file_atomically(options.output, text);
   std::cout << "wrote " << options.output << ": trial " << trial->summary.number << " (id " << trial->summary.id
             << ") of run '" << run->name << "', objective "
-            << tuner::objective_text(trial->summary.objective, trial->summary.standard_error) << '\n';
+            << process::objective_text(trial->summary.objective, trial->summary.standard_error) << '\n';
   return kExitOk;
 }
 

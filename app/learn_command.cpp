@@ -230,7 +230,7 @@ int run_evaluate_kick(const EvaluateKickOptions& options) {
     double hand_coded_floor = 0;
     double learned_floor = 0;
   };
-  std::vector<Row> rows{{"still", 1}, {"rolling", 1}, {"still", 10}, {"rolling", 10}};
+  std::vector<Row> rows{{"still", 1, {}, {}}, {"rolling", 1, {}, {}}, {"still", 10, {}, {}}, {"rolling", 10, {}, {}}};
   for (Row& row : rows) {
     learning::KickTaskConfig config;
     config.still = std::string_view(row.ball) == "still";

@@ -10,7 +10,7 @@
 
 #include "app/command.h"
 #include "base/field_error.h"
-#include "tuner/mpi_executor.h"
+#include "execution/mpi_executor.h"
 
 namespace {
 
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   // started by mpirun, every rank meets the same bad input: rank 0 alone says so. The
   // others wait a little before they exit: the launcher kills the whole job when the first
   // rank exits with an error, and on a busy machine that could be before rank 0 has said it.
-  const int launcher_rank = teamtune::tuner::launcher_rank().value_or(0);
+  const int launcher_rank = teamtune::execution::launcher_rank().value_or(0);
   std::ostream& bad_input = launcher_rank == 0 ? std::cerr : quiet_stream();
   const auto bad_input_exit = [launcher_rank] {
     if (launcher_rank > 0) std::this_thread::sleep_for(std::chrono::seconds(5));

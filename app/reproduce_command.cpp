@@ -17,7 +17,7 @@ struct ReproduceOptions {
 };
 
 int run_reproduce(const ReproduceOptions& options) {
-  const std::unique_ptr<tuner::MpiWorld> cluster = options.executor.join_cluster();
+  const std::unique_ptr<execution::MpiWorld> cluster = options.executor.join_cluster();
   if (cluster && !cluster->coordinator()) return cluster->serve();
   const db::Reader reader(options.db_path);
   const auto trial = reader.trial(options.trial_id);

@@ -12,7 +12,7 @@
 #include "app/tuner_support.h"
 #include "db/reader.h"
 #include "tuner/run_config.h"
-#include "tuner/screen.h"
+#include "analysis/screen.h"
 
 namespace teamtune::app {
 namespace {
@@ -57,10 +57,10 @@ tuner::RunConfig screen_config(const ScreenOptions& options) {
   return config;
 }
 
-Tabular effects_table(const std::vector<tuner::ScreenRow>& rows, std::optional<int> top) {
+Tabular effects_table(const std::vector<analysis::ScreenRow>& rows, std::optional<int> top) {
   Tabular table;
   table.columns = {{"rank"}, {"situation"}, {"goal"}, {"mu_star", 4}, {"mu_star_se", 4}, {"mu", 4}, {"sigma", 4}, {"effects"}};
-  for (const tuner::ScreenRow& row : rows) {
+  for (const analysis::ScreenRow& row : rows) {
     if (top && row.rank > *top) break;
     table.rows.push_back({row.rank, row.situation, row.goal, row.effects.mu_star, row.effects.mu_star_se, row.effects.mu,
                           row.effects.sigma, row.effects.effects});
@@ -72,7 +72,7 @@ Tabular effects_table(const std::vector<tuner::ScreenRow>& rows, std::optional<i
 int print_results(const ScreenOptions& options, std::optional<int> top) {
   const db::Reader reader(options.db_path);
   const StoredRun run = stored_run_of_kind(reader, options.run, tuner::kScreenAlgorithm, "a screen");
-  print_tabular(std::cout, effects_table(tuner::stored_screen(reader, run.id, run.config), top), parse_format(options.format));
+  print_tabular(std::cout, effects_table(analysis::stored_screen(reader, run.id, run.config), top), parse_format(options.format));
   return kExitOk;
 }
 

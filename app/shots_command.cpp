@@ -15,7 +15,7 @@
 #include "base/files.h"
 #include "base/text.h"
 #include "measure/shot_quality.h"
-#include "tuner/match_executor.h"
+#include "execution/match_executor.h"
 
 namespace teamtune::app {
 namespace {
@@ -55,13 +55,13 @@ std::vector<Pairing> parse_pairings(const std::string& text) {
 }
 
 // `matches` per pairing from `first_seed` on, the two teams swapping sides every match
-std::vector<tuner::MatchTask> tasks_of(const std::vector<Pairing>& pairings, int matches, std::uint64_t first_seed,
+std::vector<execution::MatchTask> tasks_of(const std::vector<Pairing>& pairings, int matches, std::uint64_t first_seed,
                                        const std::string& what) {
-  std::vector<tuner::MatchTask> tasks;
+  std::vector<execution::MatchTask> tasks;
   for (const Pairing& pairing : pairings) {
     for (int i = 0; i < matches; ++i) {
       const bool swapped = i % 2 == 1;
-      tuner::MatchTask task;
+      execution::MatchTask task;
       task.seed = first_seed + static_cast<std::uint64_t>(i / 2);
       task.left = swapped ? pairing.second : pairing.first;
       task.right = swapped ? pairing.first : pairing.second;
@@ -79,13 +79,13 @@ struct Shots {
 };
 
 // in chunks, so that the terminal hears how far it is
-Shots play_shots(tuner::MatchExecutor& executor, const simcore::MatchConfig& config,
-                 const std::vector<tuner::MatchTask>& tasks, const std::string& what) {
+Shots play_shots(execution::MatchExecutor& executor, const simcore::MatchConfig& config,
+                 const std::vector<execution::MatchTask>& tasks, const std::string& what) {
   constexpr std::size_t kChunk = 40;
   Shots shots;
   for (std::size_t from = 0; from < tasks.size(); from += kChunk) {
-    const std::span<const tuner::MatchTask> chunk(tasks.data() + from, std::min(kChunk, tasks.size() - from));
-    const std::vector<tuner::MatchOutcome> outcomes = executor.play(config, chunk);
+    const std::span<const execution::MatchTask> chunk(tasks.data() + from, std::min(kChunk, tasks.size() - from));
+    const std::vector<execution::MatchOutcome> outcomes = executor.play(config, chunk);
     for (std::size_t i = 0; i < outcomes.size(); ++i) {
       if (!outcomes[i].played) {
         throw base::Failure(outcomes[i].failures.empty() ? chunk[i].label + ": not played"
@@ -123,7 +123,7 @@ std::pair<double, double> log_losses(const std::vector<double>& predicted, const
 }
 
 int run_fit(const ShotsOptions& options) {
-  const std::unique_ptr<tuner::MpiWorld> cluster = options.executor.join_cluster();
+  const std::unique_ptr<execution::MpiWorld> cluster = options.executor.join_cluster();
   if (cluster && !cluster->coordinator()) return cluster->serve();
   if (options.matches < 2) throw base::field_error("", "--matches", std::to_string(options.matches), "must be >= 2");
   if (options.held_out_matches < 2) {

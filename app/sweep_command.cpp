@@ -11,7 +11,7 @@
 #include "app/tuner_support.h"
 #include "db/reader.h"
 #include "tuner/run_config.h"
-#include "tuner/sweep.h"
+#include "analysis/sweep.h"
 
 namespace teamtune::app {
 namespace {
@@ -49,7 +49,7 @@ tuner::RunConfig sweep_config(const SweepOptions& options) {
 // Per point its weights and, per measure, the mean with its 95 % interval and the paired
 // difference to the reference point with its interval; a table shows the objective's and
 // the goal difference's, CSV and JSON every measure's.
-Tabular response_table(const tuner::RunConfig& config, const tuner::SweepResponse& response) {
+Tabular response_table(const tuner::RunConfig& config, const analysis::SweepResponse& response) {
   Tabular table;
   table.columns.push_back({"trial"});
   for (const tuner::SweepAxis& axis : config.sweep) table.columns.push_back({tuner::weight_name(axis.situation, axis.goal), 4});
@@ -60,7 +60,7 @@ Tabular response_table(const tuner::RunConfig& config, const tuner::SweepRespons
       table.columns.push_back({m + suffix, 4, 0, in_table});
     }
   }
-  for (const tuner::SweepPoint& p : response.points) {
+  for (const analysis::SweepPoint& p : response.points) {
     std::vector<nlohmann::ordered_json> row{p.number};
     for (const double x : p.x) row.emplace_back(x);
     for (std::size_t m = 0; m < response.measures.size(); ++m) {
@@ -68,8 +68,8 @@ Tabular response_table(const tuner::RunConfig& config, const tuner::SweepRespons
         row.insert(row.end(), 6, nullptr);
         continue;
       }
-      const tuner::Band& band = p.measures[m];
-      const std::optional<tuner::Band>& d = p.differences[m];
+      const analysis::Band& band = p.measures[m];
+      const std::optional<analysis::Band>& d = p.differences[m];
       row.insert(row.end(), {band.mean, cell(band.low), cell(band.high), d ? nlohmann::ordered_json(d->mean) : nullptr,
                              d ? cell(d->low) : nullptr, d ? cell(d->high) : nullptr});
     }
@@ -82,7 +82,7 @@ int print_results(const SweepOptions& options) {
   const db::Reader reader(options.db_path);
   const StoredRun run = stored_run_of_kind(reader, options.run, tuner::kSweepAlgorithm, "a sweep");
   const tuner::RunConfig& config = run.config;
-  const tuner::SweepResponse response = tuner::stored_sweep(reader, run.id, config);
+  const analysis::SweepResponse response = analysis::stored_sweep(reader, run.id, config);
   const OutputFormat format = parse_format(options.format);
   if (format == OutputFormat::kTable && response.reference) {
     std::cout << "differences to trial " << *response.reference

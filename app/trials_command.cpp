@@ -12,7 +12,7 @@
 #include "app/command.h"
 #include "app/tabular.h"
 #include "db/reader.h"
-#include "tuner/profile.h"
+#include "analysis/profile.h"
 
 namespace teamtune::app {
 namespace {
@@ -149,8 +149,8 @@ Tabular match_rows(const std::vector<db::MatchRow>& matches, bool with_stats, co
 // trial given by --beside, else the run's trial of the default weights (if it is not this
 // one). Matches stored before profiles existed leave it empty.
 struct ProfileView {
-  tuner::TrialProfile profile;
-  std::optional<tuner::TrialProfile> beside;
+  analysis::TrialProfile profile;
+  std::optional<analysis::TrialProfile> beside;
   std::optional<std::int64_t> beside_id;
   std::string beside_label;  // "trial 1 (the default weights)"
   std::vector<std::string> contrasts;
@@ -159,11 +159,11 @@ struct ProfileView {
 ProfileView profile_view(const db::Reader& reader, const db::TrialDetail& trial, const TrialsOptions& options,
                          const std::string& source) {
   ProfileView view;
-  view.profile = tuner::profile_of(trial.matches, source);
+  view.profile = analysis::profile_of(trial.matches, source);
   std::optional<std::int64_t> other = options.beside;
   bool is_default = false;
   if (!other) {
-    other = tuner::default_weights_trial(reader, trial.summary.run_id);
+    other = analysis::default_weights_trial(reader, trial.summary.run_id);
     is_default = other.has_value();
     if (other == trial.summary.id) other.reset();
   }
@@ -172,11 +172,11 @@ ProfileView profile_view(const db::Reader& reader, const db::TrialDetail& trial,
   if (!beside) {
     throw std::invalid_argument(reader.file().string() + ": --beside " + std::to_string(*other) + ": no trial with that id");
   }
-  view.beside = tuner::profile_of(beside->matches, reader.file().string() + ": trial " + std::to_string(*other));
+  view.beside = analysis::profile_of(beside->matches, reader.file().string() + ": trial " + std::to_string(*other));
   view.beside_id = other;
   view.beside_label = "trial " + std::to_string(*other) + (is_default ? " (the default weights)" : "") + " of run '" +
                       base::terminal_text(beside->run_name) + "'";
-  view.contrasts = tuner::profile_contrasts(view.profile, *view.beside);
+  view.contrasts = analysis::profile_contrasts(view.profile, *view.beside);
   return view;
 }
 
@@ -187,8 +187,8 @@ Tabular profile_rows(const ProfileView& view) {
     table.columns.insert(table.columns.end(),
                          {{"beside_of_decisions", 3}, {"beside_chosen", 3}, {"beside_kicks"}, {"beside_success", 3}});
   }
-  const tuner::TrialProfile* beside = view.beside ? &*view.beside : nullptr;
-  for (const tuner::ProfileRow& row : tuner::profile_rows(view.profile, beside)) {
+  const analysis::TrialProfile* beside = view.beside ? &*view.beside : nullptr;
+  for (const analysis::ProfileRow& row : analysis::profile_rows(view.profile, beside)) {
     std::vector<nlohmann::ordered_json> cells{row.situation, row.situation_share, row.kind, row.choice_share,
                                               row.kicks,     cell(row.success)};
     if (view.beside) {
@@ -201,7 +201,7 @@ Tabular profile_rows(const ProfileView& view) {
 }
 
 void print_profile_table(const ProfileView& view, const std::string& error) {
-  const tuner::TrialProfile& p = view.profile;
+  const analysis::TrialProfile& p = view.profile;
   if (!error.empty()) {
     std::cout << "\nbehaviour profile: not shown: " << error << "\n";
     return;

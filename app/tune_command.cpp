@@ -9,7 +9,7 @@
 #include "app/command.h"
 #include "app/options.h"
 #include "app/tuner_support.h"
-#include "tuner/duration.h"
+#include "process/duration.h"
 #include "tuner/search.h"
 #include "tuner/tuner.h"
 #include "tuner/validation.h"
@@ -77,7 +77,7 @@ tuner::RunConfig run_config(const TuneOptions& options) {
   }
   config.stopping.max_evals = options.max_evals;
   config.stopping.max_matches = options.max_matches;
-  if (!options.max_time.empty()) config.stopping.max_time_seconds = tuner::parse_duration(options.max_time, "--max-time");
+  if (!options.max_time.empty()) config.stopping.max_time_seconds = process::parse_duration(options.max_time, "--max-time");
   if (!config.stopping.max_evals && !config.stopping.max_time_seconds && !config.stopping.max_matches) {
     config.stopping.max_evals = kDefaultMaxEvals;
   }
@@ -106,7 +106,7 @@ void print_held_out(const tuner::TuneRequest& request, std::int64_t run_id) {
     const db::StoredValidation* validation = find(label);
     if (validation == nullptr) continue;
     std::cout << "held-out '" << label << "' (" << validation->matches.size() << " matches): mean goal difference "
-              << tuner::objective_text(validation->objective, validation->standard_error);
+              << process::objective_text(validation->objective, validation->standard_error);
     if (request.config.opponents.size() > 1) {
       std::string list;
       for (const std::string& part : tuner::per_opponent_text(*validation, request.config)) {
@@ -131,18 +131,18 @@ void print_summary(const tuner::TuneRequest& request, const tuner::TuneOutcome& 
     case tuner::TuneEnd::kFinished: state = "finished (" + outcome.stop_reason + ")"; break;
     case tuner::TuneEnd::kAlreadyFinished: state = "was already finished; nothing to do"; break;
     case tuner::TuneEnd::kInterrupted:
-      state = std::string("interrupted by ") + tuner::signal_name(outcome.signal) +
+      state = std::string("interrupted by ") + process::signal_name(outcome.signal) +
               " after the trial in flight; the same command resumes it";
       break;
     case tuner::TuneEnd::kAborted:
-      state = std::string("stopped at once by a second ") + tuner::signal_name(outcome.signal) +
+      state = std::string("stopped at once by a second ") + process::signal_name(outcome.signal) +
               " (the trial in flight was not stored); the same command resumes it";
       break;
   }
   std::cout << run << " " << state << ": " << outcome.trials << " trials (" << outcome.failed << " failed)";
   if (outcome.best_trial_id) {
     std::cout << "; best trial " << *outcome.best_number << " (id " << *outcome.best_trial_id
-              << "): objective " << tuner::objective_text(outcome.best_objective, outcome.best_standard_error);
+              << "): objective " << process::objective_text(outcome.best_objective, outcome.best_standard_error);
   }
   std::cout << '\n';
   if (!outcome.validations.empty()) print_held_out(request, outcome.run_id);
@@ -173,11 +173,11 @@ int run_tune(const TuneOptions& options) {
 
 int play_tuning_run(const ExecutorOptions& executor, bool quiet, const std::function<tuner::TuneRequest()>& request_of,
                     const std::function<void()>& after_summary) {
-  const std::unique_ptr<tuner::MpiWorld> cluster = executor.join_cluster();
+  const std::unique_ptr<execution::MpiWorld> cluster = executor.join_cluster();
   if (cluster && !cluster->coordinator()) return cluster->serve();
   const tuner::TuneRequest request = request_of();
 
-  tuner::SignalWatch signals;
+  process::SignalWatch signals;
   // A second signal stops at once. Under MPI so does SIGTERM: that is what mpirun sends
   // every rank when it is interrupted, and it kills them a second later
   // (docs/CLUSTER.md, "Stopping").
@@ -186,10 +186,10 @@ int play_tuning_run(const ExecutorOptions& executor, bool quiet, const std::func
                                                return signals.count() >= 2 || (mpi && signals.signal() == SIGTERM);
                                              });
   // under mpirun stdout looks like a terminal, but mpirun passes it on line by line
-  const tuner::ProgressMode mode = quiet                                        ? tuner::ProgressMode::kQuiet
-                                   : !cluster && ::isatty(STDOUT_FILENO) != 0 ? tuner::ProgressMode::kTerminal
-                                                                                : tuner::ProgressMode::kLines;
-  tuner::Progress progress(mode, std::cout);
+  const process::ProgressMode mode = quiet                                        ? process::ProgressMode::kQuiet
+                                   : !cluster && ::isatty(STDOUT_FILENO) != 0 ? process::ProgressMode::kTerminal
+                                                                                : process::ProgressMode::kLines;
+  process::Progress progress(mode, std::cout);
   if (cluster) {
     char host[256] = {};
     ::gethostname(host, sizeof host - 1);

@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "base/files.h"
-#include "tuner/duration.h"
+#include "process/duration.h"
 
 namespace teamtune::app {
 
@@ -24,30 +24,30 @@ void ExecutorOptions::add_to(CLI::App& sub) {
                  "match retried, e.g. 90s, 5m (default: 60 s + half the match's simulated seconds)");
 }
 
-std::unique_ptr<tuner::MpiWorld> ExecutorOptions::join_cluster() const {
+std::unique_ptr<execution::MpiWorld> ExecutorOptions::join_cluster() const {
   if (executor != "mpi") return nullptr;
   if (workers != 0) {
     throw std::invalid_argument("--workers " + std::to_string(workers) +
                                 ": not with --executor mpi (the job's ranks play; choose how many with mpirun -np)");
   }
-  return tuner::MpiWorld::join("--executor mpi");
+  return execution::MpiWorld::join("--executor mpi");
 }
 
-std::unique_ptr<tuner::MatchExecutor> ExecutorOptions::make_executor(const simcore::MatchConfig& config,
-                                                                     tuner::MpiWorld* cluster, int cancel_fd,
+std::unique_ptr<execution::MatchExecutor> ExecutorOptions::make_executor(const simcore::MatchConfig& config,
+                                                                     execution::MpiWorld* cluster, int cancel_fd,
                                                                      std::function<bool()> abort_now) const {
-  const double timeout_seconds = match_timeout.empty() ? tuner::default_match_timeout_seconds(config)
-                                                       : tuner::parse_duration(match_timeout, "--match-timeout");
+  const double timeout_seconds = match_timeout.empty() ? execution::default_match_timeout_seconds(config)
+                                                       : process::parse_duration(match_timeout, "--match-timeout");
   if (cluster != nullptr) {
-    return std::make_unique<tuner::MpiExecutor>(*cluster, tuner::MpiExecutorOptions{timeout_seconds, cancel_fd, std::move(abort_now)});
+    return std::make_unique<execution::MpiExecutor>(*cluster, execution::MpiExecutorOptions{timeout_seconds, cancel_fd, std::move(abort_now)});
   }
-  tuner::WorkerPoolOptions options;
+  execution::WorkerPoolOptions options;
   options.command = {"/proc/self/exe", "worker"};
   options.workers = workers > 0 ? workers : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   options.match_timeout_seconds = timeout_seconds;
   options.cancel_fd = cancel_fd;
   options.abort_now = std::move(abort_now);
-  return std::make_unique<tuner::WorkerPool>(std::move(options));
+  return std::make_unique<execution::WorkerPool>(std::move(options));
 }
 
 StoredRun stored_run_of_kind(const db::Reader& reader, const std::string& name, const std::string& algorithm,

@@ -11,10 +11,10 @@
 #include "app/options.h"
 #include "db/reader.h"
 #include "simcore/match_config.h"
-#include "tuner/mpi_executor.h"
+#include "execution/mpi_executor.h"
 #include "tuner/run_config.h"
 #include "tuner/tuner.h"
-#include "tuner/worker_pool.h"
+#include "execution/worker_pool.h"
 
 namespace teamtune::app {
 
@@ -28,10 +28,10 @@ struct ExecutorOptions {
   // database). The caller returns serve()'s exit code when it is not the coordinator, and
   // keeps the world alive while it plays. Null with --executor local.
   // @throws std::invalid_argument as MpiWorld::join, or for --workers with mpi.
-  std::unique_ptr<tuner::MpiWorld> join_cluster() const;
+  std::unique_ptr<execution::MpiWorld> join_cluster() const;
   // The executor of matches with `config`: `teamtune worker` processes of this very
   // binary, or the players of `cluster` when it is given.
-  std::unique_ptr<tuner::MatchExecutor> make_executor(const simcore::MatchConfig& config, tuner::MpiWorld* cluster,
+  std::unique_ptr<execution::MatchExecutor> make_executor(const simcore::MatchConfig& config, execution::MpiWorld* cluster,
                                                       int cancel_fd = -1, std::function<bool()> abort_now = {}) const;
 };
 

@@ -8,8 +8,8 @@
 #include "base/field_error.h"
 #include "db/reader.h"
 #include "db/writer.h"
-#include "tuner/database_lock.h"
-#include "tuner/progress.h"
+#include "process/database_lock.h"
+#include "process/progress.h"
 #include "tuner/validation.h"
 
 namespace teamtune::app {
@@ -26,7 +26,7 @@ struct ValidateOptions {
 };
 
 int run_validate(const ValidateOptions& options) {
-  const std::unique_ptr<tuner::MpiWorld> cluster = options.executor.join_cluster();
+  const std::unique_ptr<execution::MpiWorld> cluster = options.executor.join_cluster();
   if (cluster && !cluster->coordinator()) return cluster->serve();
   if (options.trial_id.has_value() == !options.weights.empty()) {
     throw std::invalid_argument("validate: give either --trial ID, or --run R with --weights FILE");
@@ -70,15 +70,15 @@ int run_validate(const ValidateOptions& options) {
   (void)config.validation_seeds(options.matches);
 
   // the lock is released last: closing its descriptor drops the writer's POSIX locks
-  const tuner::DatabaseLock lock(options.db_path);
+  const process::DatabaseLock lock(options.db_path);
   db::Writer writer(options.db_path);
   auto pool = options.executor.make_executor(config.match_config, cluster.get());
   const tuner::ValidationResult result = tuner::validate(writer, run_id, config, request, *pool);
   const std::vector<std::uint64_t> seeds = config.validation_seeds(options.matches);
   std::cout << "validation " << result.validation_id << " '" << result.label << "' of run '" << run_name
-            << "': mean goal difference " << tuner::objective_text(result.score.objective, result.score.standard_error)
+            << "': mean goal difference " << process::objective_text(result.score.objective, result.score.standard_error)
             << " over " << result.matches << " held-out matches (seeds " << seeds.front() << ".." << seeds.back()
-            << "), possession difference " << tuner::objective_text(result.score.mean_possession_difference, std::nullopt)
+            << "), possession difference " << process::objective_text(result.score.mean_possession_difference, std::nullopt)
             << '\n';
   return kExitOk;
 }

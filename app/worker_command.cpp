@@ -1,9 +1,9 @@
 // teamtune worker (internal): one worker process of the tuner's pool; match requests on
-// stdin, results on stdout, one JSON line each (tuner/worker.h).
+// stdin, results on stdout, one JSON line each (execution/worker.h).
 #include <iostream>
 
 #include "app/command.h"
-#include "tuner/worker.h"
+#include "execution/worker.h"
 
 namespace teamtune::app {
 
@@ -14,9 +14,9 @@ Command worker_command() {
             sub.add_option("--parent", *parent, "The coordinator's process id: the worker ends with it");
             sub.group("");  // internal: not listed in teamtune --help
             return [parent] {
-              tuner::prepare_worker_process(*parent);
+              execution::prepare_worker_process(*parent);
               std::ios::sync_with_stdio(false);
-              return tuner::run_worker(std::cin, std::cout);
+              return execution::run_worker(std::cin, std::cout);
             };
           }};
 }

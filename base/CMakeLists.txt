@@ -1,12 +1,10 @@
-# base/: what several layers need — owned random streams, the one shape of bad-input
+# base/: what every layer may use — owned random streams, the one shape of bad-input
 # messages, the JSON field binder every file format uses, file reading and atomic
-# writing, exact numbers and hashes as text, medians, the field geometry, the extended Growing
-# Neural Gas (learning/ trains it, agent/ plays its policies). Depends on nothing of
-# ours; every other folder may use it.
+# writing, exact numbers and hashes as text, means, standard errors and medians. Depends
+# on nothing of ours.
 add_library(teamtune_base
   field_error.cpp
   files.cpp
-  growing_neural_gas.cpp
   json_fields.cpp
   random.cpp
   statistics.cpp

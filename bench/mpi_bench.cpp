@@ -26,10 +26,10 @@
 #include "agent/team.h"
 #include "base/statistics.h"
 #include "measure/play_match.h"
-#include "tuner/mpi_executor.h"
+#include "execution/mpi_executor.h"
 #include "tuner/objective.h"
 #include "tuner/run_config.h"
-#include "tuner/worker_pool.h"
+#include "execution/worker_pool.h"
 
 namespace {
 
@@ -54,7 +54,7 @@ double cpu_seconds() {
   return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
-std::vector<tuner::MatchTask> bench_tasks(int count) {
+std::vector<execution::MatchTask> bench_tasks(int count) {
   tuner::RunConfig config;
   config.opponents = tuner::RunConfig::default_opponents();
   config.matches = count;
@@ -62,13 +62,13 @@ std::vector<tuner::MatchTask> bench_tasks(int count) {
                            evaluator::Weights::defaults(), "bench");
 }
 
-void check_played(const std::vector<tuner::MatchOutcome>& outcomes) {
-  for (const tuner::MatchOutcome& outcome : outcomes) {
+void check_played(const std::vector<execution::MatchOutcome>& outcomes) {
+  for (const execution::MatchOutcome& outcome : outcomes) {
     if (!outcome.played) throw std::runtime_error("a bench match failed");
   }
 }
 
-int dispatch(const Options& options, tuner::MpiWorld& world) {
+int dispatch(const Options& options, execution::MpiWorld& world) {
   simcore::MatchConfig config;
   config.referee.half_seconds = 1;
   if (!world.coordinator()) {
@@ -83,19 +83,19 @@ int dispatch(const Options& options, tuner::MpiWorld& world) {
       return prefix + std::to_string(std::stol(request.substr(prefix.size(), 24))) + rest;
     });
   }
-  tuner::MpiExecutor executor(world, tuner::MpiExecutorOptions{});
-  const std::vector<tuner::MatchTask> tasks = bench_tasks(options.batch);
+  execution::MpiExecutor executor(world, execution::MpiExecutorOptions{});
+  const std::vector<execution::MatchTask> tasks = bench_tasks(options.batch);
   // what one task costs rank 0 outside MPI: writing its request, reading its answer
   const agent::TeamSpec mrb = agent::parse_team_spec("mrb");
   const std::string answer = nlohmann::json{{"id", 1}, {"result", measure::play_match(config, 1, mrb, mrb).result.to_json()}}.dump();
-  tuner::RequestWriter writer(config);
+  execution::RequestWriter writer(config);
   std::size_t request_bytes = 0;
   const auto encode_start = Clock::now();
   for (int i = 0; i < 1000; ++i) request_bytes = writer.line(1, tasks[i % tasks.size()]).size();
   const double encode_seconds = seconds_since(encode_start) / 1000;
   const auto read_start = Clock::now();
   for (int i = 0; i < 1000; ++i) {
-    if (!tuner::read_answer(answer, 1).played) throw std::runtime_error("the bench answer does not read");
+    if (!execution::read_answer(answer, 1).played) throw std::runtime_error("the bench answer does not read");
   }
   const double read_seconds = seconds_since(read_start) / 1000;
   const int batches = std::max(1, options.tasks / options.batch);
@@ -130,28 +130,28 @@ int dispatch(const Options& options, tuner::MpiWorld& world) {
   return 0;
 }
 
-int efficiency(const Options& options, tuner::MpiWorld& world) {
+int efficiency(const Options& options, execution::MpiWorld& world) {
   if (!world.coordinator()) return world.serve();
   if (world.size() != 3) throw std::invalid_argument("efficiency: run it with mpirun -np 3 (one coordinator, two players)");
   simcore::MatchConfig config;
   config.referee.half_seconds = options.half_seconds;
-  tuner::MpiExecutor mpi(world, tuner::MpiExecutorOptions{.match_timeout_seconds = 600, .cancel_fd = -1, .abort_now = {}});
-  tuner::WorkerPoolOptions pool_options;
+  execution::MpiExecutor mpi(world, execution::MpiExecutorOptions{.match_timeout_seconds = 600, .cancel_fd = -1, .abort_now = {}});
+  execution::WorkerPoolOptions pool_options;
   pool_options.command = {TEAMTUNE_BINARY, "worker"};
   pool_options.workers = 2;
   pool_options.match_timeout_seconds = 600;
-  tuner::WorkerPool pool(std::move(pool_options));
-  const std::vector<tuner::MatchTask> tasks = bench_tasks(options.matches);
+  execution::WorkerPool pool(std::move(pool_options));
+  const std::vector<execution::MatchTask> tasks = bench_tasks(options.matches);
   std::vector<double> pool_rates;
   std::vector<double> mpi_rates;
   std::vector<double> ratios;
   std::vector<double> match_seconds;
-  const auto rate_of = [&](tuner::MatchExecutor& executor) {
+  const auto rate_of = [&](execution::MatchExecutor& executor) {
     const auto start = Clock::now();
-    const std::vector<tuner::MatchOutcome> outcomes = executor.play(config, tasks);
+    const std::vector<execution::MatchOutcome> outcomes = executor.play(config, tasks);
     const double wall = seconds_since(start);
     check_played(outcomes);
-    for (const tuner::MatchOutcome& outcome : outcomes) match_seconds.push_back(outcome.played->wall_seconds);
+    for (const execution::MatchOutcome& outcome : outcomes) match_seconds.push_back(outcome.played->wall_seconds);
     return static_cast<double>(tasks.size()) / wall;
   };
   for (int run = 0; run < options.runs; ++run) {
@@ -213,11 +213,11 @@ int main(int argc, char** argv) {
   try {
     options = parse(argc, argv);
   } catch (const std::exception& e) {
-    if (tuner::launcher_rank().value_or(0) == 0) std::cerr << "mpi_bench: " << e.what() << '\n';
+    if (execution::launcher_rank().value_or(0) == 0) std::cerr << "mpi_bench: " << e.what() << '\n';
     return 2;
   }
   try {
-    const std::unique_ptr<tuner::MpiWorld> world = tuner::MpiWorld::join("mpi_bench");
+    const std::unique_ptr<execution::MpiWorld> world = execution::MpiWorld::join("mpi_bench");
     return options.mode == "dispatch" ? dispatch(options, *world) : efficiency(options, *world);
   } catch (const std::exception& e) {
     std::cerr << "mpi_bench: " << e.what() << '\n';

@@ -31,7 +31,7 @@
 #include "base/statistics.h"
 #include "db/reader.h"
 #include "tuner/function_executor.h"
-#include "tuner/progress.h"
+#include "process/progress.h"
 #include "tuner/tuner.h"
 
 namespace {
@@ -124,7 +124,7 @@ Result run(const Options& options, const std::string& strategy, int repeat, cons
   const tuner::ParameterSpace space = request.config.space();
   tuner::FunctionExecutor executor(space, function(options, space, repeat));
   std::ostringstream quiet;
-  tuner::Progress progress(tuner::ProgressMode::kQuiet, quiet);
+  process::Progress progress(process::ProgressMode::kQuiet, quiet);
   const tuner::TuneOutcome outcome = tuner::tune(request, executor, progress, nullptr);
   const tuner::NoisyFunction& f = executor.function();
 

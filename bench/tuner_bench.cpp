@@ -34,9 +34,9 @@
 #include "base/statistics.h"
 #include "db/reader.h"
 #include "tuner/objective.h"
-#include "tuner/progress.h"
+#include "process/progress.h"
 #include "tuner/tuner.h"
-#include "tuner/worker_pool.h"
+#include "execution/worker_pool.h"
 
 namespace {
 
@@ -55,12 +55,12 @@ struct Options {
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-tuner::WorkerPool make_pool(int workers) {
-  tuner::WorkerPoolOptions options;
+execution::WorkerPool make_pool(int workers) {
+  execution::WorkerPoolOptions options;
   options.command = {TEAMTUNE_BINARY, "worker"};
   options.workers = workers;
   options.match_timeout_seconds = 600;
-  return tuner::WorkerPool(std::move(options));
+  return execution::WorkerPool(std::move(options));
 }
 
 tuner::RunConfig run_config(const Options& options) {
@@ -90,9 +90,9 @@ struct Overhead {
 
 // One run of `trials` trials on one worker: everything but match time is overhead.
 Overhead overhead_run(const Options& options, const std::filesystem::path& file, int run) {
-  tuner::WorkerPool pool = make_pool(1);
+  execution::WorkerPool pool = make_pool(1);
   std::ostringstream log;
-  tuner::Progress progress(tuner::ProgressMode::kQuiet, log);
+  process::Progress progress(process::ProgressMode::kQuiet, log);
   tuner::TuneRequest request{file, "overhead-" + std::to_string(run), run_config(options)};
   request.config.seed = static_cast<std::uint64_t>(run + 1);
   const auto start = Clock::now();
@@ -115,9 +115,9 @@ Overhead overhead_run(const Options& options, const std::filesystem::path& file,
 
 // Matches per second of a whole tuning run on `workers` (trials and race blocks).
 double run_rate(const Options& options, const std::filesystem::path& file, int workers, int run) {
-  tuner::WorkerPool pool = make_pool(workers);
+  execution::WorkerPool pool = make_pool(workers);
   std::ostringstream log;
-  tuner::Progress progress(tuner::ProgressMode::kQuiet, log);
+  process::Progress progress(process::ProgressMode::kQuiet, log);
   tuner::TuneRequest request{file, "rate-" + std::to_string(workers) + "-" + std::to_string(run), run_config(options)};
   const auto start = Clock::now();
   const tuner::TuneOutcome outcome = tuner::tune(request, pool, progress, nullptr);
@@ -131,12 +131,12 @@ double run_rate(const Options& options, const std::filesystem::path& file, int w
 }
 
 // Matches per second of `pool` on one batch.
-double throughput(tuner::WorkerPool& pool, const simcore::MatchConfig& config,
-                  const std::vector<tuner::MatchTask>& tasks) {
+double throughput(execution::WorkerPool& pool, const simcore::MatchConfig& config,
+                  const std::vector<execution::MatchTask>& tasks) {
   const auto start = Clock::now();
-  const std::vector<tuner::MatchOutcome> outcomes = pool.play(config, tasks);
+  const std::vector<execution::MatchOutcome> outcomes = pool.play(config, tasks);
   const double wall = seconds_since(start);
-  for (const tuner::MatchOutcome& outcome : outcomes) {
+  for (const execution::MatchOutcome& outcome : outcomes) {
     if (!outcome.played) throw std::runtime_error("a bench match failed");
   }
   return static_cast<double>(tasks.size()) / wall;
@@ -168,11 +168,11 @@ int run(const Options& options) {
   const tuner::RunConfig config = run_config(options);
   tuner::RunConfig batch_config = config;
   batch_config.matches = options.batch;
-  const std::vector<tuner::MatchTask> tasks =
+  const std::vector<execution::MatchTask> tasks =
       tuner::plan_tasks(tuner::match_plan(batch_config.training_seeds(), 2, options.batch), config.opponents,
                         evaluator::Weights::defaults(), "bench");
-  tuner::WorkerPool one = make_pool(1);
-  tuner::WorkerPool two = make_pool(2);
+  execution::WorkerPool one = make_pool(1);
+  execution::WorkerPool two = make_pool(2);
   std::vector<double> rate_one;
   std::vector<double> rate_two;
   for (int r = 0; r < options.runs; ++r) {

@@ -12,7 +12,7 @@ pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx>=2.7)
 # Its config finds Boost's serialization and Eigen itself.
 find_package(pagmo 2.18 REQUIRED CONFIG)
 # Open MPI (libopenmpi-dev, openmpi-bin for mpirun): the cluster executor
-# (tuner/mpi_executor.cpp, its only includer); only tuner/ links it. Its C API, from C++:
+# (execution/mpi_executor.cpp, its only includer); only execution/ links it. Its C API, from C++:
 # MPI's C++ bindings are gone from the standard.
 set(MPI_CXX_SKIP_MPICXX ON)
 find_package(MPI 3.0 REQUIRED COMPONENTS CXX)

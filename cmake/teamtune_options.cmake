@@ -7,6 +7,9 @@ add_library(teamtune_options INTERFACE)
 target_compile_options(teamtune_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   -ffp-contract=off -fno-fast-math)
+if(TEAMTUNE_WERROR)
+  target_compile_options(teamtune_options INTERFACE -Werror)
+endif()
 # Under ASan Eigen assumes malloc is not 16-byte aligned and allocates its matrices by hand
 # (an offset into a larger block), while Debian's pagmo, built without ASan, frees the
 # matrices of its CMA-ES with plain free(): "attempting free on address which was not

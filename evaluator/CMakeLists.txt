@@ -15,5 +15,5 @@ add_library(teamtune_evaluator
   ${CMAKE_CURRENT_BINARY_DIR}/default_weights_data.cpp)
 target_include_directories(teamtune_evaluator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_evaluator
-  PUBLIC teamtune_base Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC teamtune_base teamtune_pitch Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE teamtune_options)

@@ -37,7 +37,7 @@ double push(TacticalSituation situation) {
 
 }  // namespace
 
-Eigen::Vector2d kick_off_position(int unum, const base::FieldGeometry& field) {
+Eigen::Vector2d kick_off_position(int unum, const pitch::FieldGeometry& field) {
   const int index = std::clamp(unum, 1, kMaxPlayers) - 1;
   if (index == 0) return {-field.half_length() + 0.5, 0};
   return {kKickOff[index][0] * field.half_length(), kKickOff[index][1] * field.half_width()};
@@ -46,27 +46,27 @@ Eigen::Vector2d kick_off_position(int unum, const base::FieldGeometry& field) {
 namespace {
 
 // the kick-off position moved part of the way with the ball, before any push
-Eigen::Vector2d followed(int unum, const Eigen::Vector2d& ball, const base::FieldGeometry& field) {
+Eigen::Vector2d followed(int unum, const Eigen::Vector2d& ball, const pitch::FieldGeometry& field) {
   const Eigen::Vector2d base = kick_off_position(unum, field);
   return {base.x() + kFollowX * (ball.x() + 0.3 * field.half_length()), base.y() + kFollowY * ball.y()};
 }
 
 // built whole, not clamped in place: the callers load the two halves as one, which two
 // separate stores would make wait (store forwarding)
-Eigen::Vector2d on_the_field(double x, double y, const base::FieldGeometry& field) {
+Eigen::Vector2d on_the_field(double x, double y, const pitch::FieldGeometry& field) {
   return {std::clamp(x, -field.half_length() + 3.0, field.half_length() - 3.0),
           std::clamp(y, -field.half_width() + 1.0, field.half_width() - 1.0)};
 }
 
 }  // namespace
 
-Eigen::Vector2d shifted_formation(int unum, const Eigen::Vector2d& ball, const base::FieldGeometry& field) {
+Eigen::Vector2d shifted_formation(int unum, const Eigen::Vector2d& ball, const pitch::FieldGeometry& field) {
   const Eigen::Vector2d spot = followed(unum, ball, field);
   return on_the_field(spot.x(), spot.y(), field);
 }
 
 Eigen::Vector2d formation_position(int unum, const Eigen::Vector2d& ball, TacticalSituation situation,
-                                   const base::FieldGeometry& field) {
+                                   const pitch::FieldGeometry& field) {
   const Eigen::Vector2d spot = followed(unum, ball, field);
   return on_the_field(spot.x() + push(situation), spot.y(), field);
 }

@@ -10,14 +10,14 @@
 namespace teamtune::evaluator {
 
 // The kick-off position of `unum` (own half; 1 is the goalie on its line).
-Eigen::Vector2d kick_off_position(int unum, const base::FieldGeometry& field);
+Eigen::Vector2d kick_off_position(int unum, const pitch::FieldGeometry& field);
 
 // The kick-off position moved part of the way with the ball (the `simple` team's spots).
-Eigen::Vector2d shifted_formation(int unum, const Eigen::Vector2d& ball, const base::FieldGeometry& field);
+Eigen::Vector2d shifted_formation(int unum, const Eigen::Vector2d& ball, const pitch::FieldGeometry& field);
 
 // The same, pushed up or dropped back for `situation`: the position of `unum` when the
 // ball is at `ball` in `situation`.
 Eigen::Vector2d formation_position(int unum, const Eigen::Vector2d& ball, TacticalSituation situation,
-                                   const base::FieldGeometry& field);
+                                   const pitch::FieldGeometry& field);
 
 }  // namespace teamtune::evaluator

@@ -48,7 +48,7 @@ double free_pass_partners(const ResultingSituation& r, const WorldSituation& wor
 double shot_chance(const ResultingSituation& r, const WorldSituation& world) {
   if (r.control == Control::kGoal) return 1.0;
   if (!ours(r)) return 0.0;
-  const base::FieldGeometry& field = world.field;
+  const pitch::FieldGeometry& field = world.field;
   const double distance = distance_to_goal(r.ball, field.half_length());
   if (distance >= kShotRange || r.ball.x() >= field.half_length()) return 0.0;
   const Eigen::Vector2d left(field.half_length(), field.goal_width / 2);

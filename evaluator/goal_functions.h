@@ -82,7 +82,7 @@ inline double distance_to_goal(const Eigen::Vector2d& p, double goal_x) {
 
 inline double ball_goal_value(GoalId goal, const BallOutcome& r, const WorldSituation& world,
                               const TeamAction& action) {
-  const base::FieldGeometry& field = world.field;
+  const pitch::FieldGeometry& field = world.field;
   const auto clamp01 = [](double x) { return std::clamp(x, 0.0, 1.0); };
   switch (goal) {
     case GoalId::kBallNearOpponentGoal:

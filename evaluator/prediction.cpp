@@ -32,13 +32,13 @@ void to_settle(ResultingSituation& r, TacticalSituation as, int with_ball) {
   r.with_ball = with_ball;
 }
 
-TacticalSituation attacking_situation_at(const Eigen::Vector2d& ball, const base::FieldGeometry& field) {
+TacticalSituation attacking_situation_at(const Eigen::Vector2d& ball, const pitch::FieldGeometry& field) {
   const double third = field.length / 6;
   if (ball.x() < -third) return TacticalSituation::kOursDefence;
   return ball.x() > third ? TacticalSituation::kOursAttack : TacticalSituation::kOursMidfield;
 }
 
-TacticalSituation defending_situation_at(const Eigen::Vector2d& ball, const base::FieldGeometry& field) {
+TacticalSituation defending_situation_at(const Eigen::Vector2d& ball, const pitch::FieldGeometry& field) {
   const double third = field.length / 6;
   if (ball.x() < -third) return TacticalSituation::kTheirsDefence;
   return ball.x() > third ? TacticalSituation::kTheirsAttack : TacticalSituation::kTheirsMidfield;
@@ -219,7 +219,7 @@ double pass_rest_capped(double distance) { return std::min(model::pass_rest(dist
 
 // the probability that a shot `distance` metres from `target` stays inside the posts (the
 // kick's lateral error grows with the distance)
-double shot_on_target(double distance, const Eigen::Vector2d& target, const base::FieldGeometry& field) {
+double shot_on_target(double distance, const Eigen::Vector2d& target, const pitch::FieldGeometry& field) {
   const double spread = kShotSpread * distance + 0.05;
   const double open = field.goal_width / 2 - field.ball_radius;
   return normal_cdf((open - target.y()) / spread) - normal_cdf((-open - target.y()) / spread);
@@ -284,7 +284,7 @@ struct Predicting {
 };
 
 void predict_pass(Prediction& p, const Predicting& c) {
-  const base::FieldGeometry& field = c.world.field;
+  const pitch::FieldGeometry& field = c.world.field;
   const model::Rolling rolling = model::player_rolling(field.player_radius);
   const Eigen::Vector2d& start = c.aim.start;
   const Eigen::Vector2d& target = c.aim.target;

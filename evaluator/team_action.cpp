@@ -15,7 +15,7 @@ constexpr double kClearLength = 25.0;    // m
 constexpr double kShotPostInset = 0.6;   // m inside the post that a post shot aims at
 constexpr double kFieldInset = 1.0;      // m inside the lines that targets are kept
 
-Eigen::Vector2d inside(const Eigen::Vector2d& p, const base::FieldGeometry& field) {
+Eigen::Vector2d inside(const Eigen::Vector2d& p, const pitch::FieldGeometry& field) {
   return {std::clamp(p.x(), -field.half_length() + kFieldInset, field.half_length() - kFieldInset),
           std::clamp(p.y(), -field.half_width() + kFieldInset, field.half_width() - kFieldInset)};
 }
@@ -106,7 +106,7 @@ std::vector<TeamAction> candidate_actions(TacticalSituation situation, const Wor
 }
 
 Eigen::Vector2d ball_target(const TeamAction& action, const WorldSituation& world) {
-  const base::FieldGeometry& field = world.field;
+  const pitch::FieldGeometry& field = world.field;
   const Eigen::Vector2d ball = world.ball;
   switch (action.kind) {
     case TeamActionKind::kPass:

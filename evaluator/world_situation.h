@@ -8,7 +8,7 @@
 #include <array>
 #include <cstdint>
 
-#include "base/field_geometry.h"
+#include "pitch/field_geometry.h"
 
 namespace teamtune::evaluator {
 
@@ -27,14 +27,14 @@ struct PlayerInfo {
 
 struct WorldSituation {
   double time = 0;                 // s, the moment the decision is for
-  base::FieldGeometry field;
+  pitch::FieldGeometry field;
   Restart restart = Restart::kNone;
   bool kick_off = false;           // the restart is a kick-off
   int players_per_team = 11;
   int self = 1;                    // the deciding player's uniform number
   Eigen::Vector2d ball = Eigen::Vector2d::Zero();           // m
   Eigen::Vector2d ball_velocity = Eigen::Vector2d::Zero();  // m/s
-  double ball_height = base::kStandardField.ball_radius;  // m, centre height
+  double ball_height = pitch::kStandardField.ball_radius;  // m, centre height
   std::array<PlayerInfo, kMaxPlayers> ours{};    // by uniform number - 1 (ours[self - 1] is the decider)
   std::array<PlayerInfo, kMaxPlayers> theirs{};  // by uniform number - 1
   std::int32_t previous_action = -1;             // code of the team action held so far (-1: none)

@@ -19,5 +19,5 @@ add_library(teamtune_learning
   reinforce_gng.cpp)
 target_include_directories(teamtune_learning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_learning
-  PUBLIC teamtune_base teamtune_agent Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC teamtune_base teamtune_gng teamtune_agent Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE teamtune_measure teamtune_db teamtune_options PkgConfig::CAIRO)

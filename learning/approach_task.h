@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-#include "base/field_geometry.h"
+#include "pitch/field_geometry.h"
 #include "base/random.h"
 
 namespace teamtune::base {
@@ -40,11 +40,11 @@ struct NoiseConfig {
 
 struct ApproachTaskConfig {
   // robot: a two-wheeled robot of the sphere agent's size and speed
-  double robot_radius = base::kStandardField.player_radius;  // m, the 2005 agent's radius
+  double robot_radius = pitch::kStandardField.player_radius;  // m, the 2005 agent's radius
   double wheel_base = 0.44;             // m, distance between the wheels (on the rim)
   double max_wheel_speed = 1.6;         // m/s, ~ the sphere agent's top speed (1.616 m/s)
   // ball
-  double ball_radius = base::kStandardField.ball_radius;  // m
+  double ball_radius = pitch::kStandardField.ball_radius;  // m
   double ball_time_constant = 2.0;      // s, rolling speed decays as exp(-t / this)
   // kick condition
   double kick_margin = 0.07;            // m, largest gap between robot and ball surfaces

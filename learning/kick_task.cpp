@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "base/field_geometry.h"
+#include "pitch/field_geometry.h"
 #include "base/statistics.h"
 #include "evaluator/individual_action.h"
 #include "evaluator/physics_model.h"
@@ -197,7 +197,7 @@ nlohmann::json KickSummary::to_json() const {
 
 double still_kick_floor(const KickStart& start) {
   constexpr double kFirstCommand = 0.4;  // s
-  const base::FieldGeometry& field = base::kStandardField;
+  const pitch::FieldGeometry& field = pitch::kStandardField;
   const evaluator::model::Rolling rolling = evaluator::model::player_rolling(field.player_radius);
   // horizontal distances between the centres (the ball's is below the player's): at
   // contact, and behind the ball where a kick is in reach (the skill's reach: surfaces

@@ -155,7 +155,7 @@ TrainingRun train_storing(const TrainOptions& options, const TrainingSetup& setu
 TrainSummary training_summary(const TrainingRun& run) {
   const std::size_t tail = std::min(std::max<std::size_t>(1, run.episodes.size() / 10), run.episodes.size());
   const std::vector<EpisodeRecord> last(run.episodes.end() - static_cast<std::ptrdiff_t>(tail), run.episodes.end());
-  const base::GrowingNeuralGas& network = run.policy.network.network();
+  const gng::GrowingNeuralGas& network = run.policy.network.network();
   TrainSummary summary;
   summary.last_episodes = summarise(last);
   summary.nodes = network.size();
@@ -336,7 +336,7 @@ EvaluationResult evaluate_and_store(const EvaluateOptions& options, const std::o
   if (!options.plot_path.empty()) plot_evaluation(options.plot_path, task, policy, hand_coded);
 
   if (policy) {
-    const base::GrowingNeuralGas& network = policy->network.network();
+    const gng::GrowingNeuralGas& network = policy->network.network();
     result.learned = summarise(learned_records);
     result.policy =
         EvaluationResult::Policy{policy->episodes, policy->seed, network.size(), network.config().max_nodes};

@@ -70,7 +70,7 @@ void bind_fields(base::JsonWriter& fields, const PolicyFields& document) { bind_
 }  // namespace
 
 nlohmann::json policy_to_json(const ApproachPolicy& policy) {
-  const base::GrowingNeuralGas& network = policy.network.network();
+  const gng::GrowingNeuralGas& network = policy.network.network();
   PolicyFields d{policy.seed, policy.episodes, policy.database_run, policy.task, policy.learner, network.signals(), {}, {}};
   for (int i = 0; i < network.size(); ++i) {
     const std::span<const double> position = network.position(i);
@@ -78,7 +78,7 @@ nlohmann::json policy_to_json(const ApproachPolicy& policy) {
     d.nodes.push_back({std::vector<double>(position.begin(), position.end()), network.error(i),
                        outputs[ReinforceGng::kMean], outputs[ReinforceGng::kLogSigma], outputs[ReinforceGng::kValue]});
   }
-  for (const base::GrowingNeuralGas::Edge& edge : network.edges()) d.edges.push_back({edge.a, edge.b, edge.age});
+  for (const gng::GrowingNeuralGas::Edge& edge : network.edges()) d.edges.push_back({edge.a, edge.b, edge.age});
   return base::write_document(d);
 }
 
@@ -102,12 +102,12 @@ ApproachPolicy policy_from_json(const nlohmann::json& document, const std::strin
     errors.push_back(node.error);
     outputs.insert(outputs.end(), {node.mean, node.log_sigma, node.value});
   }
-  std::vector<base::GrowingNeuralGas::Edge> edge_list;
+  std::vector<gng::GrowingNeuralGas::Edge> edge_list;
   for (const auto& [a, b, age] : d.edges) edge_list.push_back({a, b, age});
-  base::GrowingNeuralGasConfig gng = d.learner.reinforce.gng;
+  gng::GrowingNeuralGasConfig gng = d.learner.reinforce.gng;
   gng.outputs = ReinforceGng::kOutputs;
   try {
-    base::GrowingNeuralGas restored(gng, std::move(positions), std::move(errors), std::move(outputs), std::move(edge_list),
+    gng::GrowingNeuralGas restored(gng, std::move(positions), std::move(errors), std::move(outputs), std::move(edge_list),
                               d.signals);
     return ApproachPolicy{d.task, d.learner, ReinforceGng(d.learner.reinforce, std::move(restored)), d.seed,
                           d.episodes, d.database_run};

@@ -13,12 +13,12 @@
 namespace teamtune::learning {
 namespace {
 
-base::GrowingNeuralGasConfig with_outputs(base::GrowingNeuralGasConfig gng, int actions) {
+gng::GrowingNeuralGasConfig with_outputs(gng::GrowingNeuralGasConfig gng, int actions) {
   gng.outputs = ReinforceGng::outputs_for(actions);
   return gng;
 }
 
-base::GrowingNeuralGas new_network(const ReinforceGngConfig& config, std::uint64_t seed) {
+gng::GrowingNeuralGas new_network(const ReinforceGngConfig& config, std::uint64_t seed) {
   config.check("reinforce_gng config");
   base::Random random(seed);
   const int d = config.gng.dimension;
@@ -29,7 +29,7 @@ base::GrowingNeuralGas new_network(const ReinforceGngConfig& config, std::uint64
   std::vector<double> outputs(static_cast<std::size_t>(config.actions), 0.0);
   outputs.insert(outputs.end(), static_cast<std::size_t>(config.actions), std::log(config.initial_sigma));
   outputs.push_back(config.initial_value);
-  return base::GrowingNeuralGas(with_outputs(config.gng, config.actions), first, second, outputs);
+  return gng::GrowingNeuralGas(with_outputs(config.gng, config.actions), first, second, outputs);
 }
 
 }  // namespace
@@ -115,7 +115,7 @@ ReinforceGng::ReinforceGng(const ReinforceGngConfig& config, std::uint64_t seed)
   config_.gng.outputs = outputs_for(config_.actions);
 }
 
-ReinforceGng::ReinforceGng(const ReinforceGngConfig& config, base::GrowingNeuralGas network)
+ReinforceGng::ReinforceGng(const ReinforceGngConfig& config, gng::GrowingNeuralGas network)
     : config_(config), network_(std::move(network)) {
   config_.check("reinforce_gng config");
   config_.gng.outputs = outputs_for(config_.actions);

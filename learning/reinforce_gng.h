@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "base/random.h"
-#include "base/growing_neural_gas.h"
+#include "gng/growing_neural_gas.h"
 
 namespace teamtune::base {
 class JsonReader;
@@ -39,7 +39,7 @@ class JsonWriter;
 namespace teamtune::learning {
 
 struct ReinforceGngConfig {
-  base::GrowingNeuralGasConfig gng;        // `outputs` is set to 3 by the learner
+  gng::GrowingNeuralGasConfig gng;        // `outputs` is set to 3 by the learner
   double discount = 1.0;             // gamma; 1: the return is minus the episode's cost
   double trace_decay = 0.8;          // lambda of the actor's and the critic's traces
   double critic_rate = 0.1;          // alpha of the critic
@@ -82,7 +82,7 @@ class ReinforceGng {
   // A new network: two nodes drawn uniformly from [-1, 1]^dimension with `seed`.
   ReinforceGng(const ReinforceGngConfig& config, std::uint64_t seed);
   // A trained network (from a policy file).
-  ReinforceGng(const ReinforceGngConfig& config, base::GrowingNeuralGas network);
+  ReinforceGng(const ReinforceGngConfig& config, gng::GrowingNeuralGas network);
 
   struct Output {
     double mean = 0;
@@ -104,14 +104,14 @@ class ReinforceGng {
   // The TD error of the last learn() call.
   double last_td_error() const { return last_td_error_; }
   const ReinforceGngConfig& config() const { return config_; }
-  const base::GrowingNeuralGas& network() const { return network_; }
+  const gng::GrowingNeuralGas& network() const { return network_; }
 
  private:
   void set_current(std::span<const double> x);
   void clamp_weights(int node);
 
   ReinforceGngConfig config_;
-  base::GrowingNeuralGas network_;
+  gng::GrowingNeuralGas network_;
   // the current episode
   std::vector<double> phi_;          // activations of the current state
   double current_value_ = 0;

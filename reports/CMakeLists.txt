@@ -90,7 +90,7 @@ add_library(teamtune_reports
 target_include_directories(teamtune_reports PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_reports
   PUBLIC teamtune_db nlohmann_json::nlohmann_json
-  PRIVATE teamtune_tuner teamtune_options)
+  PRIVATE teamtune_analysis teamtune_tuner teamtune_options)
 set_source_files_properties(assets.cpp PROPERTIES
   COMPILE_DEFINITIONS "${embedded_definitions}"
   OBJECT_DEPENDS "${embedded_files}")

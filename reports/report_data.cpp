@@ -16,10 +16,10 @@
 #include "reports/importance.h"
 #include "reports/report.h"
 #include "tuner/objective.h"
-#include "tuner/profile.h"
+#include "analysis/profile.h"
 #include "tuner/run_config.h"
-#include "tuner/screen.h"
-#include "tuner/sweep.h"
+#include "analysis/screen.h"
+#include "analysis/sweep.h"
 #include "tuner/terms.h"
 
 namespace teamtune::reports {
@@ -601,18 +601,18 @@ json profile_section(const db::Reader& reader, const RunTrials& trials) {
   const std::optional<db::TrialDetail> detail = reader.trial(best->id);
   if (!detail) return nullptr;
   const std::string file = reader.file().string();
-  const tuner::TrialProfile ours = tuner::profile_of(detail->matches, file + ": trial " + std::to_string(best->id));
+  const analysis::TrialProfile ours = analysis::profile_of(detail->matches, file + ": trial " + std::to_string(best->id));
   if (ours.matches == ours.matches_without) return nullptr;
-  std::optional<tuner::TrialProfile> beside;
+  std::optional<analysis::TrialProfile> beside;
   json beside_number = nullptr;
-  if (const auto other = tuner::default_weights_trial(reader, best->run_id); other && *other != best->id) {
+  if (const auto other = analysis::default_weights_trial(reader, best->run_id); other && *other != best->id) {
     if (const auto found = reader.trial(*other)) {
-      beside = tuner::profile_of(found->matches, file + ": trial " + std::to_string(*other));
+      beside = analysis::profile_of(found->matches, file + ": trial " + std::to_string(*other));
       beside_number = found->summary.number;
     }
   }
   json rows = json::array();
-  for (const tuner::ProfileRow& row : tuner::profile_rows(ours, beside ? &*beside : nullptr)) {
+  for (const analysis::ProfileRow& row : analysis::profile_rows(ours, beside ? &*beside : nullptr)) {
     rows.push_back({{"situation", row.situation},
                     {"kind", row.kind},
                     {"of_decisions", row.situation_share},
@@ -629,15 +629,15 @@ json profile_section(const db::Reader& reader, const RunTrials& trials) {
           {"matches", ours.matches - ours.matches_without},
           {"beside_number", beside_number},
           {"beside_matches", beside ? json(beside->matches - beside->matches_without) : json(nullptr)},
-          {"contrasts", beside ? json(tuner::profile_contrasts(ours, *beside)) : json::array()},
+          {"contrasts", beside ? json(analysis::profile_contrasts(ours, *beside)) : json::array()},
           {"rows", rows}};
 }
 
-json band_json(const tuner::Band& band) {
+json band_json(const analysis::Band& band) {
   return {{"mean", band.mean}, {"low", optional_number(band.low)}, {"high", optional_number(band.high)}};
 }
 
-// A sweep's points with their means and paired differences (tuner/sweep.h). Null for any
+// A sweep's points with their means and paired differences (analysis/sweep.h). Null for any
 // other run.
 json sweep_section(const db::Reader& reader, std::int64_t run_id, const StoredConfig& config) {
   if (!config.typed || !config.typed->is_sweep()) return nullptr;
@@ -648,9 +648,9 @@ json sweep_section(const db::Reader& reader, std::int64_t run_id, const StoredCo
                     {"values", axis.values},
                     {"start", run.start.get(axis.situation, axis.goal)}});
   }
-  const tuner::SweepResponse response = tuner::stored_sweep(reader, run_id, run);
+  const analysis::SweepResponse response = analysis::stored_sweep(reader, run_id, run);
   json points = json::array();
-  for (const tuner::SweepPoint& p : response.points) {
+  for (const analysis::SweepPoint& p : response.points) {
     json values = json::object();
     json differences = json::object();
     for (std::size_t m = 0; m < p.measures.size(); ++m) {
@@ -680,7 +680,7 @@ json screen_section(const db::Reader& reader, std::int64_t run_id, const RunTria
   if (!config.typed || !config.typed->is_screen()) return nullptr;
   const tuner::RunConfig& run = *config.typed;
   json rows = json::array();
-  for (const tuner::ScreenRow& row : tuner::stored_screen(reader, run_id, run)) {
+  for (const analysis::ScreenRow& row : analysis::stored_screen(reader, run_id, run)) {
     rows.push_back({{"rank", row.rank},
                     {"situation", row.situation},
                     {"goal", row.goal},

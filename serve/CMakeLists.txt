@@ -18,7 +18,7 @@ add_library(teamtune_serve
   stored_state.cpp)
 target_include_directories(teamtune_serve PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teamtune_serve
-  PUBLIC teamtune_reports teamtune_tuner teamtune_db nlohmann_json::nlohmann_json
+  PUBLIC teamtune_reports teamtune_analysis teamtune_tuner teamtune_execution teamtune_process teamtune_db nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::CPP_HTTPLIB ZLIB::ZLIB Threads::Threads teamtune_options)
 set_source_files_properties(assets.cpp PROPERTIES
   COMPILE_DEFINITIONS "TEAMTUNE_SERVE_FORMAT_JS=\"${web}/format.js\";TEAMTUNE_SERVE_RUNS_JS=\"${web}/runs.js\";TEAMTUNE_SERVE_LIVE_JS=\"${web}/live.js\";TEAMTUNE_SERVE_WATCH_JS=\"${web}/watch.js\";TEAMTUNE_SERVE_CSS=\"${web}/serve.css\""

@@ -17,7 +17,7 @@
 #include "reports/replay.h"
 #include "tuner/objective.h"
 #include "tuner/validation.h"
-#include "tuner/worker_pool.h"
+#include "execution/worker_pool.h"
 
 namespace teamtune::serve {
 
@@ -110,15 +110,15 @@ struct ReplayQueue::Impl {
       ReplayState done;
       std::shared_ptr<const std::string> page;
       try {
-        tuner::WorkerPoolOptions pool_options;
+        execution::WorkerPoolOptions pool_options;
         pool_options.command = options.worker_command;
         pool_options.workers = 1;
         pool_options.match_timeout_seconds = job.timeout_seconds;
         pool_options.cancel_fd = cancel_fd;
         pool_options.abort_now = [] { return true; };
-        tuner::WorkerPool pool(std::move(pool_options));
-        const std::vector<tuner::MatchOutcome> outcomes = pool.play(job.config, std::span(&job.task, 1));
-        const tuner::MatchOutcome& outcome = outcomes.at(0);
+        execution::WorkerPool pool(std::move(pool_options));
+        const std::vector<execution::MatchOutcome> outcomes = pool.play(job.config, std::span(&job.task, 1));
+        const execution::MatchOutcome& outcome = outcomes.at(0);
         if (!outcome.played || !outcome.played->record) {
           done.phase = ReplayState::Phase::kFailed;
           done.error = outcome.failures.empty() ? job.task.label + ": not played" : outcome.failures.back();
@@ -129,7 +129,7 @@ struct ReplayQueue::Impl {
           page = std::make_shared<const std::string>(reports::render_replay(
               *outcome.played->record, job.title, banner(key, job, done.difference), done.difference.has_value()));
         }
-      } catch (const tuner::Aborted&) {
+      } catch (const execution::Aborted&) {
         return;  // the server is stopping
       } catch (const std::exception& e) {
         done.phase = ReplayState::Phase::kFailed;

@@ -1,6 +1,6 @@
 // Stored matches played again on demand, for the replay viewer (docs/SERVE.md, "Watching a
 // match"). The database keeps a match's seed, teams and state hash, not its frames: a
-// replay plays it again in a worker process (`teamtune worker`, tuner/worker.h) with the
+// replay plays it again in a worker process (`teamtune worker`, execution/worker.h) with the
 // record switched on, and compares score and state hash with the stored ones.
 //
 // At most `at_once` replays play at the same time, each in its own worker process; up to
@@ -20,7 +20,7 @@
 
 #include "db/records.h"
 #include "simcore/match_config.h"
-#include "tuner/match_executor.h"
+#include "execution/match_executor.h"
 #include "tuner/run_config.h"
 
 namespace teamtune::serve {
@@ -44,7 +44,7 @@ struct ReplayKey {
 struct ReplayJob {
   simcore::MatchConfig config;
   tuner::MatchSlot slot;
-  tuner::MatchTask task;     // record switched on
+  execution::MatchTask task;     // record switched on
   db::MatchRow stored;       // what the database holds of it
   double timeout_seconds = 0;
   std::string title;         // names it on its page, e.g. "trial 12 of run 'night' · match 3"

@@ -30,8 +30,8 @@
 #include "serve/reader_pool.h"
 #include "serve/report_cache.h"
 #include "serve/stored_state.h"
-#include "tuner/git_commit.h"
-#include "tuner/match_executor.h"
+#include "process/git_commit.h"
+#include "execution/match_executor.h"
 #include "tuner/run_config.h"
 #include "tuner/validation.h"
 
@@ -191,7 +191,7 @@ ReplayJob replay_job(const db::Reader& reader, const ReplayKey& key) {
   job.task = std::move(plan.tasks[index]);
   job.task.record = true;
   job.stored = stored;
-  job.timeout_seconds = tuner::default_match_timeout_seconds(config.match_config);
+  job.timeout_seconds = execution::default_match_timeout_seconds(config.match_config);
   job.title = "trial " + std::to_string(trial.summary.number) + " of run " + trial.run_name + " · match " +
               std::to_string(key.match);
   return job;
@@ -302,7 +302,7 @@ std::string watch_page(const db::TrialDetail& trial, const ReplayKey& key, const
   html += "<p><a href=\"/trials/" + std::to_string(key.trial) + "\">the trial</a></p>\n";
   html += "<p class=\"live\" id=\"replay-state\" data-api=\"/api" + match_path(key) + "/replay\">asking the server "
           "to play the match again</p>\n";
-  const std::string built = tuner::git_commit();
+  const std::string built = process::git_commit();
   if (run.git_commit != built) {
     html += "<p class=\"warning\">The run was stored by build <code>" +
             reports::escape_html(run.git_commit.empty() ? "unknown" : run.git_commit) +

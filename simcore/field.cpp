@@ -18,8 +18,8 @@ Field Field::draw(const MatchConfig& config, Random& random) {
   return field;
 }
 
-base::FieldGeometry field_geometry(const MatchConfig& config, const Field& field) {
-  base::FieldGeometry geometry;
+pitch::FieldGeometry field_geometry(const MatchConfig& config, const Field& field) {
+  pitch::FieldGeometry geometry;
   geometry.length = field.length;
   geometry.width = field.width;
   geometry.goal_width = config.field.goal_width;

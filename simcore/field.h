@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-#include "base/field_geometry.h"
+#include "pitch/field_geometry.h"
 #include "simcore/match_config.h"
 #include "simcore/streams.h"
 
@@ -29,7 +29,7 @@ struct Field {
 };
 
 // The pitch of a match as the agents are told it: the config's sizes, the drawn field.
-base::FieldGeometry field_geometry(const MatchConfig& config, const Field& field);
+pitch::FieldGeometry field_geometry(const MatchConfig& config, const Field& field);
 
 // A world-frame point or vector seen in a team's own frame (x and y negated for the right team).
 inline Eigen::Vector3d to_team_frame(const Eigen::Vector3d& world, Side side) {

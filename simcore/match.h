@@ -14,7 +14,7 @@
 
 #include "agent/agent.h"
 #include "agent/team.h"
-#include "base/field_geometry.h"
+#include "pitch/field_geometry.h"
 #include "simcore/field.h"
 #include "simcore/match_config.h"
 #include "simcore/match_record.h"
@@ -80,7 +80,7 @@ class Match {
   const std::string& team_name(Side side) const { return team_names_[index_of(side)]; }
   const Field& field() const { return field_; }
   // The pitch as the agents are told it.
-  const base::FieldGeometry& geometry() const { return geometry_; }
+  const pitch::FieldGeometry& geometry() const { return geometry_; }
   const MatchState& state() const { return state_; }
   const Physics& physics() const { return *physics_; }
   const MatchRecorder* recorder() const { return recorder_.get(); }
@@ -124,7 +124,7 @@ class Match {
   const RecordOptions options_;
   std::string team_names_[2];
   Field field_;
-  base::FieldGeometry geometry_;
+  pitch::FieldGeometry geometry_;
   std::unique_ptr<Physics> physics_;
   MatchState state_;
   AgentList agents_;  // by player index

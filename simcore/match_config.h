@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "base/field_geometry.h"
+#include "pitch/field_geometry.h"
 
 namespace teamtune::base {
 class JsonReader;
@@ -19,16 +19,16 @@ class JsonWriter;
 namespace teamtune::simcore {
 
 struct FieldConfig {
-  double length = base::kStandardField.length;  // m, goal line to goal line
-  double width = base::kStandardField.width;    // m, side line to side line
+  double length = pitch::kStandardField.length;  // m, goal line to goal line
+  double width = pitch::kStandardField.width;    // m, side line to side line
   bool random_size = false;     // draw length floor(U(100,110.9)) and width floor(U(64,75.9)) per seed
   double border = 5;            // m, walls this far outside the lines
-  double goal_width = base::kStandardField.goal_width;  // m
+  double goal_width = pitch::kStandardField.goal_width;  // m
   double goal_depth = 2.0;      // m
   double goal_height = 0.5;     // m (2004-2005; FIFA is 2.44)
   double line_width = 0.08;     // m, thickness of goal side walls and crossbar
-  double penalty_area_depth = base::kStandardField.penalty_area_depth;  // m from the goal line
-  double penalty_area_width = base::kStandardField.penalty_area_width;  // m
+  double penalty_area_depth = pitch::kStandardField.penalty_area_depth;  // m from the goal line
+  double penalty_area_width = pitch::kStandardField.penalty_area_width;  // m
   double height = 40;           // m, the field box that decides whether the ball is in play
 };
 
@@ -37,7 +37,7 @@ inline constexpr double kLightestRandomBall = 0.41;
 inline constexpr double kHeaviestRandomBall = 0.45;
 
 struct BallConfig {
-  double radius = base::kStandardField.ball_radius;  // m
+  double radius = pitch::kStandardField.ball_radius;  // m
   double mass = 0.43;           // kg
   // draw U(kLightestRandomBall, kHeaviestRandomBall) kg per seed, as the server did per run
   bool random_mass = false;
@@ -47,7 +47,7 @@ struct BallConfig {
 
 struct PlayerConfig {
   int per_team = 11;            // 1..11; uniform number 1 is the goalie
-  double radius = base::kStandardField.player_radius;  // m
+  double radius = pitch::kStandardField.player_radius;  // m
   double mass = 75;             // kg
   double drag = 12;             // N per m/s
   double angular_drag = 12;     // N m per rad/s
@@ -103,7 +103,7 @@ struct RefereeConfig {
   double goal_pause = 3;            // s after a goal before the kick-off
   double restart_pause = 1;         // s a kick-in, corner or goal kick waits before play
   double drop_ball_time = 30;       // s a restart may stay untouched before a drop ball
-  double free_kick_distance = base::kStandardField.free_kick_distance;  // m, opponents are cleared from this radius
+  double free_kick_distance = pitch::kStandardField.free_kick_distance;  // m, opponents are cleared from this radius
   double clear_margin = 0.5;        // m beyond the radius where cleared players are put
 };
 

@@ -12,7 +12,7 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 }  // namespace
 
-FlagTable flag_table(const base::FieldGeometry& geometry, Side side) {
+FlagTable flag_table(const pitch::FieldGeometry& geometry, Side side) {
   FlagTable table;
   for (int i = 0; i < agent::kFlagCount; ++i) {
     const Eigen::Vector2d own = agent::flag_position(static_cast<agent::Flag>(i), geometry);

@@ -15,7 +15,7 @@ namespace teamtune::simcore {
 
 // World positions of the 8 flags, indexed by agent::Flag, as `side` names them.
 using FlagTable = std::array<Eigen::Vector3d, agent::kFlagCount>;
-FlagTable flag_table(const base::FieldGeometry& geometry, Side side);
+FlagTable flag_table(const pitch::FieldGeometry& geometry, Side side);
 
 // One percept for player `viewer` (index into the match's players) of team `side`.
 // `calibration` is the agent's fixed error draw in [-1, 1]^3 (scaled by

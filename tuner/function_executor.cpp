@@ -63,7 +63,7 @@ double NoisyFunction::value(std::span<const double> x) const {
 
 // the noise: a part from the seed, opponent and side alone, and a part that also depends
 // on every bit of x
-double FunctionExecutor::draw(const MatchTask& task, bool tuned_left, std::span<const double> x) const {
+double FunctionExecutor::draw(const execution::MatchTask& task, bool tuned_left, std::span<const double> x) const {
   const std::uint64_t match = base::derive_seed(task.seed, tuned_left ? 1 : 2);
   base::Random common(match);
   std::uint64_t key = match;
@@ -74,14 +74,14 @@ double FunctionExecutor::draw(const MatchTask& task, bool tuned_left, std::span<
          sd * std::sqrt(1 - function_.seed_share) * own.normal();
 }
 
-std::vector<MatchOutcome> FunctionExecutor::play(const simcore::MatchConfig&, std::span<const MatchTask> tasks) {
-  std::vector<MatchOutcome> outcomes;
+std::vector<execution::MatchOutcome> FunctionExecutor::play(const simcore::MatchConfig&, std::span<const execution::MatchTask> tasks) {
+  std::vector<execution::MatchOutcome> outcomes;
   outcomes.reserve(tasks.size());
-  for (const MatchTask& task : tasks) {
+  for (const execution::MatchTask& task : tasks) {
     const bool tuned_left = task.left.name == kTunedTeam;
     const std::vector<double> x = space_.point(tuned_left ? task.left.weights : task.right.weights);
     const double value = draw(task, tuned_left, x);
-    PlayedMatch match;
+    execution::PlayedMatch match;
     match.possession = {0.5, 0.5};
     match.expected_goals = tuned_left ? std::array<double, 2>{value, 0} : std::array<double, 2>{0, value};
     const auto team = [&](std::size_t side) {

@@ -13,7 +13,7 @@
 #include <span>
 #include <vector>
 
-#include "tuner/match_executor.h"
+#include "execution/match_executor.h"
 #include "tuner/parameters.h"
 
 namespace teamtune::tuner {
@@ -39,19 +39,19 @@ struct NoisyFunction {
   mutable std::vector<double> curvature_;
 };
 
-class FunctionExecutor final : public MatchExecutor {
+class FunctionExecutor final : public execution::MatchExecutor {
  public:
   FunctionExecutor(const ParameterSpace& space, NoisyFunction function)
       : space_(space), function_(std::move(function)) {}
 
-  std::vector<MatchOutcome> play(const simcore::MatchConfig& config, std::span<const MatchTask> tasks) override;
+  std::vector<execution::MatchOutcome> play(const simcore::MatchConfig& config, std::span<const execution::MatchTask> tasks) override;
   int parallelism() const override { return 1; }
 
   const NoisyFunction& function() const { return function_; }
   long matches_played() const { return played_; }
 
  private:
-  double draw(const MatchTask& task, bool tuned_left, std::span<const double> x) const;
+  double draw(const execution::MatchTask& task, bool tuned_left, std::span<const double> x) const;
 
   const ParameterSpace& space_;
   NoisyFunction function_;

@@ -11,16 +11,16 @@
 
 namespace teamtune::tuner {
 
-std::vector<MatchTask> plan_tasks(const std::vector<MatchSlot>& plan, const std::vector<agent::TeamSpec>& opponents,
+std::vector<execution::MatchTask> plan_tasks(const std::vector<MatchSlot>& plan, const std::vector<agent::TeamSpec>& opponents,
                                   const evaluator::Weights& weights, const std::string& what,
                                   std::shared_ptr<const agent::KickPolicy> kick) {
   const agent::TeamSpec tuned{kTunedTeam, true, weights, std::move(kick)};
-  std::vector<MatchTask> tasks;
+  std::vector<execution::MatchTask> tasks;
   tasks.reserve(plan.size());
   for (std::size_t i = 0; i < plan.size(); ++i) {
     const MatchSlot& slot = plan[i];
     const agent::TeamSpec& opponent = opponents.at(static_cast<std::size_t>(slot.opponent));
-    MatchTask task;
+    execution::MatchTask task;
     task.seed = slot.seed;
     task.left = slot.side == db::Side::kLeft ? tuned : opponent;
     task.right = slot.side == db::Side::kLeft ? opponent : tuned;
@@ -31,7 +31,7 @@ std::vector<MatchTask> plan_tasks(const std::vector<MatchSlot>& plan, const std:
   return tasks;
 }
 
-db::MatchRow match_row(const MatchSlot& slot, const std::string& opponent, const PlayedMatch& played) {
+db::MatchRow match_row(const MatchSlot& slot, const std::string& opponent, const execution::PlayedMatch& played) {
   const int ours = slot.side == db::Side::kLeft ? 0 : 1;
   db::MatchRow row;
   row.seed = slot.seed;
@@ -45,7 +45,7 @@ db::MatchRow match_row(const MatchSlot& slot, const std::string& opponent, const
   return row;
 }
 
-double possession_difference(const MatchSlot& slot, const PlayedMatch& played) {
+double possession_difference(const MatchSlot& slot, const execution::PlayedMatch& played) {
   const int ours = slot.side == db::Side::kLeft ? 0 : 1;
   return played.possession[ours] - played.possession[1 - ours];
 }
@@ -62,7 +62,7 @@ std::pair<double, std::optional<double>> mean_and_standard_error(std::span<const
   return {mean, std::sqrt(squares / (n - 1) / n)};
 }
 
-MatchTerms match_terms(const MatchSlot& slot, const PlayedMatch& played, int matches_in_trial) {
+MatchTerms match_terms(const MatchSlot& slot, const execution::PlayedMatch& played, int matches_in_trial) {
   const std::size_t ours = slot.side == db::Side::kLeft ? 0 : 1;
   const std::size_t theirs = 1 - ours;
   MatchTerms terms{};
@@ -78,7 +78,7 @@ MatchTerms match_terms(const MatchSlot& slot, const PlayedMatch& played, int mat
 }
 
 MatchTerms stored_match_terms(const db::MatchRow& match, int matches_in_trial, const std::string& file) {
-  PlayedMatch played;
+  execution::PlayedMatch played;
   const std::size_t ours = match.side == db::Side::kLeft ? 0 : 1;
   played.score[ours] = match.goals_for;
   played.score[1 - ours] = match.goals_against;

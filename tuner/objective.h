@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "db/records.h"
-#include "tuner/match_executor.h"
+#include "execution/match_executor.h"
 #include "tuner/run_config.h"
 #include "tuner/terms.h"
 
@@ -32,16 +32,16 @@ inline constexpr const char* kTunedTeam = "tuned";
 
 // The tasks of one trial or validation: `weights` on `plan` (their kick_to approaching by
 // `kick`, when given: agent/team.h); labels start with `what` (e.g. "trial 12").
-std::vector<MatchTask> plan_tasks(const std::vector<MatchSlot>& plan, const std::vector<agent::TeamSpec>& opponents,
+std::vector<execution::MatchTask> plan_tasks(const std::vector<MatchSlot>& plan, const std::vector<agent::TeamSpec>& opponents,
                                   const evaluator::Weights& weights, const std::string& what,
                                   std::shared_ptr<const agent::KickPolicy> kick = nullptr);
 
 // A played match as the database stores it (from the tuned team's side).
-db::MatchRow match_row(const MatchSlot& slot, const std::string& opponent, const PlayedMatch& played);
+db::MatchRow match_row(const MatchSlot& slot, const std::string& opponent, const execution::PlayedMatch& played);
 // Its possession difference.
-double possession_difference(const MatchSlot& slot, const PlayedMatch& played);
+double possession_difference(const MatchSlot& slot, const execution::PlayedMatch& played);
 // Its terms, from the tuned team's side; the tie-break needs the trial's match count K.
-MatchTerms match_terms(const MatchSlot& slot, const PlayedMatch& played, int matches_in_trial);
+MatchTerms match_terms(const MatchSlot& slot, const execution::PlayedMatch& played, int matches_in_trial);
 // The same of a stored match (its goals and statistics), bit for bit what match_terms
 // gave when it was played; `file` is the database, for messages.
 // @throws std::invalid_argument when its statistics are not JSON or lack a term.

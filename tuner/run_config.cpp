@@ -13,7 +13,7 @@
 #include "base/json_fields.h"
 #include "base/text.h"
 #include "measure/shot_quality.h"
-#include "tuner/screen.h"
+#include "tuner/morris.h"
 
 namespace teamtune::tuner {
 
@@ -22,45 +22,6 @@ using nlohmann::json;
 namespace {
 
 constexpr std::uint64_t kSeedLimit = std::uint64_t{1} << 63;
-
-// A team: {"name": ...} for a built-in one, {"name": ..., "weights": {...}} for a
-// decision-layer team (the weights in full).
-template <class Fields, class Team>
-void bind_team(Fields& f, Team& team) {
-  f.field("name", team.name, base::kRequired);
-  // the learned kick (the compiled-in policy) when it plays; absent: the hand-coded kick_to
-  if constexpr (Fields::kReading) {
-    if (f.has("kick")) {
-      std::string kick;
-      f.field("kick", kick);
-      if (kick != "learned") f.fail("kick", "'" + kick + "' is not a kick (expected learned)");
-      team.kick_policy = agent::builtin_kick_policy();
-    }
-  } else if (team.kick_policy) {
-    // a run is reproduced from its config alone: a policy read from a file is not stored
-    if (team.kick_policy != agent::builtin_kick_policy()) {
-      throw std::invalid_argument("team '" + team.name + "': only the compiled-in learned kick (mrb-learned's) can be stored");
-    }
-    f.put("kick", "learned");
-  }
-  if constexpr (Fields::kReading) {
-    team.decision_layer = f.has("weights");
-    if (team.decision_layer) {
-      f.section("weights", [&] { evaluator::bind_fields(f, team.weights); });
-    } else {
-      f.raw("weights");
-      if (team.kick_policy) f.fail("kick", "a team without weights has no learned kick (the mrb agent's)");
-      const auto& builtin = agent::builtin_team_names();
-      if (std::find(builtin.begin(), builtin.end(), team.name) == builtin.end() || team.name == "mrb" ||
-          team.name == "mrb-learned") {
-        f.fail("name", "'" + team.name + "' is not a built-in team without weights");
-      }
-      team.weights = evaluator::Weights::defaults();
-    }
-  } else if (team.decision_layer) {
-    f.section("weights", [&] { evaluator::bind_fields(f, team.weights); });
-  }
-}
 
 // Names of catalogue entries (situations, goals) as a JSON array of strings.
 template <class Fields, class Items, class Name, class Parse>
@@ -177,7 +138,7 @@ void bind(Fields& f, Config& c) {
       [&] {
         bind_objective_terms(f, c, version);
         f.field("matches", c.matches, base::kRequired);
-        f.items("opponents", c.opponents, [&](auto& team) { bind_team(f, team); }, base::kRequired);
+        f.items("opponents", c.opponents, [&](auto& team) { agent::bind_fields(f, team); }, base::kRequired);
         f.field("first_seed", c.first_seed, base::kRequired);
         // derived from the three above; RunConfig::from_json checks it
         if constexpr (Fields::kReading) {
@@ -555,20 +516,6 @@ RunConfig RunConfig::from_json(const json& document, const std::string& source) 
                             "do not follow from first_seed, matches and opponents");
   }
   return config;
-}
-
-json team_to_json(const agent::TeamSpec& team) {
-  base::JsonWriter writer;
-  bind_team(writer, team);
-  return std::move(writer).document();
-}
-
-agent::TeamSpec team_from_json(const json& document, const std::string& source) {
-  agent::TeamSpec team;
-  base::JsonReader reader(document, source);
-  bind_team(reader, team);
-  reader.finish();
-  return team;
 }
 
 std::vector<std::string> config_differences(const json& stored, const json& given, std::size_t limit) {

@@ -65,7 +65,7 @@ std::string weight_name(evaluator::TacticalSituation situation, evaluator::GoalI
 SweepAxis parse_sweep_axis(std::string_view text, std::string_view flag);
 
 // A screen (docs/ANALYSIS.md, "Screening"): Morris' elementary effects of every weight of
-// the parameter space (tuner/screen.h), its design drawn from the run seed; trial n plays
+// the parameter space (tuner/morris.h, analysis/screen.h), its design drawn from the run seed; trial n plays
 // the design's point n in the space's box. Its algorithm is SCREEN.
 inline constexpr const char* kScreenAlgorithm = "SCREEN";
 struct ScreenSpec {
@@ -146,12 +146,6 @@ struct RunConfig {
   // @throws std::invalid_argument naming `source` and the key.
   static RunConfig from_json(const nlohmann::json& document, const std::string& source);
 };
-
-// A team as stored in a run config: {"name": ..., "weights": {...}} for a decision-layer
-// team (the weights in full, so the run does not depend on files or compiled defaults),
-// {"name": ...} for a built-in one.
-nlohmann::json team_to_json(const agent::TeamSpec& team);
-agent::TeamSpec team_from_json(const nlohmann::json& document, const std::string& source);
 
 // The settings in which two stored configs differ, as "key: stored X, given Y" parts
 // (at most `limit`, then "and N more"); empty when equal.

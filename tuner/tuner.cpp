@@ -14,8 +14,8 @@
 #include "base/text.h"
 #include "db/reader.h"
 #include "db/writer.h"
-#include "tuner/database_lock.h"
-#include "tuner/git_commit.h"
+#include "process/database_lock.h"
+#include "process/git_commit.h"
 #include "tuner/objective.h"
 #include "tuner/racing.h"
 #include "tuner/search.h"
@@ -87,7 +87,7 @@ namespace {
 // so that the same command resumes it.
 class TuneSession final : public BlockSource {
  public:
-  TuneSession(const TuneRequest& request, MatchExecutor& executor, Progress& progress, const StopRequests* stops);
+  TuneSession(const TuneRequest& request, execution::MatchExecutor& executor, process::Progress& progress, const process::StopRequests* stops);
 
   TuneOutcome run();
 
@@ -110,12 +110,12 @@ class TuneSession final : public BlockSource {
   bool budget_used(int last_number, int trials);
   void give_up_if_every_trial_failed() const;
   std::vector<double> play_trials(int first, const std::vector<evaluator::Weights>& weights);
-  double store_trial(int number, const evaluator::Weights& weights, const std::vector<MatchOutcome>& outcomes,
+  double store_trial(int number, const evaluator::Weights& weights, const std::vector<execution::MatchOutcome>& outcomes,
                      double wall);
   // record
-  db::TrialRecord trial_record(int number, const evaluator::Weights& weights, const std::vector<MatchOutcome>& outcomes,
+  db::TrialRecord trial_record(int number, const evaluator::Weights& weights, const std::vector<execution::MatchOutcome>& outcomes,
                                double wall, std::string& failure);
-  void record_worker_failures(int number, const std::vector<MatchOutcome>& outcomes);
+  void record_worker_failures(int number, const std::vector<execution::MatchOutcome>& outcomes);
   void report_trial(int number, const db::TrialRecord& record, const std::string& failure, double wall);
   // the race
   void race(int first, int count);
@@ -141,14 +141,14 @@ class TuneSession final : public BlockSource {
 
   const TuneRequest& request_;
   const RunConfig& config_;
-  MatchExecutor& executor_;
-  Progress& progress_;
-  const StopRequests* stops_;
+  execution::MatchExecutor& executor_;
+  process::Progress& progress_;
+  const process::StopRequests* stops_;
   const std::optional<ParameterSpace> space_;  // a search's (a sweep has its grid instead)
   const nlohmann::json config_json_;
   const std::string file_;
   // the lock outlives the connections (declared first, destroyed last)
-  std::optional<DatabaseLock> lock_;
+  std::optional<process::DatabaseLock> lock_;
   db::Writer writer_;
   db::Reader reader_;
   db::RunHandle run_;
@@ -174,7 +174,7 @@ class TuneSession final : public BlockSource {
 
 // Takes the database's tuning lock (after the writer has opened, and so checked, the
 // file) and passes the path on to the reader.
-const std::filesystem::path& locked(std::optional<DatabaseLock>& lock, const std::filesystem::path& database) {
+const std::filesystem::path& locked(std::optional<process::DatabaseLock>& lock, const std::filesystem::path& database) {
   lock.emplace(database);
   return database;
 }
@@ -192,8 +192,8 @@ const RunConfig& checked(const TuneRequest& request) {
   return config;
 }
 
-TuneSession::TuneSession(const TuneRequest& request, MatchExecutor& executor, Progress& progress,
-                         const StopRequests* stops)
+TuneSession::TuneSession(const TuneRequest& request, execution::MatchExecutor& executor, process::Progress& progress,
+                         const process::StopRequests* stops)
     : request_(request),
       config_(checked(request)),
       executor_(executor),
@@ -212,7 +212,7 @@ TuneSession::TuneSession(const TuneRequest& request, MatchExecutor& executor, Pr
   spec.seeds = config_.training_seeds();
   // a run stored in an earlier version of the config keeps its text
   spec.config_json = stored ? *stored : config_json_.dump();
-  spec.git_commit = git_commit();
+  spec.git_commit = process::git_commit();
   run_ = writer_.create_or_find_run(spec);
   outcome_.run_id = run_.id;
   load_stored_trials();
@@ -422,10 +422,10 @@ bool TuneSession::budget_used(int last_number, int trials) {
 // stored in number order. A batch's wall time is shared out equally among its trials.
 std::vector<double> TuneSession::play_trials(int first, const std::vector<evaluator::Weights>& weights) {
   in_flight_ = first;
-  std::vector<MatchTask> tasks;
+  std::vector<execution::MatchTask> tasks;
   for (std::size_t j = 0; j < weights.size(); ++j) {
     const int number = first + static_cast<int>(j);
-    for (MatchTask& task : plan_tasks(plan_, config_.opponents, weights[j], "trial " + std::to_string(number))) {
+    for (execution::MatchTask& task : plan_tasks(plan_, config_.opponents, weights[j], "trial " + std::to_string(number))) {
       task.group = static_cast<int>(j);
       tasks.push_back(std::move(task));
     }
@@ -438,19 +438,19 @@ std::vector<double> TuneSession::play_trials(int first, const std::vector<evalua
                       " of them wait (more --matches, or CMAES with a --population, keep all busy)");
   }
   const auto start = Clock::now();
-  const std::vector<MatchOutcome> outcomes = executor_.play(config_.match_config, tasks);
+  const std::vector<execution::MatchOutcome> outcomes = executor_.play(config_.match_config, tasks);
   const double wall = seconds_since(start) / static_cast<double>(weights.size());
   std::vector<double> values;
   for (std::size_t j = 0; j < weights.size(); ++j) {
     const auto begin = outcomes.begin() + static_cast<std::ptrdiff_t>(j * plan_.size());
-    const std::vector<MatchOutcome> own(begin, begin + static_cast<std::ptrdiff_t>(plan_.size()));
+    const std::vector<execution::MatchOutcome> own(begin, begin + static_cast<std::ptrdiff_t>(plan_.size()));
     values.push_back(store_trial(first + static_cast<int>(j), weights[j], own, wall));
   }
   in_flight_ = 0;
   return values;
 }
 
-double TuneSession::store_trial(int number, const evaluator::Weights& weights, const std::vector<MatchOutcome>& outcomes,
+double TuneSession::store_trial(int number, const evaluator::Weights& weights, const std::vector<execution::MatchOutcome>& outcomes,
                                 double wall) {
   in_flight_ = number;
   std::string failure;
@@ -476,7 +476,7 @@ double TuneSession::store_trial(int number, const evaluator::Weights& weights, c
 // or, when a match failed twice, the reason and no matches (which ones finished
 // depends on timing).
 db::TrialRecord TuneSession::trial_record(int number, const evaluator::Weights& weights,
-                                          const std::vector<MatchOutcome>& outcomes, double wall,
+                                          const std::vector<execution::MatchOutcome>& outcomes, double wall,
                                           std::string& failure) {
   db::TrialRecord record;
   record.number = number;
@@ -506,7 +506,7 @@ db::TrialRecord TuneSession::trial_record(int number, const evaluator::Weights& 
   return record;
 }
 
-void TuneSession::record_worker_failures(int number, const std::vector<MatchOutcome>& outcomes) {
+void TuneSession::record_worker_failures(int number, const std::vector<execution::MatchOutcome>& outcomes) {
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     for (std::size_t attempt = 0; attempt < outcomes[i].failures.size(); ++attempt) {
       const bool retried = attempt + 1 < outcomes[i].failures.size() || outcomes[i].played.has_value();
@@ -523,7 +523,7 @@ void TuneSession::record_worker_failures(int number, const std::vector<MatchOutc
 }
 
 void TuneSession::report_trial(int number, const db::TrialRecord& record, const std::string& failure, double wall) {
-  TrialProgress report;
+  process::TrialProgress report;
   report.number = number;
   report.budget = config_.stopping.max_evals;
   report.objective = record.objective;
@@ -618,18 +618,18 @@ std::vector<std::vector<double>> TuneSession::play_blocks(const std::vector<cons
       static_cast<int>(config_.opponents.size()), config_.matches);
   const std::string what = std::string(kind == db::BlockKind::kFinal ? "final" : "training") + " block " +
                            std::to_string(block) + " of trial ";
-  std::vector<MatchTask> tasks;
+  std::vector<execution::MatchTask> tasks;
   std::vector<evaluator::Weights> weights;
   for (std::size_t j = 0; j < candidates.size(); ++j) {
     const auto trial = reader_.trial(candidates[j]->trial_id);
     weights.push_back(weights_of(trial->params, config_, "trial " + std::to_string(trial->summary.id)));
-    for (MatchTask& task : plan_tasks(plan, config_.opponents, weights.back(), what + std::to_string(candidates[j]->number))) {
+    for (execution::MatchTask& task : plan_tasks(plan, config_.opponents, weights.back(), what + std::to_string(candidates[j]->number))) {
       task.group = static_cast<int>(j);
       tasks.push_back(std::move(task));
     }
   }
   const auto start = Clock::now();
-  const std::vector<MatchOutcome> outcomes = executor_.play(config_.match_config, tasks);
+  const std::vector<execution::MatchOutcome> outcomes = executor_.play(config_.match_config, tasks);
   const double wall = seconds_since(start) / static_cast<double>(candidates.size());
   std::vector<std::vector<double>> values;
   for (std::size_t j = 0; j < candidates.size(); ++j) {
@@ -639,7 +639,7 @@ std::vector<std::vector<double>> TuneSession::play_blocks(const std::vector<cons
     record.wall_seconds = wall;
     std::vector<MatchTerms> terms;
     for (std::size_t i = 0; i < plan.size(); ++i) {
-      const MatchOutcome& outcome = outcomes[j * plan.size() + i];
+      const execution::MatchOutcome& outcome = outcomes[j * plan.size() + i];
       if (!outcome.played) {
         const std::string reason = outcome.failures.empty() ? "not played" : outcome.failures.back();
         writer_.record_event(run_.id, "race_block_failed",
@@ -709,13 +709,13 @@ std::vector<ValidationRequest> TuneSession::wanted_validations() const {
   if (best_.trial_id) {
     const auto trial = reader_.trial(*best_.trial_id);
     wanted.push_back({"best", weights_of(trial->params, config_, "trial " + std::to_string(*best_.trial_id)),
-                      best_.trial_id, config_.validation_matches});
+                      best_.trial_id, config_.validation_matches, nullptr});
   }
   const evaluator::Weights& defaults = evaluator::Weights::defaults();
-  wanted.push_back({"default", defaults, std::nullopt, config_.validation_matches});
+  wanted.push_back({"default", defaults, std::nullopt, config_.validation_matches, nullptr});
   if (config_.start.values() != defaults.values() ||
       config_.start.settings().expected_utility != defaults.settings().expected_utility) {
-    wanted.push_back({"start", config_.start, std::nullopt, config_.validation_matches});
+    wanted.push_back({"start", config_.start, std::nullopt, config_.validation_matches, nullptr});
   }
   return wanted;
 }
@@ -735,7 +735,7 @@ bool TuneSession::validate_at_end() {
                       " held-out matches");
     try {
       outcome_.validations.push_back(validate(writer_, run_.id, config_, validation, executor_));
-    } catch (const Aborted&) {
+    } catch (const execution::Aborted&) {
       throw;
     } catch (const std::runtime_error& e) {
       writer_.record_event(run_.id, "validation_failed",
@@ -816,7 +816,7 @@ TuneOutcome TuneSession::interrupted() {
   fill_outcome();
   progress_.finish();
   mark(db::RunStatus::kInterrupted, "interrupted",
-       {{"signal", signal_name(outcome_.signal)}, {"trials", outcome_.trials}, {"in_flight_trial_stored", true}});
+       {{"signal", process::signal_name(outcome_.signal)}, {"trials", outcome_.trials}, {"in_flight_trial_stored", true}});
   return outcome_;
 }
 
@@ -827,7 +827,7 @@ TuneOutcome TuneSession::aborted() {
   fill_outcome();
   progress_.finish();
   mark(db::RunStatus::kInterrupted, "interrupted",
-       {{"signal", signal_name(outcome_.signal)},
+       {{"signal", process::signal_name(outcome_.signal)},
         {"trials", outcome_.trials},
         {"in_flight_trial_stored", false},
         {"dropped_trial", in_flight_}});
@@ -877,7 +877,7 @@ TuneOutcome TuneSession::run() {
     progress_.finish();
     if (!validate_at_end() || stop_requested()) return interrupted();
     return finished();
-  } catch (const Aborted&) {
+  } catch (const execution::Aborted&) {
     return aborted();
   } catch (const std::exception& e) {
     mark_failed(e);
@@ -887,7 +887,7 @@ TuneOutcome TuneSession::run() {
 
 }  // namespace
 
-TuneOutcome tune(const TuneRequest& request, MatchExecutor& executor, Progress& progress, const StopRequests* stops) {
+TuneOutcome tune(const TuneRequest& request, execution::MatchExecutor& executor, process::Progress& progress, const process::StopRequests* stops) {
   return TuneSession(request, executor, progress, stops).run();
 }
 

@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "base/field_error.h"
-#include "tuner/match_executor.h"
-#include "tuner/progress.h"
+#include "execution/match_executor.h"
+#include "process/progress.h"
 #include "tuner/run_config.h"
-#include "tuner/signals.h"
+#include "process/signals.h"
 #include "tuner/validation.h"
 
 namespace teamtune::tuner {
@@ -80,6 +80,6 @@ double failed_trial_value(const std::optional<double>& lowest_objective);
 // settings (naming them), or a database another process is tuning.
 // @throws ReplayMismatch when a stored trial differs from the point asked for.
 // @throws EveryTrialFailed when the run's first trials all failed.
-TuneOutcome tune(const TuneRequest& request, MatchExecutor& executor, Progress& progress, const StopRequests* stops);
+TuneOutcome tune(const TuneRequest& request, execution::MatchExecutor& executor, process::Progress& progress, const process::StopRequests* stops);
 
 }  // namespace teamtune::tuner

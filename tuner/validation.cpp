@@ -6,21 +6,21 @@
 
 #include "base/field_error.h"
 #include "base/text.h"
-#include "tuner/progress.h"
+#include "process/progress.h"
 
 namespace teamtune::tuner {
 
 ValidationResult validate(db::Writer& writer, std::int64_t run_id, const RunConfig& config,
-                          const ValidationRequest& request, MatchExecutor& executor) {
+                          const ValidationRequest& request, execution::MatchExecutor& executor) {
   if (request.matches < 1) {
     throw base::field_error("", "--matches", std::to_string(request.matches), "must be >= 1");
   }
   const std::vector<MatchSlot> plan =
       match_plan(config.validation_seeds(request.matches), static_cast<int>(config.opponents.size()), request.matches);
-  const std::vector<MatchTask> tasks =
+  const std::vector<execution::MatchTask> tasks =
       plan_tasks(plan, config.opponents, request.weights, "validation '" + request.label + "'", request.kick_policy);
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<MatchOutcome> outcomes = executor.play(config.match_config, tasks);
+  const std::vector<execution::MatchOutcome> outcomes = executor.play(config.match_config, tasks);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   db::ValidationRecord record;
@@ -100,7 +100,7 @@ std::vector<std::string> per_opponent_text(const db::StoredValidation& validatio
     }
     if (values.empty()) continue;
     const auto [mean, se] = mean_and_standard_error(values);
-    lines.push_back(opponent.name + " " + objective_text(mean, se) + " (" + std::to_string(values.size()) + ")");
+    lines.push_back(opponent.name + " " + process::objective_text(mean, se) + " (" + std::to_string(values.size()) + ")");
   }
   return lines;
 }
@@ -127,7 +127,7 @@ ReplayPlan replay_plan(const db::TrialDetail& trial, const RunConfig& config) {
   return replay;
 }
 
-std::optional<std::string> replay_difference(const MatchTask& task, const db::MatchRow& stored, const db::MatchRow& now) {
+std::optional<std::string> replay_difference(const execution::MatchTask& task, const db::MatchRow& stored, const db::MatchRow& now) {
   if (now.goals_for == stored.goals_for && now.goals_against == stored.goals_against && now.state_hash == stored.state_hash) {
     return std::nullopt;
   }
@@ -136,12 +136,12 @@ std::optional<std::string> replay_difference(const MatchTask& task, const db::Ma
          std::to_string(now.goals_against) + " hash " + base::hash_hex(now.state_hash);
 }
 
-ReproduceReport reproduce(const db::TrialDetail& trial, const RunConfig& config, MatchExecutor& executor) {
+ReproduceReport reproduce(const db::TrialDetail& trial, const RunConfig& config, execution::MatchExecutor& executor) {
   const ReplayPlan replay = replay_plan(trial, config);
-  const std::vector<MatchOutcome> outcomes = executor.play(config.match_config, replay.tasks);
+  const std::vector<execution::MatchOutcome> outcomes = executor.play(config.match_config, replay.tasks);
   ReproduceReport report;
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    const MatchTask& task = replay.tasks[i];
+    const execution::MatchTask& task = replay.tasks[i];
     if (!outcomes[i].played) {
       report.difference = outcomes[i].failures.empty() ? task.label + ": not played" : outcomes[i].failures.back();
       return report;

@@ -8,7 +8,7 @@
 
 #include "db/records.h"
 #include "db/writer.h"
-#include "tuner/match_executor.h"
+#include "execution/match_executor.h"
 #include "tuner/objective.h"
 #include "tuner/race.h"
 #include "tuner/run_config.h"
@@ -36,7 +36,7 @@ struct ValidationResult {
 // same opponents, sides and match config, and stores the validation with its matches.
 // @throws base::Failure naming the match when one failed twice (nothing stored).
 ValidationResult validate(db::Writer& writer, std::int64_t run_id, const RunConfig& config,
-                          const ValidationRequest& request, MatchExecutor& executor);
+                          const ValidationRequest& request, execution::MatchExecutor& executor);
 
 // The held-out comparison of two validations of one run (the same held-out seeds, so
 // match i of each met the same seed, opponent and side): a's goal difference minus b's,
@@ -54,7 +54,7 @@ std::vector<std::string> per_opponent_text(const db::StoredValidation& validatio
 // A stored trial's matches as tasks to play again, in stored order, with their slots.
 struct ReplayPlan {
   std::vector<MatchSlot> slots;
-  std::vector<MatchTask> tasks;
+  std::vector<execution::MatchTask> tasks;
 };
 // @throws std::invalid_argument when the trial has no matches (a failed trial) or names
 // an opponent its run does not have.
@@ -62,7 +62,7 @@ ReplayPlan replay_plan(const db::TrialDetail& trial, const RunConfig& config);
 
 // How a match played again differs from the stored one, in score or state hash: "<task
 // label>: stored 1-0 hash …, now 0-0 hash …"; nothing when identical.
-std::optional<std::string> replay_difference(const MatchTask& task, const db::MatchRow& stored, const db::MatchRow& now);
+std::optional<std::string> replay_difference(const execution::MatchTask& task, const db::MatchRow& stored, const db::MatchRow& now);
 
 struct ReproduceReport {
   int matches = 0;                       // matches compared
@@ -72,6 +72,6 @@ struct ReproduceReport {
 // Plays a stored trial's matches again and compares each match's score and state hash.
 // @throws std::invalid_argument when the trial has no matches (a failed trial) or names
 // an opponent its run does not have.
-ReproduceReport reproduce(const db::TrialDetail& trial, const RunConfig& config, MatchExecutor& executor);
+ReproduceReport reproduce(const db::TrialDetail& trial, const RunConfig& config, execution::MatchExecutor& executor);
 
 }  // namespace teamtune::tuner

@@ -81,14 +81,14 @@ TEST(KickApproachTest, StopFromReachesAMovingPointInTwoCommands) {
 // A two-node network: node 0 at the origin, node 1 20 RBF widths away, so at the origin
 // the mean action is node 0's means.
 KickPolicy two_node_policy() {
-  base::GrowingNeuralGasConfig gng;
+  gng::GrowingNeuralGasConfig gng;
   gng.dimension = kKickFeatureCount;
   gng.outputs = kKickPolicyOutputs;
   gng.width_factor = 0.05;  // x the edge's 10 m
   std::vector<double> positions(2 * kKickFeatureCount, 0.0);
   positions[kKickFeatureCount] = 10;
   const std::vector<double> outputs{0.25, -0.5, -1, -1, 3, /* node 1 */ -0.75, 0.5, -1, -1, 2};
-  return KickPolicy{base::GrowingNeuralGas(gng, positions, {0, 0}, outputs, {{0, 1, 0}}, 7),
+  return KickPolicy{gng::GrowingNeuralGas(gng, positions, {0, 0}, outputs, {{0, 1, 0}}, 7),
                     nlohmann::json{{"seed", 3}}};
 }
 

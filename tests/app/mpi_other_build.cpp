@@ -3,11 +3,11 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "tuner/mpi_executor.h"
+#include "execution/mpi_executor.h"
 
 int main() {
   try {
-    const auto world = teamtune::tuner::MpiWorld::join("--executor mpi", "another build");
+    const auto world = teamtune::execution::MpiWorld::join("--executor mpi", "another build");
     std::cerr << "mpi_other_build: joined a job it must not play in\n";
     return 1;
   } catch (const std::invalid_argument&) {

@@ -4,10 +4,10 @@
 #include <chrono>
 #include <thread>
 
-#include "tuner/mpi_executor.h"
+#include "execution/mpi_executor.h"
 
 int main() {
-  const auto world = teamtune::tuner::MpiWorld::join("--executor mpi");
+  const auto world = teamtune::execution::MpiWorld::join("--executor mpi");
   return world->serve([](const std::string&) -> std::string {
     for (;;) std::this_thread::sleep_for(std::chrono::hours(1));
   });

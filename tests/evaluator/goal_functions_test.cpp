@@ -39,7 +39,7 @@ double value(GoalId goal, const ResultingSituation& r, const TeamAction& action 
   return goal_value(goal, r, w, action);
 }
 
-const base::FieldGeometry kField;
+const pitch::FieldGeometry kField;
 
 TEST(GoalFunctions, BallNearOpponentGoalAndFarFromOwnGoal) {
   EXPECT_DOUBLE_EQ(value(GoalId::kBallNearOpponentGoal, result_at(kField.opponent_goal(), Control::kOurs)), 1.0);

@@ -21,7 +21,7 @@ agent::TeamSpec team_with_only(std::initializer_list<evaluator::GoalId> goals, c
   for (int s = 0; s < evaluator::kSituationCount; ++s) {
     for (const evaluator::GoalId g : goals) weights.set(static_cast<evaluator::TacticalSituation>(s), g, 1.0);
   }
-  return {name, true, weights};
+  return {name, true, weights, nullptr};
 }
 
 struct Play {

@@ -6,7 +6,7 @@
 #include "app/options.h"
 #include "base/text.h"
 #include "tests/fuzz/fuzz.h"
-#include "tuner/duration.h"
+#include "process/duration.h"
 #include "tuner/terms.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       } catch (const std::invalid_argument&) {
       }
     };
-    refused([&] { teamtune::tuner::parse_duration(text, "--max-time"); });
+    refused([&] { teamtune::process::parse_duration(text, "--max-time"); });
     refused([&] { teamtune::tuner::Objective::parse(text, "--objective"); });
     refused([&] { teamtune::base::parse_hash_hex(text, "state_hash"); });
     std::string seed(text);

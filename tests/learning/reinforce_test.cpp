@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "learning/gaussian_policy.h"
-#include "base/growing_neural_gas.h"
+#include "gng/growing_neural_gas.h"
 #include "learning/reinforce_gng.h"
 #include "base/random.h"
 
@@ -116,9 +116,9 @@ ReinforceGng bandit_learner(const ReinforceGngConfig& base, double mean, double 
   config.gng.dimension = 1;
   config.gng.width_factor = 0.05;  // width 0.5 against a distance of 10
   config.adapt_network = false;
-  base::GrowingNeuralGasConfig gng = config.gng;
+  gng::GrowingNeuralGasConfig gng = config.gng;
   gng.outputs = ReinforceGng::kOutputs;
-  base::GrowingNeuralGas network(gng, {0.0, 10.0}, {0.0, 0.0}, {mean, std::log(sigma), value, 0.0, 0.0, 0.0},
+  gng::GrowingNeuralGas network(gng, {0.0, 10.0}, {0.0, 0.0}, {mean, std::log(sigma), value, 0.0, 0.0, 0.0},
                            {{0, 1, 0}}, 0);
   return ReinforceGng(config, std::move(network));
 }

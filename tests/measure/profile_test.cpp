@@ -166,7 +166,9 @@ TEST_P(ProfileTest, TheStoredProfileIsWhatTheMatchRecordCountsAgain) {
   // both judgements occur: against mrb (seed 11) three shots on target and no kick kept
   // (none of its 22 passes was completed); against simple and chaser both
   EXPECT_GT(on_target, 0);
-  if (std::string(right) != "mrb") EXPECT_GT(kept, 0);
+  if (std::string(right) != "mrb") {
+    EXPECT_GT(kept, 0);
+  }
   EXPECT_EQ(right_decisions > 0, std::string(right) == "mrb");
 }
 

@@ -19,7 +19,7 @@
 #include "tests/db/temp_dir.h"
 #include "tests/reports/fixture_database.h"
 #include "tuner/function_executor.h"
-#include "tuner/progress.h"
+#include "process/progress.h"
 #include "tuner/tuner.h"
 
 namespace teamtune::reports {
@@ -398,7 +398,7 @@ TEST_F(ReportTest, ARacedRunShowsTheRaceAndTheObjectivesComponents) {
   f.noise = 0.3;
   tuner::FunctionExecutor executor(space, f);
   std::ostringstream quiet;
-  tuner::Progress progress(tuner::ProgressMode::kQuiet, quiet);
+  process::Progress progress(process::ProgressMode::kQuiet, quiet);
   const tuner::TuneOutcome outcome = tuner::tune({file, "raced", config}, executor, progress, nullptr);
   ASSERT_TRUE(outcome.best_trial_id);
 

@@ -12,8 +12,8 @@ teamtune_test(serve_test SOURCES serve_test.cpp
 teamtune_test(serve_encoding_test SOURCES encoding_test.cpp LIBS teamtune_serve ZLIB::ZLIB)
 # replays are played by the real worker, or by a worker that hangs or fails on a seed
 target_compile_definitions(serve_test PRIVATE
-  TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>" TEAMTUNE_FAULT_WORKER="$<TARGET_FILE:tuner_fault_worker>")
-add_dependencies(serve_test teamtune tuner_fault_worker)
+  TEAMTUNE_BINARY="$<TARGET_FILE:teamtune>" TEAMTUNE_FAULT_WORKER="$<TARGET_FILE:execution_fault_worker>")
+add_dependencies(serve_test teamtune execution_fault_worker)
 
 # the real binary: its address line, the warning off loopback, bad input
 teamtune_test(serve_command_test SOURCES serve_command_test.cpp

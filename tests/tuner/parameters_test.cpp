@@ -178,8 +178,8 @@ TEST(ParameterSpace, ScaledStartPlaysTheSameMatch) {
   simcore::MatchConfig config;
   config.referee.half_seconds = 15;
   const agent::TeamSpec chaser = agent::parse_team_spec("chaser");
-  const simcore::MatchResult original = simcore::Match(config, 5, agent::TeamSpec{"tuned", true, start}, chaser).run();
-  const simcore::MatchResult scaled = simcore::Match(config, 5, agent::TeamSpec{"tuned", true, space.base()}, chaser).run();
+  const simcore::MatchResult original = simcore::Match(config, 5, agent::TeamSpec{"tuned", true, start, nullptr}, chaser).run();
+  const simcore::MatchResult scaled = simcore::Match(config, 5, agent::TeamSpec{"tuned", true, space.base(), nullptr}, chaser).run();
   EXPECT_EQ(original.hash, scaled.hash);
   EXPECT_EQ(original.score, scaled.score);
 }

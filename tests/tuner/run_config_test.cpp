@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "tuner/duration.h"
+#include "process/duration.h"
 #include "tuner/objective.h"
 #include "tuner/search.h"
 
@@ -24,23 +24,23 @@ RunConfig sample() {
 }
 
 TEST(Duration, ParsesTheUsualForms) {
-  EXPECT_EQ(parse_duration("90s", "--max-time"), 90);
-  EXPECT_EQ(parse_duration("30m", "--max-time"), 1800);
-  EXPECT_EQ(parse_duration("8h", "--max-time"), 28800);
-  EXPECT_EQ(parse_duration("1h30m", "--max-time"), 5400);
-  EXPECT_EQ(parse_duration("0.5h", "--max-time"), 1800);
-  EXPECT_EQ(parse_duration("1d", "--max-time"), 86400);
+  EXPECT_EQ(process::parse_duration("90s", "--max-time"), 90);
+  EXPECT_EQ(process::parse_duration("30m", "--max-time"), 1800);
+  EXPECT_EQ(process::parse_duration("8h", "--max-time"), 28800);
+  EXPECT_EQ(process::parse_duration("1h30m", "--max-time"), 5400);
+  EXPECT_EQ(process::parse_duration("0.5h", "--max-time"), 1800);
+  EXPECT_EQ(process::parse_duration("1d", "--max-time"), 86400);
   for (const char* bad : {"", "8", "8x", "h", "0s", "-5m", "1.2.3s", "5 m"}) {
-    EXPECT_THROW(parse_duration(bad, "--max-time"), std::invalid_argument) << bad;
+    EXPECT_THROW(process::parse_duration(bad, "--max-time"), std::invalid_argument) << bad;
   }
   try {
-    parse_duration("8x", "--max-time");
+    process::parse_duration("8x", "--max-time");
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "--max-time = '8x': unknown unit (a duration like 90s, 30m, 8h or 1h30m)");
   }
-  EXPECT_EQ(format_duration(5400), "1h30m");
-  EXPECT_EQ(format_duration(42), "42s");
-  EXPECT_EQ(format_duration(125), "2m5s");
+  EXPECT_EQ(process::format_duration(5400), "1h30m");
+  EXPECT_EQ(process::format_duration(42), "42s");
+  EXPECT_EQ(process::format_duration(125), "2m5s");
 }
 
 TEST(RunConfig, JsonRoundTripIsExact) {
@@ -138,10 +138,10 @@ TEST(MatchPlan, EverySeedMeetsEveryOpponentOnBothSides) {
 TEST(Objective, TieBreakNeverOutweighsAGoal) {
   const MatchSlot left{1, 0, db::Side::kLeft};
   const MatchSlot right{1, 0, db::Side::kRight};
-  PlayedMatch won;
+  execution::PlayedMatch won;
   won.score = {1, 0};
   won.possession = {0.0, 1.0};  // won with no possession at all
-  PlayedMatch drawn;
+  execution::PlayedMatch drawn;
   drawn.possession = {1.0, 0.0};
   // two matches each: one goal in all against a draw with full possession
   const std::vector<MatchTerms> a{match_terms(left, won, 2), match_terms(left, drawn, 2)};

@@ -28,24 +28,24 @@ const std::vector<double> kTarget{0.3, 0.7, 0.55};
 // Plays no match: the tuned team's "possession" is 1 - (squared distance of its weights
 // from kTarget), so the objective (possession difference / 4K, no goals) is a smooth
 // bowl with its top at kTarget. Its hash depends on the weights and the seed.
-class SyntheticExecutor : public MatchExecutor {
+class SyntheticExecutor : public execution::MatchExecutor {
  public:
-  std::vector<MatchOutcome> play(const simcore::MatchConfig&, std::span<const MatchTask> tasks) override {
-    std::vector<MatchOutcome> outcomes;
-    for (const MatchTask& task : tasks) {
+  std::vector<execution::MatchOutcome> play(const simcore::MatchConfig&, std::span<const execution::MatchTask> tasks) override {
+    std::vector<execution::MatchOutcome> outcomes;
+    for (const execution::MatchTask& task : tasks) {
       ++played_;
       const bool tuned_left = task.left.name == kTunedTeam;
       const evaluator::Weights& w = tuned_left ? task.left.weights : task.right.weights;
       double loss = 0;
       for (std::size_t i = 0; i < kGoals.size(); ++i) loss += std::pow(w.get(kSituation, kGoals[i]) - kTarget[i], 2);
       const double ours = 1 - std::min(1.0, loss);
-      PlayedMatch match;
+      execution::PlayedMatch match;
       match.possession = tuned_left ? std::array<double, 2>{ours, 1 - ours} : std::array<double, 2>{1 - ours, ours};
       match.stats_json = nlohmann::json{{"left", {{"possession", match.possession[0]}}},
                                         {"right", {{"possession", match.possession[1]}}}}
                              .dump();
       match.hash = db::params_hash(trial_params(w)) ^ task.seed;
-      MatchOutcome outcome;
+      execution::MatchOutcome outcome;
       outcome.played = match;
       outcomes.push_back(outcome);
     }
@@ -59,7 +59,7 @@ class SyntheticExecutor : public MatchExecutor {
 };
 
 // Says "stop" once the executor has played `after` matches.
-class StopAfter : public StopRequests {
+class StopAfter : public process::StopRequests {
  public:
   StopAfter(const SyntheticExecutor& executor, int after) : executor_(executor), after_(after) {}
   int count() const override { return executor_.played() >= after_ ? 1 : 0; }
@@ -89,10 +89,10 @@ RunConfig synthetic_config(int max_evals) {
   return config;
 }
 
-TuneOutcome run(const std::filesystem::path& file, const RunConfig& config, MatchExecutor& executor,
-                const StopRequests* stops = nullptr, const std::string& name = "synthetic") {
+TuneOutcome run(const std::filesystem::path& file, const RunConfig& config, execution::MatchExecutor& executor,
+                const process::StopRequests* stops = nullptr, const std::string& name = "synthetic") {
   std::ostringstream log;
-  Progress progress(ProgressMode::kLines, log);
+  process::Progress progress(process::ProgressMode::kLines, log);
   return tune({file, name, config}, executor, progress, stops);
 }
 
@@ -235,9 +235,9 @@ TEST(Search, StochasticAlgorithmsFollowTheRunSeed) {
 // Fails chosen matches: a failure followed by success (retried), or two (failed).
 class FlakyExecutor : public SyntheticExecutor {
  public:
-  std::vector<MatchOutcome> play(const simcore::MatchConfig& config, std::span<const MatchTask> tasks) override {
+  std::vector<execution::MatchOutcome> play(const simcore::MatchConfig& config, std::span<const execution::MatchTask> tasks) override {
     ++batch_;
-    std::vector<MatchOutcome> outcomes = SyntheticExecutor::play(config, tasks);
+    std::vector<execution::MatchOutcome> outcomes = SyntheticExecutor::play(config, tasks);
     if (batch_ == 2) outcomes[1].failures = {"trial 2 match 2: worker 1 (pid 1) was killed by signal 9 (Killed)"};
     if (batch_ == 3) {
       outcomes[0].failures = {"trial 3 match 1: worker 1 (pid 2) crashed", "trial 3 match 1: worker 1 (pid 3) crashed"};

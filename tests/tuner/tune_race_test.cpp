@@ -14,7 +14,7 @@
 #include "db/reader.h"
 #include "tests/db/temp_dir.h"
 #include "tuner/function_executor.h"
-#include "tuner/progress.h"
+#include "process/progress.h"
 #include "tuner/tuner.h"
 
 namespace teamtune::tuner {
@@ -48,7 +48,7 @@ NoisyFunction bowl(const ParameterSpace& space) {
 }
 
 // Stops (as a first SIGINT would) once the executor has played `after` matches.
-class StopAfter final : public StopRequests {
+class StopAfter final : public process::StopRequests {
  public:
   StopAfter(const FunctionExecutor& executor, long after) : executor_(executor), after_(after) {}
   int count() const override { return executor_.matches_played() >= after_ ? 1 : 0; }
@@ -84,13 +84,13 @@ Stored stored(const std::filesystem::path& file) {
   return s;
 }
 
-TuneOutcome run(const std::filesystem::path& file, const RunConfig& config, const StopRequests* stops = nullptr,
+TuneOutcome run(const std::filesystem::path& file, const RunConfig& config, const process::StopRequests* stops = nullptr,
                 long* played = nullptr) {
   TuneRequest request{file, "race", config};
   const ParameterSpace space = config.space();
   FunctionExecutor executor(space, bowl(space));
   std::ostringstream quiet;
-  Progress progress(ProgressMode::kQuiet, quiet);
+  process::Progress progress(process::ProgressMode::kQuiet, quiet);
   std::optional<StopAfter> stop_after;
   if (played != nullptr && *played >= 0) stop_after.emplace(executor, *played);
   const TuneOutcome outcome = tune(request, executor, progress, stop_after ? &*stop_after : stops);

@@ -1,0 +1,1 @@
+teamtune_test(analysis_screen_test SOURCES screen_test.cpp LIBS teamtune_analysis)

@@ -1,0 +1,1 @@
+teamtune_test(process_progress_test SOURCES progress_test.cpp LIBS teamtune_process)

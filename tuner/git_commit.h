@@ -1,9 +1,0 @@
-// The git commit this binary was built from, stored with every tuning run.
-#pragma once
-
-namespace teamtune::tuner {
-
-// 40 hex digits, or "" when built outside a git checkout.
-const char* git_commit();
-
-}  // namespace teamtune::tuner
