@@ -1,8 +1,8 @@
 // The tuner's performance targets (issue 6, docs/PERFORMANCE.md, "Tuner"):
 //
-//   overhead  a tuning run on one worker process: the tuner's own time per trial (NLopt,
-//             the database commit, the pipes and JSON of the worker protocol) against the
-//             match time the worker measured; target <= 1 %
+//   overhead  a tuning run on one worker process: the tuner's own time per trial (the
+//             search, the database commit, the pipes and JSON of the worker protocol)
+//             against the match time the worker measured; target <= 1 %
 //   scaling   the same batch of matches on a pool of 1 and of 2 worker processes, runs
 //             interleaved; matches/s and their ratio; target >= 1.8x on 2 cores
 //
@@ -223,7 +223,7 @@ int run(const Options& options) {
               options.search.c_str());
   std::printf("  match time (in the worker)     %8.3f s per match\n", base::median(match_seconds));
   std::printf("  pipes + worker protocol        %8.2f ms per trial\n", 1e3 * base::median(ipc_per_trial));
-  std::printf("  NLopt + database + coordinator %8.2f ms per trial\n", 1e3 * base::median(coordinator_per_trial));
+  std::printf("  search + database + coordinator %7.2f ms per trial\n", 1e3 * base::median(coordinator_per_trial));
   std::printf("  overhead / match time          %8.3f %%   (target <= 1 %%)\n", 100 * base::median(fractions));
   std::printf("scaling, a batch of %d matches:\n", options.batch);
   std::printf("  1 worker                       %8.3f matches/s\n", base::median(rate_one));

@@ -7,7 +7,7 @@ add_library(teamtune_tuner
   morris.cpp
   objective.cpp
   parameters.cpp
-  race.cpp
+  paired_tests.cpp
   racing.cpp
   run_config.cpp
   search.cpp

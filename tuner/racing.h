@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "db/records.h"
-#include "tuner/race.h"
+#include "tuner/paired_tests.h"
 #include "tuner/run_config.h"
 
 namespace teamtune::tuner {

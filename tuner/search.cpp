@@ -156,11 +156,11 @@ SearchEnd run_search(const SearchSpec& spec, const PointFunction& f) {
   double best = 0;
   SearchEnd end;
   try {
-    end.nlopt_result = nlopt_result_to_string(static_cast<nlopt_result>(optimizer.optimize(x, best)));
+    end.reason = nlopt_result_to_string(static_cast<nlopt_result>(optimizer.optimize(x, best)));
   } catch (const nlopt::forced_stop&) {
-    end.nlopt_result = "FORCED_STOP";
+    end.reason = "FORCED_STOP";
   } catch (const nlopt::roundoff_limited&) {
-    end.nlopt_result = "ROUNDOFF_LIMITED";
+    end.reason = "ROUNDOFF_LIMITED";
   } catch (const std::invalid_argument& e) {
     if (callback.error) std::rethrow_exception(callback.error);
     throw std::invalid_argument(std::string("NLopt refused the settings of ") + spec.algorithm + ": " + e.what());

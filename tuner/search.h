@@ -56,9 +56,11 @@ using PointFunction = std::function<std::optional<double>(int number, std::span<
 
 struct SearchEnd {
   int evaluations = 0;        // points answered
-  // NLopt's name of the end, e.g. "MAXEVAL_REACHED", "FTOL_REACHED", "FORCED_STOP"; CMAES
-  // ends with one of "MAXEVAL_REACHED", "STOPVAL_REACHED", "FORCED_STOP"
-  std::string nlopt_result;
+  // Why the search ended, by NLopt's names of its results (what a finished run stores as
+  // its reason): NLopt's own, e.g. "MAXEVAL_REACHED", "FTOL_REACHED", "FORCED_STOP"; CMAES
+  // ends with one of "MAXEVAL_REACHED", "STOPVAL_REACHED", "FORCED_STOP"; a sweep or a
+  // screen with "ALL_POINTS_PLAYED" or "FORCED_STOP"
+  std::string reason;
   bool stopped = false;       // the function ended it
 };
 

@@ -260,7 +260,7 @@ SearchEnd run_population_search(const SearchSpec& spec, const BatchFunction& f) 
     const std::optional<std::vector<double>> values = f(end.evaluations + 1, points);
     if (!values) {
       end.stopped = true;
-      end.nlopt_result = "FORCED_STOP";
+      end.reason = "FORCED_STOP";
       return end;
     }
     if (values->size() != points.size()) {
@@ -269,11 +269,11 @@ SearchEnd run_population_search(const SearchSpec& spec, const BatchFunction& f) 
     }
     end.evaluations += static_cast<int>(points.size());
     if (stop.stopval && std::any_of(values->begin(), values->end(), [&](double v) { return v >= *stop.stopval; })) {
-      end.nlopt_result = "STOPVAL_REACHED";
+      end.reason = "STOPVAL_REACHED";
       return end;
     }
     if (budget > 0 && end.evaluations >= budget) {
-      end.nlopt_result = "MAXEVAL_REACHED";
+      end.reason = "MAXEVAL_REACHED";
       return end;
     }
     const std::vector<double> own(values->begin() + (recombined ? 1 : 0), values->end());

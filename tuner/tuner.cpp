@@ -381,7 +381,7 @@ double TuneSession::replay(int number, const evaluator::Weights& weights) {
   if (!trial) throw ReplayMismatch("trial " + std::to_string(number) + " is not stored");
   if (const auto difference = first_difference(trial->params, weights)) {
     throw ReplayMismatch("replay of run '" + request_.run_name + "' trial " + std::to_string(number) +
-                         ": NLopt asks for another point than the stored one (" + *difference +
+                         ": the search asks for another point than the stored one (" + *difference +
                          "); this build does not reproduce the run (it was started by git commit " +
                          existing_commit(reader_, run_.id) + ")");
   }
@@ -755,13 +755,13 @@ SearchEnd TuneSession::search() {
     const std::size_t batch = std::max<std::size_t>(
         1, static_cast<std::size_t>((executor_.parallelism() + config_.matches - 1) / config_.matches));
     SearchEnd end;
-    end.nlopt_result = "ALL_POINTS_PLAYED";
+    end.reason = "ALL_POINTS_PLAYED";
     for (std::size_t first = 0; first < points.size(); first += batch) {
       const std::vector<std::vector<double>> part(points.begin() + static_cast<std::ptrdiff_t>(first),
                                                   points.begin() + static_cast<std::ptrdiff_t>(std::min(points.size(), first + batch)));
       if (!evaluate(static_cast<int>(first) + 1, part)) {
         end.stopped = true;
-        end.nlopt_result = "FORCED_STOP";
+        end.reason = "FORCED_STOP";
         return end;
       }
       end.evaluations += static_cast<int>(part.size());
@@ -859,7 +859,7 @@ TuneOutcome TuneSession::run() {
   try {
     const SearchEnd end = search();
     if (outcome_.replayed < run_.trial_count) {
-      throw ReplayMismatch("replay of run '" + request_.run_name + "': NLopt ended (" + end.nlopt_result + ") after " +
+      throw ReplayMismatch("replay of run '" + request_.run_name + "': the search ended (" + end.reason + ") after " +
                            std::to_string(outcome_.replayed) + " of the " + std::to_string(run_.trial_count) +
                            " stored trials; this build does not reproduce the run");
     }
@@ -872,7 +872,7 @@ TuneOutcome TuneSession::run() {
       }
       if (stop_requested()) return interrupted();
     }
-    outcome_.stop_reason = stop_reason_.empty() ? end.nlopt_result : stop_reason_;
+    outcome_.stop_reason = stop_reason_.empty() ? end.reason : stop_reason_;
     fill_outcome();
     progress_.finish();
     if (!validate_at_end() || stop_requested()) return interrupted();

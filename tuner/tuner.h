@@ -1,9 +1,10 @@
-// The coordinator of a tuning run (docs/TUNING.md): NLopt asks for points, each point is a
-// trial of K matches on the executor, each trial is committed with all its matches in
-// one transaction (the coordinator is the database's only writer), and a run that was
-// stopped for any reason is resumed by replay: NLopt is re-created from the stored
-// config and every point it asks for is answered from the stored trial of the same
-// number, after checking that the point is bit-identical, until it asks for new ones.
+// The coordinator of a tuning run (docs/TUNING.md): the search (NLopt, CMA-ES, a sweep's
+// grid or a screen's design) asks for points, each point is a trial of K matches on the
+// executor, each trial is committed with all its matches in one transaction (the
+// coordinator is the database's only writer), and a run that was stopped for any reason
+// is resumed by replay: the search is re-created from the stored config and every point
+// it asks for is answered from the stored trial of the same number, after checking that
+// the point is bit-identical, until it asks for new ones.
 #pragma once
 
 #include <cstdint>
@@ -46,7 +47,7 @@ struct TuneOutcome {
   int trials = 0;                   // stored in all
   int replayed = 0;                 // of which answered from the database this time
   int failed = 0;                   // failed trials in all
-  std::string stop_reason;          // e.g. "max_evals", "max_time", NLopt's "FTOL_REACHED"
+  std::string stop_reason;          // e.g. "max_evals", "max_time", the search's "FTOL_REACHED" (SearchEnd::reason)
   std::optional<std::int64_t> best_trial_id;
   std::optional<int> best_number;
   std::optional<double> best_objective;
@@ -54,7 +55,7 @@ struct TuneOutcome {
   std::vector<ValidationResult> validations;  // made this time
 };
 
-// The stored trials do not match what NLopt asks for now (another build, or a changed
+// The stored trials do not match what the search asks for now (another build, or a changed
 // database): the run cannot be resumed by this binary.
 class ReplayMismatch : public std::runtime_error {
  public:
@@ -70,7 +71,7 @@ class EveryTrialFailed : public base::Failure {
   using base::Failure::Failure;
 };
 
-// The value NLopt is given for a failed trial: 1 below the lowest objective of the ok
+// The value the search is given for a failed trial: 1 below the lowest objective of the ok
 // trials before it (-1 when there is none), so a failure never looks good and never
 // puts a far-off value into a local model.
 double failed_trial_value(const std::optional<double>& lowest_objective);

@@ -10,7 +10,7 @@
 #include "db/writer.h"
 #include "execution/match_executor.h"
 #include "tuner/objective.h"
-#include "tuner/race.h"
+#include "tuner/paired_tests.h"
 #include "tuner/run_config.h"
 
 namespace teamtune::tuner {

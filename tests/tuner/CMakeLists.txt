@@ -8,6 +8,7 @@ teamtune_test(tuner_search_test SOURCES search_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_cmaes_test SOURCES cmaes_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_objective_test SOURCES objective_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_morris_test SOURCES morris_test.cpp LIBS ${tuner_test_libs})
-teamtune_test(tuner_race_test SOURCES race_test.cpp LIBS ${tuner_test_libs})
+teamtune_test(tuner_paired_tests_test SOURCES paired_tests_test.cpp LIBS ${tuner_test_libs})
+teamtune_test(tuner_racing_test SOURCES racing_test.cpp LIBS ${tuner_test_libs})
 teamtune_test(tuner_tune_race_test SOURCES tune_race_test.cpp LIBS ${tuner_test_libs})
 

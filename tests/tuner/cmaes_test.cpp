@@ -125,7 +125,7 @@ TEST(Cmaes, FindsTheTopOfABowlIn6DimensionsWithin1000Evaluations) {
   SearchEnd end;
   const std::vector<Batch> batches = run_bowl(bowl_spec(6, 1000), &end);
   EXPECT_EQ(end.evaluations, 1000);
-  EXPECT_EQ(end.nlopt_result, "MAXEVAL_REACHED");
+  EXPECT_EQ(end.reason, "MAXEVAL_REACHED");
   double best = -HUGE_VAL;
   std::vector<double> best_x;
   for (const Batch& batch : batches) {
@@ -250,7 +250,7 @@ TEST(Cmaes, MaxEvalsIsExactAndCutsTheLastGenerationToItsFirstPoints) {
   SearchEnd end;
   const std::vector<Batch> cut = run_bowl(spec, &end);
   EXPECT_EQ(end.evaluations, 20);
-  EXPECT_EQ(end.nlopt_result, "MAXEVAL_REACHED");
+  EXPECT_EQ(end.reason, "MAXEVAL_REACHED");
   EXPECT_FALSE(end.stopped);
   std::vector<std::size_t> sizes;
   for (const Batch& batch : cut) sizes.push_back(batch.points.size());
@@ -278,7 +278,7 @@ TEST(Cmaes, TheFunctionEndsTheSearchBeforeABatch) {
   EXPECT_EQ(firsts, (std::vector<int>{1, 2, 8, 14, 20}));
   EXPECT_EQ(end.evaluations, 19);
   EXPECT_TRUE(end.stopped);
-  EXPECT_EQ(end.nlopt_result, "FORCED_STOP");
+  EXPECT_EQ(end.reason, "FORCED_STOP");
   // before the start
   const SearchEnd at_once = run_population_search(spec, [](int, const Points&) { return std::optional<std::vector<double>>(); });
   EXPECT_EQ(at_once.evaluations, 0);
@@ -290,7 +290,7 @@ TEST(Cmaes, StopsAfterTheBatchThatReachesStopval) {
   spec.stopping.stopval = -1e-3;
   SearchEnd end;
   const std::vector<Batch> batches = run_bowl(spec, &end);
-  EXPECT_EQ(end.nlopt_result, "STOPVAL_REACHED");
+  EXPECT_EQ(end.reason, "STOPVAL_REACHED");
   EXPECT_LT(end.evaluations, 2000);
   int reached = 0;
   for (std::size_t b = 0; b < batches.size(); ++b) {

@@ -1,4 +1,4 @@
-#include "tuner/race.h"
+#include "tuner/paired_tests.h"
 
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>

@@ -1,8 +1,10 @@
-// Racing (docs/TUNING.md, "Racing"): comparisons of candidates on the matches they have
-// both played. A block is one pass of the run's match plan on seeds of its own; two
-// candidates' matches at the same position of the same block share seed, opponent and
-// side (common random numbers), so their difference is free of what the seed alone
-// decides, and a paired test needs far fewer matches than comparing two means would.
+// Paired tests of two sets of weights on the matches both have played: the race's
+// comparisons (docs/TUNING.md, "Racing"; the race itself is tuner/racing.h) and the
+// held-out comparison of two validations. A block is one pass of the run's match plan on
+// seeds of its own; two candidates' matches at the same position of the same block share
+// seed, opponent and side (common random numbers), so their difference is free of what
+// the seed alone decides, and a paired test needs far fewer matches than comparing two
+// means would.
 #pragma once
 
 #include <map>
