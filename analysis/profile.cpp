@@ -10,6 +10,7 @@
 #include "base/files.h"
 #include "evaluator/weights.h"
 #include "tuner/run_config.h"
+#include "tuner/stored_run.h"
 
 namespace teamtune::analysis {
 

@@ -7,6 +7,7 @@
 #include "db/reader.h"
 #include "process/progress.h"
 #include "tuner/run_config.h"
+#include "tuner/stored_run.h"
 
 namespace teamtune::app {
 namespace {
@@ -22,13 +23,12 @@ int run_best(const BestOptions& options) {
     base::check_output_is_not_input(options.output, "-o", base::database_inputs(options.db_path, "--db"));
   }
   const db::Reader reader(options.db_path);
-  const auto run = reader.find_run(options.run);
-  if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + options.run + "'");
-  if (!run->best_trial_id) {
-    throw std::invalid_argument(reader.file().string() + ": run '" + run->name + "' has no successful trial yet");
+  const db::RunSummary run = reader.existing_run(options.run);
+  if (!run.best_trial_id) {
+    throw std::invalid_argument(reader.file().string() + ": run '" + run.name + "' has no successful trial yet");
   }
-  const tuner::RunConfig config = tuner::stored_run_config(reader, run->id);
-  const auto trial = reader.trial(*run->best_trial_id);
+  const tuner::RunConfig config = tuner::stored_run_config(reader, run.id);
+  const auto trial = reader.trial(*run.best_trial_id);
   const evaluator::Weights weights =
       tuner::weights_of(trial->params, config, reader.file().string() + ": trial " + std::to_string(trial->summary.id));
   const std::string text = weights.to_json().dump(2) + "\n";
@@ -38,7 +38,7 @@ int run_best(const BestOptions& options) {
   }
   base::write_file_atomically(options.output, text);
   std::cout << "wrote " << options.output << ": trial " << trial->summary.number << " (id " << trial->summary.id
-            << ") of run '" << run->name << "', objective "
+            << ") of run '" << run.name << "', objective "
             << process::objective_text(trial->summary.objective, trial->summary.standard_error) << '\n';
   return kExitOk;
 }

@@ -5,6 +5,7 @@
 #include "app/command.h"
 #include "app/tuner_support.h"
 #include "db/reader.h"
+#include "tuner/stored_run.h"
 #include "tuner/validation.h"
 
 namespace teamtune::app {

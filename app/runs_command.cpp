@@ -17,8 +17,8 @@ struct RunsOptions {
 
 // Whether the best trial was chosen by the final race rather than by the highest
 // objective: true/false in CSV and JSON; in a table a mark, "race", on the runs it
-// concerns, in a column shown only when some run raced (so a file without races lists as
-// it did before races existed).
+// concerns, in a column shown only when some run raced (a file without races gets no
+// column that is empty on every row).
 nlohmann::ordered_json chosen_cell(const db::RunSummary& run, OutputFormat format) {
   if (format != OutputFormat::kTable) return run.chosen;
   return run.chosen ? nlohmann::ordered_json("race") : nlohmann::ordered_json(nullptr);

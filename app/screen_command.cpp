@@ -12,6 +12,7 @@
 #include "app/tuner_support.h"
 #include "db/reader.h"
 #include "tuner/run_config.h"
+#include "tuner/run_flags.h"
 #include "analysis/screen.h"
 
 namespace teamtune::app {
@@ -23,11 +24,11 @@ struct ScreenOptions {
   std::string weights_path;
   std::vector<std::string> situations;
   std::vector<std::string> goals;
-  double lower = 0;
-  double upper = 1;
-  int trajectories = 10;
-  int levels = 4;
-  std::uint64_t seed = 1;
+  double lower = tuner::RunConfig{}.lower;
+  double upper = tuner::RunConfig{}.upper;
+  int trajectories = tuner::ScreenSpec{}.trajectories;
+  int levels = tuner::ScreenSpec{}.levels;
+  std::uint64_t seed = tuner::RunConfig{}.seed;
   std::optional<std::int64_t> max_matches;
   TrialMatchOptions trial;
   ExecutorOptions executor;
@@ -42,8 +43,8 @@ tuner::RunConfig screen_config(const ScreenOptions& options) {
   config.algorithm = tuner::kScreenAlgorithm;
   config.seed = options.seed;
   if (!options.weights_path.empty()) config.start = evaluator::Weights::from_file(options.weights_path);
-  config.situations = tuner::parse_situations(options.situations, "--situations");
-  config.goals = tuner::parse_goals(options.goals, "--goals");
+  config.situations = tuner::parse_situations(options.situations, tuner::kSituationsFlag);
+  config.goals = tuner::parse_goals(options.goals, tuner::kGoalsFlag);
   config.lower = options.lower;
   config.upper = options.upper;
   config.screen = tuner::ScreenSpec{options.trajectories, options.levels};
@@ -85,25 +86,25 @@ Command screen_command() {
           [](CLI::App& sub) -> std::function<int()> {
             auto options = std::make_shared<ScreenOptions>();
             sub.add_option("--db", options->db_path, "The trial database (created if missing)")->capture_default_str();
-            sub.add_option("--run", options->run, "The screen's name; the same command with the same settings resumes it")
+            sub.add_option(tuner::kRunFlag, options->run, "The screen's name; the same command with the same settings resumes it")
                 ->required();
-            sub.add_option("--trajectories", options->trajectories,
+            sub.add_option(tuner::kTrajectoriesFlag, options->trajectories,
                            "r: Morris trajectories, each k + 1 points for k weights")
                 ->capture_default_str();
-            sub.add_option("--levels", options->levels, "p: grid levels per weight (even)")->capture_default_str();
-            sub.add_option("--seed", options->seed, "The design's seed")->check(kSeed)->capture_default_str();
+            sub.add_option(tuner::kLevelsFlag, options->levels, "p: grid levels per weight (even)")->capture_default_str();
+            sub.add_option(tuner::kSeedFlag, options->seed, "The design's seed")->check(kSeed)->capture_default_str();
             sub.add_option("--weights", options->weights_path,
                            "Weights file whose fixed weights and row scales the screen keeps (default: the default weights)");
-            sub.add_option("--situations", options->situations, "Situations to screen, comma-separated (default: all)")
+            sub.add_option(tuner::kSituationsFlag, options->situations, "Situations to screen, comma-separated (default: all)")
                 ->delimiter(',');
-            sub.add_option("--goals", options->goals, "Goal functions to screen, comma-separated (default: all)")
+            sub.add_option(tuner::kGoalsFlag, options->goals, "Goal functions to screen, comma-separated (default: all)")
                 ->delimiter(',');
-            sub.add_option("--lower", options->lower, "Lower end of every weight's range (row-scaled units, as tune)")
+            sub.add_option(tuner::kLowerFlag, options->lower, "Lower end of every weight's range (row-scaled units, as tune)")
                 ->capture_default_str();
-            sub.add_option("--upper", options->upper, "Upper end of every weight's range (row-scaled units, as tune)")
+            sub.add_option(tuner::kUpperFlag, options->upper, "Upper end of every weight's range (row-scaled units, as tune)")
                 ->capture_default_str();
             options->trial.add_to(sub, "point");
-            sub.add_option("--max-matches", options->max_matches,
+            sub.add_option(tuner::kMaxMatchesFlag, options->max_matches,
                            "The budget: refuses a design whose points x matches would exceed it");
             options->executor.add_to(sub);
             sub.add_flag("--quiet", options->quiet, "Print nothing but errors");

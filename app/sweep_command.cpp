@@ -11,6 +11,7 @@
 #include "app/tuner_support.h"
 #include "db/reader.h"
 #include "tuner/run_config.h"
+#include "tuner/run_flags.h"
 #include "analysis/sweep.h"
 
 namespace teamtune::app {
@@ -34,10 +35,10 @@ tuner::RunConfig sweep_config(const SweepOptions& options) {
   config.algorithm = tuner::kSweepAlgorithm;
   if (!options.weights_path.empty()) config.start = evaluator::Weights::from_file(options.weights_path);
   if (options.axes.empty() || options.axes.size() > static_cast<std::size_t>(tuner::kMaxSweepAxes)) {
-    throw std::invalid_argument("--weight: give one weight (a curve) or two (a grid), not " +
+    throw std::invalid_argument(std::string(tuner::kWeightFlag) + ": give one weight (a curve) or two (a grid), not " +
                                 std::to_string(options.axes.size()));
   }
-  for (const std::string& axis : options.axes) config.sweep.push_back(tuner::parse_sweep_axis(axis, "--weight"));
+  for (const std::string& axis : options.axes) config.sweep.push_back(tuner::parse_sweep_axis(axis, tuner::kWeightFlag));
   options.trial.apply(config);
   config.validation_matches = 0;
   config.stopping.max_evals = static_cast<int>(config.sweep_points().size());
@@ -101,15 +102,15 @@ Command sweep_command() {
           [](CLI::App& sub) -> std::function<int()> {
             auto options = std::make_shared<SweepOptions>();
             sub.add_option("--db", options->db_path, "The trial database (created if missing)")->capture_default_str();
-            sub.add_option("--run", options->run, "The sweep's name; the same command with the same settings resumes it")
+            sub.add_option(tuner::kRunFlag, options->run, "The sweep's name; the same command with the same settings resumes it")
                 ->required();
-            sub.add_option("--weight", options->axes,
+            sub.add_option(tuner::kWeightFlag, options->axes,
                            "SITUATION.GOAL=FROM:TO:N, N values from FROM to TO; twice for a grid (the second weight "
                            "varies fastest), e.g. ours_attack.shot_chance=0:2:9");
             sub.add_option("--weights", options->weights_path,
                            "Weights file the sweep varies around (default: the default weights)");
             options->trial.add_to(sub, "point");
-            sub.add_option("--max-matches", options->max_matches,
+            sub.add_option(tuner::kMaxMatchesFlag, options->max_matches,
                            "The budget: refuses a grid whose points x matches would exceed it");
             options->executor.add_to(sub);
             sub.add_flag("--quiet", options->quiet, "Print nothing but errors");

@@ -273,7 +273,7 @@ int show_trial(const db::Reader& reader, const TrialsOptions& options) {
   }
   const OutputFormat format = parse_format(options.format);
   // a trial's own matches are those of its training block 0; the other blocks' matches
-  // are shown with --matches in a table or JSON (CSV keeps the one table of before)
+  // are shown with --matches in a table or JSON (CSV holds one table: the trial's own)
   const std::vector<db::StoredBlock> blocks = reader.blocks(trial->summary.id, options.matches);
   const std::string source = reader.file().string() + ": trial " + std::to_string(trial->summary.id);
   // A table shows damaged stored statistics as their text (to look at them), so there
@@ -328,11 +328,10 @@ int run_trials(const TrialsOptions& options) {
   }
   const db::Reader reader(options.db_path);
   if (options.trial_id) return show_trial(reader, options);
-  const auto run = reader.find_run(options.run);
-  if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + options.run + "'");
+  const db::RunSummary run = reader.existing_run(options.run);
   const db::TrialOrder order = options.order == "number" ? db::TrialOrder::kNumber : db::TrialOrder::kObjective;
   const OutputFormat format = parse_format(options.format);
-  print_tabular(std::cout, trial_list(reader.trials(run->id, order, options.top), format), format);
+  print_tabular(std::cout, trial_list(reader.trials(run.id, order, options.top), format), format);
   return kExitOk;
 }
 

@@ -1,5 +1,6 @@
-// teamtune tune: a tuning run (or its resumption) — NLopt over the goal-function
-// weights, each trial K matches on worker processes, everything into the trial database.
+// teamtune tune: a tuning run (or its resumption) — NLopt or CMA-ES over the
+// goal-function weights, each trial K matches on worker processes, everything into the
+// trial database.
 #include <signal.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include "app/options.h"
 #include "app/tuner_support.h"
 #include "process/duration.h"
+#include "tuner/run_flags.h"
 #include "tuner/search.h"
 #include "tuner/tuner.h"
 #include "tuner/validation.h"
@@ -21,17 +23,18 @@ struct TuneOptions {
   std::string db_path = "teamtune.db";
   std::string run;
   std::string algorithm = tuner::RunConfig{}.algorithm;
+  // MLSL and AUGLAG run the default algorithm inside unless told otherwise
   std::string local_algorithm = tuner::RunConfig{}.algorithm;
-  std::uint64_t seed = 1;
+  std::uint64_t seed = tuner::RunConfig{}.seed;
   std::string start_path;
   std::vector<std::string> situations;
   std::vector<std::string> goals;
-  double lower = 0;
-  double upper = 1;
-  double initial_step = 0.25;
+  double lower = tuner::RunConfig{}.lower;
+  double upper = tuner::RunConfig{}.upper;
+  double initial_step = tuner::RunConfig{}.initial_step;
   std::optional<int> population;
-  std::uint64_t validation_first_seed = 1000001;
-  int validation_matches = 100;
+  std::uint64_t validation_first_seed = tuner::RunConfig{}.validation_first_seed;
+  int validation_matches = tuner::RunConfig{}.validation_matches;
   std::optional<double> race;
   tuner::RaceRules race_rules;
   std::optional<int> max_evals;
@@ -48,22 +51,20 @@ struct TuneOptions {
   bool extend = false;
 };
 
+// the trials of a run that no stopping rule bounds
 constexpr int kDefaultMaxEvals = 100;
 
+// The run's config, checked (RunConfig::check: the algorithm too).
 tuner::RunConfig run_config(const TuneOptions& options) {
   tuner::RunConfig config;
-  tuner::check_algorithm(options.algorithm, "--algorithm");
   config.algorithm = options.algorithm;
-  if (tuner::needs_local_algorithm(options.algorithm)) {
-    tuner::check_local_algorithm(options.local_algorithm, "--local-algorithm");
-    config.local_algorithm = options.local_algorithm;
-  }
+  if (tuner::needs_local_algorithm(options.algorithm)) config.local_algorithm = options.local_algorithm;
   config.seed = options.seed;
   if (!options.start_path.empty()) {
     config.start = evaluator::Weights::from_file(options.start_path);
   }
-  config.situations = tuner::parse_situations(options.situations, "--situations");
-  config.goals = tuner::parse_goals(options.goals, "--goals");
+  config.situations = tuner::parse_situations(options.situations, tuner::kSituationsFlag);
+  config.goals = tuner::parse_goals(options.goals, tuner::kGoalsFlag);
   config.lower = options.lower;
   config.upper = options.upper;
   config.initial_step = options.initial_step;
@@ -77,7 +78,9 @@ tuner::RunConfig run_config(const TuneOptions& options) {
   }
   config.stopping.max_evals = options.max_evals;
   config.stopping.max_matches = options.max_matches;
-  if (!options.max_time.empty()) config.stopping.max_time_seconds = process::parse_duration(options.max_time, "--max-time");
+  if (!options.max_time.empty()) {
+    config.stopping.max_time_seconds = process::parse_duration(options.max_time, tuner::kMaxTimeFlag);
+  }
   if (!config.stopping.max_evals && !config.stopping.max_time_seconds && !config.stopping.max_matches) {
     config.stopping.max_evals = kDefaultMaxEvals;
   }
@@ -231,70 +234,70 @@ Command tune_command() {
           [](CLI::App& sub) -> std::function<int()> {
             auto options = std::make_shared<TuneOptions>();
             sub.add_option("--db", options->db_path, "The trial database (created if missing)")->capture_default_str();
-            sub.add_option("--run", options->run, "The run's name; the same command with the same settings resumes it")
+            sub.add_option(tuner::kRunFlag, options->run, "The run's name; the same command with the same settings resumes it")
                 ->required();
-            sub.add_option("--algorithm", options->algorithm,
+            sub.add_option(tuner::kAlgorithmFlag, options->algorithm,
                            "CMAES (pagmo's CMA-ES) or an NLopt algorithm, e.g. LN_COBYLA, LN_SBPLX, LN_BOBYQA, GN_ISRES "
                            "(docs/TUNING.md compares them)")
                 ->capture_default_str();
-            sub.add_option("--population", options->population,
+            sub.add_option(tuner::kPopulationFlag, options->population,
                            "CMAES: points per generation, played as one batch (default 4 + floor(3 ln n), at least 5)");
-            sub.add_option("--local-algorithm", options->local_algorithm,
+            sub.add_option(tuner::kLocalAlgorithmFlag, options->local_algorithm,
                            "The local algorithm inside MLSL and AUGLAG")
                 ->capture_default_str();
-            sub.add_option("--seed", options->seed, "Run seed: the search's (nlopt_srand, CMA-ES)")
+            sub.add_option(tuner::kSeedFlag, options->seed, "Run seed: the search's (nlopt_srand, CMA-ES)")
                 ->check(kSeed)
                 ->capture_default_str();
             sub.add_option("--start", options->start_path, "Weights file to start from (default: the default weights)");
-            sub.add_option("--situations", options->situations, "Situations to tune, comma-separated (default: all)")
+            sub.add_option(tuner::kSituationsFlag, options->situations, "Situations to tune, comma-separated (default: all)")
                 ->delimiter(',');
-            sub.add_option("--goals", options->goals, "Goal functions to tune, comma-separated (default: all)")
+            sub.add_option(tuner::kGoalsFlag, options->goals, "Goal functions to tune, comma-separated (default: all)")
                 ->delimiter(',');
-            sub.add_option("--lower", options->lower, "Lower bound of every tuned weight (in its row's power-of-two scaled units)")->capture_default_str();
-            sub.add_option("--upper", options->upper, "Upper bound of every tuned weight (in its row's power-of-two scaled units)")->capture_default_str();
-            sub.add_option("--initial-step", options->initial_step, "Initial step of every weight (CMAES: its sigma)")
+            sub.add_option(tuner::kLowerFlag, options->lower, "Lower bound of every tuned weight (in its row's power-of-two scaled units)")->capture_default_str();
+            sub.add_option(tuner::kUpperFlag, options->upper, "Upper bound of every tuned weight (in its row's power-of-two scaled units)")->capture_default_str();
+            sub.add_option(tuner::kInitialStepFlag, options->initial_step, "Initial step of every weight (CMAES: its sigma)")
                 ->capture_default_str();
             options->trial.add_to(sub, "trial");
-            sub.add_option("--validation-first-seed", options->validation_first_seed,
+            sub.add_option(tuner::kValidationFirstSeedFlag, options->validation_first_seed,
                            "First held-out match seed (must not meet the training seeds)")
                 ->check(kSeed)
                 ->capture_default_str();
-            sub.add_option("--validation-matches", options->validation_matches,
+            sub.add_option(tuner::kValidationMatchesFlag, options->validation_matches,
                            "Held-out matches for best and default weights at the end (0: none)")
                 ->capture_default_str();
-            CLI::Option* race = sub.add_option("--race", options->race,
+            CLI::Option* race = sub.add_option(tuner::kRaceFlag, options->race,
                            "Race at this one-sided level (e.g. 0.05): challengers meet the incumbent on common seed "
                            "blocks, a final race on fresh seeds chooses the best (docs/TUNING.md, \"Racing\")");
-            sub.add_option("--race-max-blocks", options->race_rules.max_blocks,
+            sub.add_option(tuner::kRaceMaxBlocksFlag, options->race_rules.max_blocks,
                            "With --race: training blocks an incumbent plays at most")
                 ->needs(race)
                 ->capture_default_str();
-            sub.add_option("--final-candidates", options->race_rules.final_candidates,
+            sub.add_option(tuner::kFinalCandidatesFlag, options->race_rules.final_candidates,
                            "With --race: candidates of the final race (the incumbent and the best trials)")
                 ->needs(race)
                 ->capture_default_str();
-            sub.add_option("--final-blocks", options->race_rules.final_blocks,
+            sub.add_option(tuner::kFinalBlocksFlag, options->race_rules.final_blocks,
                            "With --race: fresh blocks the final race plays at most")
                 ->needs(race)
                 ->capture_default_str();
-            sub.add_option("--final-first-seed", options->race_rules.first_seed,
+            sub.add_option(tuner::kFinalFirstSeedFlag, options->race_rules.first_seed,
                            "With --race: first seed of the final race's blocks")
                 ->check(kSeed)
                 ->needs(race)
                 ->capture_default_str();
-            sub.add_option("--max-evals", options->max_evals,
-                           "Stop after this many trials in all (default 100 when neither --max-time nor --max-matches "
-                           "is given)");
-            sub.add_option("--max-matches", options->max_matches,
+            sub.add_option(tuner::kMaxEvalsFlag, options->max_evals,
+                           "Stop after this many trials in all (default " + std::to_string(kDefaultMaxEvals) +
+                               " when neither --max-time nor --max-matches is given)");
+            sub.add_option(tuner::kMaxMatchesFlag, options->max_matches,
                            "Stop before trials and races would play more matches than this in all (with --race, the "
                            "final race's matches are kept aside from it)");
-            sub.add_option("--max-time", options->max_time, "Stop after this much trial time in all, e.g. 90s, 30m, 8h");
-            sub.add_option("--stopval", options->stopval, "Stop once a trial's objective reaches this");
-            sub.add_option("--ftol-rel", options->ftol_rel, "NLopt relative tolerance on the objective");
-            sub.add_option("--ftol-abs", options->ftol_abs, "NLopt absolute tolerance on the objective");
-            sub.add_option("--xtol-rel", options->xtol_rel, "NLopt relative tolerance on the weights");
-            sub.add_option("--xtol-abs", options->xtol_abs, "NLopt absolute tolerance on the weights");
-            sub.add_flag("--extend", options->extend,
+            sub.add_option(tuner::kMaxTimeFlag, options->max_time, "Stop after this much trial time in all, e.g. 90s, 30m, 8h");
+            sub.add_option(tuner::kStopvalFlag, options->stopval, "Stop once a trial's objective reaches this");
+            sub.add_option(tuner::kFtolRelFlag, options->ftol_rel, "NLopt relative tolerance on the objective");
+            sub.add_option(tuner::kFtolAbsFlag, options->ftol_abs, "NLopt absolute tolerance on the objective");
+            sub.add_option(tuner::kXtolRelFlag, options->xtol_rel, "NLopt relative tolerance on the weights");
+            sub.add_option(tuner::kXtolAbsFlag, options->xtol_abs, "NLopt absolute tolerance on the weights");
+            sub.add_flag(tuner::kExtendFlag, options->extend,
                          "Give the stored run (finished or not) this command's --max-evals, --max-matches and "
                          "--max-time, every other setting as stored: it replays its trials and goes on (not with "
                          "--race; docs/TUNING.md, \"Extending a run\")");

@@ -8,6 +8,8 @@
 
 #include "base/files.h"
 #include "process/duration.h"
+#include "tuner/run_flags.h"
+#include "tuner/stored_run.h"
 
 namespace teamtune::app {
 
@@ -52,40 +54,39 @@ std::unique_ptr<execution::MatchExecutor> ExecutorOptions::make_executor(const s
 
 StoredRun stored_run_of_kind(const db::Reader& reader, const std::string& name, const std::string& algorithm,
                              const std::string& kind) {
-  const auto run = reader.find_run(name);
-  if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + name + "'");
-  StoredRun stored{run->id, tuner::stored_run_config(reader, run->id)};
+  const db::RunSummary run = reader.existing_run(name);
+  StoredRun stored{run.id, tuner::stored_run_config(reader, run.id)};
   if (stored.config.algorithm != algorithm) {
-    throw std::invalid_argument(reader.file().string() + ": run '" + run->name + "' is not " + kind +
-                                " (its algorithm is " + run->algorithm + ")");
+    throw std::invalid_argument(reader.file().string() + ": run '" + run.name + "' is not " + kind +
+                                " (its algorithm is " + run.algorithm + ")");
   }
   return stored;
 }
 
 void TrialMatchOptions::add_to(CLI::App& sub, const std::string& what) {
-  sub.add_option("--objective", objective,
-                 "Terms and weights of the objective, e.g. goals, xg=1,goals=0.5 (terms: goals, xg, shots_on_target, "
-                 "territory, possession, tie_break; docs/TUNING.md)")
+  sub.add_option(tuner::kObjectiveFlag, objective,
+                 "Terms and weights of the objective, e.g. goals, xg=1,goals=0.5 (terms: " + tuner::term_names() +
+                     "; docs/TUNING.md)")
       ->capture_default_str();
-  sub.add_option("--matches", matches, "K: matches per " + what + " (seeds x opponents x both sides)")->capture_default_str();
-  sub.add_option("--opponents", opponents, "Opponent pool, comma-separated: built-in teams or weights files")
+  sub.add_option(tuner::kMatchesFlag, matches, "K: matches per " + what + " (seeds x opponents x both sides)")->capture_default_str();
+  sub.add_option(tuner::kOpponentsFlag, opponents, "Opponent pool, comma-separated: built-in teams or weights files")
       ->delimiter(',')
       ->capture_default_str();
-  sub.add_option("--first-seed", first_seed, "First training match seed (then +1, +2, ...): every " + what + " plays the same")
+  sub.add_option(tuner::kFirstSeedFlag, first_seed, "First training match seed (then +1, +2, ...): every " + what + " plays the same")
       ->check(kSeed)
       ->capture_default_str();
   config.add_to(sub);
 }
 
 void TrialMatchOptions::apply(tuner::RunConfig& run) const {
-  run.objective = tuner::Objective::parse(objective, "--objective");
+  run.objective = tuner::Objective::parse(objective, tuner::kObjectiveFlag);
   run.matches = matches;
   run.opponents.clear();
   for (const std::string& opponent : opponents) {
     try {
       run.opponents.push_back(agent::parse_team_spec(opponent));
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("--opponents: ") + e.what());
+      throw std::invalid_argument(std::string(tuner::kOpponentsFlag) + ": " + e.what());
     }
   }
   run.first_seed = first_seed;

@@ -39,9 +39,9 @@ struct ExecutorOptions {
 // --opponents, --first-seed and the match config's options, one list for the three.
 struct TrialMatchOptions {
   std::string objective = tuner::Objective::defaults().text();
-  int matches = 16;
-  std::vector<std::string> opponents{"mrb", "chaser"};
-  std::uint64_t first_seed = 1;
+  int matches = tuner::RunConfig{}.matches;
+  std::vector<std::string> opponents = tuner::RunConfig::default_opponent_names();
+  std::uint64_t first_seed = tuner::RunConfig{}.first_seed;
   MatchConfigOptions config;
 
   // `what` names a trial in the help: "trial" or "point".

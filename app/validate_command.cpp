@@ -10,6 +10,8 @@
 #include "db/writer.h"
 #include "process/database_lock.h"
 #include "process/progress.h"
+#include "tuner/run_flags.h"
+#include "tuner/stored_run.h"
 #include "tuner/validation.h"
 
 namespace teamtune::app {
@@ -20,7 +22,7 @@ struct ValidateOptions {
   std::optional<std::int64_t> trial_id;
   std::string run;
   std::string weights;
-  int matches = 100;
+  int matches = tuner::RunConfig{}.validation_matches;
   std::string label;
   ExecutorOptions executor;
 };
@@ -31,7 +33,7 @@ int run_validate(const ValidateOptions& options) {
   if (options.trial_id.has_value() == !options.weights.empty()) {
     throw std::invalid_argument("validate: give either --trial ID, or --run R with --weights FILE");
   }
-  if (options.matches < 1) throw base::field_error("", "--matches", std::to_string(options.matches), "must be >= 1");
+  if (options.matches < 1) throw base::field_error("", tuner::kMatchesFlag, std::to_string(options.matches), "must be >= 1");
   tuner::ValidationRequest request;
   request.matches = options.matches;
   std::int64_t run_id = 0;
@@ -51,10 +53,9 @@ int run_validate(const ValidateOptions& options) {
       request.trial_id = trial->summary.id;
       request.label = "trial " + std::to_string(trial->summary.number);
     } else {
-      const auto run = reader.find_run(options.run);
-      if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + options.run + "'");
-      run_id = run->id;
-      run_name = run->name;
+      const db::RunSummary run = reader.existing_run(options.run);
+      run_id = run.id;
+      run_name = run.name;
       config = tuner::stored_run_config(reader, run_id);
       const agent::TeamSpec team = agent::parse_team_spec(options.weights);
       if (!team.decision_layer) {
@@ -96,7 +97,7 @@ Command validate_command() {
             sub.add_option("--weights", options->weights, "With --run: a weights file (or mrb, the default weights; mrb-learned, them with the learned kick)")
                 ->needs(run)
                 ->excludes(trial);
-            sub.add_option("--matches", options->matches, "Held-out matches")->capture_default_str();
+            sub.add_option(tuner::kMatchesFlag, options->matches, "Held-out matches")->capture_default_str();
             sub.add_option("--label", options->label, "The validation's label (default: 'trial N' or the file)");
             options->executor.add_to(sub);
             return [options] { return run_validate(*options); };

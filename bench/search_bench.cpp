@@ -31,6 +31,7 @@
 #include "base/statistics.h"
 #include "db/reader.h"
 #include "tuner/function_executor.h"
+#include "tuner/stored_run.h"
 #include "process/progress.h"
 #include "tuner/tuner.h"
 

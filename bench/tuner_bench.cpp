@@ -33,7 +33,9 @@
 
 #include "base/statistics.h"
 #include "db/reader.h"
+#include "tuner/match_plan.h"
 #include "tuner/objective.h"
+#include "tuner/search.h"
 #include "process/progress.h"
 #include "tuner/tuner.h"
 #include "execution/worker_pool.h"
@@ -71,7 +73,7 @@ tuner::RunConfig run_config(const Options& options) {
   config.validation_matches = 0;
   config.stopping.max_evals = options.trials;
   if (options.search == "cmaes-race") {
-    config.algorithm = "CMAES";
+    config.algorithm = tuner::kCmaesAlgorithm;
     config.population = 6;
     config.race = tuner::RaceRules{.level = 0.05, .max_blocks = 4, .final_candidates = 3, .final_blocks = 2};
   }
@@ -142,30 +144,40 @@ double throughput(execution::WorkerPool& pool, const simcore::MatchConfig& confi
   return static_cast<double>(tasks.size()) / wall;
 }
 
-int run(const Options& options) {
-  char pattern[] = "/tmp/teamtune_tuner_bench_XXXXXX";
-  if (::mkdtemp(pattern) == nullptr) throw std::runtime_error("mkdtemp failed");
-  const std::filesystem::path dir = pattern;
+// Every measurement's figures, one entry per run (the report gives their medians).
+struct Figures {
+  // overhead
+  std::vector<double> fractions;
+  std::vector<double> ipc_per_trial;
+  std::vector<double> coordinator_per_trial;
+  std::vector<double> match_seconds;
+  // scaling
+  std::vector<double> rate_one;
+  std::vector<double> rate_two;
+  std::vector<double> ratios;
+  // population (--search cmaes-race only)
+  std::vector<double> run_one;
+  std::vector<double> run_two;
+  std::vector<double> run_ratios;
+};
 
-  // overhead: a few tuning runs on one worker
+// overhead: a few tuning runs on one worker
+void measure_overhead(const Options& options, const std::filesystem::path& dir, Figures& figures) {
   std::vector<Overhead> overheads;
   for (int r = 0; r < options.runs; ++r) {
     overheads.push_back(overhead_run(options, dir / "overhead.db", r));
     if (!options.json) std::cerr << "tuner_bench: overhead run " << r + 1 << "/" << options.runs << " done\n";
   }
-  std::vector<double> fractions;
-  std::vector<double> ipc_per_trial;
-  std::vector<double> coordinator_per_trial;
-  std::vector<double> match_seconds;
   for (const Overhead& o : overheads) {
-    fractions.push_back(o.fraction());
-    ipc_per_trial.push_back(o.ipc() / options.trials);
-    coordinator_per_trial.push_back(o.coordinator() / options.trials);
-    match_seconds.push_back(o.matches / o.match_count);
+    figures.fractions.push_back(o.fraction());
+    figures.ipc_per_trial.push_back(o.ipc() / options.trials);
+    figures.coordinator_per_trial.push_back(o.coordinator() / options.trials);
+    figures.match_seconds.push_back(o.matches / o.match_count);
   }
+}
 
-  // scaling: one batch on 1 and on 2 workers, interleaved
-  const tuner::RunConfig config = run_config(options);
+// scaling: one batch on 1 and on 2 workers, interleaved
+void measure_scaling(const Options& options, const tuner::RunConfig& config, Figures& figures) {
   tuner::RunConfig batch_config = config;
   batch_config.matches = options.batch;
   const std::vector<execution::MatchTask> tasks =
@@ -173,67 +185,81 @@ int run(const Options& options) {
                         evaluator::Weights::defaults(), "bench");
   execution::WorkerPool one = make_pool(1);
   execution::WorkerPool two = make_pool(2);
-  std::vector<double> rate_one;
-  std::vector<double> rate_two;
   for (int r = 0; r < options.runs; ++r) {
-    rate_one.push_back(throughput(one, config.match_config, tasks));
-    rate_two.push_back(throughput(two, config.match_config, tasks));
+    figures.rate_one.push_back(throughput(one, config.match_config, tasks));
+    figures.rate_two.push_back(throughput(two, config.match_config, tasks));
     if (!options.json) std::cerr << "tuner_bench: scaling run " << r + 1 << "/" << options.runs << " done\n";
   }
-  std::vector<double> ratios;
-  for (int r = 0; r < options.runs; ++r) ratios.push_back(rate_two[r] / rate_one[r]);
-  // population: whole runs on 1 and 2 workers, interleaved
-  std::vector<double> run_one, run_two, run_ratios;
-  if (options.search != "nlopt") {
-    for (int r = 0; r < options.runs; ++r) {
-      run_one.push_back(run_rate(options, dir / "rate.db", 1, r));
-      run_two.push_back(run_rate(options, dir / "rate.db", 2, r));
-      run_ratios.push_back(run_two.back() / run_one.back());
-      if (!options.json) std::cerr << "tuner_bench: population run " << r + 1 << "/" << options.runs << " done\n";
-    }
-  }
-  std::filesystem::remove_all(dir);
+  for (int r = 0; r < options.runs; ++r) figures.ratios.push_back(figures.rate_two[r] / figures.rate_one[r]);
+}
 
-  const double simulated = 2 * (options.half_seconds + config.match_config.referee.wait_before_kick_off);
-  if (options.json) {
-    nlohmann::json out{{"trials", options.trials},
-                             {"matches_per_trial", options.matches},
-                             {"half_seconds", options.half_seconds},
-                             {"runs", options.runs},
-                             {"match_wall_seconds", base::median(match_seconds)},
-                             {"overhead_fraction", base::median(fractions)},
-                             {"ipc_seconds_per_trial", base::median(ipc_per_trial)},
-                             {"coordinator_seconds_per_trial", base::median(coordinator_per_trial)},
-                             {"batch", options.batch},
-                             {"matches_per_second_1_worker", base::median(rate_one)},
-                             {"matches_per_second_2_workers", base::median(rate_two)},
-                             {"speedup_2_workers", base::median(ratios)},
-                             {"search", options.search}};
-    if (!run_ratios.empty()) {
-      out["run_matches_per_second_1_worker"] = base::median(run_one);
-      out["run_matches_per_second_2_workers"] = base::median(run_two);
-      out["run_speedup_2_workers"] = base::median(run_ratios);
-    }
-    std::cout << out.dump(2) << '\n';
-    return 0;
+// population: whole runs on 1 and 2 workers, interleaved
+void measure_population(const Options& options, const std::filesystem::path& dir, Figures& figures) {
+  for (int r = 0; r < options.runs; ++r) {
+    figures.run_one.push_back(run_rate(options, dir / "rate.db", 1, r));
+    figures.run_two.push_back(run_rate(options, dir / "rate.db", 2, r));
+    figures.run_ratios.push_back(figures.run_two.back() / figures.run_one.back());
+    if (!options.json) std::cerr << "tuner_bench: population run " << r + 1 << "/" << options.runs << " done\n";
   }
+}
+
+void print_json(const Options& options, const Figures& figures) {
+  nlohmann::json out{{"trials", options.trials},
+                     {"matches_per_trial", options.matches},
+                     {"half_seconds", options.half_seconds},
+                     {"runs", options.runs},
+                     {"match_wall_seconds", base::median(figures.match_seconds)},
+                     {"overhead_fraction", base::median(figures.fractions)},
+                     {"ipc_seconds_per_trial", base::median(figures.ipc_per_trial)},
+                     {"coordinator_seconds_per_trial", base::median(figures.coordinator_per_trial)},
+                     {"batch", options.batch},
+                     {"matches_per_second_1_worker", base::median(figures.rate_one)},
+                     {"matches_per_second_2_workers", base::median(figures.rate_two)},
+                     {"speedup_2_workers", base::median(figures.ratios)},
+                     {"search", options.search}};
+  if (!figures.run_ratios.empty()) {
+    out["run_matches_per_second_1_worker"] = base::median(figures.run_one);
+    out["run_matches_per_second_2_workers"] = base::median(figures.run_two);
+    out["run_speedup_2_workers"] = base::median(figures.run_ratios);
+  }
+  std::cout << out.dump(2) << '\n';
+}
+
+void print_table(const Options& options, const Figures& figures, double simulated_seconds) {
   std::printf("medians of %d runs; matches of 2 x %.0f s (%.0f simulated s), mrb against mrb and chaser\n", options.runs,
-              options.half_seconds, simulated);
+              options.half_seconds, simulated_seconds);
   std::printf("overhead, %d trials x %d matches on 1 worker (%s):\n", options.trials, options.matches,
               options.search.c_str());
-  std::printf("  match time (in the worker)     %8.3f s per match\n", base::median(match_seconds));
-  std::printf("  pipes + worker protocol        %8.2f ms per trial\n", 1e3 * base::median(ipc_per_trial));
-  std::printf("  search + database + coordinator %7.2f ms per trial\n", 1e3 * base::median(coordinator_per_trial));
-  std::printf("  overhead / match time          %8.3f %%   (target <= 1 %%)\n", 100 * base::median(fractions));
+  std::printf("  match time (in the worker)     %8.3f s per match\n", base::median(figures.match_seconds));
+  std::printf("  pipes + worker protocol        %8.2f ms per trial\n", 1e3 * base::median(figures.ipc_per_trial));
+  std::printf("  search + database + coordinator %7.2f ms per trial\n", 1e3 * base::median(figures.coordinator_per_trial));
+  std::printf("  overhead / match time          %8.3f %%   (target <= 1 %%)\n", 100 * base::median(figures.fractions));
   std::printf("scaling, a batch of %d matches:\n", options.batch);
-  std::printf("  1 worker                       %8.3f matches/s\n", base::median(rate_one));
-  std::printf("  2 workers                      %8.3f matches/s\n", base::median(rate_two));
-  std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", base::median(ratios));
-  if (!run_ratios.empty()) {
+  std::printf("  1 worker                       %8.3f matches/s\n", base::median(figures.rate_one));
+  std::printf("  2 workers                      %8.3f matches/s\n", base::median(figures.rate_two));
+  std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", base::median(figures.ratios));
+  if (!figures.run_ratios.empty()) {
     std::printf("whole %s runs (generations as batches):\n", options.search.c_str());
-    std::printf("  1 worker                       %8.3f matches/s\n", base::median(run_one));
-    std::printf("  2 workers                      %8.3f matches/s\n", base::median(run_two));
-    std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", base::median(run_ratios));
+    std::printf("  1 worker                       %8.3f matches/s\n", base::median(figures.run_one));
+    std::printf("  2 workers                      %8.3f matches/s\n", base::median(figures.run_two));
+    std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", base::median(figures.run_ratios));
+  }
+}
+
+int run(const Options& options) {
+  char pattern[] = "/tmp/teamtune_tuner_bench_XXXXXX";
+  if (::mkdtemp(pattern) == nullptr) throw std::runtime_error("mkdtemp failed");
+  const std::filesystem::path dir = pattern;
+  const tuner::RunConfig config = run_config(options);
+  Figures figures;
+  measure_overhead(options, dir, figures);
+  measure_scaling(options, config, figures);
+  if (options.search != "nlopt") measure_population(options, dir, figures);
+  std::filesystem::remove_all(dir);
+  if (options.json) {
+    print_json(options, figures);
+  } else {
+    print_table(options, figures, 2 * (options.half_seconds + config.match_config.referee.wait_before_kick_off));
   }
   return 0;
 }

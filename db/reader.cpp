@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "base/field_error.h"
 #include "base/files.h"
@@ -353,6 +354,14 @@ std::optional<RunSummary> Reader::find_run(std::string_view name_or_id) const {
     if (query->executeStep()) return run_summary(r.run_by_id);
     return std::nullopt;
   });
+}
+
+RunSummary Reader::existing_run(std::string_view name_or_id) const {
+  std::optional<RunSummary> run = find_run(name_or_id);
+  if (!run) {
+    throw std::invalid_argument(file().string() + ": no run named or numbered '" + std::string(name_or_id) + "'");
+  }
+  return std::move(*run);
 }
 
 std::optional<RunDetail> Reader::run_detail(std::int64_t run_id) const {

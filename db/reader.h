@@ -35,6 +35,9 @@ class Reader {
   std::vector<RunSummary> runs() const;
   // The run with this name; failing that, with this run_id when the text is a number.
   std::optional<RunSummary> find_run(std::string_view name_or_id) const;
+  // The run find_run finds, for a command that names one.
+  // @throws std::invalid_argument "<file>: no run named or numbered '<name_or_id>'" when there is none.
+  RunSummary existing_run(std::string_view name_or_id) const;
   std::optional<RunDetail> run_detail(std::int64_t run_id) const;
 
   // A run's trials in `order`, the first `limit` of them when given (limit >= 1).

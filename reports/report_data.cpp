@@ -18,6 +18,7 @@
 #include "tuner/objective.h"
 #include "analysis/profile.h"
 #include "tuner/run_config.h"
+#include "tuner/stopping_rules.h"
 #include "analysis/screen.h"
 #include "analysis/sweep.h"
 #include "tuner/terms.h"
@@ -62,17 +63,9 @@ StoredConfig read_config(const db::RunDetail& detail, const std::filesystem::pat
 // what bounds the run's length: the stopping rules that are set
 json budget_of(const tuner::StoppingRules& stopping) {
   json budget = json::object();
-  const auto add = [&budget](const char* key, const auto& value) {
-    if (value) budget[key] = *value;
-  };
-  add("max_evals", stopping.max_evals);
-  add("max_matches", stopping.max_matches);
-  add("max_time_seconds", stopping.max_time_seconds);
-  add("stopval", stopping.stopval);
-  add("ftol_rel", stopping.ftol_rel);
-  add("ftol_abs", stopping.ftol_abs);
-  add("xtol_rel", stopping.xtol_rel);
-  add("xtol_abs", stopping.xtol_abs);
+  tuner::visit_stopping_rules(stopping, [&budget](const char* key, const auto& rule, bool /*budget*/) {
+    if (rule) budget[key] = *rule;
+  });
   return budget;
 }
 
@@ -748,9 +741,8 @@ json report_data(const db::Reader& reader, const ReportOptions& options) {
     for (const db::RunSummary& run : reader.runs()) run_ids.push_back(run.id);
   } else {
     for (const std::string& name : options.runs) {
-      const std::optional<db::RunSummary> run = reader.find_run(name);
-      if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + name + "'");
-      if (std::find(run_ids.begin(), run_ids.end(), run->id) == run_ids.end()) run_ids.push_back(run->id);
+      const std::int64_t id = reader.existing_run(name).id;
+      if (std::find(run_ids.begin(), run_ids.end(), id) == run_ids.end()) run_ids.push_back(id);
     }
   }
   json runs = json::array();

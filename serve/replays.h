@@ -21,6 +21,7 @@
 #include "db/records.h"
 #include "simcore/match_config.h"
 #include "execution/match_executor.h"
+#include "tuner/match_plan.h"
 #include "tuner/run_config.h"
 
 namespace teamtune::serve {

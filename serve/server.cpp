@@ -33,6 +33,7 @@
 #include "process/git_commit.h"
 #include "execution/match_executor.h"
 #include "tuner/run_config.h"
+#include "tuner/stored_run.h"
 #include "tuner/validation.h"
 
 // last: it brings <resolv.h>, whose _res macro would rename a parameter of Eigen's

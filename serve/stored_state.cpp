@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "tuner/stored_run.h"
+
 namespace teamtune::serve {
 
 DatabaseStamp DatabaseStamp::of(const std::filesystem::path& file) {

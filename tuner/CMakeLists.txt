@@ -4,14 +4,19 @@
 # <nlopt.hpp> or pagmo.
 add_library(teamtune_tuner
   function_executor.cpp
+  match_plan.cpp
   morris.cpp
   objective.cpp
-  parameters.cpp
   paired_tests.cpp
+  parameters.cpp
   racing.cpp
   run_config.cpp
+  run_config_format.cpp
+  run_race.cpp
   search.cpp
   search_cmaes.cpp
+  stored_run.cpp
+  sweep_axes.cpp
   terms.cpp
   tuner.cpp
   validation.cpp)

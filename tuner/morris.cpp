@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "base/random.h"
+#include "tuner/run_flags.h"
 
 namespace teamtune::tuner {
 
@@ -20,13 +21,13 @@ int below(base::Random& random, int n) { return static_cast<int>(random.next() %
 MorrisDesign morris_design(int dimension, int trajectories, int levels, std::uint64_t seed) {
   if (dimension < 1) throw std::invalid_argument("a screen needs at least one weight to vary");
   if (trajectories > 1000) {
-    throw std::invalid_argument("--trajectories " + std::to_string(trajectories) + ": at most 1000");
+    throw std::invalid_argument(std::string(kTrajectoriesFlag) + " " + std::to_string(trajectories) + ": at most 1000");
   }
   if (trajectories < 2) {
-    throw std::invalid_argument("--trajectories " + std::to_string(trajectories) + ": needs at least 2 (a spread)");
+    throw std::invalid_argument(std::string(kTrajectoriesFlag) + " " + std::to_string(trajectories) + ": needs at least 2 (a spread)");
   }
   if (levels < 2 || levels % 2 != 0) {
-    throw std::invalid_argument("--levels " + std::to_string(levels) + ": must be even and at least 2");
+    throw std::invalid_argument(std::string(kLevelsFlag) + " " + std::to_string(levels) + ": must be even and at least 2");
   }
   MorrisDesign design;
   design.dimension = dimension;

@@ -22,6 +22,7 @@
 
 #include "db/records.h"
 #include "execution/match_executor.h"
+#include "tuner/match_plan.h"
 #include "tuner/run_config.h"
 #include "tuner/terms.h"
 

@@ -7,6 +7,7 @@
 
 #include "base/field_error.h"
 #include "base/text.h"
+#include "tuner/run_flags.h"
 
 namespace teamtune::tuner {
 
@@ -56,9 +57,10 @@ ParameterSpace::ParameterSpace(const evaluator::Weights& start, std::vector<Tact
   if (!std::isfinite(lower) || !std::isfinite(upper)) {
     throw std::invalid_argument("bounds [" + base::exact_text(lower) + ", " + base::exact_text(upper) + "]: must be finite");
   }
-  if (lower < 0) throw base::field_error("", "--lower", base::exact_text(lower), "weights are >= 0, so the lower bound must be >= 0");
+  if (lower < 0) throw base::field_error("", kLowerFlag, base::exact_text(lower), "weights are >= 0, so the lower bound must be >= 0");
   if (!(lower < upper)) {
-    throw std::invalid_argument("inverted bounds: --lower " + base::exact_text(lower) + " must be below --upper " + base::exact_text(upper));
+    throw std::invalid_argument(std::string("inverted bounds: ") + kLowerFlag + " " + base::exact_text(lower) + " must be below " +
+                                kUpperFlag + " " + base::exact_text(upper));
   }
   std::sort(situations.begin(), situations.end());
   situations.erase(std::unique(situations.begin(), situations.end()), situations.end());

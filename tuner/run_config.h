@@ -1,30 +1,27 @@
 // Everything that decides a tuning run's trials: the search, the parameter space, the
 // objective (matches, seeds, opponents, match config), the validation and the stopping
 // rules. Stored as the run's config_json; the source of truth for resume, validate,
-// reproduce and best (docs/TUNING.md).
+// reproduce and best (docs/TUNING.md). Its format is tuner/run_config_format.cpp, its
+// seeds tuner/match_plan.h, a stored run's config tuner/stored_run.h.
 #pragma once
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-#include <string_view>
-#include <utility>
 #include <vector>
 
 #include "agent/team.h"
-#include "db/reader.h"
-#include "db/records.h"
 #include "evaluator/weights.h"
 #include "simcore/match_config.h"
 #include "tuner/parameters.h"
+#include "tuner/stopping_rules.h"
+#include "tuner/sweep_axes.h"
 #include "tuner/terms.h"
 
 namespace teamtune::tuner {
 
 inline constexpr const char* kRunConfigFormat = "teamtune-run-config";
-// pagmo's CMA-ES, the one population search (tuner/search.h, run_population_search).
-inline constexpr const char* kCmaesAlgorithm = "CMAES";
 // Version 2 stores the objective's terms, the population and the race; version 1 (the
 // legacy objective, no race) is read too.
 inline constexpr int kRunConfigVersion = 2;
@@ -43,30 +40,9 @@ struct RaceRules {
   bool operator==(const RaceRules& other) const = default;
 };
 
-// A sweep (docs/ANALYSIS.md, "Sweeps"): a run whose trials are the points of a grid of
-// one or two weights around the start weights, every other weight as in the start, every
-// point on the same training matches. Its algorithm is SWEEP.
-inline constexpr const char* kSweepAlgorithm = "SWEEP";
-inline constexpr int kMaxSweepAxes = 2;
-inline constexpr int kMaxSweepValues = 1000;  // per axis
-struct SweepAxis {
-  evaluator::TacticalSituation situation{};
-  evaluator::GoalId goal{};
-  std::vector<double> values;  // the weight's values, in the weights file's units
-  bool operator==(const SweepAxis& other) const = default;
-};
-// "ours_attack.shot_chance": a situation and goal function by name; `flag` names the
-// option in the message of an unknown one, which lists the valid names.
-std::pair<evaluator::TacticalSituation, evaluator::GoalId> parse_weight_name(std::string_view text,
-                                                                               std::string_view flag);
-std::string weight_name(evaluator::TacticalSituation situation, evaluator::GoalId goal);
-// "ours_attack.shot_chance=0:2:9": the weight and FROM:TO:N, N >= 2 values evenly spaced
-// from FROM to TO (both included, FROM < TO, both >= 0).
-SweepAxis parse_sweep_axis(std::string_view text, std::string_view flag);
-
 // A screen (docs/ANALYSIS.md, "Screening"): Morris' elementary effects of every weight of
-// the parameter space (tuner/morris.h, analysis/screen.h), its design drawn from the run seed; trial n plays
-// the design's point n in the space's box. Its algorithm is SCREEN.
+// the parameter space (tuner/morris.h, analysis/screen.h), its design drawn from the run
+// seed; trial n plays the design's point n in the space's box. Its algorithm is SCREEN.
 inline constexpr const char* kScreenAlgorithm = "SCREEN";
 struct ScreenSpec {
   int trajectories = 10;  // r; the screen plays r (k + 1) points
@@ -74,22 +50,13 @@ struct ScreenSpec {
   bool operator==(const ScreenSpec& other) const = default;
 };
 
-struct StoppingRules {
-  std::optional<int> max_evals;            // trials in all, replayed ones included
-  std::optional<std::int64_t> max_matches; // matches of trials and races in all (the final race's reserved)
-  std::optional<double> max_time_seconds;  // wall time of the run's trials in all sessions
-  std::optional<double> stopval;           // stop once a trial's objective >= this
-  std::optional<double> ftol_rel;          // NLopt's tolerances
-  std::optional<double> ftol_abs;
-  std::optional<double> xtol_rel;
-  std::optional<double> xtol_abs;
-};
-
 struct RunConfig {
   // NLopt's name (nlopt_algorithm_to_string), or CMAES (pagmo's); the default won the
   // comparison of docs/TUNING.md
   std::string algorithm = "LN_COBYLA";
-  std::string local_algorithm;          // for algorithms that need one (MLSL, AUGLAG); "" otherwise
+  // for algorithms that need one (MLSL, AUGLAG; `tune` gives them the default algorithm
+  // unless told otherwise); "" for the others
+  std::string local_algorithm;
   std::uint64_t seed = 1;               // the search's seed (nlopt_srand; CMA-ES's), < 2^63
   std::optional<int> population;        // CMA-ES's lambda; absent: 4 + floor(3 ln n)
   // parameter space
@@ -113,7 +80,8 @@ struct RunConfig {
   std::optional<ScreenSpec> screen;     // SCREEN: its design; absent for a search
   StoppingRules stopping;
 
-  // The default opponent pool: mrb (the default weights) and chaser.
+  // The default opponent pool: mrb (the default weights) and chaser, by name and as teams.
+  static std::vector<std::string> default_opponent_names();
   static std::vector<agent::TeamSpec> default_opponents();
 
   ParameterSpace space() const;
@@ -134,7 +102,8 @@ struct RunConfig {
   std::vector<std::uint64_t> final_block_seeds(int block) const;
   // The held-out seeds for `count` matches; they never meet the training seeds (checked).
   std::vector<std::uint64_t> validation_seeds(int count) const;
-  // Checks every setting; throws std::invalid_argument naming the flag.
+  // Checks every setting, a search's algorithm, local algorithm and stopping rules too
+  // (tuner/search.h); throws std::invalid_argument naming the flag (tuner/run_flags.h).
   void check() const;
   void check_race() const;
   void check_sweep() const;
@@ -146,30 +115,5 @@ struct RunConfig {
   // @throws std::invalid_argument naming `source` and the key.
   static RunConfig from_json(const nlohmann::json& document, const std::string& source);
 };
-
-// The settings in which two stored configs differ, as "key: stored X, given Y" parts
-// (at most `limit`, then "and N more"); empty when equal.
-std::vector<std::string> config_differences(const nlohmann::json& stored, const nlohmann::json& given,
-                                            std::size_t limit = 6);
-
-// One match of a trial or validation: which seed, which opponent of the pool, and the
-// side the tuned team plays on. Match i (from 0) uses seed i / (2 P), opponent
-// (i / 2) mod P and the left side for even i: every seed is played against every
-// opponent on both sides before the next seed starts.
-struct MatchSlot {
-  std::uint64_t seed = 0;
-  int opponent = 0;
-  db::Side side = db::Side::kLeft;
-};
-std::vector<MatchSlot> match_plan(const std::vector<std::uint64_t>& seeds, int opponents, int matches);
-
-// The run's stored config, read by RunConfig::from_json.
-// @throws std::invalid_argument naming the file and run: no such run, or a config it cannot read.
-RunConfig stored_run_config(const db::Reader& reader, std::int64_t run_id);
-
-// The weights a trial stored, with the settings (expected utility) of the run's start.
-evaluator::Weights weights_of(const std::vector<db::TrialParam>& params, const RunConfig& config,
-                              const std::string& source);
-std::vector<db::TrialParam> trial_params(const evaluator::Weights& weights);
 
 }  // namespace teamtune::tuner

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "base/field_error.h"
+#include "tuner/run_flags.h"
 
 namespace teamtune::tuner {
 namespace {
@@ -107,15 +108,15 @@ bool is_population_algorithm(std::string_view name) { return name == kCmaesAlgor
 
 void check_stopping_rules(std::string_view algorithm, const StoppingRules& stopping) {
   if (!is_population_algorithm(algorithm)) return;
-  const std::pair<const char*, const std::optional<double>*> tolerances[] = {{"--ftol-rel", &stopping.ftol_rel},
-                                                                            {"--ftol-abs", &stopping.ftol_abs},
-                                                                            {"--xtol-rel", &stopping.xtol_rel},
-                                                                            {"--xtol-abs", &stopping.xtol_abs}};
+  const std::pair<const char*, const std::optional<double>*> tolerances[] = {{kFtolRelFlag, &stopping.ftol_rel},
+                                                                            {kFtolAbsFlag, &stopping.ftol_abs},
+                                                                            {kXtolRelFlag, &stopping.xtol_rel},
+                                                                            {kXtolAbsFlag, &stopping.xtol_abs}};
   for (const auto& [flag, value] : tolerances) {
     if (*value) {
       throw base::field_error("", flag, base::shown_number(**value),
-                              "an NLopt tolerance, which " + std::string(algorithm) +
-                                  " does not use (stop it with --max-evals, --max-time or --stopval)");
+                              "an NLopt tolerance, which " + std::string(algorithm) + " does not use (stop it with " +
+                                  kMaxEvalsFlag + ", " + kMaxTimeFlag + " or " + kStopvalFlag + ")");
     }
   }
 }
@@ -125,7 +126,7 @@ SearchEnd run_search(const SearchSpec& spec, const PointFunction& f) {
   if (is_population_algorithm(spec.algorithm)) {
     throw std::invalid_argument(spec.algorithm + " is a population search: run_population_search runs it");
   }
-  if (needs_local_algorithm(spec.algorithm)) check_local_algorithm(spec.local_algorithm, "--local-algorithm");
+  if (needs_local_algorithm(spec.algorithm)) check_local_algorithm(spec.local_algorithm, kLocalAlgorithmFlag);
   const auto n = static_cast<unsigned>(spec.start.size());
   // seeds NLopt's generator on this thread; without it stochastic algorithms use the clock
   nlopt::srand(static_cast<unsigned long>(spec.seed));

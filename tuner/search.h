@@ -13,17 +13,19 @@
 #include <string_view>
 #include <vector>
 
-#include "tuner/run_config.h"
+#include "tuner/stopping_rules.h"
 
 namespace teamtune::tuner {
 
+// pagmo's CMA-ES, the one population search (run_population_search).
+inline constexpr const char* kCmaesAlgorithm = "CMAES";
 
 // The derivative-free algorithms this NLopt build offers (LN_*, GN_*, and those that
 // need a local sub-algorithm), by nlopt_algorithm_to_string.
 std::vector<std::string> derivative_free_algorithms();
 // Checks an algorithm name (an NLopt one or CMAES); throws std::invalid_argument
 // "<flag> = 'X': ..." listing the valid names when it is unknown, needs gradients or is
-// not compiled in.
+// not compiled in. RunConfig::check makes this check and the two below for a search.
 void check_algorithm(std::string_view name, std::string_view flag);
 // The same for the local algorithm of MLSL or AUGLAG, which NLopt runs: CMAES is refused.
 void check_local_algorithm(std::string_view name, std::string_view flag);

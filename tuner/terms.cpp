@@ -13,15 +13,15 @@ namespace {
 constexpr std::array<const char*, kTermCount> kNames{"goals", "xg", "shots_on_target", "territory", "possession",
                                                      "tie_break"};
 
-std::string known_terms() {
+}  // namespace
+
+const char* term_name(Term term) { return kNames[static_cast<std::size_t>(term)]; }
+
+std::string term_names() {
   std::string list;
   for (const char* name : kNames) list += (list.empty() ? "" : ", ") + std::string(name);
   return list;
 }
-
-}  // namespace
-
-const char* term_name(Term term) { return kNames[static_cast<std::size_t>(term)]; }
 
 std::optional<Term> term_from_name(std::string_view name) {
   for (int t = 0; t < kTermCount; ++t) {
@@ -53,7 +53,7 @@ Objective Objective::parse(std::string_view text, std::string_view flag) {
     const std::size_t equals = item.find('=');
     const std::string name = item.substr(0, equals);
     const auto term = term_from_name(name);
-    if (!term) throw base::field_error("", flag, item, "unknown term (expected one of: " + known_terms() + ")");
+    if (!term) throw base::field_error("", flag, item, "unknown term (expected one of: " + term_names() + ")");
     double weight = 1;
     if (equals != std::string::npos) {
       const std::string number = item.substr(equals + 1);

@@ -14,6 +14,8 @@ inline constexpr int kTermCount = 6;
 // "goals", "xg", "shots_on_target", "territory", "possession", "tie_break"
 const char* term_name(Term term);
 std::optional<Term> term_from_name(std::string_view name);
+// Every term's name in catalogue order, comma-separated: what messages and the help list.
+std::string term_names();
 
 // The terms of one match, by Term, from the tuned team's side.
 using MatchTerms = std::array<double, kTermCount>;
@@ -25,7 +27,7 @@ struct Objective {
   // goals=1,xg=1,territory=1: `tune --objective`'s default, the objective that best
   // predicted held-out goal difference (docs/TUNING.md, "Which objective")
   static Objective defaults();
-  // goals=1,tie_break=1: the objective of runs before objectives could be chosen
+  // goals=1,tie_break=1: the objective of a version 1 run config, which names no terms
   static Objective legacy();
   // "goals=1,xg=0.5", "xg" (weight 1); throws std::invalid_argument naming `flag`.
   static Objective parse(std::string_view text, std::string_view flag);

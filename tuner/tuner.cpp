@@ -7,7 +7,6 @@
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <set>
 
 #include "base/field_error.h"
 #include "base/files.h"
@@ -16,9 +15,13 @@
 #include "db/writer.h"
 #include "process/database_lock.h"
 #include "process/git_commit.h"
+#include "tuner/match_budget.h"
+#include "tuner/match_plan.h"
 #include "tuner/objective.h"
-#include "tuner/racing.h"
+#include "tuner/run_flags.h"
+#include "tuner/run_race.h"
 #include "tuner/search.h"
+#include "tuner/stored_run.h"
 
 namespace teamtune::tuner {
 namespace {
@@ -26,11 +29,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-// A stop request met where the race would have to play: the race must not decide on the
-// blocks it has (an uninterrupted run would have played on), so it is left where it is
-// and taken up again, decision by decision, when the run resumes.
-struct RaceStopped {};
 
 struct Best {
   std::optional<double> objective;
@@ -81,20 +79,23 @@ double failed_trial_value(const std::optional<double>& lowest_objective) {
 
 namespace {
 
+// What this session has played, for the progress line's rate and time left.
+struct SessionCounts {
+  Clock::time_point start = Clock::now();
+  double trial_seconds = 0;
+  int trials = 0;
+  int matches = 0;
+};
+
 // One session of a tuning run: open (or resume) it, answer the search's points — from the
 // stored trials first (replay), then by playing new trials — validate, and finish. Every
 // way out (the stopping rules, a signal, a second signal, a failure) leaves the run marked
 // so that the same command resumes it.
-class TuneSession final : public BlockSource {
+class TuneSession final {
  public:
   TuneSession(const TuneRequest& request, execution::MatchExecutor& executor, process::Progress& progress, const process::StopRequests* stops);
 
   TuneOutcome run();
-
-  // the race's blocks and decisions (BlockSource)
-  std::optional<std::vector<std::vector<double>>> blocks(const std::vector<const Candidate*>& candidates,
-                                                           db::BlockKind kind, int block) override;
-  void decided(const std::string& kind, const nlohmann::json& detail) override;
 
  private:
   // open or resume
@@ -117,15 +118,8 @@ class TuneSession final : public BlockSource {
                                double wall, std::string& failure);
   void record_worker_failures(int number, const std::vector<execution::MatchOutcome>& outcomes);
   void report_trial(int number, const db::TrialRecord& record, const std::string& failure, double wall);
-  // the race
-  void race(int first, int count);
-  Candidate candidate(const db::TrialDetail& trial) const;
-  std::vector<double> values_of(const std::vector<db::MatchRow>& matches) const;
-  std::vector<std::vector<double>> play_blocks(const std::vector<const Candidate*>& candidates, db::BlockKind kind,
-                                               int block);
-  std::int64_t final_race_reserve() const;
+  // the final race's winner as the run's best
   void final_race();
-  void load_recorded_decisions();
   // validate and finish
   bool validate_at_end();
   std::vector<ValidationRequest> wanted_validations() const;
@@ -152,24 +146,18 @@ class TuneSession final : public BlockSource {
   db::Writer writer_;
   db::Reader reader_;
   db::RunHandle run_;
+  const std::vector<MatchSlot> plan_;
   TuneOutcome outcome_;
   Best best_;
-  std::vector<MatchSlot> plan_;
+  MatchBudget budget_;
   double time_used_ = 0;  // s of trial wall time in all sessions, for --max-time
-  Clock::time_point session_start_ = Clock::now();
-  double session_trial_seconds_ = 0;
-  int session_trials_ = 0;
-  int session_matches_ = 0;
+  SessionCounts session_;
   int in_flight_ = 0;  // the trial being played, 0 between trials
   bool said_idle_ = false;  // whether the progress said that a batch leaves workers idle
   std::string stop_reason_;
   std::string last_failure_;  // why the last trial of this session that failed did
   std::vector<std::string> budget_changes_;  // --extend: the budget's differences from the stored run
-  std::optional<Racing> racing_;
-  // matches of trials and race blocks so far, counted as the run goes (replay too), so
-  // that --max-matches decides alike in every session
-  std::int64_t matches_used_ = 0;
-  std::set<std::string> recorded_decisions_;  // race events stored, as kind + detail
+  std::optional<RunRace> race_;
 };
 
 // Takes the database's tuning lock (after the writer has opened, and so checked, the
@@ -182,13 +170,8 @@ const std::filesystem::path& locked(std::optional<process::DatabaseLock>& lock, 
 const RunConfig& checked(const TuneRequest& request) {
   const RunConfig& config = request.config;
   config.check();
-  if (!config.is_sweep() && !config.is_screen()) {
-    check_algorithm(config.algorithm, "--algorithm");
-    if (needs_local_algorithm(config.algorithm)) check_local_algorithm(config.local_algorithm, "--local-algorithm");
-    check_stopping_rules(config.algorithm, config.stopping);
-  }
-  if (request.run_name.empty()) throw std::invalid_argument("--run: the run needs a name");
-  base::check_plain_name("--run", request.run_name, "run name");
+  if (request.run_name.empty()) throw std::invalid_argument(std::string(kRunFlag) + ": the run needs a name");
+  base::check_plain_name(kRunFlag, request.run_name, "run name");
   return config;
 }
 
@@ -203,33 +186,34 @@ TuneSession::TuneSession(const TuneRequest& request, execution::MatchExecutor& e
       config_json_(config_.to_json()),
       file_(request.database.string()),
       writer_(request.database),
-      reader_(locked(lock_, request.database)) {
+      reader_(locked(lock_, request.database)),
+      plan_(match_plan(config_.training_seeds(), static_cast<int>(config_.opponents.size()), config_.matches)),
+      budget_{config_.stopping.max_matches, final_race_reserve(config_), 0} {
   const std::optional<std::string> stored = stored_config();
   db::RunSpec spec;
   spec.name = request_.run_name;
   spec.algorithm = config_.algorithm;
   spec.seed = config_.seed;
   spec.seeds = config_.training_seeds();
-  // a run stored in an earlier version of the config keeps its text
+  // a stored run is found by its config as stored (the writer compares the text), in
+  // whichever version of the format it was written
   spec.config_json = stored ? *stored : config_json_.dump();
   spec.git_commit = process::git_commit();
   run_ = writer_.create_or_find_run(spec);
   outcome_.run_id = run_.id;
   load_stored_trials();
   if (!budget_changes_.empty()) extend_budget();
-  plan_ = match_plan(config_.training_seeds(), static_cast<int>(config_.opponents.size()), config_.matches);
-  if (config_.race) {
-    racing_.emplace(*config_.race, *this);
-    load_recorded_decisions();
-  }
+  if (config_.race) race_.emplace(config_, RaceDatabase{writer_, reader_, run_.id, file_}, executor_, progress_, stops_, budget_);
 }
 
 // The budget: what --extend may change in a stored run's config.
 bool is_budget_difference(const std::string& difference) {
-  for (const char* key : {"stopping.max_evals:", "stopping.max_matches:", "stopping.max_time_seconds:"}) {
-    if (difference.rfind(key, 0) == 0) return true;
-  }
-  return false;
+  bool budget = false;
+  const StoppingRules rules;
+  visit_stopping_rules(rules, [&](const char* key, const auto& /*rule*/, bool of_budget) {
+    budget = budget || (of_budget && difference.rfind("stopping." + std::string(key) + ":", 0) == 0);
+  });
+  return budget;
 }
 
 // The same name with other settings is refused, naming them; with --extend the budget
@@ -238,7 +222,9 @@ bool is_budget_difference(const std::string& difference) {
 std::optional<std::string> TuneSession::stored_config() {
   const auto existing = reader_.find_run(request_.run_name);
   if (!existing || existing->name != request_.run_name) {
-    if (request_.extend) throw std::invalid_argument(file_ + ": --extend: there is no run '" + request_.run_name + "' to extend");
+    if (request_.extend) {
+      throw std::invalid_argument(file_ + ": " + kExtendFlag + ": there is no run '" + request_.run_name + "' to extend");
+    }
     return std::nullopt;
   }
   const auto detail = reader_.run_detail(existing->id);
@@ -258,7 +244,8 @@ std::optional<std::string> TuneSession::stored_config() {
   if (differences.end() - shown_from > 6) list += "; and " + std::to_string(differences.end() - shown_from - 6) + " more";
   throw std::invalid_argument(file_ + ": run '" + request_.run_name + "' was started with other settings (" + list +
                               "); give the same settings to resume it" +
-                              (budget_only ? ", or add --extend to give it this budget" : "") + ", or another --run name");
+                              (budget_only ? std::string(", or add ") + kExtendFlag + " to give it this budget" : "") +
+                              ", or another " + kRunFlag + " name");
 }
 
 // --extend: the new budget must leave room for what the run has stored, and a raced
@@ -267,16 +254,16 @@ void TuneSession::extend_budget() {
   std::string changes;
   for (const std::string& change : budget_changes_) changes += (changes.empty() ? "" : "; ") + change;
   const auto refuse = [&](const std::string& why) {
-    throw std::invalid_argument(file_ + ": run '" + request_.run_name + "': --extend (" + changes + "): " + why);
+    throw std::invalid_argument(file_ + ": run '" + request_.run_name + "': " + kExtendFlag + " (" + changes + "): " + why);
   };
   if (config_.race) refuse("a raced run cannot be extended: its final race has chosen among the trials it had");
   const StoppingRules& stopping = config_.stopping;
   if (stopping.max_evals && *stopping.max_evals < run_.trial_count) {
-    refuse("the run has " + std::to_string(run_.trial_count) + " trials stored, more than --max-evals");
+    refuse("the run has " + std::to_string(run_.trial_count) + " trials stored, more than " + kMaxEvalsFlag);
   }
   const std::int64_t matches = static_cast<std::int64_t>(run_.trial_count) * config_.matches;
   if (stopping.max_matches && *stopping.max_matches < matches) {
-    refuse("the run has played " + std::to_string(matches) + " trial matches, more than --max-matches");
+    refuse("the run has played " + std::to_string(matches) + " trial matches, more than " + kMaxMatchesFlag);
   }
   writer_.set_run_config(run_.id, config_json_.dump());
   writer_.record_event(run_.id, "extended", nlohmann::json{{"changes", budget_changes_}}.dump());
@@ -365,9 +352,9 @@ std::optional<std::vector<double>> TuneSession::evaluate(int first, const std::v
     values.insert(values.end(), played.begin(), played.end());
     give_up_if_every_trial_failed();
   }
-  if (racing_) {
+  if (race_) {
     try {
-      race(first, static_cast<int>(points.size()));
+      race_->challenge(first, static_cast<int>(points.size()));
     } catch (const RaceStopped&) {
       return std::nullopt;  // the trials are stored; their race goes on when the run resumes
     }
@@ -386,14 +373,14 @@ double TuneSession::replay(int number, const evaluator::Weights& weights) {
                          existing_commit(reader_, run_.id) + ")");
   }
   best_.add(number, trial->summary.id, trial->summary.objective, trial->summary.standard_error);
-  matches_used_ += config_.matches;
+  budget_.used += config_.matches;
   ++outcome_.replayed;
   progress_.replayed(outcome_.replayed, run_.trial_count);
   return trial->summary.objective ? *trial->summary.objective : failed_trial_value(best_.lowest);
 }
 
 void TuneSession::give_up_if_every_trial_failed() const {
-  const int stored = run_.trial_count + session_trials_;
+  const int stored = run_.trial_count + session_.trials;
   if (stored < kTrialsBeforeGivingUp || outcome_.failed < stored) return;
   throw EveryTrialFailed("run '" + request_.run_name + "' in " + file_ + ": its first " + std::to_string(stored) +
                          " trials all failed, so it stops here" +
@@ -406,8 +393,7 @@ bool TuneSession::budget_used(int last_number, int trials) {
     stop_reason_ = "max_evals";
     return true;
   }
-  if (config_.stopping.max_matches &&
-      matches_used_ + static_cast<std::int64_t>(trials) * config_.matches > *config_.stopping.max_matches - final_race_reserve()) {
+  if (!budget_.fits(static_cast<std::int64_t>(trials) * config_.matches)) {
     stop_reason_ = "max_matches";
     return true;
   }
@@ -435,7 +421,8 @@ std::vector<double> TuneSession::play_trials(int first, const std::vector<evalua
     progress_.message("a batch has " + std::to_string(tasks.size()) + " matches for " +
                       std::to_string(executor_.parallelism()) + " workers, so " +
                       std::to_string(executor_.parallelism() - static_cast<int>(tasks.size())) +
-                      " of them wait (more --matches, or CMAES with a --population, keep all busy)");
+                      " of them wait (more " + kMatchesFlag + ", or " + kCmaesAlgorithm + " with a " + kPopulationFlag +
+                      ", keep all busy)");
   }
   const auto start = Clock::now();
   const std::vector<execution::MatchOutcome> outcomes = executor_.play(config_.match_config, tasks);
@@ -457,7 +444,7 @@ double TuneSession::store_trial(int number, const evaluator::Weights& weights, c
   const db::TrialRecord record = trial_record(number, weights, outcomes, wall, failure);
   record_worker_failures(number, outcomes);
   const std::int64_t id = writer_.record_trial(run_.id, record);
-  matches_used_ += config_.matches;
+  budget_.used += config_.matches;
   if (!failure.empty()) {
     ++outcome_.failed;
     last_failure_ = failure;
@@ -465,9 +452,9 @@ double TuneSession::store_trial(int number, const evaluator::Weights& weights, c
   }
   best_.add(number, id, record.objective, record.standard_error);
   time_used_ += wall;
-  session_trial_seconds_ += wall;
-  ++session_trials_;
-  session_matches_ += static_cast<int>(record.matches.size());
+  session_.trial_seconds += wall;
+  ++session_.trials;
+  session_.matches += static_cast<int>(record.matches.size());
   report_trial(number, record, failure, wall);
   return record.objective ? *record.objective : failed_trial_value(best_.lowest);
 }
@@ -533,9 +520,9 @@ void TuneSession::report_trial(int number, const db::TrialRecord& record, const 
   report.best_number = best_.number;
   report.matches = static_cast<int>(record.matches.size());
   report.wall_seconds = wall;
-  const double elapsed = seconds_since(session_start_);
-  report.matches_per_second = elapsed > 0 ? session_matches_ / elapsed : 0;
-  const double per_trial = session_trial_seconds_ / session_trials_;
+  const double elapsed = seconds_since(session_.start);
+  report.matches_per_second = elapsed > 0 ? session_.matches / elapsed : 0;
+  const double per_trial = session_.trial_seconds / session_.trials;
   std::optional<double> eta;
   if (config_.stopping.max_evals) eta = per_trial * std::max(0, *config_.stopping.max_evals - number);
   if (config_.stopping.max_time_seconds) {
@@ -546,160 +533,14 @@ void TuneSession::report_trial(int number, const db::TrialRecord& record, const 
   progress_.trial(report);
 }
 
-// ---- the race -------------------------------------------------------------------
-
-// the batch's ok trials challenge the incumbent together (a failed trial does not race)
-void TuneSession::race(int first, int count) {
-  std::vector<Candidate> challengers;
-  for (int number = first; number < first + count; ++number) {
-    const auto trial = reader_.trial_by_number(run_.id, number);
-    if (trial && trial->summary.objective) challengers.push_back(candidate(*trial));
-  }
-  racing_->challenge(std::move(challengers));
-}
-
-Candidate TuneSession::candidate(const db::TrialDetail& trial) const {
-  Candidate c;
-  c.number = trial.summary.number;
-  c.trial_id = trial.summary.id;
-  c.objective = *trial.summary.objective;
-  c.training[0] = values_of(trial.matches);
-  return c;
-}
-
-// The objective's value of each stored match: what the race compares, the same for a
-// match played now and one read back
-std::vector<double> TuneSession::values_of(const std::vector<db::MatchRow>& matches) const {
-  std::vector<double> values;
-  values.reserve(matches.size());
-  for (const db::MatchRow& match : matches) values.push_back(config_.objective.value(stored_match_terms(match, config_.matches, file_)));
-  return values;
-}
-
-std::optional<std::vector<std::vector<double>>> TuneSession::blocks(const std::vector<const Candidate*>& candidates,
-                                                                      db::BlockKind kind, int block) {
-  std::vector<std::vector<double>> values(candidates.size());
-  std::vector<const Candidate*> missing;
-  std::vector<std::size_t> missing_at;
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    bool stored = false;
-    for (const db::StoredBlock& b : reader_.blocks(candidates[i]->trial_id, true)) {
-      if (b.kind != kind || b.block != block) continue;
-      values[i] = values_of(b.matches);
-      stored = true;
-    }
-    if (!stored) {
-      missing.push_back(candidates[i]);
-      missing_at.push_back(i);
-    }
-  }
-  if (!missing.empty()) {
-    const std::int64_t cost = static_cast<std::int64_t>(missing.size()) * config_.matches;
-    const std::int64_t reserve = kind == db::BlockKind::kFinal ? 0 : final_race_reserve();
-    if (stop_requested()) throw RaceStopped{};
-    // the budget, unlike a signal, ends a race alike in every session
-    if (config_.stopping.max_matches && matches_used_ + cost > *config_.stopping.max_matches - reserve) {
-      return std::nullopt;
-    }
-    std::vector<std::vector<double>> played = play_blocks(missing, kind, block);
-    if (played.size() != missing.size()) return std::nullopt;
-    for (std::size_t j = 0; j < missing.size(); ++j) values[missing_at[j]] = std::move(played[j]);
-  }
-  matches_used_ += static_cast<std::int64_t>(candidates.size()) * config_.matches;
-  return values;
-}
-
-// The candidates' matches on the block, as one batch, each stored as a block of its trial;
-// fewer values than candidates when a match failed twice (the race then waits)
-std::vector<std::vector<double>> TuneSession::play_blocks(const std::vector<const Candidate*>& candidates,
-                                                          db::BlockKind kind, int block) {
-  const std::vector<MatchSlot> plan = match_plan(
-      kind == db::BlockKind::kFinal ? config_.final_block_seeds(block) : config_.block_seeds(block),
-      static_cast<int>(config_.opponents.size()), config_.matches);
-  const std::string what = std::string(kind == db::BlockKind::kFinal ? "final" : "training") + " block " +
-                           std::to_string(block) + " of trial ";
-  std::vector<execution::MatchTask> tasks;
-  std::vector<evaluator::Weights> weights;
-  for (std::size_t j = 0; j < candidates.size(); ++j) {
-    const auto trial = reader_.trial(candidates[j]->trial_id);
-    weights.push_back(weights_of(trial->params, config_, "trial " + std::to_string(trial->summary.id)));
-    for (execution::MatchTask& task : plan_tasks(plan, config_.opponents, weights.back(), what + std::to_string(candidates[j]->number))) {
-      task.group = static_cast<int>(j);
-      tasks.push_back(std::move(task));
-    }
-  }
-  const auto start = Clock::now();
-  const std::vector<execution::MatchOutcome> outcomes = executor_.play(config_.match_config, tasks);
-  const double wall = seconds_since(start) / static_cast<double>(candidates.size());
-  std::vector<std::vector<double>> values;
-  for (std::size_t j = 0; j < candidates.size(); ++j) {
-    db::BlockRecord record;
-    record.kind = kind;
-    record.block = block;
-    record.wall_seconds = wall;
-    std::vector<MatchTerms> terms;
-    for (std::size_t i = 0; i < plan.size(); ++i) {
-      const execution::MatchOutcome& outcome = outcomes[j * plan.size() + i];
-      if (!outcome.played) {
-        const std::string reason = outcome.failures.empty() ? "not played" : outcome.failures.back();
-        writer_.record_event(run_.id, "race_block_failed",
-                             nlohmann::json{{"trial", candidates[j]->number}, {"kind", db::to_string(kind)},
-                                            {"block", block}, {"reason", reason}}
-                                 .dump());
-        return {};
-      }
-      const std::string& opponent = config_.opponents[static_cast<std::size_t>(plan[i].opponent)].name;
-      record.matches.push_back(match_row(plan[i], opponent, *outcome.played));
-      terms.push_back(match_terms(plan[i], *outcome.played, config_.matches));
-    }
-    const Score score = trial_score(config_.objective, terms);
-    record.objective = score.objective;
-    record.standard_error = score.standard_error;
-    record.terms_json = terms_json(score.term_means).dump();
-    writer_.record_block(candidates[j]->trial_id, record);
-    values.push_back(values_of(record.matches));
-  }
-  return values;
-}
-
-void TuneSession::decided(const std::string& kind, const nlohmann::json& detail) {
-  const std::string text = detail.dump();
-  if (!recorded_decisions_.insert(kind + text).second) return;
-  writer_.record_event(run_.id, kind, text);
-}
-
-void TuneSession::load_recorded_decisions() {
-  for (const db::StoredEvent& event : reader_.events(run_.id)) {
-    if (event.kind.rfind("race_", 0) == 0) recorded_decisions_.insert(event.kind + event.detail_json);
-  }
-}
-
-// the matches the final race may need, kept out of --max-matches' budget for trials
-std::int64_t TuneSession::final_race_reserve() const {
-  if (!config_.race) return 0;
-  return static_cast<std::int64_t>(config_.race->final_candidates) * config_.race->final_blocks * config_.matches;
-}
-
-// The incumbent and the trials with the highest objectives race on fresh blocks; the
-// winner becomes the run's best.
+// The final race chooses the run's best among the incumbent and the best trials.
 void TuneSession::final_race() {
-  std::vector<Candidate> top;
-  for (const db::TrialSummary& trial : reader_.trials(run_.id, db::TrialOrder::kObjective)) {
-    if (!trial.objective) continue;
-    if (static_cast<int>(top.size()) >= config_.race->final_candidates + static_cast<int>(racing_->incumbent().has_value())) break;
-    if (racing_->dropped(trial.number)) continue;
-    top.push_back(candidate(*reader_.trial(trial.id)));
-  }
-  progress_.message("final race among " + std::to_string(std::min<std::size_t>(top.size(), static_cast<std::size_t>(config_.race->final_candidates))) +
-                    " candidates on up to " + std::to_string(config_.race->final_blocks) + " fresh blocks");
-  const std::optional<int> winner = racing_->final_race(std::move(top));
+  const std::optional<db::TrialDetail> winner = race_->final_race();
   if (!winner) return;
-  const auto trial = reader_.trial_by_number(run_.id, *winner);
-  writer_.set_chosen_trial(run_.id, trial->summary.id);
-  best_.trial_id = trial->summary.id;
-  best_.number = *winner;
-  best_.objective = trial->summary.objective;
-  best_.standard_error = trial->summary.standard_error;
+  best_.trial_id = winner->summary.id;
+  best_.number = winner->summary.number;
+  best_.objective = winner->summary.objective;
+  best_.standard_error = winner->summary.standard_error;
 }
 
 // The best trial's weights, the default weights and the start (when it is not the
@@ -797,7 +638,7 @@ SearchSpec TuneSession::search_spec() const {
 }
 
 void TuneSession::fill_outcome() {
-  outcome_.trials = run_.trial_count + session_trials_;
+  outcome_.trials = run_.trial_count + session_.trials;
   outcome_.best_trial_id = best_.trial_id;
   outcome_.best_objective = best_.objective;
   outcome_.best_standard_error = best_.standard_error;
@@ -864,7 +705,7 @@ TuneOutcome TuneSession::run() {
                            " stored trials; this build does not reproduce the run");
     }
     if (stop_requested()) return interrupted();
-    if (racing_) {
+    if (race_) {
       try {
         final_race();
       } catch (const RaceStopped&) {

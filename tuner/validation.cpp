@@ -7,13 +7,15 @@
 #include "base/field_error.h"
 #include "base/text.h"
 #include "process/progress.h"
+#include "tuner/run_flags.h"
+#include "tuner/stored_run.h"
 
 namespace teamtune::tuner {
 
 ValidationResult validate(db::Writer& writer, std::int64_t run_id, const RunConfig& config,
                           const ValidationRequest& request, execution::MatchExecutor& executor) {
   if (request.matches < 1) {
-    throw base::field_error("", "--matches", std::to_string(request.matches), "must be >= 1");
+    throw base::field_error("", kMatchesFlag, std::to_string(request.matches), "must be >= 1");
   }
   const std::vector<MatchSlot> plan =
       match_plan(config.validation_seeds(request.matches), static_cast<int>(config.opponents.size()), request.matches);

@@ -136,6 +136,13 @@ TEST_F(ReaderTest, RunsAreFoundByNameThenById) {
   EXPECT_FALSE(reader.find_run("nobody"));
   EXPECT_FALSE(reader.find_run("2x"));
   EXPECT_FALSE(reader.find_run("77"));
+  EXPECT_EQ(reader.existing_run("2").name, "empty");
+  try {
+    (void)reader.existing_run("nobody");
+    ADD_FAILURE() << "no run 'nobody', yet found";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), file_.string() + ": no run named or numbered 'nobody'");
+  }
 }
 
 TEST_F(ReaderTest, BestSoFarIsTheRunningMaximum) {

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "tuner/objective.h"
 #include "tuner/run_config.h"
@@ -23,6 +25,23 @@ TEST(Objective, ParsesTermsAndWeightsAndWritesThemBackInCatalogueOrder) {
   // the default the validity study chose, which README and docs/TUNING.md state
   EXPECT_EQ(Objective::defaults().text(), "goals=1,xg=1,territory=1");
   EXPECT_EQ(RunConfig{}.objective, Objective::defaults());
+}
+
+TEST(Objective, TermNamesListTheCatalogueInOrder) {
+  EXPECT_EQ(term_names(), "goals, xg, shots_on_target, territory, possession, tie_break");
+  std::string listed;
+  for (int t = 0; t < kTermCount; ++t) {
+    const Term term = static_cast<Term>(t);
+    EXPECT_EQ(term_from_name(term_name(term)), term);
+    listed += (t > 0 ? ", " : "") + std::string(term_name(term));
+  }
+  EXPECT_EQ(term_names(), listed);
+  try {
+    Objective::parse("speed", "--objective");
+    ADD_FAILURE() << "accepted 'speed'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("(expected one of: " + term_names() + ")"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Objective, RefusesWhatIsNotAnObjectiveNamingTheFlag) {

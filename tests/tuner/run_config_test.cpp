@@ -5,10 +5,14 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "process/duration.h"
+#include "tuner/match_plan.h"
 #include "tuner/objective.h"
 #include "tuner/search.h"
+#include "tuner/stored_run.h"
 
 namespace teamtune::tuner {
 namespace {
@@ -117,6 +121,47 @@ TEST(RunConfig, ChecksItsSettings) {
   config.opponents.clear();
   EXPECT_THROW(config.check(), std::invalid_argument);
   EXPECT_NO_THROW(sample().check());
+}
+
+// The one check of a search's algorithm, its local algorithm and its stopping rules.
+TEST(RunConfig, ChecksTheSearchsAlgorithm) {
+  const auto refusal = [](const RunConfig& config) -> std::string {
+    try {
+      config.check();
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  RunConfig config = sample();
+  config.algorithm = "LN_FOO";
+  EXPECT_NE(refusal(config).find("--algorithm = 'LN_FOO': unknown NLopt algorithm"), std::string::npos) << refusal(config);
+  config.algorithm = "G_MLSL_LDS";
+  config.local_algorithm = "CMAES";
+  EXPECT_NE(refusal(config).find("--local-algorithm = 'CMAES'"), std::string::npos) << refusal(config);
+  config.local_algorithm = "LN_BOBYQA";
+  EXPECT_EQ(refusal(config), "");
+  config = sample();
+  config.algorithm = kCmaesAlgorithm;
+  config.stopping.xtol_abs = 0.01;
+  EXPECT_NE(refusal(config).find("--xtol-abs = 0.01: an NLopt tolerance, which CMAES does not use"), std::string::npos)
+      << refusal(config);
+}
+
+TEST(RunConfig, StoresEveryStoppingRuleByTheKeysOfTheirOneList) {
+  RunConfig config = sample();
+  config.stopping.ftol_abs = 0.5;
+  const nlohmann::json stored = config.to_json().at("stopping");
+  std::vector<std::string> keys;
+  std::vector<std::string> budget;
+  visit_stopping_rules(config.stopping, [&](const char* key, const auto& rule, bool of_budget) {
+    keys.emplace_back(key);
+    if (of_budget) budget.emplace_back(key);
+    EXPECT_EQ(stored.at(key).is_null(), !rule.has_value()) << key;
+  });
+  EXPECT_EQ(stored.size(), keys.size());
+  EXPECT_EQ(budget, (std::vector<std::string>{"max_evals", "max_matches", "max_time_seconds"}));
+  EXPECT_EQ(stored.at("ftol_abs"), 0.5);
 }
 
 TEST(MatchPlan, EverySeedMeetsEveryOpponentOnBothSides) {

@@ -11,6 +11,7 @@
 #include "db/reader.h"
 #include "tests/db/temp_dir.h"
 #include "tuner/objective.h"
+#include "tuner/stored_run.h"
 #include "tuner/tuner.h"
 
 namespace teamtune::tuner {
