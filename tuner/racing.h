@@ -1,8 +1,8 @@
 // The race of a tuning run (docs/TUNING.md, "Racing"): who the incumbent is while the
 // search goes on, and which candidate the final race chooses as the run's best. The
-// rules are RaceRules (tuner/run_config.h); the blocks come from a BlockSource, which
-// answers from the database what is stored and plays what is not, so that a resumed run
-// takes every decision again exactly as before.
+// rules are RaceRules (tuner/run_config.h); the blocks come from a BlockSource (a tuning
+// run's is RunRace, tuner/run_race.h), which answers from the database what is stored and
+// plays what is not, so that a resumed run takes every decision again exactly as before.
 //
 // While the search goes on, the trials of each batch (NLopt's one point, CMA-ES's
 // generation) challenge the incumbent together, in rounds: each is compared with the
