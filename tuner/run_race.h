@@ -47,6 +47,9 @@ class RunRace final : public BlockSource {
   // is the run's, which its trials share.
   RunRace(const RunConfig& config, const RaceDatabase& database, execution::MatchExecutor& executor,
           process::Progress& progress, const process::StopRequests* stops, MatchBudget& budget);
+  // its Racing refers to it
+  RunRace(const RunRace&) = delete;
+  RunRace& operator=(const RunRace&) = delete;
 
   // The ok trials numbered first .. first + count - 1 (a batch) challenge the incumbent
   // together. @throws RaceStopped
