@@ -13,17 +13,19 @@
 #include <string_view>
 #include <vector>
 
-#include "tuner/run_config.h"
+#include "tuner/stopping_rules.h"
 
 namespace teamtune::tuner {
 
+// pagmo's CMA-ES, the one population search (run_population_search).
+inline constexpr const char* kCmaesAlgorithm = "CMAES";
 
 // The derivative-free algorithms this NLopt build offers (LN_*, GN_*, and those that
 // need a local sub-algorithm), by nlopt_algorithm_to_string.
 std::vector<std::string> derivative_free_algorithms();
 // Checks an algorithm name (an NLopt one or CMAES); throws std::invalid_argument
 // "<flag> = 'X': ..." listing the valid names when it is unknown, needs gradients or is
-// not compiled in.
+// not compiled in. RunConfig::check makes this check and the two below for a search.
 void check_algorithm(std::string_view name, std::string_view flag);
 // The same for the local algorithm of MLSL or AUGLAG, which NLopt runs: CMAES is refused.
 void check_local_algorithm(std::string_view name, std::string_view flag);
@@ -56,9 +58,11 @@ using PointFunction = std::function<std::optional<double>(int number, std::span<
 
 struct SearchEnd {
   int evaluations = 0;        // points answered
-  // NLopt's name of the end, e.g. "MAXEVAL_REACHED", "FTOL_REACHED", "FORCED_STOP"; CMAES
-  // ends with one of "MAXEVAL_REACHED", "STOPVAL_REACHED", "FORCED_STOP"
-  std::string nlopt_result;
+  // Why the search ended, by NLopt's names of its results (what a finished run stores as
+  // its reason): NLopt's own, e.g. "MAXEVAL_REACHED", "FTOL_REACHED", "FORCED_STOP"; CMAES
+  // ends with one of "MAXEVAL_REACHED", "STOPVAL_REACHED", "FORCED_STOP"; a sweep or a
+  // screen with "ALL_POINTS_PLAYED" or "FORCED_STOP"
+  std::string reason;
   bool stopped = false;       // the function ended it
 };
 
