@@ -9,6 +9,7 @@
 #include "base/field_error.h"
 #include "base/json_fields.h"
 #include "base/text.h"
+#include "gng/stored_network.h"
 
 namespace teamtune::learning {
 namespace {
@@ -40,14 +41,7 @@ template <class Fields, class Config>
 void bind(Fields& f, Config& c) {
   f.section("gng", [&] {
     f.field("dimension", c.gng.dimension);
-    f.field("winner_rate", c.gng.winner_rate);
-    f.field("neighbour_rate", c.gng.neighbour_rate);
-    f.field("insertion_interval", c.gng.insertion_interval);
-    f.field("max_edge_age", c.gng.max_edge_age);
-    f.field("insertion_error_factor", c.gng.insertion_error_factor);
-    f.field("error_decay", c.gng.error_decay);
-    f.field("max_nodes", c.gng.max_nodes);
-    f.field("width_factor", c.gng.width_factor);
+    gng::bind_settings(f, c.gng);
   });
   f.field("discount", c.discount);
   f.field("trace_decay", c.trace_decay);
@@ -88,14 +82,7 @@ void ReinforceGngConfig::check(const std::string& source, std::string_view prefi
     }
   };
   in_range("gng.dimension", gng.dimension, 1, 64);
-  in_range("gng.winner_rate", gng.winner_rate, 0, 1);
-  in_range("gng.neighbour_rate", gng.neighbour_rate, 0, 1);
-  in_range("gng.insertion_interval", gng.insertion_interval, 1, 1e9);
-  in_range("gng.max_edge_age", gng.max_edge_age, 1, 1e9);
-  in_range("gng.insertion_error_factor", gng.insertion_error_factor, 0, 1);
-  in_range("gng.error_decay", gng.error_decay, 0, 1);
-  in_range("gng.max_nodes", gng.max_nodes, 2, 100000);
-  in_range("gng.width_factor", gng.width_factor, 1e-6, 1e6);
+  gng::check_settings(gng, source, std::string(prefix) + "gng.");
   in_range("discount", discount, 0, 1);
   in_range("trace_decay", trace_decay, 0, 1);
   in_range("critic_rate", critic_rate, 0, 10);
