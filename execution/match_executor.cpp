@@ -18,13 +18,7 @@ PlayedMatch played_match(const nlohmann::json& result) {
     if (used != hash.size() || hash.size() != 16) throw std::invalid_argument("hash '" + hash + "'");
     const nlohmann::json& stats = result.at("stats");
     played.stats_json = stats.dump();
-    const auto both = [&stats](const char* key) {
-      return std::array<double, 2>{stats.at("left").at(key).get<double>(), stats.at("right").at(key).get<double>()};
-    };
-    played.possession = both("possession");
-    played.expected_goals = both("expected_goals");
-    played.attacking_third = both("attacking_third");
-    played.shots_on_target = {stats.at("left").at("shots_on_target").get<int>(), stats.at("right").at("shots_on_target").get<int>()};
+    played.stats = simcore::read_stats_summary(stats);
     played.wall_seconds = result.at("wall_seconds").get<double>();
     return played;
   } catch (const nlohmann::json::exception& e) {

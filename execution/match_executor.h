@@ -33,10 +33,7 @@ struct PlayedMatch {
   std::array<int, 2> score{};          // goals left, right
   std::uint64_t hash = 0;              // the state hash (docs/DETERMINISM.md)
   std::string stats_json = "{}";       // MatchResult::to_json()["stats"]
-  std::array<double, 2> possession{};  // share of play-on time, left and right
-  std::array<double, 2> expected_goals{};  // left and right (measure/shot_quality.h)
-  std::array<int, 2> shots_on_target{};
-  std::array<double, 2> attacking_third{};  // share of play-on time with the ball in the third each attacks
+  simcore::StatsSummary stats;         // its figures the objective is made of
   double wall_seconds = 0;             // s the match took where it ran
   // The match record (docs/FILE-FORMATS.md) when the task asked for it. Recording does not
   // change the match: score and hash are those of the same match unrecorded.

@@ -11,6 +11,22 @@
 
 namespace teamtune::simcore {
 
+// The figures of a match's statistics that an objective is made of, left and right: what
+// readers of the statistics (MatchResult::to_json()["stats"], as workers send it and the
+// trial database stores it) take from them.
+struct StatsSummary {
+  std::array<double, 2> possession{};       // share of play-on time
+  std::array<double, 2> expected_goals{};   // (measure/shot_quality.h)
+  std::array<double, 2> attacking_third{};  // share of play-on time with the ball in the third each attacks
+  std::array<int, 2> shots_on_target{};
+};
+
+// The summary of a statistics object. @throws nlohmann::json::exception when a side or one
+// of its figures is missing or not a number.
+StatsSummary read_stats_summary(const nlohmann::json& stats);
+// A statistics object of the summary's figures alone, in the shape MatchResult writes them.
+nlohmann::json stats_summary_json(const StatsSummary& summary);
+
 struct MatchResult {
   std::uint64_t seed = 0;
   std::string left_team;
@@ -30,6 +46,7 @@ struct MatchResult {
     const int d = score[0] - score[1];
     return side == Side::kLeft ? d : -d;
   }
+  StatsSummary stats_summary() const;
   nlohmann::json to_json() const;
   std::string summary() const;  // one line for a terminal
 };

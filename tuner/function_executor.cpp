@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "base/random.h"
+#include "simcore/match_result.h"
 #include "tuner/objective.h"
 
 namespace teamtune::tuner {
@@ -82,15 +83,9 @@ std::vector<execution::MatchOutcome> FunctionExecutor::play(const simcore::Match
     const std::vector<double> x = space_.point(tuned_left ? task.left.weights : task.right.weights);
     const double value = draw(task, tuned_left, x);
     execution::PlayedMatch match;
-    match.possession = {0.5, 0.5};
-    match.expected_goals = tuned_left ? std::array<double, 2>{value, 0} : std::array<double, 2>{0, value};
-    const auto team = [&](std::size_t side) {
-      return nlohmann::json{{"possession", 0.5},
-                            {"expected_goals", match.expected_goals[side]},
-                            {"shots_on_target", 0},
-                            {"attacking_third", 0.0}};
-    };
-    match.stats_json = nlohmann::json{{"left", team(0)}, {"right", team(1)}}.dump();
+    match.stats.possession = {0.5, 0.5};
+    match.stats.expected_goals = tuned_left ? std::array<double, 2>{value, 0} : std::array<double, 2>{0, value};
+    match.stats_json = simcore::stats_summary_json(match.stats).dump();
     std::uint64_t hash = task.seed;
     for (const double e : x) hash = base::mix64(hash ^ std::bit_cast<std::uint64_t>(e));
     match.hash = hash;

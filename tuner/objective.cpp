@@ -8,6 +8,7 @@
 
 #include "base/field_error.h"
 #include "base/files.h"
+#include "simcore/match_result.h"
 
 namespace teamtune::tuner {
 
@@ -47,7 +48,7 @@ db::MatchRow match_row(const MatchSlot& slot, const std::string& opponent, const
 
 double possession_difference(const MatchSlot& slot, const execution::PlayedMatch& played) {
   const int ours = slot.side == db::Side::kLeft ? 0 : 1;
-  return played.possession[ours] - played.possession[1 - ours];
+  return played.stats.possession[ours] - played.stats.possession[1 - ours];
 }
 
 std::pair<double, std::optional<double>> mean_and_standard_error(std::span<const double> values) {
@@ -68,9 +69,9 @@ MatchTerms match_terms(const MatchSlot& slot, const execution::PlayedMatch& play
   MatchTerms terms{};
   const auto set = [&terms](Term term, double value) { terms[static_cast<std::size_t>(term)] = value; };
   set(Term::kGoals, played.score[ours] - played.score[theirs]);
-  set(Term::kExpectedGoals, played.expected_goals[ours] - played.expected_goals[theirs]);
-  set(Term::kShotsOnTarget, played.shots_on_target[ours] - played.shots_on_target[theirs]);
-  set(Term::kTerritory, played.attacking_third[ours] - played.attacking_third[theirs]);
+  set(Term::kExpectedGoals, played.stats.expected_goals[ours] - played.stats.expected_goals[theirs]);
+  set(Term::kShotsOnTarget, played.stats.shots_on_target[ours] - played.stats.shots_on_target[theirs]);
+  set(Term::kTerritory, played.stats.attacking_third[ours] - played.stats.attacking_third[theirs]);
   const double possession = possession_difference(slot, played);
   set(Term::kPossession, possession);
   set(Term::kTieBreak, possession / (4 * static_cast<double>(matches_in_trial)));
@@ -85,14 +86,7 @@ MatchTerms stored_match_terms(const db::MatchRow& match, int matches_in_trial, c
   const std::string source = file + ": match of seed " + std::to_string(match.seed) + " against " + match.opponent;
   const nlohmann::json stats = base::parse_json_text(match.stats_json, source + ": matches.stats_json");
   try {
-    const auto both = [&stats](const char* key) {
-      return std::array<double, 2>{stats.at("left").at(key).get<double>(), stats.at("right").at(key).get<double>()};
-    };
-    played.possession = both("possession");
-    played.expected_goals = both("expected_goals");
-    played.attacking_third = both("attacking_third");
-    played.shots_on_target = {stats.at("left").at("shots_on_target").get<int>(),
-                              stats.at("right").at("shots_on_target").get<int>()};
+    played.stats = simcore::read_stats_summary(stats);
   } catch (const nlohmann::json::exception&) {
     throw base::field_error(source, "matches.stats_json", base::shown_json(stats),
                             "must give left and right their possession, expected_goals, attacking_third and "

@@ -47,7 +47,7 @@ void expect_same(const std::vector<execution::MatchOutcome>& a, const std::vecto
     EXPECT_EQ(a[i].played->hash, b[i].played->hash) << "match " << i + 1;
     EXPECT_EQ(a[i].played->score, b[i].played->score);
     EXPECT_EQ(a[i].played->stats_json, b[i].played->stats_json);
-    EXPECT_EQ(a[i].played->possession, b[i].played->possession);
+    EXPECT_EQ(a[i].played->stats.possession, b[i].played->stats.possession);
   }
 }
 

@@ -4,4 +4,5 @@ teamtune_test(simcore_referee_test SOURCES referee_test.cpp LIBS ${simcore_libs}
 teamtune_test(simcore_vision_test SOURCES vision_test.cpp LIBS ${simcore_libs})
 teamtune_test(simcore_determinism_test SOURCES determinism_test.cpp LIBS ${simcore_libs})
 teamtune_test(simcore_match_config_test SOURCES match_config_test.cpp LIBS ${simcore_libs})
+teamtune_test(simcore_match_result_test SOURCES match_result_test.cpp LIBS ${simcore_libs})
 teamtune_test(simcore_chaser_test SOURCES chaser_test.cpp LIBS ${simcore_libs} LABELS slow TIMEOUT 900)

@@ -140,9 +140,9 @@ TEST(Objective, TieBreakNeverOutweighsAGoal) {
   const MatchSlot right{1, 0, db::Side::kRight};
   execution::PlayedMatch won;
   won.score = {1, 0};
-  won.possession = {0.0, 1.0};  // won with no possession at all
+  won.stats.possession = {0.0, 1.0};  // won with no possession at all
   execution::PlayedMatch drawn;
-  drawn.possession = {1.0, 0.0};
+  drawn.stats.possession = {1.0, 0.0};
   // two matches each: one goal in all against a draw with full possession
   const std::vector<MatchTerms> a{match_terms(left, won, 2), match_terms(left, drawn, 2)};
   const std::vector<MatchTerms> b{match_terms(left, drawn, 2), match_terms(left, drawn, 2)};

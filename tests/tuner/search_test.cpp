@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "db/reader.h"
+#include "simcore/match_result.h"
 #include "tests/db/temp_dir.h"
 #include "tuner/objective.h"
 #include "tuner/tuner.h"
@@ -40,10 +41,8 @@ class SyntheticExecutor : public execution::MatchExecutor {
       for (std::size_t i = 0; i < kGoals.size(); ++i) loss += std::pow(w.get(kSituation, kGoals[i]) - kTarget[i], 2);
       const double ours = 1 - std::min(1.0, loss);
       execution::PlayedMatch match;
-      match.possession = tuned_left ? std::array<double, 2>{ours, 1 - ours} : std::array<double, 2>{1 - ours, ours};
-      match.stats_json = nlohmann::json{{"left", {{"possession", match.possession[0]}}},
-                                        {"right", {{"possession", match.possession[1]}}}}
-                             .dump();
+      match.stats.possession = tuned_left ? std::array<double, 2>{ours, 1 - ours} : std::array<double, 2>{1 - ours, ours};
+      match.stats_json = simcore::stats_summary_json(match.stats).dump();
       match.hash = db::params_hash(trial_params(w)) ^ task.seed;
       execution::MatchOutcome outcome;
       outcome.played = match;
