@@ -1,9 +1,11 @@
 #include "analysis/screen.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "base/statistics.h"
 #include "evaluator/goal_functions.h"
 #include "evaluator/situation.h"
 #include "tuner/parameters.h"
@@ -26,22 +28,13 @@ std::vector<ElementaryEffects> elementary_effects(const tuner::MorrisDesign& des
     r.coordinate = i;
     r.effects = static_cast<int>(e.size());
     if (!e.empty()) {
-      const double n = static_cast<double>(e.size());
-      double sum = 0, abs_sum = 0;
-      for (const double v : e) {
-        sum += v;
-        abs_sum += std::abs(v);
-      }
-      r.mu = sum / n;
-      r.mu_star = abs_sum / n;
+      std::vector<double> sizes(e.size());
+      std::transform(e.begin(), e.end(), sizes.begin(), [](double v) { return std::abs(v); });
+      r.mu = base::mean(e);
+      r.mu_star = base::mean(sizes);
       if (e.size() > 1) {
-        double squares = 0, abs_squares = 0;
-        for (const double v : e) {
-          squares += (v - r.mu) * (v - r.mu);
-          abs_squares += (std::abs(v) - r.mu_star) * (std::abs(v) - r.mu_star);
-        }
-        r.sigma = std::sqrt(squares / (n - 1));
-        r.mu_star_se = std::sqrt(abs_squares / (n - 1) / n);
+        r.sigma = base::standard_deviation(e, r.mu);
+        r.mu_star_se = base::standard_error(sizes, r.mu_star);
       }
     }
     result.push_back(r);

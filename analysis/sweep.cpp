@@ -1,28 +1,11 @@
 #include "analysis/sweep.h"
 
-#include <cmath>
 #include <stdexcept>
 
 #include "tuner/objective.h"
 #include "tuner/terms.h"
 
 namespace teamtune::analysis {
-
-Band mean_band(const std::vector<double>& values) {
-  Band band;
-  if (values.empty()) return band;
-  const double n = static_cast<double>(values.size());
-  double sum = 0;
-  for (const double v : values) sum += v;
-  band.mean = sum / n;
-  if (values.size() < 2) return band;
-  double squares = 0;
-  for (const double v : values) squares += (v - band.mean) * (v - band.mean);
-  const double half = 1.96 * std::sqrt(squares / (n - 1) / n);
-  band.low = band.mean - half;
-  band.high = band.mean + half;
-  return band;
-}
 
 SweepResponse stored_sweep(const db::Reader& reader, std::int64_t run_id, const tuner::RunConfig& config) {
   if (!config.is_sweep()) throw std::invalid_argument(reader.file().string() + ": run " + std::to_string(run_id) + " is not a sweep");
@@ -73,12 +56,12 @@ SweepResponse stored_sweep(const db::Reader& reader, std::int64_t run_id, const 
     SweepPoint& point = response.points[i];
     if (values[i][0].empty()) continue;
     for (std::size_t m = 0; m < response.measures.size(); ++m) {
-      point.measures.push_back(mean_band(values[i][m]));
-      std::optional<Band> difference;
+      point.measures.push_back(base::mean_band(values[i][m]));
+      std::optional<base::Band> difference;
       if (reference && values[*reference][m].size() == values[i][m].size()) {
         std::vector<double> paired(values[i][m].size());
         for (std::size_t j = 0; j < paired.size(); ++j) paired[j] = values[i][m][j] - values[*reference][m][j];
-        difference = mean_band(paired);
+        difference = base::mean_band(paired);
       }
       point.differences.push_back(difference);
     }

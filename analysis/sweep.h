@@ -10,18 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "base/statistics.h"
 #include "db/reader.h"
 #include "tuner/run_config.h"
 
 namespace teamtune::analysis {
-
-// A mean per match with its 95 % interval (1.96 standard errors; none for one match).
-struct Band {
-  double mean = 0;
-  std::optional<double> low;
-  std::optional<double> high;
-};
-Band mean_band(const std::vector<double>& values);
 
 struct SweepPoint {
   int number = 0;              // trial number: grid point number - 1
@@ -29,8 +22,8 @@ struct SweepPoint {
   std::vector<double> x;       // one value per axis
   db::TrialStatus status = db::TrialStatus::kOk;
   int matches = 0;
-  std::vector<Band> measures;                   // by SweepResponse::measures; empty for a failed trial
-  std::vector<std::optional<Band>> differences; // the same, minus the reference's, paired
+  std::vector<base::Band> measures;                   // by SweepResponse::measures, per match; empty for a failed trial
+  std::vector<std::optional<base::Band>> differences; // the same, minus the reference's, paired
 };
 
 struct SweepResponse {

@@ -9,6 +9,7 @@
 #include "app/options.h"
 #include "app/tabular.h"
 #include "app/tuner_support.h"
+#include "base/statistics.h"
 #include "db/reader.h"
 #include "tuner/run_config.h"
 #include "analysis/sweep.h"
@@ -68,8 +69,8 @@ Tabular response_table(const tuner::RunConfig& config, const analysis::SweepResp
         row.insert(row.end(), 6, nullptr);
         continue;
       }
-      const analysis::Band& band = p.measures[m];
-      const std::optional<analysis::Band>& d = p.differences[m];
+      const base::Band& band = p.measures[m];
+      const std::optional<base::Band>& d = p.differences[m];
       row.insert(row.end(), {band.mean, cell(band.low), cell(band.high), d ? nlohmann::ordered_json(d->mean) : nullptr,
                              d ? cell(d->low) : nullptr, d ? cell(d->high) : nullptr});
     }

@@ -7,6 +7,7 @@
 
 #include "base/field_error.h"
 #include "base/json_fields.h"
+#include "base/statistics.h"
 #include "base/text.h"
 
 namespace teamtune::learning {
@@ -208,13 +209,9 @@ EvaluationSummary summarise(const std::vector<EpisodeRecord>& records) {
   }
   if (summary.episodes > 0) summary.success_rate = static_cast<double>(summary.kicked) / summary.episodes;
   if (!times.empty()) {
-    double sum = 0;
-    for (const double t : times) sum += t;
-    summary.mean_time_to_kick = sum / static_cast<double>(times.size());
+    summary.mean_time_to_kick = base::mean(times);
     summary.mean_kick_error = kick_error_sum / static_cast<double>(times.size());
-    std::sort(times.begin(), times.end());
-    const std::size_t n = times.size();
-    summary.median_time_to_kick = n % 2 == 1 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+    summary.median_time_to_kick = base::median(times);
   }
   return summary;
 }

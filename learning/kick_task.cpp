@@ -163,9 +163,7 @@ KickSummary summarise(const std::vector<KickEpisode>& episodes) {
   }
   if (kicks > 0) summary.mean_direction_error = direction_error_sum / kicks;
   if (!times.empty()) {
-    double sum = 0;
-    for (double t : times) sum += t;
-    summary.mean_time_to_kick = sum / static_cast<double>(times.size());
+    summary.mean_time_to_kick = base::mean(times);
     summary.median_time_to_kick = base::median(times);
   }
   return summary;

@@ -10,6 +10,7 @@
 #include <unordered_set>
 
 #include "base/files.h"
+#include "base/statistics.h"
 #include "base/text.h"
 #include "evaluator/goal_functions.h"
 #include "evaluator/situation.h"
@@ -633,7 +634,7 @@ json profile_section(const db::Reader& reader, const RunTrials& trials) {
           {"rows", rows}};
 }
 
-json band_json(const analysis::Band& band) {
+json band_json(const base::Band& band) {
   return {{"mean", band.mean}, {"low", optional_number(band.low)}, {"high", optional_number(band.high)}};
 }
 

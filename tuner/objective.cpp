@@ -1,13 +1,12 @@
 #include "tuner/objective.h"
 
-#include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
-#include <tuple>
 
 #include "base/field_error.h"
 #include "base/files.h"
+#include "base/statistics.h"
 #include "simcore/match_result.h"
 
 namespace teamtune::tuner {
@@ -49,18 +48,6 @@ db::MatchRow match_row(const MatchSlot& slot, const std::string& opponent, const
 double possession_difference(const MatchSlot& slot, const execution::PlayedMatch& played) {
   const int ours = slot.side == db::Side::kLeft ? 0 : 1;
   return played.stats.possession[ours] - played.stats.possession[1 - ours];
-}
-
-std::pair<double, std::optional<double>> mean_and_standard_error(std::span<const double> values) {
-  if (values.empty()) throw std::invalid_argument("no values to average");
-  double sum = 0;
-  for (const double v : values) sum += v;
-  const double mean = sum / static_cast<double>(values.size());
-  if (values.size() < 2) return {mean, std::nullopt};
-  double squares = 0;
-  for (const double v : values) squares += (v - mean) * (v - mean);
-  const double n = static_cast<double>(values.size());
-  return {mean, std::sqrt(squares / (n - 1) / n)};
 }
 
 MatchTerms match_terms(const MatchSlot& slot, const execution::PlayedMatch& played, int matches_in_trial) {
@@ -114,7 +101,9 @@ MatchTerms term_means(std::span<const MatchTerms> matches) {
 
 Score score_of(std::span<const MatchTerms> matches, const std::vector<double>& values) {
   Score result;
-  std::tie(result.objective, result.standard_error) = mean_and_standard_error(values);
+  const base::MeanAndError objective = base::mean_and_standard_error(values);
+  result.objective = objective.mean;
+  result.standard_error = objective.standard_error;
   result.term_means = term_means(matches);
   result.mean_goal_difference = result.term_means[static_cast<std::size_t>(Term::kGoals)];
   result.mean_possession_difference = result.term_means[static_cast<std::size_t>(Term::kPossession)];

@@ -62,7 +62,4 @@ Score trial_score(const Objective& objective, std::span<const MatchTerms> matche
 // Validation: the mean goal difference alone, with its standard error.
 Score validation_score(std::span<const MatchTerms> matches);
 
-// Mean and standard error (sample standard deviation / sqrt(n)) of `values`.
-std::pair<double, std::optional<double>> mean_and_standard_error(std::span<const double> values);
-
 }  // namespace teamtune::tuner

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "tuner/objective.h"
+#include "base/statistics.h"
 
 namespace teamtune::tuner {
 namespace {
@@ -18,7 +18,7 @@ struct MeanAndError {
 // the per-match differences' mean and its standard error (0 with fewer than two)
 MeanAndError mean_and_error(const std::vector<double>& values) {
   if (values.empty()) return {};
-  const auto [mean, error] = mean_and_standard_error(values);
+  const auto [mean, error] = base::mean_and_standard_error(values);
   return {mean, error.value_or(0)};
 }
 

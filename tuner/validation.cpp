@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "base/field_error.h"
+#include "base/statistics.h"
 #include "base/text.h"
 #include "process/progress.h"
 
@@ -99,7 +100,7 @@ std::vector<std::string> per_opponent_text(const db::StoredValidation& validatio
       if (match.opponent == opponent.name) values.push_back(match.goals_for - match.goals_against);
     }
     if (values.empty()) continue;
-    const auto [mean, se] = mean_and_standard_error(values);
+    const auto [mean, se] = base::mean_and_standard_error(values);
     lines.push_back(opponent.name + " " + process::objective_text(mean, se) + " (" + std::to_string(values.size()) + ")");
   }
   return lines;
