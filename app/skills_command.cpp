@@ -70,19 +70,21 @@ int run_skills(const SkillsOptions& options) {
   };
   std::cout << "agent skills against simulator truth\n";
   row("measurement", "value", "target");
-  row("localisation RMS, noise x1", num(clean.rms_error, 3, " m"), "<= 0.05 m");
-  row("localisation RMS, noise x10", num(harsh.rms_error, 3, " m"), "<= 0.5 m");
+  row("localisation RMS, noise x1", num(clean.rms_error, 3, " m"), measure::kLocalisationTarget.text());
+  row("localisation RMS, noise x10", num(harsh.rms_error, 3, " m"), measure::kHarshLocalisationTarget.text());
   row("estimated noise level at x1 / x10", num(clean.estimated_noise, 2, "") + " / " + num(harsh.estimated_noise, 2, ""), "");
-  row("ball velocity RMS, >= 0.5 s after a touch", num(ball.velocity_rms_error, 3, " m/s"), "<= 0.3 m/s");
-  row("ball position 1 s ahead, median error", num(ball.prediction_median_error, 3, " m"), "<= 0.5 m");
+  row("ball velocity RMS, >= 0.5 s after a touch", num(ball.velocity_rms_error, 3, " m/s"),
+      measure::kBallVelocityTarget.text());
+  row("ball position 1 s ahead, median error", num(ball.prediction_median_error, 3, " m"),
+      measure::kBallPredictionTarget.text());
   row("kick_to, still ball, within 1.5 m", num(100 * share(still.on_target, still.trials), 0, " %") +
-      " of " + std::to_string(still.trials), ">= 80 %");
+      " of " + std::to_string(still.trials), measure::kStillKickToTarget.text());
   row("kick_to, still ball, mean time to kick", num(still.mean_time_to_kick, 2, " s"), "");
   row("kick_to, rolling <= 3 m/s, within 1.5 m", num(100 * share(rolling.on_target, rolling.trials), 0, " %") +
-      " of " + std::to_string(rolling.trials), ">= 60 %");
+      " of " + std::to_string(rolling.trials), measure::kRollingKickToTarget.text());
   row("kick_to, rolling, mean time to kick", num(rolling.mean_time_to_kick, 2, " s"), "");
   row("intercept, ball at <= 5 m/s within reach", num(100 * share(intercept.intercepted, intercept.trials), 0, " %") +
-      " of " + std::to_string(intercept.trials), ">= 90 %");
+      " of " + std::to_string(intercept.trials), measure::kInterceptTarget.text());
   row("intercept, mean time", num(intercept.mean_time, 2, " s"), "");
   return kExitOk;
 }

@@ -12,6 +12,7 @@
 #include "agent/player_agent.h"
 #include "agent/team.h"
 #include "base/statistics.h"
+#include "base/text.h"
 #include "simcore/match.h"
 #include "simcore/streams.h"
 
@@ -150,6 +151,8 @@ Eigen::Vector2d random_direction(base::Random& random) {
 }
 
 }  // namespace
+
+std::string SkillTarget::text() const { return (at_most ? "<= " : ">= ") + base::exact_text(bound) + unit; }
 
 simcore::MatchConfig scene_config() {
   simcore::MatchConfig config;

@@ -4,9 +4,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "agent/agent.h"
@@ -44,6 +46,32 @@ struct InterceptReport {
   int intercepted = 0;          // the player got the ball within reach
   double mean_time = 0;         // s, over the successful trials
 };
+
+// What a measurement must reach: at most (or at least) `bound`, in `unit`; shares of
+// trials in per cent.
+struct SkillTarget {
+  double bound = 0;
+  bool at_most = true;
+  const char* unit = "";
+
+  bool met(double value) const { return at_most ? value <= bound : value >= bound; }
+  std::string text() const;  // "<= 0.05 m", ">= 80 %"
+};
+
+// The skills' targets, which `teamtune skills` prints and the skills' tests hold the
+// measurements to (docs/AGENT.md's table quotes them, and a test compares the two).
+inline constexpr SkillTarget kLocalisationTarget{0.05, true, " m"};       // LocalisationReport::rms_error, noise x1
+inline constexpr SkillTarget kHarshLocalisationTarget{0.5, true, " m"};   // ... noise x10
+inline constexpr SkillTarget kBallVelocityTarget{0.3, true, " m/s"};      // BallTrackingReport::velocity_rms_error
+inline constexpr SkillTarget kBallPredictionTarget{0.5, true, " m"};      // BallTrackingReport::prediction_median_error
+inline constexpr SkillTarget kStillKickToTarget{80, false, " %"};         // KickToReport::on_target of trials, still
+inline constexpr SkillTarget kRollingKickToTarget{60, false, " %"};       // ... rolling
+inline constexpr SkillTarget kInterceptTarget{90, false, " %"};           // InterceptReport::intercepted of trials
+// In the order of the command's rows and the docs' table.
+inline constexpr std::array<SkillTarget, 7> kSkillTargets{kLocalisationTarget,  kHarshLocalisationTarget,
+                                                          kBallVelocityTarget,  kBallPredictionTarget,
+                                                          kStillKickToTarget,   kRollingKickToTarget,
+                                                          kInterceptTarget};
 
 // Full chaser-vs-chaser matches with vision noise x `noise`: every left field player
 // also runs the complete agent's world model on its percepts and commands, which is

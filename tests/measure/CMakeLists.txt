@@ -4,3 +4,6 @@ teamtune_test(measure_skills_test SOURCES skills_test.cpp LIBS teamtune_measure 
 teamtune_test(measure_shot_quality_test SOURCES shot_quality_test.cpp LIBS teamtune_measure)
 # the behaviour profile of a match's statistics, counted again from its match record
 teamtune_test(measure_profile_test SOURCES profile_test.cpp LIBS teamtune_measure)
+# the skills' targets against the table of docs/AGENT.md that quotes them
+teamtune_test(measure_skill_targets_test SOURCES skill_targets_test.cpp LIBS teamtune_measure)
+target_compile_definitions(measure_skill_targets_test PRIVATE TEAMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
