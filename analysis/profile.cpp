@@ -89,6 +89,31 @@ std::optional<std::int64_t> default_weights_trial(const db::Reader& reader, std:
   return std::nullopt;
 }
 
+std::optional<BesideTrial> beside_trial(const db::Reader& reader, const db::TrialSummary& trial,
+                                        std::optional<std::int64_t> asked) {
+  if (asked) return BesideTrial{*asked, false};
+  const std::optional<std::int64_t> default_trial = default_weights_trial(reader, trial.run_id);
+  if (!default_trial || *default_trial == trial.id) return std::nullopt;
+  return BesideTrial{*default_trial, true};
+}
+
+ProfileComparison compare_profiles(const db::Reader& reader, const db::TrialDetail& trial,
+                                   std::optional<std::int64_t> asked, const std::string& source) {
+  ProfileComparison comparison;
+  comparison.ours = profile_of(trial.matches, source);
+  comparison.beside_trial = beside_trial(reader, trial.summary, asked);
+  if (!comparison.beside_trial) return comparison;
+  const std::int64_t id = comparison.beside_trial->id;
+  const std::optional<db::TrialDetail> beside = reader.trial(id);
+  if (!beside) {
+    throw std::invalid_argument(reader.file().string() + ": --beside " + std::to_string(id) + ": no trial with that id");
+  }
+  comparison.beside = profile_of(beside->matches, reader.file().string() + ": trial " + std::to_string(id));
+  comparison.beside_run = beside->run_name;
+  comparison.contrasts = profile_contrasts(comparison.ours, *comparison.beside);
+  return comparison;
+}
+
 namespace {
 
 double share(std::int64_t part, std::int64_t whole) {

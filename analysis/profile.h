@@ -43,6 +43,29 @@ std::optional<double> success_rate(const std::string& kind, const ProfileCounts&
 // an NLopt run started from them plays them as its first trial.
 std::optional<std::int64_t> default_weights_trial(const db::Reader& reader, std::int64_t run_id);
 
+// The trial whose profile `trial`'s is set beside: the one `asked` for, else the run's
+// trial of the default weights unless that is `trial` itself; none without either.
+struct BesideTrial {
+  std::int64_t id = 0;
+  bool default_weights = false;  // found as the run's trial of the default weights
+};
+std::optional<BesideTrial> beside_trial(const db::Reader& reader, const db::TrialSummary& trial,
+                                        std::optional<std::int64_t> asked);
+
+// A trial's profile over its own matches, and the profile of the trial beside it
+// (beside_trial) with what differs most between the two.
+struct ProfileComparison {
+  TrialProfile ours;
+  std::optional<BesideTrial> beside_trial;
+  std::optional<TrialProfile> beside;
+  std::string beside_run;               // the run of the trial beside
+  std::vector<std::string> contrasts;   // profile_contrasts(ours, *beside)
+};
+// `source` names the trial in messages (as for profile_of). @throws std::invalid_argument
+// "<file>: --beside <id>: no trial with that id" when the trial asked for is not stored.
+ProfileComparison compare_profiles(const db::Reader& reader, const db::TrialDetail& trial,
+                                   std::optional<std::int64_t> asked, const std::string& source);
+
 // One line of the side-by-side table: a situation and a kind of team action.
 struct ProfileRow {
   std::string situation;

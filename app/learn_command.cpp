@@ -4,9 +4,9 @@
 //   learn approach  trains ReinforceGng and writes a policy file
 //   learn evaluate  runs held-out episodes with a policy and the hand-coded controller
 //   learn kick      trains ReinforceGng on the kick task, writes a kick policy
-//   learn evaluate-kick  the kick task in the match simulator (learning/kick_task.h): the
-//                   agent's kick_to on starts measured in matches, still and rolling balls,
-//                   vision noise x1 and x10, hand-coded and (with --policy) learned
+//   learn evaluate-kick  the kick task in the match simulator (learning/kick_evaluation.h):
+//                   the agent's kick_to on starts measured in matches, still and rolling
+//                   balls, vision noise x1 and x10, hand-coded and (with --policy) learned
 // The first two run in learning/learning_run.h, database included; this file parses and prints.
 #include <algorithm>
 #include <chrono>
@@ -17,7 +17,6 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "app/command.h"
@@ -25,8 +24,8 @@
 #include "base/files.h"
 #include "base/text.h"
 #include "agent/kick_policy.h"
+#include "learning/kick_evaluation.h"
 #include "learning/kick_learning.h"
-#include "learning/kick_task.h"
 #include "learning/learning_run.h"
 
 namespace teamtune::app {
@@ -213,52 +212,21 @@ int run_kick(const KickOptions& options) {
   return kExitOk;
 }
 
-// The rows of the kick table: still and rolling balls at vision noise x1 and x10, each on
-// the same held-out starts (the seed's), so the rows differ only by ball speed and noise
-// (and the controllers only by their approach).
 int run_evaluate_kick(const EvaluateKickOptions& options) {
   std::shared_ptr<const agent::KickPolicy> policy;
   if (!options.policy_path.empty()) {
     policy = std::make_shared<const agent::KickPolicy>(agent::read_kick_policy_file(options.policy_path));
   }
-  struct Row {
-    const char* ball;
-    double noise;
-    learning::KickSummary hand_coded;
-    learning::KickSummary learned;
-    // still balls: a perfect player's mean time on the starts each kicked from
-    double hand_coded_floor = 0;
-    double learned_floor = 0;
+  const learning::KickEvaluationProgress progress = [&options](const learning::KickEvaluationRow& row) {
+    if (options.json) return;
+    std::cerr << "learn: kick task, " << row.ball() << " ball, noise x" << row.noise << ": " << options.episodes
+              << " episodes\n";
   };
-  std::vector<Row> rows{{"still", 1, {}, {}}, {"rolling", 1, {}, {}}, {"still", 10, {}, {}}, {"rolling", 10, {}, {}}};
-  for (Row& row : rows) {
-    learning::KickTaskConfig config;
-    config.still = std::string_view(row.ball) == "still";
-    config.noise = row.noise;
-    if (!options.json) {
-      std::cerr << "learn: kick task, " << row.ball << " ball, noise x" << row.noise << ": " << options.episodes
-                << " episodes\n";
-    }
-    const auto hand_coded = learning::evaluate_hand_coded_kick(config, options.seed, options.episodes);
-    row.hand_coded = learning::summarise(hand_coded);
-    if (config.still) row.hand_coded_floor = learning::mean_still_kick_floor(config, options.seed, hand_coded);
-    if (policy) {
-      const auto learned = learning::evaluate_kick_policy(config, policy, options.seed, options.episodes);
-      row.learned = learning::summarise(learned);
-      if (config.still) row.learned_floor = learning::mean_still_kick_floor(config, options.seed, learned);
-    }
-  }
+  const std::vector<learning::KickEvaluationRow> rows =
+      learning::evaluate_kick_rows(policy, options.seed, options.episodes, progress);
   if (options.json) {
     nlohmann::json json{{"episodes", options.episodes}, {"seed", options.seed}, {"rows", nlohmann::json::array()}};
-    for (const Row& row : rows) {
-      nlohmann::json out{{"ball", row.ball}, {"noise", row.noise}, {"hand_coded", row.hand_coded.to_json()}};
-      if (policy) out["learned"] = row.learned.to_json();
-      if (std::string_view(row.ball) == "still") {
-        out["hand_coded"]["floor_mean_time"] = row.hand_coded_floor;
-        if (policy) out["learned"]["floor_mean_time"] = row.learned_floor;
-      }
-      json["rows"].push_back(out);
-    }
+    for (const learning::KickEvaluationRow& row : rows) json["rows"].push_back(row.to_json());
     std::cout << json.dump(2) << '\n';
     return kExitOk;
   }
@@ -266,20 +234,21 @@ int run_evaluate_kick(const EvaluateKickOptions& options) {
             << (policy ? ", the learned approach and the hand-coded kick_to" : ", the hand-coded kick_to") << "\n";
   std::printf("  %-8s %5s  %-10s  %7s  %9s  %10s  %8s  %11s  %10s  %8s\n", "ball", "noise", "approach", "kicked",
               "success", "mean time", "median", "misdirected", "on target", "ball out");
-  const auto print = [](const Row& row, const char* approach, const learning::KickSummary& s) {
-    std::printf("  %-8s %5s  %-10s  %7d  %9s  %8s s  %6s s  %11d  %10s  %8d\n", row.ball,
+  const auto print = [](const learning::KickEvaluationRow& row, const char* approach, const learning::KickSummary& s) {
+    std::printf("  %-8s %5s  %-10s  %7d  %9s  %8s s  %6s s  %11d  %10s  %8d\n", row.ball(),
                 ("x" + base::fixed_text(row.noise, 0)).c_str(), approach, s.kicked, percent(s.success_rate).c_str(),
                 base::fixed_text(s.mean_time_to_kick, 2).c_str(), base::fixed_text(s.median_time_to_kick, 2).c_str(),
                 s.misdirected, percent(s.on_target_rate).c_str(), s.ball_out);
   };
-  for (const Row& row : rows) {
-    if (policy) print(row, "learned", row.learned);
+  for (const learning::KickEvaluationRow& row : rows) {
+    if (row.learned) print(row, "learned", *row.learned);
     print(row, "hand-coded", row.hand_coded);
   }
+  // the first row is the still ball at noise x1
   std::cout << "  floor on the still-ball starts kicked at noise x1 (a perfect player: first command at 0.4 s, the\n"
             << "  shortest way to the kick spot at top speed, no braking, no lining up): hand-coded's "
-            << base::fixed_text(rows[0].hand_coded_floor, 2) << " s";
-  if (policy) std::cout << ", learned's " << base::fixed_text(rows[0].learned_floor, 2) << " s";
+            << base::fixed_text(*rows[0].hand_coded_floor, 2) << " s";
+  if (rows[0].learned_floor) std::cout << ", learned's " << base::fixed_text(*rows[0].learned_floor, 2) << " s";
   std::cout << '\n';
   return kExitOk;
 }

@@ -145,42 +145,14 @@ Tabular match_rows(const std::vector<db::MatchRow>& matches, bool with_stats, co
   return table;
 }
 
-// A trial's behaviour profile over its own matches, and the one it is set beside: the
-// trial given by --beside, else the run's trial of the default weights (if it is not this
-// one). Matches stored before profiles existed leave it empty.
-struct ProfileView {
-  analysis::TrialProfile profile;
-  std::optional<analysis::TrialProfile> beside;
-  std::optional<std::int64_t> beside_id;
-  std::string beside_label;  // "trial 1 (the default weights)"
-  std::vector<std::string> contrasts;
-};
-
-ProfileView profile_view(const db::Reader& reader, const db::TrialDetail& trial, const TrialsOptions& options,
-                         const std::string& source) {
-  ProfileView view;
-  view.profile = analysis::profile_of(trial.matches, source);
-  std::optional<std::int64_t> other = options.beside;
-  bool is_default = false;
-  if (!other) {
-    other = analysis::default_weights_trial(reader, trial.summary.run_id);
-    is_default = other.has_value();
-    if (other == trial.summary.id) other.reset();
-  }
-  if (!other) return view;
-  const auto beside = reader.trial(*other);
-  if (!beside) {
-    throw std::invalid_argument(reader.file().string() + ": --beside " + std::to_string(*other) + ": no trial with that id");
-  }
-  view.beside = analysis::profile_of(beside->matches, reader.file().string() + ": trial " + std::to_string(*other));
-  view.beside_id = other;
-  view.beside_label = "trial " + std::to_string(*other) + (is_default ? " (the default weights)" : "") + " of run '" +
-                      base::terminal_text(beside->run_name) + "'";
-  view.contrasts = analysis::profile_contrasts(view.profile, *view.beside);
-  return view;
+// "trial 1 (the default weights) of run 'demo'": the trial a profile is set beside
+std::string beside_label(const analysis::ProfileComparison& view) {
+  const analysis::BesideTrial& trial = *view.beside_trial;
+  return "trial " + std::to_string(trial.id) + (trial.default_weights ? " (the default weights)" : "") + " of run '" +
+         base::terminal_text(view.beside_run) + "'";
 }
 
-Tabular profile_rows(const ProfileView& view) {
+Tabular profile_rows(const analysis::ProfileComparison& view) {
   Tabular table;
   table.columns = {{"situation"}, {"of_decisions", 3}, {"kind"}, {"chosen", 3}, {"kicks"}, {"success", 3}};
   if (view.beside) {
@@ -188,7 +160,7 @@ Tabular profile_rows(const ProfileView& view) {
                          {{"beside_of_decisions", 3}, {"beside_chosen", 3}, {"beside_kicks"}, {"beside_success", 3}});
   }
   const analysis::TrialProfile* beside = view.beside ? &*view.beside : nullptr;
-  for (const analysis::ProfileRow& row : analysis::profile_rows(view.profile, beside)) {
+  for (const analysis::ProfileRow& row : analysis::profile_rows(view.ours, beside)) {
     std::vector<nlohmann::ordered_json> cells{row.situation, row.situation_share, row.kind, row.choice_share,
                                               row.kicks,     cell(row.success)};
     if (view.beside) {
@@ -200,8 +172,8 @@ Tabular profile_rows(const ProfileView& view) {
   return table;
 }
 
-void print_profile_table(const ProfileView& view, const std::string& error) {
-  const analysis::TrialProfile& p = view.profile;
+void print_profile_table(const analysis::ProfileComparison& view, const std::string& error) {
+  const analysis::TrialProfile& p = view.ours;
   if (!error.empty()) {
     std::cout << "\nbehaviour profile: not shown: " << error << "\n";
     return;
@@ -213,7 +185,7 @@ void print_profile_table(const ProfileView& view, const std::string& error) {
   }
   std::cout << "\nbehaviour profile over " << p.matches - p.matches_without << " matches";
   if (view.beside) {
-    std::cout << ", beside " << view.beside_label << " over " << view.beside->matches - view.beside->matches_without
+    std::cout << ", beside " << beside_label(view) << " over " << view.beside->matches - view.beside->matches_without
               << " matches";
   }
   std::cout << ":\n";
@@ -248,7 +220,8 @@ std::string headline(const db::TrialDetail& trial) {
 // headline says already), the weights, and with `matches` its own matches, then each
 // further block's under the block's name.
 void print_trial_table(const db::TrialDetail& trial, const std::vector<db::StoredBlock>& blocks, bool matches,
-                       const ProfileView& profile, const std::string& profile_error, const std::string& source) {
+                       const analysis::ProfileComparison& profile, const std::string& profile_error,
+                       const std::string& source) {
   std::cout << headline(trial) << "\n\n";
   if (raced(trial.summary)) {
     print_tabular(std::cout, block_rows(blocks, source), OutputFormat::kTable);
@@ -278,10 +251,10 @@ int show_trial(const db::Reader& reader, const TrialsOptions& options) {
   const std::string source = reader.file().string() + ": trial " + std::to_string(trial->summary.id);
   // A table shows damaged stored statistics as their text (to look at them), so there
   // a profile that cannot be read is a note in its place; CSV and JSON refuse it.
-  ProfileView profile;
+  analysis::ProfileComparison profile;
   std::string profile_error;
   try {
-    profile = profile_view(reader, *trial, options, source);
+    profile = analysis::compare_profiles(reader, *trial, options.beside, source);
   } catch (const std::invalid_argument& error) {
     if (format != OutputFormat::kTable || options.beside) throw;
     profile_error = error.what();
@@ -309,8 +282,9 @@ int show_trial(const db::Reader& reader, const TrialsOptions& options) {
       }
       document["blocks"] = std::move(block_list);
       document["weights"] = tabular_json(weight_rows(*trial));
-      nlohmann::ordered_json profile_json{{"matches", profile.profile.matches - profile.profile.matches_without},
-                                          {"beside_trial", cell(profile.beside_id)},
+      nlohmann::ordered_json profile_json{{"matches", profile.ours.matches - profile.ours.matches_without},
+                                          {"beside_trial", profile.beside_trial ? nlohmann::ordered_json(profile.beside_trial->id)
+                                                                                : nlohmann::ordered_json(nullptr)},
                                           {"contrasts", profile.contrasts},
                                           {"rows", tabular_json(profile_rows(profile))}};
       document["profile"] = std::move(profile_json);

@@ -10,6 +10,7 @@ add_library(teamtune_learning
   approach_learning.cpp
   approach_task.cpp
   hand_coded_controller.cpp
+  kick_evaluation.cpp
   kick_learning.cpp
   kick_task.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/kick_starts_data.cpp

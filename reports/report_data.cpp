@@ -606,9 +606,9 @@ json profile_section(const db::Reader& reader, const RunTrials& trials) {
   if (ours.matches == ours.matches_without) return nullptr;
   std::optional<analysis::TrialProfile> beside;
   json beside_number = nullptr;
-  if (const auto other = analysis::default_weights_trial(reader, best->run_id); other && *other != best->id) {
-    if (const auto found = reader.trial(*other)) {
-      beside = analysis::profile_of(found->matches, file + ": trial " + std::to_string(*other));
+  if (const auto other = analysis::beside_trial(reader, *best, std::nullopt)) {
+    if (const auto found = reader.trial(other->id)) {
+      beside = analysis::profile_of(found->matches, file + ": trial " + std::to_string(other->id));
       beside_number = found->summary.number;
     }
   }

@@ -4,6 +4,7 @@ add_library(teamtune_simcore
   match_config.cpp
   match_record.cpp
   match_result.cpp
+  physics_floor.cpp
   physics_ode.cpp
   referee.cpp
   state_hash.cpp

@@ -1,5 +1,6 @@
 set(simcore_libs teamtune_simcore teamtune_agent nlohmann_json::nlohmann_json)
 teamtune_test(simcore_physics_test SOURCES physics_test.cpp LIBS ${simcore_libs})
+teamtune_test(simcore_physics_floor_test SOURCES physics_floor_test.cpp LIBS ${simcore_libs})
 teamtune_test(simcore_referee_test SOURCES referee_test.cpp LIBS ${simcore_libs})
 teamtune_test(simcore_vision_test SOURCES vision_test.cpp LIBS ${simcore_libs})
 teamtune_test(simcore_determinism_test SOURCES determinism_test.cpp LIBS ${simcore_libs})
