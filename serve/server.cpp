@@ -412,134 +412,174 @@ struct Server::Impl {
   std::shared_ptr<const db::Reader> reader() { return readers.take(); }
   View view(const db::Reader& db) { return {db, stored, stored.stamp()}; }
 
-  // the routes; every handler may throw HttpError, std::invalid_argument (the database
-  // cannot be read as teamtune's: 503) or anything else (500), see the exception handler
+  using Request = httplib::Request;
+  using Response = httplib::Response;
+
+  // The handlers of GET, one per route; each may throw HttpError, std::invalid_argument
+  // (the database cannot be read as teamtune's: 503) or anything else (500), see
+  // answer_exception.
+  void serve_runs_page(const Request& request, Response& response) {
+    send_page(request, response, runs_page(options.db.string()));
+  }
+
+  void serve_runs(const Request& request, Response& response) {
+    const auto lease = reader();
+    send_json(request, response, runs_json(view(*lease)));
+  }
+
+  void serve_run_activity(const Request& request, Response& response) {
+    const auto lease = reader();
+    const View now = view(*lease);
+    send_json(request, response, run_json(now, run_with_id(now, id_of(request)), now_seconds()));
+  }
+
+  void serve_run_report(const Request& request, Response& response) {
+    const auto lease = reader();
+    const db::Reader& db = *lease;
+    const View now = view(db);
+    const std::shared_ptr<const RunReport> report =
+        reports_cache.get(db, run_with_id(now, id_of(request)), options.report, now.stamp);
+    response.set_header("Cache-Control", "no-store");
+    const bool gzipped = takes_gzip(request);
+    send_bytes(response, "application/json", gzipped ? report->text_gzip() : report->text(), report, gzipped);
+  }
+
+  void serve_run_page(const Request& request, Response& response) {
+    const auto lease = reader();
+    const db::Reader& db = *lease;
+    const View now = view(db);
+    const db::RunSummary run = run_with_id(now, id_of(request));
+    // the status line first, so the page never shows more trials than its data holds
+    const json row = run_json(now, run, now_seconds());
+    const std::shared_ptr<const RunReport> report = reports_cache.get(db, run, options.report, now.stamp);
+    page_headers(response);
+    if (takes_gzip(request)) {
+      auto page = std::make_shared<const std::string>(report->page_gzip(status_line(row)));
+      send_bytes(response, kPageType, *page, page, true);
+    } else {
+      send_text(request, response, kPageType, report->page(status_line(row)));
+    }
+  }
+
+  // several runs side by side: the report's own comparison (best-so-far curves overlaid,
+  // best values side by side) above each run's section
+  void serve_compare(const Request& request, Response& response) {
+    const auto lease = reader();
+    const db::Reader& db = *lease;
+    reports::ReportOptions report = options.report;
+    report.runs = compared_run_names(view(db), request);
+    const reports::ServedPage served{"", "<p><a href=\"/\">all runs</a></p>\n"};
+    send_page(request, response, reports::render_report(reports::report_data(db, report), &served));
+  }
+
+  void serve_trial(const Request& request, Response& response) {
+    const auto lease = reader();
+    const db::Reader& db = *lease;
+    send_json(request, response, trial_json(db, trial_with_id(db, id_of(request))));
+  }
+
+  void serve_trial_page(const Request& request, Response& response) {
+    send_page(request, response, trial_page(trial_with_id(*reader(), id_of(request))));
+  }
+
+  void serve_trial_weights(const Request& request, Response& response) {
+    const auto lease = reader();
+    const db::Reader& db = *lease;
+    const db::TrialDetail trial = trial_with_id(db, id_of(request));
+    const tuner::RunConfig config = tuner::stored_run_config(db, trial.summary.run_id);
+    const evaluator::Weights weights =
+        tuner::weights_of(trial.params, config, db.file().string() + ": trial " + std::to_string(trial.summary.id));
+    response.set_header("Content-Disposition",
+                        "attachment; filename=\"trial-" + std::to_string(trial.summary.id) + ".json\"");
+    response.set_header("Cache-Control", "no-store");
+    send_text(request, response, "application/json", weights.to_json().dump(2) + "\n");
+  }
+
+  // a stored match played again: its page follows the replay, the API queues it
+  void serve_watch_page(const Request& request, Response& response) {
+    const auto lease = reader();
+    const db::Reader& db = *lease;
+    const ReplayKey key = replay_key(request);
+    const db::TrialDetail trial = trial_with_id(db, key.trial);
+    send_page(request, response, watch_page(trial, key, run_with_id(view(db), trial.summary.run_id), replays->options()));
+  }
+
+  void serve_replay_state(const Request& request, Response& response) {
+    const ReplayKey key = replay_key(request);
+    send_json(request, response, replay_json(key, replays->state(key, [&] { return replay_job(*reader(), key); })));
+  }
+
+  void serve_replay_page(const Request& request, Response& response) {
+    const ReplayKey key = replay_key(request);
+    const std::shared_ptr<const std::string> page = replays->page(key);
+    if (!page) {
+      // not played (or no longer kept): its page plays it and comes back here
+      response.set_redirect(match_path(key), 303);
+      return;
+    }
+    page_headers(response);
+    if (takes_gzip(request)) {
+      send_text(request, response, kPageType, *page);
+    } else {
+      send_bytes(response, kPageType, *page, page, false);
+    }
+  }
+
+  static void answer_exception(const Request& request, Response& response, std::exception_ptr error) {
+    try {
+      std::rethrow_exception(error);
+    } catch (const HttpError& e) {
+      send_error(request, response, e.status, e.what());
+    } catch (const ReplaysBusy& e) {
+      send_error(request, response, 503, e.what());
+    } catch (const std::invalid_argument& e) {
+      send_error(request, response, 503, std::string("the database cannot be read: ") + e.what());
+    } catch (const std::exception& e) {
+      send_error(request, response, 500, std::string("internal error: ") + e.what());
+    } catch (...) {
+      send_error(request, response, 500, "internal error");
+    }
+  }
+
+  // statuses httplib sets itself (no route, URI too long, bad request): a short reason
+  static httplib::Server::HandlerResponse answer_status(const Request& request, Response& response) {
+    if (!response.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    send_error(request, response, response.status,
+               response.status == 404 ? "no such page: " + base::shortened(request.path, 100)
+                                      : status_reason(response.status));
+    return httplib::Server::HandlerResponse::Handled;
+  }
+
+  struct Route {
+    const char* path;  // a regular expression over the whole path; (\d{1,18}) and (\d{1,6}) capture ids
+    void (Impl::*handle)(const Request&, Response&);
+  };
+
   void add_routes() {
-    http.Get("/", [this](const httplib::Request& request, httplib::Response& response) {
-      send_page(request, response, runs_page(options.db.string()));
-    });
-    http.Get("/api/runs", [this](const httplib::Request& request, httplib::Response& response) {
-      const auto lease = reader();
-      send_json(request, response, runs_json(view(*lease)));
-    });
-    http.Get(R"(/api/runs/(\d{1,18})/activity)", [this](const httplib::Request& request, httplib::Response& response) {
-      const auto lease = reader();
-      const db::Reader& db = *lease;
-      const View now = view(db);
-      send_json(request, response, run_json(now, run_with_id(now, id_of(request)), now_seconds()));
-    });
-    http.Get(R"(/api/runs/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
-      const auto lease = reader();
-      const db::Reader& db = *lease;
-      const View now = view(db);
-      const std::shared_ptr<const RunReport> report =
-          reports_cache.get(db, run_with_id(now, id_of(request)), options.report, now.stamp);
-      response.set_header("Cache-Control", "no-store");
-      const bool gzipped = takes_gzip(request);
-      send_bytes(response, "application/json", gzipped ? report->text_gzip() : report->text(), report, gzipped);
-    });
-    http.Get(R"(/runs/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
-      const auto lease = reader();
-      const db::Reader& db = *lease;
-      const View now = view(db);
-      const db::RunSummary run = run_with_id(now, id_of(request));
-      // the status line first, so the page never shows more trials than its data holds
-      const json row = run_json(now, run, now_seconds());
-      const std::shared_ptr<const RunReport> report = reports_cache.get(db, run, options.report, now.stamp);
-      page_headers(response);
-      if (takes_gzip(request)) {
-        auto page = std::make_shared<const std::string>(report->page_gzip(status_line(row)));
-        send_bytes(response, kPageType, *page, page, true);
-      } else {
-        send_text(request, response, kPageType, report->page(status_line(row)));
-      }
-    });
-    // several runs side by side: the report's own comparison (best-so-far curves overlaid,
-    // best values side by side) above each run's section
-    http.Get("/compare", [this](const httplib::Request& request, httplib::Response& response) {
-      const auto lease = reader();
-      const db::Reader& db = *lease;
-      reports::ReportOptions report = options.report;
-      report.runs = compared_run_names(view(db), request);
-      const reports::ServedPage served{"", "<p><a href=\"/\">all runs</a></p>\n"};
-      send_page(request, response, reports::render_report(reports::report_data(db, report), &served));
-    });
-    http.Get(R"(/api/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
-      const auto lease = reader();
-      const db::Reader& db = *lease;
-      send_json(request, response, trial_json(db, trial_with_id(db, id_of(request))));
-    });
-    http.Get(R"(/trials/(\d{1,18}))", [this](const httplib::Request& request, httplib::Response& response) {
-      send_page(request, response, trial_page(trial_with_id(*reader(), id_of(request))));
-    });
-    http.Get(R"(/trials/(\d{1,18})/weights\.json)", [this](const httplib::Request& request, httplib::Response& response) {
-      const auto lease = reader();
-      const db::Reader& db = *lease;
-      const db::TrialDetail trial = trial_with_id(db, id_of(request));
-      const tuner::RunConfig config = tuner::stored_run_config(db, trial.summary.run_id);
-      const evaluator::Weights weights =
-          tuner::weights_of(trial.params, config, db.file().string() + ": trial " + std::to_string(trial.summary.id));
-      response.set_header("Content-Disposition",
-                          "attachment; filename=\"trial-" + std::to_string(trial.summary.id) + ".json\"");
-      response.set_header("Cache-Control", "no-store");
-      send_text(request, response, "application/json", weights.to_json().dump(2) + "\n");
-    });
-
-    // a stored match played again: its page follows the replay, the API queues it
-    http.Get(R"(/trials/(\d{1,18})/matches/(\d{1,6}))", [this](const httplib::Request& request, httplib::Response& response) {
-      const auto lease = reader();
-      const db::Reader& db = *lease;
-      const ReplayKey key = replay_key(request);
-      const db::TrialDetail trial = trial_with_id(db, key.trial);
-      send_page(request, response, watch_page(trial, key, run_with_id(view(db), trial.summary.run_id), replays->options()));
-    });
-    http.Get(R"(/api/trials/(\d{1,18})/matches/(\d{1,6})/replay)", [this](const httplib::Request& request,
-                                                                          httplib::Response& response) {
-      const ReplayKey key = replay_key(request);
-      send_json(request, response, replay_json(key, replays->state(key, [&] { return replay_job(*reader(), key); })));
-    });
-    http.Get(R"(/trials/(\d{1,18})/matches/(\d{1,6})/replay)", [this](const httplib::Request& request, httplib::Response& response) {
-      const ReplayKey key = replay_key(request);
-      const std::shared_ptr<const std::string> page = replays->page(key);
-      if (!page) {
-        // not played (or no longer kept): its page plays it and comes back here
-        response.set_redirect(match_path(key), 303);
-        return;
-      }
-      page_headers(response);
-      if (takes_gzip(request)) {
-        send_text(request, response, kPageType, *page);
-      } else {
-        send_bytes(response, kPageType, *page, page, false);
-      }
-    });
-
-    http.set_exception_handler([](const httplib::Request& request, httplib::Response& response, std::exception_ptr error) {
-      try {
-        std::rethrow_exception(error);
-      } catch (const HttpError& e) {
-        send_error(request, response, e.status, e.what());
-      } catch (const ReplaysBusy& e) {
-        send_error(request, response, 503, e.what());
-      } catch (const std::invalid_argument& e) {
-        send_error(request, response, 503, std::string("the database cannot be read: ") + e.what());
-      } catch (const std::exception& e) {
-        send_error(request, response, 500, std::string("internal error: ") + e.what());
-      } catch (...) {
-        send_error(request, response, 500, "internal error");
-      }
-    });
-    // statuses httplib sets itself (no route, URI too long, bad request): a short reason
-    http.set_error_handler(httplib::Server::HandlerWithResponse(
-        [](const httplib::Request& request, httplib::Response& response) {
-          if (!response.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-          send_error(request, response, response.status,
-                     response.status == 404 ? "no such page: " + base::shortened(request.path, 100)
-                                            : status_reason(response.status));
-          return httplib::Server::HandlerResponse::Handled;
-        }));
+    // docs/SERVE.md has the table with what each answers
+    static constexpr Route kRoutes[] = {
+        {"/", &Impl::serve_runs_page},
+        {"/api/runs", &Impl::serve_runs},
+        {R"(/api/runs/(\d{1,18})/activity)", &Impl::serve_run_activity},
+        {R"(/api/runs/(\d{1,18}))", &Impl::serve_run_report},
+        {R"(/runs/(\d{1,18}))", &Impl::serve_run_page},
+        {"/compare", &Impl::serve_compare},
+        {R"(/api/trials/(\d{1,18}))", &Impl::serve_trial},
+        {R"(/trials/(\d{1,18}))", &Impl::serve_trial_page},
+        {R"(/trials/(\d{1,18})/weights\.json)", &Impl::serve_trial_weights},
+        {R"(/trials/(\d{1,18})/matches/(\d{1,6}))", &Impl::serve_watch_page},
+        {R"(/api/trials/(\d{1,18})/matches/(\d{1,6})/replay)", &Impl::serve_replay_state},
+        {R"(/trials/(\d{1,18})/matches/(\d{1,6})/replay)", &Impl::serve_replay_page},
+    };
+    for (const Route& route : kRoutes) {
+      http.Get(route.path, [this, handle = route.handle](const Request& request, Response& response) {
+        (this->*handle)(request, response);
+      });
+    }
+    http.set_exception_handler(answer_exception);
+    http.set_error_handler(httplib::Server::HandlerWithResponse(answer_status));
     // nothing writes: every other method is refused on every path
-    const auto refuse = [](const httplib::Request& request, httplib::Response& response) {
+    const auto refuse = [](const Request& request, Response& response) {
       send_error(request, response, 405, status_reason(405));
     };
     http.Post(".*", refuse);
