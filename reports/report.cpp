@@ -524,24 +524,23 @@ std::string validation_section(const json& run, std::size_t index) {
   return html + "</tbody></table></div>\n</div>\n";
 }
 
-std::string run_section(const json& run, std::size_t index) {
+// the run's own links to its sections, those it has
+std::string run_nav(const json& run) {
   const std::string anchor = run_anchor(run);
-  std::string html = "<section class=\"run\" id=\"" + anchor + "\">\n<h2><span class=\"kicker\">run " +
-                     run["id"].dump() + "</span> <span class=\"run-name\">" + text(run["name"]) + "</span></h2>\n";
-  html += "<nav class=\"local\"><a href=\"#" + anchor + "-summary\">summary</a><a href=\"#" + anchor +
-          "-convergence\">convergence</a><a href=\"#" + anchor + "-weights\">weights</a><a href=\"#" + anchor +
-          "-importance\">importance</a><a href=\"#" + anchor + "-validation\">held-out</a><a href=\"#" + anchor +
-          "-matches\">match statistics</a><a href=\"#" + anchor + "-top\">top trials</a><a href=\"#" + anchor +
-          "-objective\">objective</a>" + (run["race"].is_null() ? std::string() : "<a href=\"#" + anchor + "-race\">race</a>") +
-          "<a href=\"#" + anchor + "-profile\">behaviour</a>" +
-          (run["sweep"].is_null() ? std::string() : "<a href=\"#" + anchor + "-sweep\">sweep</a>") +
-          (run["screen"].is_null() ? std::string() : "<a href=\"#" + anchor + "-screen\">screening</a>") + "</nav>\n";
-  html += summary_section(run);
-  html += sweep_section(run, index);
-  html += screen_section(run, index);
+  return "<nav class=\"local\"><a href=\"#" + anchor + "-summary\">summary</a><a href=\"#" + anchor +
+         "-convergence\">convergence</a><a href=\"#" + anchor + "-weights\">weights</a><a href=\"#" + anchor +
+         "-importance\">importance</a><a href=\"#" + anchor + "-validation\">held-out</a><a href=\"#" + anchor +
+         "-matches\">match statistics</a><a href=\"#" + anchor + "-top\">top trials</a><a href=\"#" + anchor +
+         "-objective\">objective</a>" + (run["race"].is_null() ? std::string() : "<a href=\"#" + anchor + "-race\">race</a>") +
+         "<a href=\"#" + anchor + "-profile\">behaviour</a>" +
+         (run["sweep"].is_null() ? std::string() : "<a href=\"#" + anchor + "-sweep\">sweep</a>") +
+         (run["screen"].is_null() ? std::string() : "<a href=\"#" + anchor + "-screen\">screening</a>") + "</nav>\n";
+}
 
+std::string convergence_section(const json& run, std::size_t index) {
+  const std::string anchor = run_anchor(run);
   const json& summary = run["summary"];
-  html += "<div class=\"block\" id=\"" + anchor + "-convergence\">\n<h3>Convergence</h3>\n";
+  std::string html = "<div class=\"block\" id=\"" + anchor + "-convergence\">\n<h3>Convergence</h3>\n";
   if (summary["trials"].get<int>() == 0) {
     html += empty_note("No trial stored yet.");
   } else {
@@ -559,10 +558,13 @@ std::string run_section(const json& run, std::size_t index) {
             "</p>\n";
     html += chart("convergence", index, anchor + "-chart-convergence", "objective per trial and best so far");
   }
-  html += "</div>\n";
+  return html + "</div>\n";
+}
 
+std::string weights_section(const json& run, std::size_t index) {
+  const std::string anchor = run_anchor(run);
   const json& heatmap = run["heatmap"];
-  html += "<div class=\"block\" id=\"" + anchor + "-weights\">\n<h3>Weights: best trial beside the default</h3>\n";
+  std::string html = "<div class=\"block\" id=\"" + anchor + "-weights\">\n<h3>Weights: best trial beside the default</h3>\n";
   if (heatmap["best"].is_null() && heatmap["default"].is_null()) {
     html += empty_note("No weights to show.");
   } else {
@@ -573,14 +575,17 @@ std::string run_section(const json& run, std::size_t index) {
     if (!heatmap["best"].is_null() && !heatmap["default"].is_null()) {
       note += " Below, the change best − default.";
     }
-    if (!tunes_all(summary, heatmap)) note += " Outlined cells: the weights this run tunes; the others stay fixed.";
+    if (!tunes_all(run["summary"], heatmap)) note += " Outlined cells: the weights this run tunes; the others stay fixed.";
     if (run.contains("config_error")) note += " Which weights the run tunes is not known: its config could not be read.";
     html += "<p class=\"note\">" + note + "</p>\n";
     html += chart("heatmap", index, anchor + "-chart-heatmap", "weight heatmaps");
   }
-  html += "</div>\n";
+  return html + "</div>\n";
+}
 
-  html += "<div class=\"block\" id=\"" + anchor + "-importance\">\n<h3>Parameter importance</h3>\n";
+std::string importance_section(const json& run, std::size_t index) {
+  const std::string anchor = run_anchor(run);
+  std::string html = "<div class=\"block\" id=\"" + anchor + "-importance\">\n<h3>Parameter importance</h3>\n";
   const json& importance = run["importance"];
   bool any_correlation = false;
   if (!importance.is_null()) {
@@ -599,11 +604,12 @@ std::string run_section(const json& run, std::size_t index) {
             "weights moved with the objective there, not what would happen everywhere; grey cells were not varied.</p>\n";
     html += chart("importance", index, anchor + "-chart-importance", "parameter importance");
   }
-  html += "</div>\n";
+  return html + "</div>\n";
+}
 
-  html += validation_section(run, index);
-
-  html += "<div class=\"block\" id=\"" + anchor + "-matches\">\n<h3>Match statistics</h3>\n";
+std::string match_stats_section(const json& run, std::size_t index) {
+  const std::string anchor = run_anchor(run);
+  std::string html = "<div class=\"block\" id=\"" + anchor + "-matches\">\n<h3>Match statistics</h3>\n";
   bool any_matches = false;
   for (const json& group : run["match_stats"]) any_matches = any_matches || !group["matches"].empty();
   if (!any_matches) {
@@ -615,8 +621,22 @@ std::string run_section(const json& run, std::size_t index) {
             "agreement (share of decisions equal to the one on the noise-free state).</p>\n";
     html += chart("match-stats", index, anchor + "-chart-matches", "match statistic distributions");
   }
-  html += "</div>\n";
+  return html + "</div>\n";
+}
 
+std::string run_section(const json& run, std::size_t index) {
+  const std::string anchor = run_anchor(run);
+  std::string html = "<section class=\"run\" id=\"" + anchor + "\">\n<h2><span class=\"kicker\">run " +
+                     run["id"].dump() + "</span> <span class=\"run-name\">" + text(run["name"]) + "</span></h2>\n";
+  html += run_nav(run);
+  html += summary_section(run);
+  html += sweep_section(run, index);
+  html += screen_section(run, index);
+  html += convergence_section(run, index);
+  html += weights_section(run, index);
+  html += importance_section(run, index);
+  html += validation_section(run, index);
+  html += match_stats_section(run, index);
   html += top_trials_section(run);
   html += objective_section(run);
   html += race_section(run);

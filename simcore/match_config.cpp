@@ -16,91 +16,119 @@ namespace {
 
 using nlohmann::json;
 
-// Every field with its key and allowed range, by section. One list serves reading,
-// writing and the unknown-key check (base/json_fields.h), so they cannot disagree.
+// Every field with its key and allowed range, a function per section (Section is the
+// section's config, or const). One list serves reading, writing and the unknown-key check
+// (base/json_fields.h), so they cannot disagree.
+template <class Fields, class Section>
+void bind_field_config(Fields& f, Section& c) {
+  f.field("length", c.length, base::Bounds{20.0, 300.0});
+  f.field("width", c.width, base::Bounds{10.0, 200.0});
+  f.field("random_size", c.random_size);
+  f.field("border", c.border, base::Bounds{1.0, 50.0});
+  f.field("goal_width", c.goal_width, base::Bounds{0.5, 20.0});
+  f.field("goal_depth", c.goal_depth, base::Bounds{0.3, 10.0});
+  f.field("goal_height", c.goal_height, base::Bounds{0.2, 5.0});
+  f.field("line_width", c.line_width, base::Bounds{0.01, 1.0});
+  f.field("penalty_area_depth", c.penalty_area_depth, base::Bounds{1.0, 50.0});
+  f.field("penalty_area_width", c.penalty_area_width, base::Bounds{1.0, 150.0});
+  f.field("height", c.height, base::Bounds{1.0, 1000.0});
+}
+
+template <class Fields, class Section>
+void bind_ball_config(Fields& f, Section& c) {
+  f.field("radius", c.radius, base::Bounds{0.01, 1.0});
+  f.field("mass", c.mass, base::Bounds{0.01, 10.0});
+  f.field("random_mass", c.random_mass);
+  f.field("drag", c.drag, base::Bounds{0.0, 100.0});
+  f.field("angular_drag", c.angular_drag, base::Bounds{0.0, 100.0});
+}
+
+template <class Fields, class Section>
+void bind_player_config(Fields& f, Section& c) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  f.field("per_team", c.per_team, base::Bounds{1, 11});
+  f.field("radius", c.radius, base::Bounds{0.05, 2.0});
+  f.field("mass", c.mass, base::Bounds{1.0, 1000.0});
+  f.field("drag", c.drag, base::Bounds{0.0, 1000.0});
+  f.field("angular_drag", c.angular_drag, base::Bounds{0.0, 1000.0});
+  f.field("max_speed", c.max_speed, base::Bounds{0.1, 100.0});
+  f.field("battery", c.battery, base::Bounds{0.0, 100.0});
+  f.field("consumption", c.consumption, base::Bounds{1.0, kInf});
+}
+
+template <class Fields, class Section>
+void bind_contact_config(Fields& f, Section& c) {
+  f.field("bounce", c.bounce, base::Bounds{0.0, 1.0});
+  f.field("bounce_velocity", c.bounce_velocity, base::Bounds{0.0, 100.0});
+}
+
+template <class Fields, class Section>
+void bind_drive_config(Fields& f, Section& c) {
+  f.field("max_power", c.max_power, base::Bounds{0.0, 1000.0});
+  f.field("force_factor", c.force_factor, base::Bounds{0.0, 100.0});
+  f.field("sigma", c.sigma, base::Bounds{0.0, 1.0});
+  f.field("ground_tolerance", c.ground_tolerance, base::Bounds{0.0, 1.0});
+}
+
+template <class Fields, class Section>
+void bind_kick_config(Fields& f, Section& c) {
+  f.field("margin", c.margin, base::Bounds{0.0, 2.0});
+  f.field("force_factor", c.force_factor, base::Bounds{0.0, 100.0});
+  f.field("torque_factor", c.torque_factor, base::Bounds{0.0, 10.0});
+  f.field("steps", c.steps, base::Bounds{1, 1000});
+  f.field("min_power", c.min_power, base::Bounds{0.0, 1000.0});
+  f.field("max_power", c.max_power, base::Bounds{0.0, 1000.0});
+  f.field("power_sigma", c.power_sigma, base::Bounds{0.0, 100.0});
+  f.field("min_angle", c.min_angle, base::Bounds{0.0, 90.0});
+  f.field("max_angle", c.max_angle, base::Bounds{0.0, 90.0});
+  f.field("angle_sigma_edge", c.angle_sigma_edge, base::Bounds{0.0, 90.0});
+  f.field("angle_sigma_middle", c.angle_sigma_middle, base::Bounds{0.0, 90.0});
+  f.field("direction_sigma", c.direction_sigma, base::Bounds{0.0, 3.2});
+  f.field("height_tolerance", c.height_tolerance, base::Bounds{0.0, 1.0});
+}
+
+template <class Fields, class Section>
+void bind_vision_config(Fields& f, Section& c) {
+  f.field("interval", c.interval, base::Bounds{0.01, 10.0});
+  f.field("sense_latency", c.sense_latency, base::Bounds{0.0, 10.0});
+  f.field("action_latency", c.action_latency, base::Bounds{0.0, 10.0});
+  f.field("distance_sigma", c.distance_sigma, base::Bounds{0.0, 100.0});
+  f.field("theta_sigma", c.theta_sigma, base::Bounds{0.0, 90.0});
+  f.field("phi_sigma", c.phi_sigma, base::Bounds{0.0, 90.0});
+  f.field("calibration", c.calibration, base::Bounds{0.0, 1.0});
+  f.field("noise", c.noise, base::Bounds{0.0, 100.0});
+  f.field("min_distance", c.min_distance, base::Bounds{0.0, 10.0});
+  f.field("agent_state_every", c.agent_state_every, base::Bounds{1, 1000});
+}
+
+template <class Fields, class Section>
+void bind_referee_config(Fields& f, Section& c) {
+  f.field("half_seconds", c.half_seconds, base::Bounds{0.01, 86400.0});
+  f.field("wait_before_kick_off", c.wait_before_kick_off, base::Bounds{0.0, 600.0});
+  f.field("goal_pause", c.goal_pause, base::Bounds{0.0, 600.0});
+  f.field("restart_pause", c.restart_pause, base::Bounds{0.0, 600.0});
+  f.field("drop_ball_time", c.drop_ball_time, base::Bounds{0.01, 86400.0});
+  f.field("free_kick_distance", c.free_kick_distance, base::Bounds{0.0, 100.0});
+  f.field("clear_margin", c.clear_margin, base::Bounds{0.0, 10.0});
+}
+
+template <class Fields, class Section>
+void bind_physics_config(Fields& f, Section& c) {
+  f.field("step", c.step, base::Bounds{0.0001, 0.1});
+  f.field("gravity", c.gravity, base::Bounds{0.0, 100.0});
+}
+
 template <class Fields, class Config>
 void bind(Fields& f, Config& c) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  f.section("field", [&] {
-    f.field("length", c.field.length, base::Bounds{20.0, 300.0});
-    f.field("width", c.field.width, base::Bounds{10.0, 200.0});
-    f.field("random_size", c.field.random_size);
-    f.field("border", c.field.border, base::Bounds{1.0, 50.0});
-    f.field("goal_width", c.field.goal_width, base::Bounds{0.5, 20.0});
-    f.field("goal_depth", c.field.goal_depth, base::Bounds{0.3, 10.0});
-    f.field("goal_height", c.field.goal_height, base::Bounds{0.2, 5.0});
-    f.field("line_width", c.field.line_width, base::Bounds{0.01, 1.0});
-    f.field("penalty_area_depth", c.field.penalty_area_depth, base::Bounds{1.0, 50.0});
-    f.field("penalty_area_width", c.field.penalty_area_width, base::Bounds{1.0, 150.0});
-    f.field("height", c.field.height, base::Bounds{1.0, 1000.0});
-  });
-  f.section("ball", [&] {
-    f.field("radius", c.ball.radius, base::Bounds{0.01, 1.0});
-    f.field("mass", c.ball.mass, base::Bounds{0.01, 10.0});
-    f.field("random_mass", c.ball.random_mass);
-    f.field("drag", c.ball.drag, base::Bounds{0.0, 100.0});
-    f.field("angular_drag", c.ball.angular_drag, base::Bounds{0.0, 100.0});
-  });
-  f.section("player", [&] {
-    f.field("per_team", c.player.per_team, base::Bounds{1, 11});
-    f.field("radius", c.player.radius, base::Bounds{0.05, 2.0});
-    f.field("mass", c.player.mass, base::Bounds{1.0, 1000.0});
-    f.field("drag", c.player.drag, base::Bounds{0.0, 1000.0});
-    f.field("angular_drag", c.player.angular_drag, base::Bounds{0.0, 1000.0});
-    f.field("max_speed", c.player.max_speed, base::Bounds{0.1, 100.0});
-    f.field("battery", c.player.battery, base::Bounds{0.0, 100.0});
-    f.field("consumption", c.player.consumption, base::Bounds{1.0, kInf});
-  });
-  f.section("contact", [&] {
-    f.field("bounce", c.contact.bounce, base::Bounds{0.0, 1.0});
-    f.field("bounce_velocity", c.contact.bounce_velocity, base::Bounds{0.0, 100.0});
-  });
-  f.section("drive", [&] {
-    f.field("max_power", c.drive.max_power, base::Bounds{0.0, 1000.0});
-    f.field("force_factor", c.drive.force_factor, base::Bounds{0.0, 100.0});
-    f.field("sigma", c.drive.sigma, base::Bounds{0.0, 1.0});
-    f.field("ground_tolerance", c.drive.ground_tolerance, base::Bounds{0.0, 1.0});
-  });
-  f.section("kick", [&] {
-    f.field("margin", c.kick.margin, base::Bounds{0.0, 2.0});
-    f.field("force_factor", c.kick.force_factor, base::Bounds{0.0, 100.0});
-    f.field("torque_factor", c.kick.torque_factor, base::Bounds{0.0, 10.0});
-    f.field("steps", c.kick.steps, base::Bounds{1, 1000});
-    f.field("min_power", c.kick.min_power, base::Bounds{0.0, 1000.0});
-    f.field("max_power", c.kick.max_power, base::Bounds{0.0, 1000.0});
-    f.field("power_sigma", c.kick.power_sigma, base::Bounds{0.0, 100.0});
-    f.field("min_angle", c.kick.min_angle, base::Bounds{0.0, 90.0});
-    f.field("max_angle", c.kick.max_angle, base::Bounds{0.0, 90.0});
-    f.field("angle_sigma_edge", c.kick.angle_sigma_edge, base::Bounds{0.0, 90.0});
-    f.field("angle_sigma_middle", c.kick.angle_sigma_middle, base::Bounds{0.0, 90.0});
-    f.field("direction_sigma", c.kick.direction_sigma, base::Bounds{0.0, 3.2});
-    f.field("height_tolerance", c.kick.height_tolerance, base::Bounds{0.0, 1.0});
-  });
-  f.section("vision", [&] {
-    f.field("interval", c.vision.interval, base::Bounds{0.01, 10.0});
-    f.field("sense_latency", c.vision.sense_latency, base::Bounds{0.0, 10.0});
-    f.field("action_latency", c.vision.action_latency, base::Bounds{0.0, 10.0});
-    f.field("distance_sigma", c.vision.distance_sigma, base::Bounds{0.0, 100.0});
-    f.field("theta_sigma", c.vision.theta_sigma, base::Bounds{0.0, 90.0});
-    f.field("phi_sigma", c.vision.phi_sigma, base::Bounds{0.0, 90.0});
-    f.field("calibration", c.vision.calibration, base::Bounds{0.0, 1.0});
-    f.field("noise", c.vision.noise, base::Bounds{0.0, 100.0});
-    f.field("min_distance", c.vision.min_distance, base::Bounds{0.0, 10.0});
-    f.field("agent_state_every", c.vision.agent_state_every, base::Bounds{1, 1000});
-  });
-  f.section("referee", [&] {
-    f.field("half_seconds", c.referee.half_seconds, base::Bounds{0.01, 86400.0});
-    f.field("wait_before_kick_off", c.referee.wait_before_kick_off, base::Bounds{0.0, 600.0});
-    f.field("goal_pause", c.referee.goal_pause, base::Bounds{0.0, 600.0});
-    f.field("restart_pause", c.referee.restart_pause, base::Bounds{0.0, 600.0});
-    f.field("drop_ball_time", c.referee.drop_ball_time, base::Bounds{0.01, 86400.0});
-    f.field("free_kick_distance", c.referee.free_kick_distance, base::Bounds{0.0, 100.0});
-    f.field("clear_margin", c.referee.clear_margin, base::Bounds{0.0, 10.0});
-  });
-  f.section("physics", [&] {
-    f.field("step", c.physics.step, base::Bounds{0.0001, 0.1});
-    f.field("gravity", c.physics.gravity, base::Bounds{0.0, 100.0});
-  });
+  f.section("field", [&] { bind_field_config(f, c.field); });
+  f.section("ball", [&] { bind_ball_config(f, c.ball); });
+  f.section("player", [&] { bind_player_config(f, c.player); });
+  f.section("contact", [&] { bind_contact_config(f, c.contact); });
+  f.section("drive", [&] { bind_drive_config(f, c.drive); });
+  f.section("kick", [&] { bind_kick_config(f, c.kick); });
+  f.section("vision", [&] { bind_vision_config(f, c.vision); });
+  f.section("referee", [&] { bind_referee_config(f, c.referee); });
+  f.section("physics", [&] { bind_physics_config(f, c.physics); });
 }
 
 // A sphere's drag, and how its mass is named in messages.

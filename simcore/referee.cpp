@@ -44,13 +44,7 @@ void Referee::step(std::uint32_t touches, std::uint32_t kicks) {
   // the clock runs for the step just simulated if it was simulated in a running mode
   const bool clock_ran = state_.mode != GameMode::kBeforeKickOff && state_.mode != GameMode::kGameOver;
 
-  // touches that count: while a ball is held only the team to play may touch it
-  std::uint32_t valid = 0;
-  for (int i = 0; i < player_count(); ++i) {
-    if ((touches >> i & 1U) != 0 && (!physics_.ball_held() || restart_playable_by(state_.players[i].side))) {
-      valid |= std::uint32_t{1} << i;
-    }
-  }
+  const std::uint32_t valid = valid_touches(touches);
   if (physics_.ball_held()) {
     physics_.set_position(kBallBody, state_.restart_spot);
     physics_.set_velocity(kBallBody, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
@@ -78,36 +72,7 @@ void Referee::step(std::uint32_t touches, std::uint32_t kicks) {
     case GameMode::kPlayOn: check_goal_and_out(); break;
     case GameMode::kKickIn:
     case GameMode::kCornerKick:
-    case GameMode::kGoalKick:
-      if (state_.restart_taken) {
-        // a goal kick is in play once the ball has left the penalty area
-        keep_out_of_penalty_area(other(state_.mode_side), state_.mode_side);
-        const Eigen::Vector3d ball = physics_.position(kBallBody);
-        const double area_line = field_.half_length() - config_.field.penalty_area_depth;
-        const bool in_area = frame_sign(state_.mode_side) * ball.x() < -area_line &&
-                             std::abs(ball.y()) < config_.field.penalty_area_width / 2;
-        if (!in_area) {
-          enter_mode(GameMode::kPlayOn, state_.mode_side);
-        } else if (in_mode >= steps_of(rules.drop_ball_time, config_.physics)) {
-          drop_ball();
-        } else {
-          check_goal_and_out();
-        }
-      } else if (valid != 0) {
-        physics_.set_ball_held(false);
-        if (state_.mode == GameMode::kGoalKick) {
-          state_.restart_taken = true;
-        } else {
-          enter_mode(GameMode::kPlayOn, state_.mode_side);
-        }
-      } else if (in_mode >= steps_of(rules.drop_ball_time, config_.physics)) {
-        drop_ball();
-      } else {
-        const Eigen::Vector3d& spot = state_.restart_spot;
-        clear_opponents(state_.mode_side, {spot.x(), spot.y()});
-        if (state_.mode == GameMode::kGoalKick) keep_out_of_penalty_area(other(state_.mode_side), state_.mode_side);
-      }
-      break;
+    case GameMode::kGoalKick: step_restart(valid, in_mode); break;
     case GameMode::kGoal:
       if (in_mode >= steps_of(rules.goal_pause, config_.physics)) {
         state_.restart_spot = {0, 0, config_.ball.radius};
@@ -119,6 +84,51 @@ void Referee::step(std::uint32_t touches, std::uint32_t kicks) {
 
   if (state_.mode == GameMode::kPlayOn) tally_play_on();
   if (clock_ran) advance_clock();
+}
+
+// touches that count: while a ball is held only the team to play may touch it
+std::uint32_t Referee::valid_touches(std::uint32_t touches) const {
+  std::uint32_t valid = 0;
+  for (int i = 0; i < player_count(); ++i) {
+    if ((touches >> i & 1U) != 0 && (!physics_.ball_held() || restart_playable_by(state_.players[i].side))) {
+      valid |= std::uint32_t{1} << i;
+    }
+  }
+  return valid;
+}
+
+// A kick-in, corner or goal kick: taken by a valid touch, else dropped after the drop-ball
+// time; until then the opponents are kept away from the spot.
+void Referee::step_restart(std::uint32_t valid, std::int64_t in_mode) {
+  const int drop_ball_steps = steps_of(config_.referee.drop_ball_time, config_.physics);
+  if (state_.restart_taken) {
+    // a goal kick is in play once the ball has left the penalty area
+    keep_out_of_penalty_area(other(state_.mode_side), state_.mode_side);
+    const Eigen::Vector3d ball = physics_.position(kBallBody);
+    const double area_line = field_.half_length() - config_.field.penalty_area_depth;
+    const bool in_area = frame_sign(state_.mode_side) * ball.x() < -area_line &&
+                         std::abs(ball.y()) < config_.field.penalty_area_width / 2;
+    if (!in_area) {
+      enter_mode(GameMode::kPlayOn, state_.mode_side);
+    } else if (in_mode >= drop_ball_steps) {
+      drop_ball();
+    } else {
+      check_goal_and_out();
+    }
+  } else if (valid != 0) {
+    physics_.set_ball_held(false);
+    if (state_.mode == GameMode::kGoalKick) {
+      state_.restart_taken = true;
+    } else {
+      enter_mode(GameMode::kPlayOn, state_.mode_side);
+    }
+  } else if (in_mode >= drop_ball_steps) {
+    drop_ball();
+  } else {
+    const Eigen::Vector3d& spot = state_.restart_spot;
+    clear_opponents(state_.mode_side, {spot.x(), spot.y()});
+    if (state_.mode == GameMode::kGoalKick) keep_out_of_penalty_area(other(state_.mode_side), state_.mode_side);
+  }
 }
 
 // possession, and territory: the ball in the third a team attacks

@@ -36,6 +36,8 @@ class Referee {
   double time() const;       // s, simulated
   double game_time() const;  // s, the match clock
   int player_count() const { return static_cast<int>(state_.players.size()); }
+  std::uint32_t valid_touches(std::uint32_t touches) const;
+  void step_restart(std::uint32_t valid, std::int64_t in_mode);
   void record_touches(std::uint32_t touches, std::uint32_t kicks);
   void resolve_open_kick(int toucher);
   // the behaviour profile's judgement of kicks (docs/ANALYSIS.md, "Behaviour profiles")
