@@ -10,6 +10,7 @@
 #include <unordered_set>
 
 #include "base/files.h"
+#include "base/statistics.h"
 #include "base/text.h"
 #include "evaluator/goal_functions.h"
 #include "evaluator/situation.h"
@@ -598,9 +599,9 @@ json profile_section(const db::Reader& reader, const RunTrials& trials) {
   if (ours.matches == ours.matches_without) return nullptr;
   std::optional<analysis::TrialProfile> beside;
   json beside_number = nullptr;
-  if (const auto other = analysis::default_weights_trial(reader, best->run_id); other && *other != best->id) {
-    if (const auto found = reader.trial(*other)) {
-      beside = analysis::profile_of(found->matches, file + ": trial " + std::to_string(*other));
+  if (const auto other = analysis::beside_trial(reader, *best, std::nullopt)) {
+    if (const auto found = reader.trial(other->id)) {
+      beside = analysis::profile_of(found->matches, file + ": trial " + std::to_string(other->id));
       beside_number = found->summary.number;
     }
   }
@@ -626,7 +627,7 @@ json profile_section(const db::Reader& reader, const RunTrials& trials) {
           {"rows", rows}};
 }
 
-json band_json(const analysis::Band& band) {
+json band_json(const base::Band& band) {
   return {{"mean", band.mean}, {"low", optional_number(band.low)}, {"high", optional_number(band.high)}};
 }
 
