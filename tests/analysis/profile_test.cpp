@@ -12,7 +12,7 @@
 #include "db/writer.h"
 #include "evaluator/weights.h"
 #include "tests/db/temp_dir.h"
-#include "tuner/run_config.h"
+#include "tuner/stored_run.h"
 
 namespace teamtune::analysis {
 namespace {
