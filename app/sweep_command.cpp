@@ -9,9 +9,11 @@
 #include "app/options.h"
 #include "app/tabular.h"
 #include "app/tuner_support.h"
+#include "base/statistics.h"
 #include "db/reader.h"
 #include "tuner/run_config.h"
-#include "tuner/sweep.h"
+#include "tuner/run_flags.h"
+#include "analysis/sweep.h"
 
 namespace teamtune::app {
 namespace {
@@ -34,10 +36,10 @@ tuner::RunConfig sweep_config(const SweepOptions& options) {
   config.algorithm = tuner::kSweepAlgorithm;
   if (!options.weights_path.empty()) config.start = evaluator::Weights::from_file(options.weights_path);
   if (options.axes.empty() || options.axes.size() > static_cast<std::size_t>(tuner::kMaxSweepAxes)) {
-    throw std::invalid_argument("--weight: give one weight (a curve) or two (a grid), not " +
+    throw std::invalid_argument(std::string(tuner::kWeightFlag) + ": give one weight (a curve) or two (a grid), not " +
                                 std::to_string(options.axes.size()));
   }
-  for (const std::string& axis : options.axes) config.sweep.push_back(tuner::parse_sweep_axis(axis, "--weight"));
+  for (const std::string& axis : options.axes) config.sweep.push_back(tuner::parse_sweep_axis(axis, tuner::kWeightFlag));
   options.trial.apply(config);
   config.validation_matches = 0;
   config.stopping.max_evals = static_cast<int>(config.sweep_points().size());
@@ -49,7 +51,7 @@ tuner::RunConfig sweep_config(const SweepOptions& options) {
 // Per point its weights and, per measure, the mean with its 95 % interval and the paired
 // difference to the reference point with its interval; a table shows the objective's and
 // the goal difference's, CSV and JSON every measure's.
-Tabular response_table(const tuner::RunConfig& config, const tuner::SweepResponse& response) {
+Tabular response_table(const tuner::RunConfig& config, const analysis::SweepResponse& response) {
   Tabular table;
   table.columns.push_back({"trial"});
   for (const tuner::SweepAxis& axis : config.sweep) table.columns.push_back({tuner::weight_name(axis.situation, axis.goal), 4});
@@ -60,7 +62,7 @@ Tabular response_table(const tuner::RunConfig& config, const tuner::SweepRespons
       table.columns.push_back({m + suffix, 4, 0, in_table});
     }
   }
-  for (const tuner::SweepPoint& p : response.points) {
+  for (const analysis::SweepPoint& p : response.points) {
     std::vector<nlohmann::ordered_json> row{p.number};
     for (const double x : p.x) row.emplace_back(x);
     for (std::size_t m = 0; m < response.measures.size(); ++m) {
@@ -68,8 +70,8 @@ Tabular response_table(const tuner::RunConfig& config, const tuner::SweepRespons
         row.insert(row.end(), 6, nullptr);
         continue;
       }
-      const tuner::Band& band = p.measures[m];
-      const std::optional<tuner::Band>& d = p.differences[m];
+      const base::Band& band = p.measures[m];
+      const std::optional<base::Band>& d = p.differences[m];
       row.insert(row.end(), {band.mean, cell(band.low), cell(band.high), d ? nlohmann::ordered_json(d->mean) : nullptr,
                              d ? cell(d->low) : nullptr, d ? cell(d->high) : nullptr});
     }
@@ -82,7 +84,7 @@ int print_results(const SweepOptions& options) {
   const db::Reader reader(options.db_path);
   const StoredRun run = stored_run_of_kind(reader, options.run, tuner::kSweepAlgorithm, "a sweep");
   const tuner::RunConfig& config = run.config;
-  const tuner::SweepResponse response = tuner::stored_sweep(reader, run.id, config);
+  const analysis::SweepResponse response = analysis::stored_sweep(reader, run.id, config);
   const OutputFormat format = parse_format(options.format);
   if (format == OutputFormat::kTable && response.reference) {
     std::cout << "differences to trial " << *response.reference
@@ -101,15 +103,15 @@ Command sweep_command() {
           [](CLI::App& sub) -> std::function<int()> {
             auto options = std::make_shared<SweepOptions>();
             sub.add_option("--db", options->db_path, "The trial database (created if missing)")->capture_default_str();
-            sub.add_option("--run", options->run, "The sweep's name; the same command with the same settings resumes it")
+            sub.add_option(tuner::kRunFlag, options->run, "The sweep's name; the same command with the same settings resumes it")
                 ->required();
-            sub.add_option("--weight", options->axes,
+            sub.add_option(tuner::kWeightFlag, options->axes,
                            "SITUATION.GOAL=FROM:TO:N, N values from FROM to TO; twice for a grid (the second weight "
                            "varies fastest), e.g. ours_attack.shot_chance=0:2:9");
             sub.add_option("--weights", options->weights_path,
                            "Weights file the sweep varies around (default: the default weights)");
             options->trial.add_to(sub, "point");
-            sub.add_option("--max-matches", options->max_matches,
+            sub.add_option(tuner::kMaxMatchesFlag, options->max_matches,
                            "The budget: refuses a grid whose points x matches would exceed it");
             options->executor.add_to(sub);
             sub.add_flag("--quiet", options->quiet, "Print nothing but errors");

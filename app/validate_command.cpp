@@ -8,8 +8,10 @@
 #include "base/field_error.h"
 #include "db/reader.h"
 #include "db/writer.h"
-#include "tuner/database_lock.h"
-#include "tuner/progress.h"
+#include "process/database_lock.h"
+#include "process/progress.h"
+#include "tuner/run_flags.h"
+#include "tuner/stored_run.h"
 #include "tuner/validation.h"
 
 namespace teamtune::app {
@@ -20,18 +22,18 @@ struct ValidateOptions {
   std::optional<std::int64_t> trial_id;
   std::string run;
   std::string weights;
-  int matches = 100;
+  int matches = tuner::RunConfig{}.validation_matches;
   std::string label;
   ExecutorOptions executor;
 };
 
 int run_validate(const ValidateOptions& options) {
-  const std::unique_ptr<tuner::MpiWorld> cluster = options.executor.join_cluster();
+  const std::unique_ptr<execution::MpiWorld> cluster = options.executor.join_cluster();
   if (cluster && !cluster->coordinator()) return cluster->serve();
   if (options.trial_id.has_value() == !options.weights.empty()) {
     throw std::invalid_argument("validate: give either --trial ID, or --run R with --weights FILE");
   }
-  if (options.matches < 1) throw base::field_error("", "--matches", std::to_string(options.matches), "must be >= 1");
+  if (options.matches < 1) throw base::field_error("", tuner::kMatchesFlag, std::to_string(options.matches), "must be >= 1");
   tuner::ValidationRequest request;
   request.matches = options.matches;
   std::int64_t run_id = 0;
@@ -51,10 +53,9 @@ int run_validate(const ValidateOptions& options) {
       request.trial_id = trial->summary.id;
       request.label = "trial " + std::to_string(trial->summary.number);
     } else {
-      const auto run = reader.find_run(options.run);
-      if (!run) throw std::invalid_argument(reader.file().string() + ": no run named or numbered '" + options.run + "'");
-      run_id = run->id;
-      run_name = run->name;
+      const db::RunSummary run = reader.existing_run(options.run);
+      run_id = run.id;
+      run_name = run.name;
       config = tuner::stored_run_config(reader, run_id);
       const agent::TeamSpec team = agent::parse_team_spec(options.weights);
       if (!team.decision_layer) {
@@ -70,15 +71,15 @@ int run_validate(const ValidateOptions& options) {
   (void)config.validation_seeds(options.matches);
 
   // the lock is released last: closing its descriptor drops the writer's POSIX locks
-  const tuner::DatabaseLock lock(options.db_path);
+  const process::DatabaseLock lock(options.db_path);
   db::Writer writer(options.db_path);
   auto pool = options.executor.make_executor(config.match_config, cluster.get());
   const tuner::ValidationResult result = tuner::validate(writer, run_id, config, request, *pool);
   const std::vector<std::uint64_t> seeds = config.validation_seeds(options.matches);
   std::cout << "validation " << result.validation_id << " '" << result.label << "' of run '" << run_name
-            << "': mean goal difference " << tuner::objective_text(result.score.objective, result.score.standard_error)
+            << "': mean goal difference " << process::objective_text(result.score.objective, result.score.standard_error)
             << " over " << result.matches << " held-out matches (seeds " << seeds.front() << ".." << seeds.back()
-            << "), possession difference " << tuner::objective_text(result.score.mean_possession_difference, std::nullopt)
+            << "), possession difference " << process::objective_text(result.score.mean_possession_difference, std::nullopt)
             << '\n';
   return kExitOk;
 }
@@ -96,7 +97,8 @@ Command validate_command() {
             sub.add_option("--weights", options->weights, "With --run: a weights file (or mrb, the default weights; mrb-learned, them with the learned kick)")
                 ->needs(run)
                 ->excludes(trial);
-            bounded(sub.add_option("--matches", options->matches, "Held-out matches"), kMatchCount)->capture_default_str();
+            bounded(sub.add_option(tuner::kMatchesFlag, options->matches, "Held-out matches"), kMatchCount)
+                ->capture_default_str();
             sub.add_option("--label", options->label, "The validation's label (default: 'trial N' or the file)");
             options->executor.add_to(sub);
             return [options] { return run_validate(*options); };

@@ -1,8 +1,8 @@
 // The tuner's performance targets (issue 6, docs/PERFORMANCE.md, "Tuner"):
 //
-//   overhead  a tuning run on one worker process: the tuner's own time per trial (NLopt,
-//             the database commit, the pipes and JSON of the worker protocol) against the
-//             match time the worker measured; target <= 1 %
+//   overhead  a tuning run on one worker process: the tuner's own time per trial (the
+//             search, the database commit, the pipes and JSON of the worker protocol)
+//             against the match time the worker measured; target <= 1 %
 //   scaling   the same batch of matches on a pool of 1 and of 2 worker processes, runs
 //             interleaved; matches/s and their ratio; target >= 1.8x on 2 cores
 //
@@ -33,10 +33,12 @@
 
 #include "base/statistics.h"
 #include "db/reader.h"
+#include "tuner/match_plan.h"
 #include "tuner/objective.h"
-#include "tuner/progress.h"
+#include "tuner/search.h"
+#include "process/progress.h"
 #include "tuner/tuner.h"
-#include "tuner/worker_pool.h"
+#include "execution/worker_pool.h"
 
 namespace {
 
@@ -55,12 +57,12 @@ struct Options {
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-tuner::WorkerPool make_pool(int workers) {
-  tuner::WorkerPoolOptions options;
+execution::WorkerPool make_pool(int workers) {
+  execution::WorkerPoolOptions options;
   options.command = {TEAMTUNE_BINARY, "worker"};
   options.workers = workers;
   options.match_timeout_seconds = 600;
-  return tuner::WorkerPool(std::move(options));
+  return execution::WorkerPool(std::move(options));
 }
 
 tuner::RunConfig run_config(const Options& options) {
@@ -71,7 +73,7 @@ tuner::RunConfig run_config(const Options& options) {
   config.validation_matches = 0;
   config.stopping.max_evals = options.trials;
   if (options.search == "cmaes-race") {
-    config.algorithm = "CMAES";
+    config.algorithm = tuner::kCmaesAlgorithm;
     config.population = 6;
     config.race = tuner::RaceRules{.level = 0.05, .max_blocks = 4, .final_candidates = 3, .final_blocks = 2};
   }
@@ -90,9 +92,9 @@ struct Overhead {
 
 // One run of `trials` trials on one worker: everything but match time is overhead.
 Overhead overhead_run(const Options& options, const std::filesystem::path& file, int run) {
-  tuner::WorkerPool pool = make_pool(1);
+  execution::WorkerPool pool = make_pool(1);
   std::ostringstream log;
-  tuner::Progress progress(tuner::ProgressMode::kQuiet, log);
+  process::Progress progress(process::ProgressMode::kQuiet, log);
   tuner::TuneRequest request{file, "overhead-" + std::to_string(run), run_config(options)};
   request.config.seed = static_cast<std::uint64_t>(run + 1);
   const auto start = Clock::now();
@@ -115,9 +117,9 @@ Overhead overhead_run(const Options& options, const std::filesystem::path& file,
 
 // Matches per second of a whole tuning run on `workers` (trials and race blocks).
 double run_rate(const Options& options, const std::filesystem::path& file, int workers, int run) {
-  tuner::WorkerPool pool = make_pool(workers);
+  execution::WorkerPool pool = make_pool(workers);
   std::ostringstream log;
-  tuner::Progress progress(tuner::ProgressMode::kQuiet, log);
+  process::Progress progress(process::ProgressMode::kQuiet, log);
   tuner::TuneRequest request{file, "rate-" + std::to_string(workers) + "-" + std::to_string(run), run_config(options)};
   const auto start = Clock::now();
   const tuner::TuneOutcome outcome = tuner::tune(request, pool, progress, nullptr);
@@ -131,109 +133,133 @@ double run_rate(const Options& options, const std::filesystem::path& file, int w
 }
 
 // Matches per second of `pool` on one batch.
-double throughput(tuner::WorkerPool& pool, const simcore::MatchConfig& config,
-                  const std::vector<tuner::MatchTask>& tasks) {
+double throughput(execution::WorkerPool& pool, const simcore::MatchConfig& config,
+                  const std::vector<execution::MatchTask>& tasks) {
   const auto start = Clock::now();
-  const std::vector<tuner::MatchOutcome> outcomes = pool.play(config, tasks);
+  const std::vector<execution::MatchOutcome> outcomes = pool.play(config, tasks);
   const double wall = seconds_since(start);
-  for (const tuner::MatchOutcome& outcome : outcomes) {
+  for (const execution::MatchOutcome& outcome : outcomes) {
     if (!outcome.played) throw std::runtime_error("a bench match failed");
   }
   return static_cast<double>(tasks.size()) / wall;
+}
+
+// Every measurement's figures, one entry per run (the report gives their medians).
+struct Figures {
+  // overhead
+  std::vector<double> fractions;
+  std::vector<double> ipc_per_trial;
+  std::vector<double> coordinator_per_trial;
+  std::vector<double> match_seconds;
+  // scaling
+  std::vector<double> rate_one;
+  std::vector<double> rate_two;
+  std::vector<double> ratios;
+  // population (--search cmaes-race only)
+  std::vector<double> run_one;
+  std::vector<double> run_two;
+  std::vector<double> run_ratios;
+};
+
+// overhead: a few tuning runs on one worker
+void measure_overhead(const Options& options, const std::filesystem::path& dir, Figures& figures) {
+  std::vector<Overhead> overheads;
+  for (int r = 0; r < options.runs; ++r) {
+    overheads.push_back(overhead_run(options, dir / "overhead.db", r));
+    if (!options.json) std::cerr << "tuner_bench: overhead run " << r + 1 << "/" << options.runs << " done\n";
+  }
+  for (const Overhead& o : overheads) {
+    figures.fractions.push_back(o.fraction());
+    figures.ipc_per_trial.push_back(o.ipc() / options.trials);
+    figures.coordinator_per_trial.push_back(o.coordinator() / options.trials);
+    figures.match_seconds.push_back(o.matches / o.match_count);
+  }
+}
+
+// scaling: one batch on 1 and on 2 workers, interleaved
+void measure_scaling(const Options& options, const tuner::RunConfig& config, Figures& figures) {
+  tuner::RunConfig batch_config = config;
+  batch_config.matches = options.batch;
+  const std::vector<execution::MatchTask> tasks =
+      tuner::plan_tasks(tuner::match_plan(batch_config.training_seeds(), 2, options.batch), config.opponents,
+                        evaluator::Weights::defaults(), "bench");
+  execution::WorkerPool one = make_pool(1);
+  execution::WorkerPool two = make_pool(2);
+  for (int r = 0; r < options.runs; ++r) {
+    figures.rate_one.push_back(throughput(one, config.match_config, tasks));
+    figures.rate_two.push_back(throughput(two, config.match_config, tasks));
+    if (!options.json) std::cerr << "tuner_bench: scaling run " << r + 1 << "/" << options.runs << " done\n";
+  }
+  for (int r = 0; r < options.runs; ++r) figures.ratios.push_back(figures.rate_two[r] / figures.rate_one[r]);
+}
+
+// population: whole runs on 1 and 2 workers, interleaved
+void measure_population(const Options& options, const std::filesystem::path& dir, Figures& figures) {
+  for (int r = 0; r < options.runs; ++r) {
+    figures.run_one.push_back(run_rate(options, dir / "rate.db", 1, r));
+    figures.run_two.push_back(run_rate(options, dir / "rate.db", 2, r));
+    figures.run_ratios.push_back(figures.run_two.back() / figures.run_one.back());
+    if (!options.json) std::cerr << "tuner_bench: population run " << r + 1 << "/" << options.runs << " done\n";
+  }
+}
+
+void print_json(const Options& options, const Figures& figures) {
+  nlohmann::json out{{"trials", options.trials},
+                     {"matches_per_trial", options.matches},
+                     {"half_seconds", options.half_seconds},
+                     {"runs", options.runs},
+                     {"match_wall_seconds", base::median(figures.match_seconds)},
+                     {"overhead_fraction", base::median(figures.fractions)},
+                     {"ipc_seconds_per_trial", base::median(figures.ipc_per_trial)},
+                     {"coordinator_seconds_per_trial", base::median(figures.coordinator_per_trial)},
+                     {"batch", options.batch},
+                     {"matches_per_second_1_worker", base::median(figures.rate_one)},
+                     {"matches_per_second_2_workers", base::median(figures.rate_two)},
+                     {"speedup_2_workers", base::median(figures.ratios)},
+                     {"search", options.search}};
+  if (!figures.run_ratios.empty()) {
+    out["run_matches_per_second_1_worker"] = base::median(figures.run_one);
+    out["run_matches_per_second_2_workers"] = base::median(figures.run_two);
+    out["run_speedup_2_workers"] = base::median(figures.run_ratios);
+  }
+  std::cout << out.dump(2) << '\n';
+}
+
+void print_table(const Options& options, const Figures& figures, double simulated_seconds) {
+  std::printf("medians of %d runs; matches of 2 x %.0f s (%.0f simulated s), mrb against mrb and chaser\n", options.runs,
+              options.half_seconds, simulated_seconds);
+  std::printf("overhead, %d trials x %d matches on 1 worker (%s):\n", options.trials, options.matches,
+              options.search.c_str());
+  std::printf("  match time (in the worker)     %8.3f s per match\n", base::median(figures.match_seconds));
+  std::printf("  pipes + worker protocol        %8.2f ms per trial\n", 1e3 * base::median(figures.ipc_per_trial));
+  std::printf("  search + database + coordinator %7.2f ms per trial\n", 1e3 * base::median(figures.coordinator_per_trial));
+  std::printf("  overhead / match time          %8.3f %%   (target <= 1 %%)\n", 100 * base::median(figures.fractions));
+  std::printf("scaling, a batch of %d matches:\n", options.batch);
+  std::printf("  1 worker                       %8.3f matches/s\n", base::median(figures.rate_one));
+  std::printf("  2 workers                      %8.3f matches/s\n", base::median(figures.rate_two));
+  std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", base::median(figures.ratios));
+  if (!figures.run_ratios.empty()) {
+    std::printf("whole %s runs (generations as batches):\n", options.search.c_str());
+    std::printf("  1 worker                       %8.3f matches/s\n", base::median(figures.run_one));
+    std::printf("  2 workers                      %8.3f matches/s\n", base::median(figures.run_two));
+    std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", base::median(figures.run_ratios));
+  }
 }
 
 int run(const Options& options) {
   char pattern[] = "/tmp/teamtune_tuner_bench_XXXXXX";
   if (::mkdtemp(pattern) == nullptr) throw std::runtime_error("mkdtemp failed");
   const std::filesystem::path dir = pattern;
-
-  // overhead: a few tuning runs on one worker
-  std::vector<Overhead> overheads;
-  for (int r = 0; r < options.runs; ++r) {
-    overheads.push_back(overhead_run(options, dir / "overhead.db", r));
-    if (!options.json) std::cerr << "tuner_bench: overhead run " << r + 1 << "/" << options.runs << " done\n";
-  }
-  std::vector<double> fractions;
-  std::vector<double> ipc_per_trial;
-  std::vector<double> coordinator_per_trial;
-  std::vector<double> match_seconds;
-  for (const Overhead& o : overheads) {
-    fractions.push_back(o.fraction());
-    ipc_per_trial.push_back(o.ipc() / options.trials);
-    coordinator_per_trial.push_back(o.coordinator() / options.trials);
-    match_seconds.push_back(o.matches / o.match_count);
-  }
-
-  // scaling: one batch on 1 and on 2 workers, interleaved
   const tuner::RunConfig config = run_config(options);
-  tuner::RunConfig batch_config = config;
-  batch_config.matches = options.batch;
-  const std::vector<tuner::MatchTask> tasks =
-      tuner::plan_tasks(tuner::match_plan(batch_config.training_seeds(), 2, options.batch), config.opponents,
-                        evaluator::Weights::defaults(), "bench");
-  tuner::WorkerPool one = make_pool(1);
-  tuner::WorkerPool two = make_pool(2);
-  std::vector<double> rate_one;
-  std::vector<double> rate_two;
-  for (int r = 0; r < options.runs; ++r) {
-    rate_one.push_back(throughput(one, config.match_config, tasks));
-    rate_two.push_back(throughput(two, config.match_config, tasks));
-    if (!options.json) std::cerr << "tuner_bench: scaling run " << r + 1 << "/" << options.runs << " done\n";
-  }
-  std::vector<double> ratios;
-  for (int r = 0; r < options.runs; ++r) ratios.push_back(rate_two[r] / rate_one[r]);
-  // population: whole runs on 1 and 2 workers, interleaved
-  std::vector<double> run_one, run_two, run_ratios;
-  if (options.search != "nlopt") {
-    for (int r = 0; r < options.runs; ++r) {
-      run_one.push_back(run_rate(options, dir / "rate.db", 1, r));
-      run_two.push_back(run_rate(options, dir / "rate.db", 2, r));
-      run_ratios.push_back(run_two.back() / run_one.back());
-      if (!options.json) std::cerr << "tuner_bench: population run " << r + 1 << "/" << options.runs << " done\n";
-    }
-  }
+  Figures figures;
+  measure_overhead(options, dir, figures);
+  measure_scaling(options, config, figures);
+  if (options.search != "nlopt") measure_population(options, dir, figures);
   std::filesystem::remove_all(dir);
-
-  const double simulated = 2 * (options.half_seconds + config.match_config.referee.wait_before_kick_off);
   if (options.json) {
-    nlohmann::json out{{"trials", options.trials},
-                             {"matches_per_trial", options.matches},
-                             {"half_seconds", options.half_seconds},
-                             {"runs", options.runs},
-                             {"match_wall_seconds", base::median(match_seconds)},
-                             {"overhead_fraction", base::median(fractions)},
-                             {"ipc_seconds_per_trial", base::median(ipc_per_trial)},
-                             {"coordinator_seconds_per_trial", base::median(coordinator_per_trial)},
-                             {"batch", options.batch},
-                             {"matches_per_second_1_worker", base::median(rate_one)},
-                             {"matches_per_second_2_workers", base::median(rate_two)},
-                             {"speedup_2_workers", base::median(ratios)},
-                             {"search", options.search}};
-    if (!run_ratios.empty()) {
-      out["run_matches_per_second_1_worker"] = base::median(run_one);
-      out["run_matches_per_second_2_workers"] = base::median(run_two);
-      out["run_speedup_2_workers"] = base::median(run_ratios);
-    }
-    std::cout << out.dump(2) << '\n';
-    return 0;
-  }
-  std::printf("medians of %d runs; matches of 2 x %.0f s (%.0f simulated s), mrb against mrb and chaser\n", options.runs,
-              options.half_seconds, simulated);
-  std::printf("overhead, %d trials x %d matches on 1 worker (%s):\n", options.trials, options.matches,
-              options.search.c_str());
-  std::printf("  match time (in the worker)     %8.3f s per match\n", base::median(match_seconds));
-  std::printf("  pipes + worker protocol        %8.2f ms per trial\n", 1e3 * base::median(ipc_per_trial));
-  std::printf("  NLopt + database + coordinator %8.2f ms per trial\n", 1e3 * base::median(coordinator_per_trial));
-  std::printf("  overhead / match time          %8.3f %%   (target <= 1 %%)\n", 100 * base::median(fractions));
-  std::printf("scaling, a batch of %d matches:\n", options.batch);
-  std::printf("  1 worker                       %8.3f matches/s\n", base::median(rate_one));
-  std::printf("  2 workers                      %8.3f matches/s\n", base::median(rate_two));
-  std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", base::median(ratios));
-  if (!run_ratios.empty()) {
-    std::printf("whole %s runs (generations as batches):\n", options.search.c_str());
-    std::printf("  1 worker                       %8.3f matches/s\n", base::median(run_one));
-    std::printf("  2 workers                      %8.3f matches/s\n", base::median(run_two));
-    std::printf("  speed-up                       %8.2f x   (target >= 1.8 x)\n", base::median(run_ratios));
+    print_json(options, figures);
+  } else {
+    print_table(options, figures, 2 * (options.half_seconds + config.match_config.referee.wait_before_kick_off));
   }
   return 0;
 }

@@ -1,26 +1,26 @@
 #include "tuner/objective.h"
 
-#include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
-#include <tuple>
 
 #include "base/field_error.h"
 #include "base/files.h"
+#include "base/statistics.h"
+#include "simcore/match_result.h"
 
 namespace teamtune::tuner {
 
-std::vector<MatchTask> plan_tasks(const std::vector<MatchSlot>& plan, const std::vector<agent::TeamSpec>& opponents,
+std::vector<execution::MatchTask> plan_tasks(const std::vector<MatchSlot>& plan, const std::vector<agent::TeamSpec>& opponents,
                                   const evaluator::Weights& weights, const std::string& what,
                                   std::shared_ptr<const agent::KickPolicy> kick) {
   const agent::TeamSpec tuned{kTunedTeam, true, weights, std::move(kick)};
-  std::vector<MatchTask> tasks;
+  std::vector<execution::MatchTask> tasks;
   tasks.reserve(plan.size());
   for (std::size_t i = 0; i < plan.size(); ++i) {
     const MatchSlot& slot = plan[i];
     const agent::TeamSpec& opponent = opponents.at(static_cast<std::size_t>(slot.opponent));
-    MatchTask task;
+    execution::MatchTask task;
     task.seed = slot.seed;
     task.left = slot.side == db::Side::kLeft ? tuned : opponent;
     task.right = slot.side == db::Side::kLeft ? opponent : tuned;
@@ -31,7 +31,7 @@ std::vector<MatchTask> plan_tasks(const std::vector<MatchSlot>& plan, const std:
   return tasks;
 }
 
-db::MatchRow match_row(const MatchSlot& slot, const std::string& opponent, const PlayedMatch& played) {
+db::MatchRow match_row(const MatchSlot& slot, const std::string& opponent, const execution::PlayedMatch& played) {
   const int ours = slot.side == db::Side::kLeft ? 0 : 1;
   db::MatchRow row;
   row.seed = slot.seed;
@@ -45,32 +45,20 @@ db::MatchRow match_row(const MatchSlot& slot, const std::string& opponent, const
   return row;
 }
 
-double possession_difference(const MatchSlot& slot, const PlayedMatch& played) {
+double possession_difference(const MatchSlot& slot, const execution::PlayedMatch& played) {
   const int ours = slot.side == db::Side::kLeft ? 0 : 1;
-  return played.possession[ours] - played.possession[1 - ours];
+  return played.stats.possession[ours] - played.stats.possession[1 - ours];
 }
 
-std::pair<double, std::optional<double>> mean_and_standard_error(std::span<const double> values) {
-  if (values.empty()) throw std::invalid_argument("no values to average");
-  double sum = 0;
-  for (const double v : values) sum += v;
-  const double mean = sum / static_cast<double>(values.size());
-  if (values.size() < 2) return {mean, std::nullopt};
-  double squares = 0;
-  for (const double v : values) squares += (v - mean) * (v - mean);
-  const double n = static_cast<double>(values.size());
-  return {mean, std::sqrt(squares / (n - 1) / n)};
-}
-
-MatchTerms match_terms(const MatchSlot& slot, const PlayedMatch& played, int matches_in_trial) {
+MatchTerms match_terms(const MatchSlot& slot, const execution::PlayedMatch& played, int matches_in_trial) {
   const std::size_t ours = slot.side == db::Side::kLeft ? 0 : 1;
   const std::size_t theirs = 1 - ours;
   MatchTerms terms{};
   const auto set = [&terms](Term term, double value) { terms[static_cast<std::size_t>(term)] = value; };
   set(Term::kGoals, played.score[ours] - played.score[theirs]);
-  set(Term::kExpectedGoals, played.expected_goals[ours] - played.expected_goals[theirs]);
-  set(Term::kShotsOnTarget, played.shots_on_target[ours] - played.shots_on_target[theirs]);
-  set(Term::kTerritory, played.attacking_third[ours] - played.attacking_third[theirs]);
+  set(Term::kExpectedGoals, played.stats.expected_goals[ours] - played.stats.expected_goals[theirs]);
+  set(Term::kShotsOnTarget, played.stats.shots_on_target[ours] - played.stats.shots_on_target[theirs]);
+  set(Term::kTerritory, played.stats.attacking_third[ours] - played.stats.attacking_third[theirs]);
   const double possession = possession_difference(slot, played);
   set(Term::kPossession, possession);
   set(Term::kTieBreak, possession / (4 * static_cast<double>(matches_in_trial)));
@@ -78,21 +66,14 @@ MatchTerms match_terms(const MatchSlot& slot, const PlayedMatch& played, int mat
 }
 
 MatchTerms stored_match_terms(const db::MatchRow& match, int matches_in_trial, const std::string& file) {
-  PlayedMatch played;
+  execution::PlayedMatch played;
   const std::size_t ours = match.side == db::Side::kLeft ? 0 : 1;
   played.score[ours] = match.goals_for;
   played.score[1 - ours] = match.goals_against;
   const std::string source = file + ": match of seed " + std::to_string(match.seed) + " against " + match.opponent;
   const nlohmann::json stats = base::parse_json_text(match.stats_json, source + ": matches.stats_json");
   try {
-    const auto both = [&stats](const char* key) {
-      return std::array<double, 2>{stats.at("left").at(key).get<double>(), stats.at("right").at(key).get<double>()};
-    };
-    played.possession = both("possession");
-    played.expected_goals = both("expected_goals");
-    played.attacking_third = both("attacking_third");
-    played.shots_on_target = {stats.at("left").at("shots_on_target").get<int>(),
-                              stats.at("right").at("shots_on_target").get<int>()};
+    played.stats = simcore::read_stats_summary(stats);
   } catch (const nlohmann::json::exception&) {
     throw base::field_error(source, "matches.stats_json", base::shown_json(stats),
                             "must give left and right their possession, expected_goals, attacking_third and "
@@ -120,7 +101,9 @@ MatchTerms term_means(std::span<const MatchTerms> matches) {
 
 Score score_of(std::span<const MatchTerms> matches, const std::vector<double>& values) {
   Score result;
-  std::tie(result.objective, result.standard_error) = mean_and_standard_error(values);
+  const base::MeanAndError objective = base::mean_and_standard_error(values);
+  result.objective = objective.mean;
+  result.standard_error = objective.standard_error;
   result.term_means = term_means(matches);
   result.mean_goal_difference = result.term_means[static_cast<std::size_t>(Term::kGoals)];
   result.mean_possession_difference = result.term_means[static_cast<std::size_t>(Term::kPossession)];

@@ -6,9 +6,9 @@
 
 #include "app/options.h"
 #include "base/text.h"
+#include "process/duration.h"
 #include "tests/fuzz/fuzz.h"
-#include "tuner/duration.h"
-#include "tuner/run_config.h"
+#include "tuner/sweep_axes.h"
 #include "tuner/terms.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -19,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       } catch (const std::invalid_argument&) {
       }
     };
-    refused([&] { teamtune::tuner::parse_duration(text, "--max-time"); });
+    refused([&] { teamtune::process::parse_duration(text, "--max-time"); });
     refused([&] { teamtune::tuner::Objective::parse(text, "--objective"); });
     refused([&] { teamtune::base::parse_hash_hex(text, "state_hash"); });
     std::string seed(text);

@@ -5,10 +5,14 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
-#include "tuner/duration.h"
+#include "process/duration.h"
+#include "tuner/match_plan.h"
 #include "tuner/objective.h"
 #include "tuner/search.h"
+#include "tuner/stored_run.h"
 
 namespace teamtune::tuner {
 namespace {
@@ -24,23 +28,23 @@ RunConfig sample() {
 }
 
 TEST(Duration, ParsesTheUsualForms) {
-  EXPECT_EQ(parse_duration("90s", "--max-time"), 90);
-  EXPECT_EQ(parse_duration("30m", "--max-time"), 1800);
-  EXPECT_EQ(parse_duration("8h", "--max-time"), 28800);
-  EXPECT_EQ(parse_duration("1h30m", "--max-time"), 5400);
-  EXPECT_EQ(parse_duration("0.5h", "--max-time"), 1800);
-  EXPECT_EQ(parse_duration("1d", "--max-time"), 86400);
+  EXPECT_EQ(process::parse_duration("90s", "--max-time"), 90);
+  EXPECT_EQ(process::parse_duration("30m", "--max-time"), 1800);
+  EXPECT_EQ(process::parse_duration("8h", "--max-time"), 28800);
+  EXPECT_EQ(process::parse_duration("1h30m", "--max-time"), 5400);
+  EXPECT_EQ(process::parse_duration("0.5h", "--max-time"), 1800);
+  EXPECT_EQ(process::parse_duration("1d", "--max-time"), 86400);
   for (const char* bad : {"", "8", "8x", "h", "0s", "-5m", "1.2.3s", "5 m"}) {
-    EXPECT_THROW(parse_duration(bad, "--max-time"), std::invalid_argument) << bad;
+    EXPECT_THROW(process::parse_duration(bad, "--max-time"), std::invalid_argument) << bad;
   }
   try {
-    parse_duration("8x", "--max-time");
+    process::parse_duration("8x", "--max-time");
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "--max-time = '8x': unknown unit (a duration like 90s, 30m, 8h or 1h30m)");
   }
-  EXPECT_EQ(format_duration(5400), "1h30m");
-  EXPECT_EQ(format_duration(42), "42s");
-  EXPECT_EQ(format_duration(125), "2m5s");
+  EXPECT_EQ(process::format_duration(5400), "1h30m");
+  EXPECT_EQ(process::format_duration(42), "42s");
+  EXPECT_EQ(process::format_duration(125), "2m5s");
 }
 
 TEST(RunConfig, JsonRoundTripIsExact) {
@@ -119,6 +123,47 @@ TEST(RunConfig, ChecksItsSettings) {
   EXPECT_NO_THROW(sample().check());
 }
 
+// The one check of a search's algorithm, its local algorithm and its stopping rules.
+TEST(RunConfig, ChecksTheSearchsAlgorithm) {
+  const auto refusal = [](const RunConfig& config) -> std::string {
+    try {
+      config.check();
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  RunConfig config = sample();
+  config.algorithm = "LN_FOO";
+  EXPECT_NE(refusal(config).find("--algorithm = 'LN_FOO': unknown NLopt algorithm"), std::string::npos) << refusal(config);
+  config.algorithm = "G_MLSL_LDS";
+  config.local_algorithm = "CMAES";
+  EXPECT_NE(refusal(config).find("--local-algorithm = 'CMAES'"), std::string::npos) << refusal(config);
+  config.local_algorithm = "LN_BOBYQA";
+  EXPECT_EQ(refusal(config), "");
+  config = sample();
+  config.algorithm = kCmaesAlgorithm;
+  config.stopping.xtol_abs = 0.01;
+  EXPECT_NE(refusal(config).find("--xtol-abs = 0.01: an NLopt tolerance, which CMAES does not use"), std::string::npos)
+      << refusal(config);
+}
+
+TEST(RunConfig, StoresEveryStoppingRuleByTheKeysOfTheirOneList) {
+  RunConfig config = sample();
+  config.stopping.ftol_abs = 0.5;
+  const nlohmann::json stored = config.to_json().at("stopping");
+  std::vector<std::string> keys;
+  std::vector<std::string> budget;
+  visit_stopping_rules(config.stopping, [&](const char* key, const auto& rule, bool of_budget) {
+    keys.emplace_back(key);
+    if (of_budget) budget.emplace_back(key);
+    EXPECT_EQ(stored.at(key).is_null(), !rule.has_value()) << key;
+  });
+  EXPECT_EQ(stored.size(), keys.size());
+  EXPECT_EQ(budget, (std::vector<std::string>{"max_evals", "max_matches", "max_time_seconds"}));
+  EXPECT_EQ(stored.at("ftol_abs"), 0.5);
+}
+
 TEST(MatchPlan, EverySeedMeetsEveryOpponentOnBothSides) {
   const RunConfig config = sample();
   EXPECT_EQ(config.training_seeds(), (std::vector<std::uint64_t>{1, 2}));
@@ -138,11 +183,11 @@ TEST(MatchPlan, EverySeedMeetsEveryOpponentOnBothSides) {
 TEST(Objective, TieBreakNeverOutweighsAGoal) {
   const MatchSlot left{1, 0, db::Side::kLeft};
   const MatchSlot right{1, 0, db::Side::kRight};
-  PlayedMatch won;
+  execution::PlayedMatch won;
   won.score = {1, 0};
-  won.possession = {0.0, 1.0};  // won with no possession at all
-  PlayedMatch drawn;
-  drawn.possession = {1.0, 0.0};
+  won.stats.possession = {0.0, 1.0};  // won with no possession at all
+  execution::PlayedMatch drawn;
+  drawn.stats.possession = {1.0, 0.0};
   // two matches each: one goal in all against a draw with full possession
   const std::vector<MatchTerms> a{match_terms(left, won, 2), match_terms(left, drawn, 2)};
   const std::vector<MatchTerms> b{match_terms(left, drawn, 2), match_terms(left, drawn, 2)};
