@@ -76,6 +76,16 @@ TEST(ScreenCommand, ItsPointsAreTheDesignsAndAnyWorkersStoreTheSameTrials) {
   EXPECT_EQ(nlohmann::json::parse(top.out).size(), 3u);
 }
 
+// The screen's trials stored so far; 0 while the database is not there, or not readable
+// yet because the killed screen's cut-off write waits for the next writer to roll it back.
+int trials_so_far(const std::filesystem::path& file) {
+  try {
+    return static_cast<int>(stored_trials(file, "screen").size());
+  } catch (const std::invalid_argument&) {
+    return 0;
+  }
+}
+
 TEST(ScreenCommand, SigkillAndResumingEndsWithTheUninterruptedScreen) {
   const TempDir dir;
   const auto reference = teamtune(shell(screen_arguments(dir / "reference.db")) + " --quiet");
@@ -88,14 +98,21 @@ TEST(ScreenCommand, SigkillAndResumingEndsWithTheUninterruptedScreen) {
   for (int kill = 0; kill < 3 && stored < kPoints; ++kill) {
     Child screen(screen_arguments(file));
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
-    while (kill > 0 && static_cast<int>(stored_trials(file, "screen").size()) <= stored) {
+    while (kill > 0 && trials_so_far(file) <= stored) {
       ASSERT_LT(std::chrono::steady_clock::now(), deadline);
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(random.below(kill == 0 ? 600 : 300)));
     screen.kill_now();
     const int status = screen.wait();
-    const std::vector<StoredTrial> now = stored_trials(file, "screen");
+    std::vector<StoredTrial> now;
+    try {
+      now = stored_trials(file, "screen");
+    } catch (const std::invalid_argument& e) {
+      // killed while it created the database (a reader refuses the write it cut off until
+      // the next writer rolls it back): nothing can have been stored yet
+      ASSERT_EQ(stored, 0) << e.what();
+    }
     for (std::size_t n = 0; n < now.size(); ++n) EXPECT_EQ(now[n], expected[n]) << "trial " << n + 1;
     if (WIFSIGNALED(status) && !now.empty() && static_cast<int>(now.size()) < kPoints) ++killed_mid_run;
     stored = static_cast<int>(now.size());
