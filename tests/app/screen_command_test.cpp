@@ -76,16 +76,6 @@ TEST(ScreenCommand, ItsPointsAreTheDesignsAndAnyWorkersStoreTheSameTrials) {
   EXPECT_EQ(nlohmann::json::parse(top.out).size(), 3u);
 }
 
-// The screen's trials stored so far; 0 while the database is not there, or not readable
-// yet because the killed screen's cut-off write waits for the next writer to roll it back.
-int trials_so_far(const std::filesystem::path& file) {
-  try {
-    return static_cast<int>(stored_trials(file, "screen").size());
-  } catch (const std::invalid_argument&) {
-    return 0;
-  }
-}
-
 TEST(ScreenCommand, SigkillAndResumingEndsWithTheUninterruptedScreen) {
   const TempDir dir;
   const auto reference = teamtune(shell(screen_arguments(dir / "reference.db")) + " --quiet");
@@ -98,7 +88,7 @@ TEST(ScreenCommand, SigkillAndResumingEndsWithTheUninterruptedScreen) {
   for (int kill = 0; kill < 3 && stored < kPoints; ++kill) {
     Child screen(screen_arguments(file));
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
-    while (kill > 0 && trials_so_far(file) <= stored) {
+    while (kill > 0 && trial_count(file, "screen") <= stored) {
       ASSERT_LT(std::chrono::steady_clock::now(), deadline);
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }

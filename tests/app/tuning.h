@@ -148,11 +148,12 @@ inline std::vector<std::string> event_kinds(const std::filesystem::path& file) {
   return kinds;
 }
 
-// Trials stored so far, 0 while the database is not there yet.
-inline int trial_count(const std::filesystem::path& file) {
+// Trials of the run stored so far; 0 while the database is not there yet, or not readable
+// yet (a write cut off by a killed writer waits for the next writer to roll it back).
+inline int trial_count(const std::filesystem::path& file, const std::string& run_name = "small") {
   try {
     const db::Reader reader(file);
-    const auto run = reader.find_run("small");
+    const auto run = reader.find_run(run_name);
     return run ? run->trial_count : 0;
   } catch (const std::exception&) {
     return 0;
